@@ -1,0 +1,28 @@
+"""Errors that are the user's to fix: the CLI prints the message and exits 2.
+
+Anything else that escapes is a bug and keeps its traceback.
+"""
+
+from __future__ import annotations
+
+
+class UserError(Exception):
+    """Bad input (a file, a key, a value, a command line) with a message that says where."""
+
+    exit_code = 2
+
+    def __init__(self, message: str, *, source: str = "", where: str = "") -> None:
+        self.source = source
+        self.where = where
+        prefix = source
+        if where:
+            prefix = f"{source}: {where}" if source else where
+        super().__init__(f"{prefix}: {message}" if prefix else message)
+
+
+class ConfigError(UserError):
+    """A config file or --set override that does not match the schema."""
+
+
+class WorldError(UserError):
+    """A world file that cannot be loaded or is not a usable maze."""
