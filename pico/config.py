@@ -15,7 +15,7 @@ from pico.config_loader import Layers, bounded, build
 from sim.config import SimConfig
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class RuntimeConfig:
     sense_hz: float = bounded(0.1, 1000.0)
     perception_hz: float = bounded(0.1, 1000.0)
@@ -25,29 +25,32 @@ class RuntimeConfig:
     overrun_log_interval: float = bounded(0.0, 3600.0)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class LimitsConfig:
     max_speed: float = bounded(0.0, 0.5)
     max_turn_rate: float = bounded(0.0, 1.2)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class WatchdogConfig:
     stale_after: float = bounded(0.01, 60.0)
     standstill_after: float = bounded(1.0, 25.0)
     standstill_distance: float = bounded(0.0, 1.0)
     standstill_rotation: float = bounded(0.0, 3.2)
+    standstill_force_after: float = bounded(1.0, 28.0)
+    wiggle_rate: float = bounded(0.0, 1.2)
+    wiggle_time: float = bounded(0.1, 5.0)
     startup_grace: float = bounded(0.0, 60.0)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class ActuationConfig:
     rotate_tolerance: float = bounded(0.0, 0.5)
     rotate_gain: float = bounded(0.0, 100.0)
     rotate_min_rate: float = bounded(0.0, 1.2)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class Config:
     runtime: RuntimeConfig
     limits: LimitsConfig

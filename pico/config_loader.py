@@ -68,7 +68,9 @@ class Layers:
         self.add(table, source)
 
 
-def _merge(dst: dict[str, Any], src: Mapping[str, Any], source: str, origin: dict[str, str], prefix: str) -> None:
+def _merge(
+    dst: dict[str, Any], src: Mapping[str, Any], source: str, origin: dict[str, str], prefix: str
+) -> None:
     for key, value in src.items():
         path = f"{prefix}{key}"
         if isinstance(value, Mapping):
@@ -147,7 +149,7 @@ def _check(tp: Any, value: Any, f: dataclasses.Field[Any], layers: Layers, path:
             raise fail("one of " + ", ".join(repr(c) for c in choices))
         return value
     if origin in (tuple, list):
-        (item_tp, *rest) = get_args(tp)
+        item_tp = get_args(tp)[0]
         if not isinstance(value, list):
             raise fail("an array")
         return tuple(_check(item_tp, v, f, layers, path) for v in value)

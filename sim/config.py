@@ -13,7 +13,7 @@ from typing import Literal
 from pico.config_loader import bounded
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class LaserConfig:
     beams: int = bounded(1, 100000)
     angle_min: float = bounded(-3.1416, 3.1416)
@@ -28,7 +28,7 @@ class LaserConfig:
     outlier_probability: float = bounded(0.0, 1.0)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class OdometryConfig:
     model: Literal["uncertain", "exact"]
     rate_hz: float = bounded(0.1, 1000.0)
@@ -39,7 +39,7 @@ class OdometryConfig:
     drift_per_radian: float = bounded(0.0, 1.0)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class RobotConfig:
     footprint_x: float = bounded(0.01, 2.0)
     footprint_y: float = bounded(0.01, 2.0)
@@ -48,14 +48,14 @@ class RobotConfig:
     physics_rate_hz: float = bounded(1.0, 10000.0)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class DoorConfig:
     bell_radius: float = bounded(0.0, 10.0)
     open_time: float = bounded(0.0, 60.0)
     still_speed: float = bounded(0.0, 1.0)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class RefereeConfig:
     standstill_limit: float = bounded(0.1, 3600.0)
     standstill_speed: float = bounded(0.0, 1.0)
@@ -65,27 +65,27 @@ class RefereeConfig:
     limit_tolerance: float = bounded(0.0, 1.0)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class MicromouseConfig:
     pitch: float = bounded(0.1, 10.0)
     wall_thickness: float = bounded(0.001, 1.0)
     task: Literal["escape"]
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class HeightmapConfig:
     resolution: float = bounded(0.001, 1.0)
     finish_margin: float = bounded(0.0, 10.0)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class OracleConfig:
     robot_radius: float = bounded(0.0, 2.0)
     grid: float = bounded(0.005, 1.0)
     speed: float = bounded(0.01, 10.0)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class SimConfig:
     laser: LaserConfig
     odometry: OdometryConfig

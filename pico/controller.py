@@ -1,0 +1,54 @@
+"""The contract between the runtime and the robot's brain (perception + strategy + tasks).
+
+The runtime calls these from its fixed-rate stages and owns all timing; a
+controller never reads a clock or touches IO. ``perceive`` is meant to be a
+pure function of the scan; ``decide`` may keep state (the task manager).
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+from typing import Generic, Protocol, TypeVar
+
+from pico.intent import ActuationFeedback, Intent
+from pico.runtime.channel import Sample
+from pico.types import LaserScan, Odometry
+
+P = TypeVar("P")
+
+
+class Outcome(enum.Enum):
+    """How a mission ended, from the controller's point of view."""
+
+    DONE = "done"  # the exit was reached
+    FAILED = "failed"  # the controller gave up
+
+
+@dataclass(frozen=True, slots=True)
+class Inputs(Generic[P]):
+    """Everything ``decide`` may look at in one control tick."""
+
+    now: float
+    percept: Sample[P] | None
+    odometry: Sample[Odometry] | None
+    feedback: ActuationFeedback
+
+
+class Controller(Protocol[P]):
+    def perceive(self, scan: LaserScan) -> P:
+        """Features of one scan (pure)."""
+        ...
+
+    def decide(self, inputs: Inputs[P]) -> Intent:
+        """The intent for this control tick."""
+        ...
+
+    def on_standstill(self, now: float) -> None:
+        """The watchdog saw no motion for too long: move (safely) soon."""
+        ...
+
+    @property
+    def outcome(self) -> Outcome | None:
+        """Set once the mission is over."""
+        ...

@@ -1,0 +1,91 @@
+"""The last layer before the robot: nothing leaves pico without passing here.
+
+Whatever the layers above compute, a command that reaches the IO boundary has
+|(vx, vy)| <= max_speed and |va| <= max_turn_rate, with direction kept (the
+vector is scaled, not clipped per axis), and is never NaN. While the watchdog
+holds the base (stale sensors, a fault, shutdown) only zero is sent.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+
+from pico.config import LimitsConfig
+from pico.robotio.base import RobotIO
+from pico.types import Twist
+
+log = logging.getLogger("pico.runtime.guard")
+
+
+def limit_twist(vx: float, vy: float, va: float, max_speed: float, max_turn_rate: float) -> Twist:
+    """Scale (vx, vy) to at most max_speed keeping its direction; clamp |va|; NaN -> 0."""
+    if not (math.isfinite(vx) and math.isfinite(vy)):
+        vx = vy = 0.0
+    if not math.isfinite(va):
+        va = 0.0
+    speed = math.hypot(vx, vy)
+    if speed > max_speed:
+        # Scale by the ratio, then guard against the product rounding a hair above the limit.
+        k = max_speed / speed
+        vx, vy = vx * k, vy * k
+        over = math.hypot(vx, vy)
+        if over > max_speed:
+            k = max_speed / over * (1.0 - 1e-12)
+            vx, vy = vx * k, vy * k
+    if abs(va) > max_turn_rate:
+        va = math.copysign(max_turn_rate, va)
+    return Twist(vx, vy, va)
+
+
+class GuardedIO:
+    """Wraps the robot IO: limits every command; sends zero while held."""
+
+    def __init__(self, io: RobotIO, limits: LimitsConfig) -> None:
+        self._io = io
+        self._limits = limits
+        self._holds: set[str] = set()
+        self.last_sent = Twist()
+        self.commands_sent = 0
+
+    @property
+    def io(self) -> RobotIO:
+        return self._io
+
+    @property
+    def held(self) -> bool:
+        return bool(self._holds)
+
+    def hold(self, reason: str) -> None:
+        """Stop the base now and keep it stopped until ``release(reason)``."""
+        if reason not in self._holds:
+            log.warning("base held: %s", reason)
+            self._holds.add(reason)
+        self.stop()
+
+    def release(self, reason: str) -> None:
+        if reason in self._holds:
+            self._holds.discard(reason)
+            log.info("base released: %s", reason)
+
+    def send(self, twist: Twist) -> Twist:
+        """Send a limited command (zero while held); returns what was sent."""
+        if self._holds:
+            out = Twist()
+        else:
+            out = limit_twist(
+                twist.vx, twist.vy, twist.va, self._limits.max_speed, self._limits.max_turn_rate
+            )
+        self._io.send_base_reference(out.vx, out.vy, out.va)
+        self.last_sent = out
+        self.commands_sent += 1
+        return out
+
+    def stop(self) -> None:
+        """Zero velocity, at once."""
+        self._io.send_base_reference(0.0, 0.0, 0.0)
+        self.last_sent = Twist()
+        self.commands_sent += 1
+
+    def ring_bell(self) -> None:
+        self._io.send_open_door_request()

@@ -1,0 +1,254 @@
+"""The runtime: the stages of one run as named tasks on one loop, and how a run ends.
+
+Stages (each at its configured rate, each a named task):
+  sensing     IO -> scan and odometry channels
+  perception  scan -> percept channel (controller.perceive)
+  control     percept + odometry + feedback -> intent channel (controller.decide)
+  actuation   intent -> limited base command (Actuator, GuardedIO)
+  watchdog    staleness, standstill, end conditions
+
+A run ends when the controller reports an outcome, the backend stops being
+ok(), a stop is requested (SIGINT/SIGTERM) or a stage raises. In every case
+the base is sent zero first, and only then are the tasks cancelled and the
+backend closed.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import enum
+import functools
+import inspect
+import logging
+import signal
+from collections.abc import Awaitable, Callable
+from dataclasses import dataclass, field
+from typing import Any, Generic, TypeVar
+
+from pico.actuation import Actuator
+from pico.config import Config
+from pico.controller import Controller, Inputs, Outcome
+from pico.intent import Intent
+from pico.robotio.base import RobotIO
+from pico.runtime.channel import Latest
+from pico.runtime.guard import GuardedIO
+from pico.runtime.rate import StageStats, StepFn, run_at_rate
+from pico.runtime.watchdog import Standstill, StandstillMonitor, wiggle
+from pico.types import LaserScan, Odometry
+
+log = logging.getLogger("pico.runtime")
+
+P = TypeVar("P")
+
+_STALE_LASER = "laser silent"
+_STALE_ODOM = "odometry silent"
+
+
+class EndReason(enum.Enum):
+    DONE = "done"  # mission accomplished -> exit 0
+    FAILED = "failed"  # the controller gave up -> exit 1
+    LINK_LOST = "link lost"  # the backend is no longer ok() -> exit 1
+    FAULT = "fault"  # a stage raised -> exit 1
+    SIGNAL = "signal"  # SIGINT / SIGTERM -> exit 1
+
+    @property
+    def exit_code(self) -> int:
+        return 0 if self is EndReason.DONE else 1
+
+
+@dataclass(slots=True)
+class RunResult:
+    reason: EndReason
+    detail: str
+    stats: dict[str, StageStats] = field(default_factory=dict)
+    standstill_asks: int = 0
+    standstill_forces: int = 0
+
+
+class Runtime(Generic[P]):
+    """Wires one controller to one robot for one run."""
+
+    def __init__(self, io: RobotIO, controller: Controller[P], cfg: Config) -> None:
+        self.cfg = cfg
+        self.controller = controller
+        self.guard = GuardedIO(io, cfg.limits)
+        self.actuator = Actuator(cfg.actuation)
+        self.scans: Latest[LaserScan] = Latest("scan")
+        self.odometry: Latest[Odometry] = Latest("odometry")
+        self.percepts: Latest[P] = Latest("percept")
+        self.intents: Latest[Intent] = Latest("intent")
+        self.standstill = StandstillMonitor(cfg.watchdog)
+        self.stats: dict[str, StageStats] = {}
+        self._end: asyncio.Future[tuple[EndReason, str]] | None = None
+        self._started_at = 0.0
+        self._wiggle_from: float | None = None
+        self._last_scan_seq = 0
+        self._asks = 0
+        self._forces = 0
+
+    # -- ending ----------------------------------------------------------
+
+    def request_stop(self, reason: EndReason, detail: str) -> None:
+        """End the run: the base is stopped now, the rest follows on the loop."""
+        self.guard.hold(f"ending: {reason.value}")
+        if self._end is not None and not self._end.done():
+            self._end.set_result((reason, detail))
+
+    # -- stages ----------------------------------------------------------
+
+    def _sense(self, now: float) -> None:
+        io = self.guard.io
+        scan = io.read_laser()
+        if scan is not None:
+            self.scans.publish(scan, now)
+        odom = io.read_odometry()
+        if odom is not None:
+            self.odometry.publish(odom, now)
+
+    def _perceive(self, now: float) -> None:
+        sample = self.scans.sample
+        if sample is None or sample.seq == self._last_scan_seq:
+            return
+        self._last_scan_seq = sample.seq
+        self.percepts.publish(self.controller.perceive(sample.value), now)
+
+    def _control(self, now: float) -> None:
+        inputs = Inputs(now, self.percepts.sample, self.odometry.sample, self.actuator.feedback)
+        self.intents.publish(self.controller.decide(inputs), now)
+        outcome = self.controller.outcome
+        if outcome is Outcome.DONE:
+            self.request_stop(EndReason.DONE, "the controller reached the exit")
+        elif outcome is Outcome.FAILED:
+            self.request_stop(EndReason.FAILED, "the controller gave up")
+
+    def _actuate(self, now: float) -> None:
+        if self._wiggle_from is not None:
+            forced = wiggle(self.cfg.watchdog, now - self._wiggle_from)
+            if forced is not None:
+                self.guard.send(forced)
+                return
+            self._wiggle_from = None
+        cmd = self.actuator.command(self.intents.value, self.odometry.value, now)
+        self.guard.send(cmd.twist)
+        if cmd.ring_bell and not self.guard.held:
+            self.guard.ring_bell()
+
+    def _watch(self, now: float) -> None:
+        if not self.guard.io.ok():
+            self.request_stop(EndReason.LINK_LOST, "the robot backend reported not ok")
+            return
+        stale_limit = self.cfg.watchdog.stale_after
+        in_grace = now - self._started_at < self.cfg.watchdog.startup_grace
+        for channel, reason in ((self.scans, _STALE_LASER), (self.odometry, _STALE_ODOM)):
+            age = channel.age(now) if channel.sample is not None else now - self._started_at
+            if age > stale_limit and not in_grace:
+                self.guard.hold(reason)
+            else:
+                self.guard.release(reason)
+        odom = self.odometry.value
+        if odom is None or self.guard.held:
+            return
+        verdict = self.standstill.update(now, odom)
+        if verdict is Standstill.ASK:
+            self._asks += 1
+            log.warning(
+                "standstill for %.1f s: asking the task manager to move", self.cfg.watchdog.standstill_after
+            )
+            self.controller.on_standstill(now)
+        elif verdict is Standstill.FORCE:
+            self._forces += 1
+            log.warning(
+                "standstill for %.1f s: the watchdog wiggles the base",
+                self.cfg.watchdog.standstill_force_after,
+            )
+            self._wiggle_from = now
+
+    def stages(self) -> list[tuple[str, float, StepFn]]:
+        rt = self.cfg.runtime
+        return [
+            ("sensing", rt.sense_hz, self._sense),
+            ("perception", rt.perception_hz, self._perceive),
+            ("control", rt.control_hz, self._control),
+            ("actuation", rt.actuation_hz, self._actuate),
+            ("watchdog", rt.watchdog_hz, self._watch),
+        ]
+
+    # -- the run ---------------------------------------------------------
+
+    async def run(self, extra_stages: list[tuple[str, float, StepFn]] | None = None) -> RunResult:
+        loop = asyncio.get_running_loop()
+        self._end = loop.create_future()
+        self._started_at = loop.time()
+        await self.guard.io.start()
+        self.guard.stop()
+        tasks: list[asyncio.Task[None]] = []
+        for name, hz, step in [*self.stages(), *(extra_stages or [])]:
+            stats = StageStats(name, hz)
+            self.stats[name] = stats
+            coro = run_at_rate(self._stop_base_on_fault(step), stats, self.cfg.runtime.overrun_log_interval)
+            task = loop.create_task(coro, name=f"pico.{name}")
+            task.add_done_callback(self._on_stage_done)
+            tasks.append(task)
+        removers = _install_signal_handlers(loop, self._on_signal)
+        try:
+            reason, detail = await self._end
+        finally:
+            self.guard.hold("run over")  # zero first, whatever happens next
+            for remove in removers:
+                remove()
+            for task in tasks:
+                task.cancel()
+            await asyncio.gather(*tasks, return_exceptions=True)
+            self.guard.stop()
+            await self.guard.io.close()
+        log.info("run ended: %s (%s)", reason.value, detail)
+        return RunResult(reason, detail, self.stats, self._asks, self._forces)
+
+    def _stop_base_on_fault(self, step: StepFn) -> StepFn:
+        """The step, with the base stopped synchronously if it raises, before any other stage runs."""
+
+        async def finish(pending: Awaitable[None]) -> None:
+            try:
+                await pending
+            except Exception:
+                self.guard.hold("stage fault")
+                raise
+
+        def guarded(now: float) -> Awaitable[None] | None:
+            try:
+                result = step(now)
+            except Exception:
+                self.guard.hold("stage fault")
+                raise
+            return finish(result) if inspect.isawaitable(result) else None
+
+        return guarded
+
+    def _on_stage_done(self, task: asyncio.Task[None]) -> None:
+        if task.cancelled():
+            return
+        exc = task.exception()
+        # The stage loops never return, so a finished stage has raised.
+        self.guard.hold("stage fault")
+        detail = f"stage {task.get_name()} raised {type(exc).__name__}: {exc}"
+        log.error("%s", detail)
+        log.debug("traceback of the fault", exc_info=exc)
+        self.request_stop(EndReason.FAULT, detail)
+
+    def _on_signal(self, signame: str) -> None:
+        self.guard.hold(f"{signame} received")
+        self.request_stop(EndReason.SIGNAL, f"{signame} received")
+
+
+def _install_signal_handlers(
+    loop: asyncio.AbstractEventLoop, handler: Callable[[str], Any]
+) -> list[Callable[[], Any]]:
+    """SIGINT/SIGTERM -> handler, where the loop supports it (main thread, Unix)."""
+    removers: list[Callable[[], Any]] = []
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        try:
+            loop.add_signal_handler(sig, handler, sig.name)
+        except (NotImplementedError, RuntimeError, ValueError):
+            continue
+        removers.append(functools.partial(loop.remove_signal_handler, sig))
+    return removers
