@@ -49,7 +49,11 @@ class FakeRobot(RobotIO):
         dt = now - self._t_pose
         x, y, a = self.pose
         c, s = math.cos(a), math.sin(a)
-        self.pose = [x + (c * self._cmd.vx - s * self._cmd.vy) * dt, y + (s * self._cmd.vx + c * self._cmd.vy) * dt, a + self._cmd.va * dt]
+        self.pose = [
+            x + (c * self._cmd.vx - s * self._cmd.vy) * dt,
+            y + (s * self._cmd.vx + c * self._cmd.vy) * dt,
+            a + self._cmd.va * dt,
+        ]
         self._t_pose = now
 
     def read_laser(self) -> LaserScan | None:

@@ -51,7 +51,7 @@ def test_the_bell_rings_once_and_only_when_standing_still() -> None:
     rings = [act.command(RingBell(1), o, o.timestamp).ring_bell for o in moving]
     assert not any(rings)
     still = [Odometry(0.03, 0.0, 0.0, 0.06 + 0.02 * i) for i in range(5)]
-    rings = [act.command(RingBell(1), o, o.timestamp) for o in still]
-    assert [c.ring_bell for c in rings].count(True) == 1
-    assert all(c.twist.is_zero() for c in rings)
+    commands = [act.command(RingBell(1), o, o.timestamp) for o in still]
+    assert [c.ring_bell for c in commands].count(True) == 1
+    assert all(c.twist.is_zero() for c in commands)
     assert act.feedback.completed_token == 1

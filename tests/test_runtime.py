@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import asyncio
+import itertools
 import math
 
 import pytest
@@ -104,7 +105,7 @@ async def test_standstill_is_broken_well_before_thirty_seconds(cfg: Config) -> N
     assert moving[0] < 30.0
     # no window of 30 s without motion, over the whole run
     times = [0.0, *moving, 65.0]
-    assert max(b - a for a, b in zip(times, times[1:], strict=False)) < 30.0
+    assert max(b - a for a, b in itertools.pairwise(times)) < 30.0
     assert result.standstill_forces >= 2
 
 

@@ -1,0 +1,170 @@
+"""Command line: ``pico [run options]``, ``pico world ...``, ``pico bench ...``.
+
+Exit codes: 0 the job was done, 1 the mission failed (or was stopped), 2 bad
+input or usage. A user's mistake is one line on stderr, never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from pico import __version__
+from pico.errors import UserError
+from pico.logs import setup_logging
+
+log = logging.getLogger("pico.cli")
+
+EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
+
+DEFAULT_WORLD = "default"  # sim/worlds/default.toml
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, but usage errors go through the same one-line path (exit 2)."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.print_usage(sys.stderr)
+        raise UserError(message)
+
+
+def _common(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--config",
+        type=Path,
+        action="append",
+        default=[],
+        metavar="FILE",
+        help="a config file over the shipped one",
+    )
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override one config value, e.g. --set runtime.control_hz=25 (repeatable)",
+    )
+    parser.add_argument("-v", "--verbose", action="count", default=0, help="more log output (-vv for debug)")
+    parser.add_argument("-q", "--quiet", action="store_true", help="warnings and errors only")
+
+
+def build_run_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="pico",
+        description="Drive PICO out of an unknown maze: on the robot, or in the built-in simulator.",
+        epilog=(
+            "subcommands: 'pico world FILE...' describes and checks worlds; "
+            "'pico bench WORLD...' runs many simulated attempts. Exit codes: 0 done, 1 mission failed, 2 bad input."
+        ),
+    )
+    parser.add_argument("--version", action="version", version=f"pico {__version__}")
+    parser.add_argument(
+        "--sim",
+        nargs="?",
+        const=DEFAULT_WORLD,
+        metavar="WORLD",
+        help="run in the simulator on WORLD (a .toml, .pgm/.png heightmap or micromouse .txt); default world if omitted",
+    )
+    parser.add_argument("--strategy", default=None, help="maze strategy (default: from config)")
+    parser.add_argument(
+        "--seed", type=int, default=0, help="seed of the run's one random generator (default 0)"
+    )
+    parser.add_argument(
+        "--attempts", type=int, default=None, help="attempts in the time budget (default: config)"
+    )
+    parser.add_argument(
+        "--time-budget", type=float, default=None, metavar="S", help="seconds for all attempts"
+    )
+    parser.add_argument("--realtime", action="store_true", help="pace the simulation to the wall clock")
+    parser.add_argument("--json", action="store_true", help="print the attempt reports as JSON")
+    parser.add_argument("--laser", metavar="URL", help="laser serial port or URL (robot backend)")
+    parser.add_argument("--base", metavar="URL", help="base serial port or URL (robot backend)")
+    _common(parser)
+    return parser
+
+
+def build_world_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="pico world", description="Load, check and describe world files.")
+    parser.add_argument("files", nargs="+", type=Path, metavar="FILE")
+    parser.add_argument("--json", action="store_true", help="print the descriptions as a JSON list")
+    _common(parser)
+    return parser
+
+
+def build_bench_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="pico bench", description="Run every (world, strategy, seed) as a simulated attempt."
+    )
+    parser.add_argument("worlds", nargs="+", metavar="WORLD", help="world files, directories or globs")
+    parser.add_argument("--strategy", default="pledge", help="comma-separated strategies (default pledge)")
+    parser.add_argument(
+        "--seeds", type=int, default=1, metavar="N", help="seeds 0..N-1 per world and strategy"
+    )
+    parser.add_argument(
+        "--workers", type=int, default=None, metavar="N", help="processes (default: all cores)"
+    )
+    parser.add_argument("--time-budget", type=float, default=None, metavar="S", help="seconds per run")
+    parser.add_argument(
+        "--json", type=Path, default=None, metavar="FILE", help="write every report as a JSON list"
+    )
+    _common(parser)
+    return parser
+
+
+def _verbosity(args: argparse.Namespace) -> int:
+    return -1 if args.quiet else int(args.verbose)
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from pico.config import load_config
+
+    cfg = load_config(args.config, args.set)
+    if args.sim is not None:
+        from sim.session import run_cli_session
+
+        return run_cli_session(args, cfg)
+    if args.laser or args.base:
+        raise UserError("the serial robot backends are not built yet; use --sim")
+    raise UserError(
+        "no robot backend given: use --sim [WORLD] for the simulator, or --laser URL --base URL on the robot"
+    )
+
+
+def cmd_world(args: argparse.Namespace) -> int:
+    from sim.commands import world_command
+
+    return world_command(args)
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    from pico.bench import bench_command
+
+    return bench_command(args)
+
+
+SUBCOMMANDS: dict[str, tuple[Callable[[], argparse.ArgumentParser], Callable[[argparse.Namespace], int]]] = {
+    "world": (build_world_parser, cmd_world),
+    "bench": (build_bench_parser, cmd_bench),
+}
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    try:
+        if argv and argv[0] in SUBCOMMANDS:
+            make_parser, command = SUBCOMMANDS[argv[0]]
+            args = make_parser().parse_args(argv[1:])
+        else:
+            command = cmd_run
+            args = build_run_parser().parse_args(argv)
+        setup_logging(_verbosity(args))
+        return command(args)
+    except UserError as exc:
+        print(f"pico: error: {exc}", file=sys.stderr)
+        return exc.exit_code
+    except KeyboardInterrupt:
+        print("pico: interrupted", file=sys.stderr)
+        return EXIT_FAILED
