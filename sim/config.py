@@ -86,6 +86,22 @@ class OracleConfig:
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
+class GeneratorConfig:
+    cols: int = bounded(3, 40)
+    rows: int = bounded(3, 40)
+    cell_min: float = bounded(0.9, 1.5)
+    cell_max: float = bounded(0.9, 1.5)
+    wall_thickness: float = bounded(0.005, 0.3)
+    door_thickness: float = bounded(0.005, 0.3)
+    extra_openings: int = bounded(0, 1000)
+    open_space: float = bounded(0.0, 10.0)
+    rotation_min: float = bounded(0.0, 45.0)
+    rotation_max: float = bounded(0.0, 45.0)
+    jitter: float = bounded(0.0, 0.1)
+    start_door_distance: float = bounded(0.0, 100.0)
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
 class SimConfig:
     laser: LaserConfig
     odometry: OdometryConfig
@@ -95,3 +111,4 @@ class SimConfig:
     micromouse: MicromouseConfig
     heightmap: HeightmapConfig
     oracle: OracleConfig
+    generator: GeneratorConfig
