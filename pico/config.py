@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from pico.config_loader import Layers, bounded, build
+from pico.perception.params import PerceptionConfig
 from sim.config import SimConfig
 
 
@@ -56,6 +57,7 @@ class Config:
     limits: LimitsConfig
     watchdog: WatchdogConfig
     actuation: ActuationConfig
+    perception: PerceptionConfig
     sim: SimConfig
 
 
