@@ -1,0 +1,55 @@
+"""One laser scan in, the world as PICO sees it out: ``perceive``.
+
+The controller's perception stage calls ``perceive`` once per scan. It is a
+pure function (no IO, no clock, no state between scans), cheap enough for
+the simulator to run the whole controller many times faster than real time,
+and it never raises on a malformed scan: the result is then empty or partial.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from pico.perception.direction import dominant_direction
+from pico.perception.doors import Door, find_doors
+from pico.perception.nodes import Node, nodes_from_beams, nodes_from_segments, walls_of
+from pico.perception.params import PerceptionConfig
+from pico.perception.preprocess import preprocess
+from pico.perception.segments import Segment, extract_segments, find_runs
+from pico.perception.space import Space, recognise_space
+from pico.types import LaserScan
+
+
+@dataclass(frozen=True, slots=True)
+class Percept:
+    """What one scan shows, in the robot frame at the scan's time."""
+
+    timestamp: float
+    segments: tuple[Segment, ...]  # straight walls, right to left
+    nodes: tuple[Node, ...]  # corners and ends, ids right to left
+    walls: tuple[tuple[int, int], ...]  # node ids joined by a wall
+    doors: tuple[Door, ...]
+    space: Space
+    dominant_direction: float | None  # the maze's axes, rad in [-pi/4, pi/4); None without walls
+
+
+def perceive(scan: LaserScan, params: PerceptionConfig) -> Percept:
+    points = preprocess(scan, params)
+    runs = find_runs(points, params)
+    segments = extract_segments(runs, params)
+    dominant = dominant_direction(
+        [s.angle for s in segments], [s.length for s in segments], params.snap_tolerance
+    )
+    if params.node_method == "beams":
+        nodes = nodes_from_beams(points, runs, params)
+    else:
+        nodes = nodes_from_segments(segments, dominant, params)
+    return Percept(
+        timestamp=scan.timestamp,
+        segments=segments,
+        nodes=nodes,
+        walls=walls_of(nodes),
+        doors=find_doors(nodes, points, params),
+        space=recognise_space(points, params),
+        dominant_direction=dominant,
+    )

@@ -1,0 +1,81 @@
+"""Line segments: split-and-merge over runs, end kinds, robustness to bad beams."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from pico.perception.preprocess import preprocess
+from pico.perception.segments import EndKind, Segment, extract_segments, find_runs
+from tests.perception.scenes import Wall, cast, corridor, dead_end, params, rotate, scan_of, t_junction
+
+
+def segments_of(
+    walls: list[Wall], pose: tuple[float, float, float] = (0.0, 0.0, 0.0), **kw: object
+) -> tuple[Segment, ...]:
+    p = params()
+    return extract_segments(find_runs(preprocess(cast(walls, pose, **kw), p), p), p)  # type: ignore[arg-type]
+
+
+def test_a_corridor_is_two_straight_walls() -> None:
+    segs = segments_of(corridor(), noise=0.01, rng=np.random.default_rng(1))
+    assert len(segs) == 2
+    right, left = segs
+    for seg, y in ((right, -0.5), (left, 0.5)):
+        assert abs(seg.cy - y) < 0.005
+        assert abs(math.sin(seg.angle)) < 0.01
+        assert seg.rms < 0.01
+    assert right.angle == pytest.approx(0.0, abs=0.01)  # scanned right to left: away from PICO
+    assert abs(left.angle) == pytest.approx(math.pi, abs=0.01)  # and back towards it
+    assert right.start_kind is EndKind.SCAN_EDGE and left.end_kind is EndKind.SCAN_EDGE
+    # Far down the corridor the walls are seen edge-on, sparsely: they are not cut there.
+    assert right.x1 > 5.5 and left.x0 > 5.5
+    assert right.end_kind is EndKind.NO_RETURN and left.start_kind is EndKind.NO_RETURN
+
+
+def test_a_t_junction_ends_the_corridor_walls_at_range_jumps() -> None:
+    segs = segments_of(t_junction())
+    assert [s.end_kind for s in segs] == [EndKind.JUMP_NEAR, EndKind.JUMP_FAR, EndKind.SCAN_EDGE]
+    assert [s.start_kind for s in segs] == [EndKind.SCAN_EDGE, EndKind.JUMP_FAR, EndKind.JUMP_NEAR]
+    far = segs[1]
+    assert far.cx == pytest.approx(4.0, abs=1e-6)
+    assert far.y0 == pytest.approx(-0.667, abs=0.02) and far.y1 == pytest.approx(0.667, abs=0.02)
+
+
+def test_walls_meeting_at_a_corner_are_split_there_and_joined() -> None:
+    segs = segments_of(dead_end(1.0), noise=0.01, rng=np.random.default_rng(2))
+    assert len(segs) == 7
+    end_wall = segs[3]
+    assert end_wall.cx == pytest.approx(1.5, abs=0.005)
+    assert end_wall.length == pytest.approx(1.0, abs=0.03)
+    assert all(s.end_kind is EndKind.JOINED for s in segs[:-1])
+    assert all(s.start_kind is EndKind.JOINED for s in segs[1:])
+
+
+def test_a_wall_three_degrees_off_axis_is_still_one_segment() -> None:
+    tilt = math.radians(3.0)
+    segs = segments_of(rotate(corridor(), tilt), noise=0.01, rng=np.random.default_rng(3))
+    assert len(segs) == 2
+    assert math.sin(segs[0].angle - tilt) == pytest.approx(0.0, abs=0.005)
+
+
+def test_dropouts_and_outliers_do_not_break_a_wall() -> None:
+    scan = cast(corridor(), noise=0.01, rng=np.random.default_rng(4))
+    ranges = np.array(scan.ranges)
+    ranges[[100, 101, 102, 300, 650, 800]] = 0.0  # dropouts (the 2017 simulator's miss value)
+    ranges[[200, 700]] = np.nan
+    ranges[250] = 6.0  # a wild reading
+    ranges[[400, 401]] = [0.2, 0.21]  # two of them, together
+    p = params()
+    segs = extract_segments(find_runs(preprocess(scan_of(ranges), p), p), p)
+    assert len(segs) == 2
+    assert all(s.rms < 0.01 for s in segs)
+
+
+def test_too_few_points_make_no_segment() -> None:
+    ranges = np.zeros(1000)
+    ranges[500:503] = 1.0
+    p = params()
+    assert extract_segments(find_runs(preprocess(scan_of(ranges), p), p), p) == ()
