@@ -60,6 +60,7 @@ class RefereeConfig:
     standstill_limit: float = bounded(0.1, 3600.0)
     standstill_speed: float = bounded(0.0, 1.0)
     time_budget: float = bounded(1.0, 86400.0)
+    attempts: int = bounded(1, 100)
     max_speed: float = bounded(0.0, 10.0)
     max_turn_rate: float = bounded(0.0, 10.0)
     limit_tolerance: float = bounded(0.0, 1.0)

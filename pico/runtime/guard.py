@@ -56,10 +56,13 @@ class GuardedIO:
     def held(self) -> bool:
         return bool(self._holds)
 
-    def hold(self, reason: str) -> None:
-        """Stop the base now and keep it stopped until ``release(reason)``."""
+    def hold(self, reason: str, *, expected: bool = False) -> None:
+        """Stop the base now and keep it stopped until ``release(reason)``.
+
+        ``expected`` holds (the run ending as planned) are logged at debug level.
+        """
         if reason not in self._holds:
-            log.warning("base held: %s", reason)
+            log.log(logging.DEBUG if expected else logging.WARNING, "base held: %s", reason)
             self._holds.add(reason)
         self.stop()
 

@@ -90,7 +90,7 @@ class Runtime(Generic[P]):
 
     def request_stop(self, reason: EndReason, detail: str) -> None:
         """End the run: the base is stopped now, the rest follows on the loop."""
-        self.guard.hold(f"ending: {reason.value}")
+        self.guard.hold(f"ending: {reason.value}", expected=reason is EndReason.DONE or not self.guard.io.ok())
         if self._end is not None and not self._end.done():
             self._end.set_result((reason, detail))
 
@@ -193,7 +193,7 @@ class Runtime(Generic[P]):
         try:
             reason, detail = await self._end
         finally:
-            self.guard.hold("run over")  # zero first, whatever happens next
+            self.guard.hold("run over", expected=True)  # zero first, whatever happens next
             for remove in removers:
                 remove()
             for task in tasks:
