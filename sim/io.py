@@ -37,8 +37,10 @@ class SimRobotIO(RobotIO):
         loop = asyncio.get_running_loop()
         self._offset = self.sim.time - loop.time()
         cfg = self.sim.cfg
+        # No physics task: every publication and command first brings the
+        # simulation up to now on its own fixed physics grid, and odometry
+        # publishes often enough (50 Hz) that the referee is never late.
         streams = (
-            ("sim.physics", cfg.robot.physics_rate_hz, self._physics),
             ("sim.laser", cfg.laser.rate_hz, self._publish_scan),
             ("sim.odometry", cfg.odometry.rate_hz, self._publish_odometry),
         )
@@ -46,9 +48,6 @@ class SimRobotIO(RobotIO):
             stats = StageStats(name, hz)
             self.stats[name] = stats
             self._tasks.append(loop.create_task(run_at_rate(step, stats), name=name))
-
-    def _physics(self, now: float) -> None:
-        self.sim.advance_to(now + self._offset)
 
     def _publish_scan(self, now: float) -> None:
         self._sync()

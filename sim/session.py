@@ -23,7 +23,7 @@ from pico.config import Config
 from pico.controller import Controller
 from pico.runtime.clock import new_event_loop
 from pico.runtime.runner import RunResult, Runtime
-from sim.formats import load_world
+from sim.formats import load_world, validate_world
 from sim.io import SimRobotIO
 from sim.oracle import shortest_path
 from sim.referee import AttemptReport, Result, format_report
@@ -122,6 +122,7 @@ def simulate_file(
     from pico.brain import make_controller
 
     world = load_world(path, cfg.sim)
+    validate_world(world, cfg.sim)  # a start inside a wall or no way out is the user's to fix
 
     def factory(attempt: int, rng: np.random.Generator) -> Controller[Any]:
         return make_controller(cfg, strategy, rng)

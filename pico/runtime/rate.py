@@ -10,7 +10,6 @@ and logged at most once per ``log_interval``.
 from __future__ import annotations
 
 import asyncio
-import inspect
 import logging
 import math
 from collections.abc import Awaitable, Callable
@@ -57,7 +56,7 @@ async def run_at_rate(step: StepFn, stats: StageStats, log_interval: float = 5.0
     k = 0
     while True:
         result = step(loop.time())
-        if inspect.isawaitable(result):
+        if result is not None:  # an async step: wait for it (cheaper than inspect.isawaitable)
             await result
         stats.ticks += 1
         k += 1
