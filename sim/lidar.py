@@ -1,0 +1,201 @@
+"""The simulated laser range finder: vectorised ray casting plus PICO's sensor model.
+
+``RayCaster`` finds, for every beam of a scan, the distance to the nearest
+rectangle edge; ``Laser`` turns those true distances into what PICO's laser
+reports (noise, misses, dropouts, outliers) as a ``LaserScan``.
+
+How a scan is cast, so that its cost stays flat as worlds grow:
+
+1. A uniform grid over the rectangles returns those within ``range_max``.
+2. Only edges that face the laser are kept: an edge seen from its back is
+   always hidden behind another edge of the same (closed) rectangle.
+3. Each edge subtends an angular interval, less than pi wide, as seen from
+   the laser; that interval covers a contiguous run of beam indices (two runs
+   when it straddles the +-pi seam of the beam angles).
+4. The runs are expanded into (beam, edge) pairs with ``np.repeat`` and the
+   ray-to-line distance is computed for those pairs only.
+5. The nearest hit per beam is ``np.minimum.at`` over the pairs (fast since
+   numpy 1.25; measured 2-3x faster here than sorting the pairs).
+
+The grid query bounds the work by what lies within ``range_max`` of the
+laser, and the pairs by how many edges a beam crosses within that range, so
+a 64x64 maze costs about what a 16x16 one does (benchmarks/sim_speed.py).
+
+A laser exactly on a rectangle's boundary, or inside one, reads 0 on every
+beam that enters it: it touches the wall.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from pico.types import FloatArray, LaserScan, Pose2D
+from sim.config import LaserConfig
+from sim.spatial import RectangleSet
+from sim.world import rectangle_edges
+
+TWO_PI = 2.0 * math.pi
+
+# A laser this close to an edge's line (m) is on the line: a nanometre is far
+# below any distance the simulation resolves and far above float rounding
+# at maze coordinates (~1e-15 m).
+ON_LINE = 1e-9
+# Beams this close (rad) outside an edge's angular interval are still cast
+# against it, so that a beam through a corner shared by two edges cannot slip
+# between them through rounding.
+INTERVAL_SLACK = 1e-9
+
+
+@dataclass(frozen=True, slots=True)
+class BeamFan:
+    """The beam directions of a scan in the laser frame: beam i at angle_min + i * increment."""
+
+    angle_min: float
+    increment: float
+    count: int
+
+    @classmethod
+    def from_config(cls, cfg: LaserConfig) -> BeamFan:
+        increment = (cfg.angle_max - cfg.angle_min) / (cfg.beams - 1) if cfg.beams > 1 else 0.0
+        return cls(cfg.angle_min, increment, cfg.beams)
+
+    @property
+    def span(self) -> float:
+        return self.increment * (self.count - 1)
+
+    def angles(self) -> FloatArray:
+        return self.angle_min + self.increment * np.arange(self.count, dtype=np.float64)
+
+
+class RayCaster:
+    """Nearest-edge distances along a fan of rays among the present rectangles of a set."""
+
+    def __init__(self, rects: RectangleSet) -> None:
+        self.rects = rects
+        edges = rectangle_edges(rects.rects)  # edge 4 r + k is edge k of rectangle r
+        self.ax, self.ay, self.bx, self.by = (np.ascontiguousarray(col) for col in edges.T)
+        dx, dy = self.bx - self.ax, self.by - self.ay
+        length = np.hypot(dx, dy)
+        length[length == 0.0] = 1.0  # a degenerate edge never faces the laser: its normal is 0
+        # Outward unit normal (right of a->b for a counter-clockwise polygon)
+        # and offset, so that n . p - offset is p's signed distance to the line.
+        self.nx, self.ny = dy / length, -dx / length
+        self.offset = self.nx * self.ax + self.ny * self.ay
+
+    def cast(self, pose: Pose2D, fan: BeamFan, range_max: float) -> FloatArray:
+        """True distance along every beam from ``pose`` (the laser) to the nearest edge.
+
+        A beam with nothing within ``range_max`` reads +inf, or the distance to
+        an edge beyond it: callers treat every reading above range_max as a miss.
+        """
+        n = fan.count
+        out = np.full(n, np.inf)
+        px, py = pose.x, pose.y
+        rects = self.rects.near(px - range_max, py - range_max, px + range_max, py + range_max)
+        if rects.size == 0:
+            return out
+        edges = (4 * rects[:, None] + np.arange(4)).ravel()
+        nx, ny = self.nx[edges], self.ny[edges]
+        dist = nx * px + ny * py - self.offset[edges]  # signed, positive in front of the edge
+        theta0 = pose.a + fan.angle_min
+        beam_angle = theta0 + fan.increment * np.arange(n, dtype=np.float64)
+        cos_b, sin_b = np.cos(beam_angle), np.sin(beam_angle)
+        # The laser on or inside a rectangle touches it: rays into it read 0.
+        for r in np.flatnonzero((dist.reshape(-1, 4) <= ON_LINE).all(axis=1)):
+            edge = slice(4 * r, 4 * r + 4)
+            out[_entering(dist[edge], nx[edge], ny[edge], cos_b, sin_b)] = 0.0
+
+        front = dist > ON_LINE
+        edges, dist, nx, ny = edges[front], dist[front], nx[front], ny[front]
+        # Seen from in front, a counter-clockwise edge a->b runs clockwise:
+        # its rays span [angle(b), angle(b) + span] with 0 < span < pi.
+        angle_a = np.arctan2(self.ay[edges] - py, self.ax[edges] - px)
+        angle_b = np.arctan2(self.by[edges] - py, self.bx[edges] - px)
+        span = np.mod(angle_a - angle_b, TWO_PI)
+        start = np.mod(angle_b - theta0, TWO_PI)  # relative to beam 0, in [0, 2 pi)
+        # The interval may also cover beams one turn lower (it straddles the
+        # seam) and, for a full-circle fan, one turn higher.
+        turns = (0.0, -TWO_PI, TWO_PI) if fan.span >= TWO_PI - INTERVAL_SLACK else (0.0, -TWO_PI)
+        # A one-beam fan has no increment; any step works since only index 0 exists.
+        inv = 1.0 / fan.increment if fan.increment > 0.0 else 1.0
+        first = np.concatenate([np.ceil((start + k - INTERVAL_SLACK) * inv) for k in turns])
+        last = np.concatenate([np.floor((start + span + k + INTERVAL_SLACK) * inv) for k in turns])
+        np.clip(first, 0, n, out=first)
+        np.clip(last, -1, n - 1, out=last)
+        counts = np.maximum(last - first + 1.0, 0.0).astype(np.intp)
+        total = int(counts.sum())
+        if total == 0:
+            return out
+        interval_edge = np.tile(np.arange(edges.size), len(turns))
+        pair_edge = np.repeat(interval_edge, counts)
+        run_start = np.cumsum(counts) - counts
+        pair_beam = np.arange(total) + np.repeat(first.astype(np.intp) - run_start, counts)
+
+        # Ray p + t d meets the line n . x = offset at t = dist / (-n . d); the
+        # denominator is positive for every ray inside the interval, and the
+        # floor only keeps rounding at the slack from giving a negative t.
+        approach = -(nx[pair_edge] * cos_b[pair_beam] + ny[pair_edge] * sin_b[pair_beam])
+        np.maximum(approach, 1e-12, out=approach)
+        t = dist[pair_edge] / approach
+        np.minimum.at(out, pair_beam, t)
+        return out
+
+
+def _entering(
+    dist: FloatArray, nx: FloatArray, ny: FloatArray, cos_b: FloatArray, sin_b: FloatArray
+) -> npt.NDArray[np.bool_]:
+    """Beams that enter a rectangle containing the laser, given its four edges.
+
+    Strictly inside, every beam does; on an edge (or a corner) only the beams
+    pointing inwards across every edge it lies on.
+    """
+    enters = np.ones(cos_b.size, dtype=np.bool_)
+    for k in np.flatnonzero(np.abs(dist) <= ON_LINE):
+        enters &= nx[k] * cos_b + ny[k] * sin_b < 0.0
+    return enters
+
+
+class Laser:
+    """PICO's laser range finder in a world of rectangles (EMC simulator model).
+
+    Each beam reads the true distance plus uniform noise of +-``noise``; a
+    beam with no edge within ``range_max`` reads the configured miss value
+    (0 as the 2017 simulator, +inf or NaN); optionally a beam drops out
+    (reads 0 or NaN) or returns a uniformly random outlier in
+    [range_min, range_max]. A reading is never negative.
+    """
+
+    def __init__(self, caster: RayCaster, cfg: LaserConfig, rng: np.random.Generator) -> None:
+        self.caster = caster
+        self.cfg = cfg
+        self.fan = BeamFan.from_config(cfg)
+        self.rng = rng
+        self.miss_value = {"zero": 0.0, "inf": math.inf, "nan": math.nan}[cfg.miss]
+        self.dropout_value = {"zero": 0.0, "nan": math.nan}[cfg.dropout_value]
+
+    def scan(self, pose: Pose2D, timestamp: float) -> LaserScan:
+        cfg, n = self.cfg, self.fan.count
+        true = self.caster.cast(pose, self.fan, cfg.range_max)
+        ranges = true + self.rng.uniform(-cfg.noise, cfg.noise, n)
+        np.maximum(ranges, 0.0, out=ranges)
+        ranges[~(true <= cfg.range_max)] = self.miss_value
+        if cfg.outlier_probability > 0.0:
+            outlier = self.rng.random(n) < cfg.outlier_probability
+            ranges[outlier] = self.rng.uniform(cfg.range_min, cfg.range_max, int(outlier.sum()))
+        if cfg.dropout_probability > 0.0:
+            ranges[self.rng.random(n) < cfg.dropout_probability] = self.dropout_value
+        readings = ranges.astype(np.float32)
+        readings.flags.writeable = False
+        return LaserScan(
+            range_min=cfg.range_min,
+            range_max=cfg.range_max,
+            angle_min=cfg.angle_min,
+            angle_max=cfg.angle_min + self.fan.span,
+            angle_increment=self.fan.increment,
+            ranges=readings,
+            timestamp=timestamp,
+        )
