@@ -75,25 +75,11 @@ def shortest_path(world: World, cfg: OracleConfig, *, doors_open: bool = True) -
     radius = cfg.robot_radius
     obstacles = world.walls if doors_open else np.concatenate([world.walls, door_rows(world.doors)])
     grid = _grid_for(world, cfg.grid, radius)
-    clearance = clearance_map(obstacles, grid, radius)
-    si, sj = (int(v) for v in grid.index_of(np.array(world.start.x), np.array(world.start.y)))
-    at_start = clearance_map(obstacles, Grid(world.start.x, world.start.y, grid.cell, (1, 1)), radius)[0, 0]
-    if at_start == 0.0:
-        return None  # the start is inside a wall
-    free = clearance >= radius
-    if at_start < radius:
-        # A start closer than the radius to a wall (the footprint is not a disc) may
-        # move away from it: near the start, any cell at least as clear as the start is free.
-        x, y = grid.centres()
-        near = np.hypot(x - world.start.x, y - world.start.y) <= radius + grid.cell
-        free |= near & (clearance >= at_start)
-        free[si, sj] = True
-    # The ring of cells at the grid's edge stays blocked, so a neighbour index never wraps around.
-    free[[0, -1], :] = False
-    free[:, [0, -1]] = False
-    finish = _finish_region(world, grid, radius) & free
-    if not free[si, sj]:
+    free = _free_cells(world, obstacles, grid, radius)
+    if free is None:
         return None
+    finish = _finish_region(world, grid, radius) & free
+    si, sj = (int(v) for v in grid.index_of(np.array(world.start.x), np.array(world.start.y)))
     start = si * grid.shape[1] + sj
     found = _wavefront(free.reshape(-1), finish.reshape(-1), start, grid.shape[1])
     if found is None:
@@ -107,6 +93,28 @@ def shortest_path(world: World, cfg: OracleConfig, *, doors_open: bool = True) -
     polyline = _nearest_end(polyline, finish, free, grid)
     length = float(np.linalg.norm(np.diff(polyline, axis=0), axis=1).sum())
     return OraclePath(length_m=length, time_s=length / cfg.speed, polyline=polyline)
+
+
+def _free_cells(world: World, obstacles: FloatArray, grid: Grid, radius: float) -> BoolArray | None:
+    """Cells the disc's centre may occupy; None when the start itself is inside a wall."""
+    at_start = clearance_map(obstacles, Grid(world.start.x, world.start.y, grid.cell, (1, 1)), radius)[0, 0]
+    if at_start == 0.0:
+        return None
+    clearance = clearance_map(obstacles, grid, radius)
+    free = clearance >= radius
+    si, sj = (int(v) for v in grid.index_of(np.array(world.start.x), np.array(world.start.y)))
+    if not free[si, sj]:
+        # The start is closer than the radius to a wall (PICO's footprint is not a
+        # disc), or its cell's centre is: near the start, any cell at least as
+        # clear as the start is free, so the disc can move away from the wall.
+        x, y = grid.centres()
+        near = np.hypot(x - world.start.x, y - world.start.y) <= radius + grid.cell
+        free |= near & (clearance >= min(at_start, radius))
+        free[si, sj] = True
+    # The ring of cells at the grid's edge stays blocked, so a neighbour index never wraps around.
+    free[[0, -1], :] = False
+    free[:, [0, -1]] = False
+    return free
 
 
 def _grid_for(world: World, cell: float, radius: float) -> Grid:
