@@ -1,0 +1,1 @@
+"""Measurements that are not tests: run each as a script (see its docstring)."""
