@@ -66,7 +66,8 @@ def build_run_parser() -> argparse.ArgumentParser:
         nargs="?",
         const=DEFAULT_WORLD,
         metavar="WORLD",
-        help="run in the simulator on WORLD (a .toml, .pgm/.png heightmap or micromouse .txt); default world if omitted",
+        help="run in the simulator on WORLD (a .toml, .pgm/.png heightmap, micromouse .txt, a shipped world's "
+        "name, or gen:SEED); the default world if omitted",
     )
     parser.add_argument("--strategy", default=None, help="maze strategy (default: from config)")
     parser.add_argument(
@@ -98,7 +99,15 @@ def build_bench_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="pico bench", description="Run every (world, strategy, seed) as a simulated attempt."
     )
-    parser.add_argument("worlds", nargs="+", metavar="WORLD", help="world files, directories or globs")
+    parser.add_argument(
+        "worlds",
+        nargs="+",
+        metavar="WORLD",
+        help="world files, directories, globs, or gen:FIRST-LAST (generated)",
+    )
+    parser.add_argument(
+        "--unique", action="store_true", help="skip worlds whose walls repeat an earlier one's"
+    )
     parser.add_argument("--strategy", default="pledge", help="comma-separated strategies (default pledge)")
     parser.add_argument(
         "--seeds", type=int, default=1, metavar="N", help="seeds 0..N-1 per world and strategy"

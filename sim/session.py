@@ -21,9 +21,12 @@ import numpy as np
 
 from pico.config import Config
 from pico.controller import Controller
+from pico.errors import UserError
 from pico.runtime.clock import new_event_loop
 from pico.runtime.runner import RunResult, Runtime
+from sim.config import SimConfig
 from sim.formats import load_world, validate_world
+from sim.generate import generate
 from sim.io import SimRobotIO
 from sim.oracle import shortest_path
 from sim.referee import AttemptReport, Result, format_report
@@ -44,12 +47,25 @@ class Attempt:
     trajectory: list[tuple[float, float, float, float]]  # t, x, y, a of the true pose
 
 
+GENERATED = "gen:"  # world spec prefix: gen:SEED is the generator's maze of that seed
+
+
 def resolve_world(name: str) -> Path:
     """A path, or the name of a shipped world (``default``, ``corridor``, ...)."""
     path = Path(name)
     if path.exists() or path.suffix:
         return path
     return WORLDS_DIR / f"{name}.toml"
+
+
+def load_world_spec(spec: str, cfg: SimConfig) -> World:
+    """A world file, a shipped world's name, or ``gen:SEED`` for a generated maze."""
+    if spec.startswith(GENERATED):
+        seed = spec.removeprefix(GENERATED)
+        if not seed.isdigit():
+            raise UserError(f"expected gen:SEED with a whole number, found {spec!r}")
+        return generate(int(seed), cfg.generator)
+    return load_world(resolve_world(spec), cfg)
 
 
 def simulate(
@@ -109,8 +125,8 @@ def simulate(
     return results
 
 
-def simulate_file(
-    path: Path,
+def simulate_spec(
+    spec: str,
     cfg: Config,
     *,
     strategy: str,
@@ -121,7 +137,7 @@ def simulate_file(
 ) -> list[AttemptReport]:
     from pico.brain import make_controller
 
-    world = load_world(path, cfg.sim)
+    world = load_world_spec(spec, cfg.sim)
     validate_world(world, cfg.sim)  # a start inside a wall or no way out is the user's to fix
 
     def factory(attempt: int, rng: np.random.Generator) -> Controller[Any]:
@@ -143,8 +159,8 @@ def simulate_file(
 def run_cli_session(args: argparse.Namespace, cfg: Config) -> int:
     """``./pico --sim [WORLD]``: exit 0 when an attempt exited the maze, else 1."""
     strategy = args.strategy or "pledge"
-    reports = simulate_file(
-        resolve_world(args.sim),
+    reports = simulate_spec(
+        args.sim,
         cfg,
         strategy=strategy,
         seed=args.seed,
