@@ -26,6 +26,7 @@ compared with (``oracle_time_s`` in the report). It plans for a disc of
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -70,8 +71,13 @@ class Grid:
         return np.clip(i, 0, self.shape[0] - 1), np.clip(j, 0, self.shape[1] - 1)
 
 
+@functools.lru_cache(maxsize=16)
 def shortest_path(world: World, cfg: OracleConfig, *, doors_open: bool = True) -> OraclePath | None:
-    """The shortest way from the start into the finish region, or None when there is none."""
+    """The shortest way from the start into the finish region, or None when there is none.
+
+    Memoised: a World is immutable and hashed by identity, and the loader's
+    check, the description and the session's report all ask for the same path.
+    """
     radius = cfg.robot_radius
     obstacles = world.walls if doors_open else np.concatenate([world.walls, door_rows(world.doors)])
     grid = _grid_for(world, cfg.grid, radius)
@@ -92,6 +98,7 @@ def shortest_path(world: World, cfg: OracleConfig, *, doors_open: bool = True) -
     polyline = _pull_tight(points, free, grid)
     polyline = _nearest_end(polyline, finish, free, grid)
     length = float(np.linalg.norm(np.diff(polyline, axis=0), axis=1).sum())
+    polyline.flags.writeable = False  # shared by every caller of the memoised result
     return OraclePath(length_m=length, time_s=length / cfg.speed, polyline=polyline)
 
 
