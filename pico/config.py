@@ -13,6 +13,9 @@ from pathlib import Path
 
 from pico.config_loader import Layers, bounded, build
 from pico.perception.params import PerceptionConfig
+from pico.skills.config import SkillsConfig
+from pico.strategy.config import StrategyConfig
+from pico.tasks.config import TasksConfig
 from sim.config import SimConfig
 
 
@@ -58,6 +61,9 @@ class Config:
     watchdog: WatchdogConfig
     actuation: ActuationConfig
     perception: PerceptionConfig
+    skills: SkillsConfig
+    strategy: StrategyConfig
+    tasks: TasksConfig
     sim: SimConfig
 
 
