@@ -130,23 +130,31 @@ def _grazing(xs: list[float], ys: list[float], gap: int, tolerance: float) -> bo
     """Is the gap before point ``gap`` the sparse sampling of one wall seen edge-on?
 
     Far along a wall at a glancing angle neighbouring returns are far apart
-    although nothing separates them: then the points beyond the gap continue
-    the line of the points before it (or the other way round), and the gap
-    is not much wider than their own spacing. Near the end of such a wall
-    only one or two points may lie beyond the gap, so one suffices.
+    although nothing separates them. Then the points on one side of the gap
+    are evenly spaced along a line, and the points beyond it continue that
+    line, onwards, after a gap not much wider than their spacing. Near the
+    end of such a wall only one point may lie beyond the gap, so one suffices.
     """
     if gap < len(xs) - gap:
-        # Fit the line on the longer side, reversed so that it ends at the gap.
+        # Take the line from the longer side, reversed so that it ends at the gap.
         xs, ys, gap = xs[::-1], ys[::-1], len(xs) - gap
     if gap < 2 or gap == len(xs):
         return False
+    steps = [math.hypot(xs[i + 1] - xs[i], ys[i + 1] - ys[i]) for i in range(gap - 1)]
+    if min(steps) <= 0.0 or max(steps) > 3.0 * min(steps):
+        return False  # not an even sampling: a corner, clutter or a wild reading on this side
     ax, ay, bx, by = xs[0], ys[0], xs[gap - 1], ys[gap - 1]
-    dx, dy = bx - ax, by - ay
-    chord = math.hypot(dx, dy)
-    if chord == 0.0 or math.hypot(xs[gap] - bx, ys[gap] - by) > 3.0 * chord / (gap - 1):
+    chord = math.hypot(bx - ax, by - ay)
+    ux, uy = (bx - ax) / chord, (by - ay) / chord
+    if math.hypot(xs[gap] - bx, ys[gap] - by) > 3.0 * steps[-1]:
         return False
-    limit = 2.0 * tolerance * chord
-    return all(abs(dx * (ys[i] - ay) - dy * (xs[i] - ax)) < limit for i in range(gap, len(xs)))
+    ahead = 0.0
+    for px, py in zip(xs[gap:], ys[gap:], strict=True):
+        along = (px - bx) * ux + (py - by) * uy
+        if along <= ahead or abs((px - ax) * uy - (py - ay) * ux) >= 2.0 * tolerance:
+            return False  # folds back, or leaves the line
+        ahead = along
+    return True
 
 
 def _bridgeable_clutter(
@@ -154,23 +162,26 @@ def _bridgeable_clutter(
 ) -> BoolArray:
     """Points of tiny runs that sit inside one wall: a few wild readings, not a surface.
 
-    A run of at most ``clutter_points`` points whose neighbours on both sides
-    meet up (closer than ``jump_distance``, few beams apart) interrupts one
-    wall; dropping it keeps the wall one run.
+    At most ``clutter_points`` points, in one or more consecutive tiny runs
+    (two wild readings are rarely close to each other), whose neighbours on
+    both sides meet up (closer than ``jump_distance``, few beams apart)
+    interrupt one wall; dropping them keeps the wall one run.
     """
     drop = np.zeros(beam.size, dtype=bool)
-    at = np.flatnonzero(cut)
-    if at.size < 2:
-        return drop
-    start, end = at[:-1] + 1, at[1:]  # interior runs only: both neighbours exist
-    tiny = np.flatnonzero(end - start + 1 <= params.clutter_points)
-    for i in tiny:
-        s, e = int(start[i]), int(end[i])
-        before, after = s - 1, e + 1
-        beams_between = int(beam[after] - beam[before]) - 1
-        close = math.hypot(x[after] - x[before], y[after] - y[before]) <= params.jump_distance
-        if close and beams_between <= params.max_dropout_gap + params.clutter_points:
-            drop[s : e + 1] = True
+    at = np.flatnonzero(cut).tolist()
+    limit = params.clutter_points
+    for i in range(len(at) - 1):  # the stretch after cut i: interior runs only
+        first = at[i] + 1
+        for j in range(i + 1, len(at)):
+            last = at[j]
+            if last - first + 1 > limit:
+                break
+            before, after = first - 1, last + 1
+            beams_between = int(beam[after] - beam[before]) - 1
+            close = math.hypot(x[after] - x[before], y[after] - y[before]) <= params.jump_distance
+            if close and beams_between <= params.max_dropout_gap + limit:
+                drop[first : last + 1] = True
+                break
     return drop
 
 
@@ -266,7 +277,71 @@ def extract_segments(runs: Runs, params: PerceptionConfig) -> tuple[Segment, ...
     run_of = np.searchsorted(runs.start, starts, side="right") - 1
     starts, moments = _merge_collinear(starts, moments, run_of, params)
     run_of = np.searchsorted(runs.start, starts, side="right") - 1
+    starts = _dissolve_chamfers(x, y, starts, moments, run_of, params)
+    if starts.size != run_of.size:
+        moments = np.add.reduceat(table, starts, axis=1)
+        run_of = np.searchsorted(runs.start, starts, side="right") - 1
     return _build(runs, starts, fit_lines(moments), run_of, params)
+
+
+def _dissolve_chamfers(
+    x: FloatArray,
+    y: FloatArray,
+    starts: IntArray,
+    moments: FloatArray,
+    run_of: IntArray,
+    params: PerceptionConfig,
+) -> IntArray:
+    """Give the points of a short piece cut across a corner back to the two walls.
+
+    When a split lands a few beams off a corner, the next split cuts the
+    corner off as a short slanted piece (a chamfer) and the corner is lost.
+    A short piece between two pieces of its run that turn by more than 45
+    degrees, whose lines cross near it, is such a chamfer: each of its
+    points goes to the nearer of the two lines (one boundary, at the least
+    total distance), and the piece is gone.
+    """
+    k_count = starts.size
+    if k_count < 3:
+        return starts
+    fits = fit_lines(moments)
+    ends = np.append(starts[1:] - 1, x.size - 1)
+    chord = np.hypot(x[ends] - x[starts], y[ends] - y[starts])
+    turn = np.abs(_wrap_half_turn(fits.angle[2:] - fits.angle[:-2]))
+    middle = np.arange(1, k_count - 1)
+    candidates = middle[
+        (run_of[:-2] == run_of[1:-1])
+        & (run_of[2:] == run_of[1:-1])
+        & (chord[1:-1] < 2.0 * params.corner_max_offset)
+        & (turn > 0.25 * math.pi)
+    ].tolist()
+    if not candidates:
+        return starts
+    new_starts = starts.tolist()
+    gone: set[int] = set()
+    for p in candidates:
+        if p - 1 in gone:
+            continue
+        a, b = p - 1, p + 1
+        ca, sa = math.cos(fits.angle[a]), math.sin(fits.angle[a])
+        cb, sb = math.cos(fits.angle[b]), math.sin(fits.angle[b])
+        cross = ca * sb - sa * cb
+        dx, dy = fits.cx[b] - fits.cx[a], fits.cy[b] - fits.cy[a]
+        t = (dx * sb - dy * cb) / cross
+        if (
+            math.hypot(fits.cx[a] + t * ca - fits.cx[p], fits.cy[a] + t * sa - fits.cy[p])
+            > params.corner_max_offset
+        ):
+            continue
+        s, e = int(starts[p]), int(ends[p])
+        px, py = x[s : e + 1], y[s : e + 1]
+        to_a = np.abs((px - fits.cx[a]) * sa - (py - fits.cy[a]) * ca)
+        to_b = np.abs((px - fits.cx[b]) * sb - (py - fits.cy[b]) * cb)
+        # cost[j]: the first j points go to a, the rest to b
+        cost = np.concatenate(([0.0], np.cumsum(to_a))) + np.concatenate((np.cumsum(to_b[::-1])[::-1], [0.0]))
+        new_starts[b] = s + int(np.argmin(cost))
+        gone.add(p)
+    return np.array([v for i, v in enumerate(new_starts) if i not in gone], dtype=np.intp)
 
 
 def _merge_collinear(

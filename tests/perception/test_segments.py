@@ -67,7 +67,9 @@ def test_dropouts_and_outliers_do_not_break_a_wall() -> None:
     ranges[[100, 101, 102, 300, 650, 800]] = 0.0  # dropouts (the 2017 simulator's miss value)
     ranges[[200, 700]] = np.nan
     ranges[250] = 6.0  # a wild reading
-    ranges[[400, 401]] = [0.2, 0.21]  # two of them, together
+    ranges[[400, 401]] = [0.2, 0.21]  # two of them, close together
+    ranges[[600, 601]] = [3.0, 7.0]  # two of them, far apart
+    ranges[[550, 551]] = [0.0, 8.0]  # a dropout beside a wild reading
     p = params()
     segs = extract_segments(find_runs(preprocess(scan_of(ranges), p), p), p)
     assert len(segs) == 2
