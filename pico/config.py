@@ -16,6 +16,7 @@ from pico.perception.params import PerceptionConfig
 from pico.skills.config import SkillsConfig
 from pico.strategy.config import StrategyConfig
 from pico.tasks.config import TasksConfig
+from pico.telemetry.config import TelemetryConfig
 from sim.config import SimConfig
 
 
@@ -64,6 +65,7 @@ class Config:
     skills: SkillsConfig
     strategy: StrategyConfig
     tasks: TasksConfig
+    telemetry: TelemetryConfig
     sim: SimConfig
 
 
