@@ -85,7 +85,7 @@ FACING_ANGLE = math.radians(45.0)
 SIDE_SEEN = 0.3  # [m] of each side wall in sight for a door to count as faced
 CLEARANCE = 0.25  # [m] sampled poses keep this from every wall (PICO's half-diagonal is 0.22 m)
 DOOR_POSE_FRACTION = 0.3  # share of poses sampled in front of dead ends and doors
-FOV_MARGIN = 0.05  # [rad] points this close to the scan's edge are not counted as seen
+FOV_MARGIN = 0.05  # [rad] what must be seen must lie this far inside the scan's edges
 DROPOUT, OUTLIER = 0.02, 0.01  # the degraded laser: chance per beam of a dropout and of a wild reading
 METHODS: tuple[Literal["segments", "beams"], ...] = ("segments", "beams")
 
@@ -143,20 +143,22 @@ def _in_front_of(d: DeadEnd, rng: np.random.Generator) -> Pose2D:
 # --- ground truth per pose ----------------------------------------------------------------------------
 
 
-def _in_view(pose: Pose2D, pts: FloatArray, laser: LaserConfig) -> BoolArray:
+def _in_view(pose: Pose2D, pts: FloatArray, laser: LaserConfig, margin: float) -> BoolArray:
     rel = pts - (pose.x, pose.y)
     bearing = np.arctan2(rel[:, 1], rel[:, 0]) - pose.a
     bearing = (bearing + math.pi) % (2.0 * math.pi) - math.pi
-    lo, hi = laser.angle_min + FOV_MARGIN, laser.angle_max - FOV_MARGIN
+    lo, hi = laser.angle_min + margin, laser.angle_max - margin
     inside: BoolArray = (
         (bearing >= lo) & (bearing <= hi) & (np.hypot(rel[:, 0], rel[:, 1]) <= laser.range_max)
     )
     return inside
 
 
-def _seen(scene: Scene, pose: Pose2D, pts: FloatArray, laser: LaserConfig) -> BoolArray:
+def _seen(
+    scene: Scene, pose: Pose2D, pts: FloatArray, laser: LaserConfig, margin: float = FOV_MARGIN
+) -> BoolArray:
     origin = np.array([pose.x, pose.y])
-    seen: BoolArray = _in_view(pose, pts, laser) & scene.geom.visible(origin, pts, laser.range_max)
+    seen: BoolArray = _in_view(pose, pts, laser, margin) & scene.geom.visible(origin, pts, laser.range_max)
     return seen
 
 
@@ -172,7 +174,7 @@ def corner_truth(scene: Scene, pose: Pose2D, laser: LaserConfig) -> CornerTruth:
     dist = np.hypot(*(c.xy - p).T)
     near = np.flatnonzero(dist <= ALLOWED_RANGE)
     vertex = c.xy[near] + 0.01 * c.outward[near]
-    allowed = near[_seen(scene, pose, vertex, laser)]
+    allowed = near[_seen(scene, pose, vertex, laser, margin=0.0)]
     cand = allowed[(dist[allowed] <= EVAL_RANGE) & (c.length[allowed] >= FACE_SEEN).all(axis=1)]
     required = [i for i in cand if _faces_seen(scene, pose, i, laser)]
     return CornerTruth(c.xy[required].reshape(-1, 2), c.xy[allowed].reshape(-1, 2))

@@ -6,7 +6,8 @@ A node is a corner or an end of a wall, in the robot frame:
 - CORNER, cause SPIKE: a surface ends where the scan jumps to something
   farther (or to no return): a real edge of a wall, the design's SPIKE test.
 - END: the visible part of a wall stops without the wall ending there:
-  hidden behind a nearer surface, at the scan's edge, or at clutter.
+  hidden behind a nearer surface, at the scan's edge, at clutter, or seen
+  so edge-on that the wall may well go on between two beams.
 
 Two detectors share this vocabulary. ``nodes_from_segments`` (the default)
 places corners at the intersection of consecutive fitted segments, which
@@ -43,6 +44,7 @@ class NodeCause(enum.Enum):
     RIGHT_ANGLE = "right_angle"  # two walls meet at about 90 degrees
     SPIKE = "spike"  # the surface ends at a range jump to something farther or to no return
     OCCLUDED = "occluded"  # a nearer surface hides the rest of the wall
+    GRAZING = "grazing"  # seen so edge-on that the next beam would land far along: where it ends is unknown
     SCAN_EDGE = "scan_edge"  # the wall leaves the laser's field of view
     CLUTTER = "clutter"  # the wall is interrupted by points that fit no wall
 
@@ -99,16 +101,28 @@ class _Candidate:
 
 
 def nodes_from_segments(
-    segments: tuple[Segment, ...], dominant: float | None, params: PerceptionConfig
+    segments: tuple[Segment, ...], dominant: float | None, increment: float, params: PerceptionConfig
 ) -> tuple[Node, ...]:
-    """Corners where consecutive segments meet at about 90 degrees, plus the segments' free ends."""
+    """Corners where consecutive segments meet at about 90 degrees, plus the segments' free ends.
+
+    ``increment`` is the scan's angle between beams: a free end seen so
+    edge-on that the next beam would land more than ``edge_resolution``
+    farther along the wall is no edge that can be placed (GRAZING), however
+    clean the jump after it.
+    """
     found: list[_Candidate] = []
     chain = -1
+
+    def free_end(seg: Segment, kind: EndKind, x: float, y: float, index: int) -> _Candidate:
+        node, cause = NODE_OF_END[kind]
+        if cause is NodeCause.SPIKE and _unresolved(x, y, seg.angle, increment, params.edge_resolution):
+            node, cause = NodeType.END, NodeCause.GRAZING
+        return _Candidate(node, cause, x, y, index, chain)
+
     for i, seg in enumerate(segments):
         if seg.start_kind is not EndKind.JOINED:
             chain += 1
-            kind, cause = NODE_OF_END[seg.start_kind]
-            found.append(_Candidate(kind, cause, seg.x0, seg.y0, seg.start_index, chain))
+            found.append(free_end(seg, seg.start_kind, seg.x0, seg.y0, seg.start_index))
         if seg.end_kind is EndKind.JOINED and i + 1 < len(segments):
             corner = _right_angle(seg, segments[i + 1], dominant, params)
             if corner is not None:
@@ -119,9 +133,19 @@ def nodes_from_segments(
                     )
                 )
         elif seg.end_kind is not EndKind.JOINED:
-            kind, cause = NODE_OF_END[seg.end_kind]
-            found.append(_Candidate(kind, cause, seg.x1, seg.y1, seg.end_index, chain))
+            found.append(free_end(seg, seg.end_kind, seg.x1, seg.y1, seg.end_index))
     return _finish(found, params)
+
+
+def _unresolved(x: float, y: float, wall_angle: float, increment: float, resolution: float) -> bool:
+    """Would the next beam past (x, y) meet the wall more than ``resolution`` farther along?
+
+    Beams a small angle apart land ``r * increment / sin(a)`` apart along a
+    wall that the beam meets at angle ``a``.
+    """
+    r = math.hypot(x, y)
+    along = abs(math.sin(wall_angle - math.atan2(y, x)))
+    return r * increment > resolution * along
 
 
 def _right_angle(

@@ -34,6 +34,7 @@ class PerceptionConfig:
     right_angle_distance: float = bounded(0.01, 10.0)
     right_angle_tolerance: float = bounded(0.0, 45.0)
     node_overlap_radius: float = bounded(0.0, 10.0)
+    edge_resolution: float = bounded(0.0, 10.0)
     # the robot as perception assumes it
     footprint_x: float = bounded(0.01, 2.0)
     footprint_y: float = bounded(0.01, 2.0)

@@ -43,7 +43,7 @@ def perceive(scan: LaserScan, params: PerceptionConfig) -> Percept:
     if params.node_method == "beams":
         nodes = nodes_from_beams(points, runs, params)
     else:
-        nodes = nodes_from_segments(segments, dominant, params)
+        nodes = nodes_from_segments(segments, dominant, points.increment, params)
     return Percept(
         timestamp=scan.timestamp,
         segments=segments,

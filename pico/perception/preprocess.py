@@ -42,6 +42,7 @@ class ScanPoints:
     x: FloatArray
     y: FloatArray
     range_max: float
+    increment: float  # rad between neighbouring beams
 
     @property
     def size(self) -> int:
@@ -64,7 +65,7 @@ def usable_beams(scan: LaserScan) -> int:
 
 def empty_points(range_max: float = 0.0) -> ScanPoints:
     z = np.zeros(0)
-    return ScanPoints(z, z, np.zeros(0, dtype=bool), z, z, range_max)
+    return ScanPoints(z, z, np.zeros(0, dtype=bool), z, z, range_max, 0.0)
 
 
 def preprocess(scan: LaserScan, params: PerceptionConfig) -> ScanPoints:
@@ -82,7 +83,8 @@ def preprocess(scan: LaserScan, params: PerceptionConfig) -> ScanPoints:
         ranges = smooth(ranges, valid, params.filter_window, params.range_step)
     ranges = np.where(valid, ranges, scan.range_max)
     angles = scan.angle_min + scan.angle_increment * np.arange(n, dtype=np.float64)
-    return ScanPoints(angles, ranges, valid, ranges * np.cos(angles), ranges * np.sin(angles), scan.range_max)
+    x, y = ranges * np.cos(angles), ranges * np.sin(angles)
+    return ScanPoints(angles, ranges, valid, x, y, scan.range_max, scan.angle_increment)
 
 
 def isolated_outliers(ranges: FloatArray, valid: BoolArray, step: float) -> BoolArray:

@@ -36,6 +36,10 @@ MAX_SPLIT_LEVELS = 64
 GRAZING_LOOKAROUND = 3
 """Points on either side of a range jump used to tell a grazing wall from a real jump."""
 
+GRAZING_GROWTH = 2.0
+"""Along a wall seen edge-on the spacing of returns s grows by about (1 + s / r)**2 per beam,
+under 1.5 unless the wall is seen almost exactly along its length; a wider gap is a real one."""
+
 
 class EndKind(enum.Enum):
     """How a segment's end terminates."""
@@ -131,9 +135,9 @@ def _grazing(xs: list[float], ys: list[float], gap: int, tolerance: float) -> bo
 
     Far along a wall at a glancing angle neighbouring returns are far apart
     although nothing separates them. Then the points on one side of the gap
-    are evenly spaced along a line, and the points beyond it continue that
-    line, onwards, after a gap not much wider than their spacing. Near the
-    end of such a wall only one point may lie beyond the gap, so one suffices.
+    are evenly spaced along a line, and the first point beyond it continues
+    that line, onwards, after a gap not much wider than their spacing (the
+    wall may end just after it, so the points after that do not matter).
     """
     if gap < len(xs) - gap:
         # Take the line from the longer side, reversed so that it ends at the gap.
@@ -146,15 +150,11 @@ def _grazing(xs: list[float], ys: list[float], gap: int, tolerance: float) -> bo
     ax, ay, bx, by = xs[0], ys[0], xs[gap - 1], ys[gap - 1]
     chord = math.hypot(bx - ax, by - ay)
     ux, uy = (bx - ax) / chord, (by - ay) / chord
-    if math.hypot(xs[gap] - bx, ys[gap] - by) > 3.0 * steps[-1]:
+    if math.hypot(xs[gap] - bx, ys[gap] - by) > GRAZING_GROWTH * steps[-1]:
         return False
-    ahead = 0.0
-    for px, py in zip(xs[gap:], ys[gap:], strict=True):
-        along = (px - bx) * ux + (py - by) * uy
-        if along <= ahead or abs((px - ax) * uy - (py - ay) * ux) >= 2.0 * tolerance:
-            return False  # folds back, or leaves the line
-        ahead = along
-    return True
+    px, py = xs[gap], ys[gap]
+    onwards = (px - bx) * ux + (py - by) * uy > 0.0
+    return onwards and abs((px - ax) * uy - (py - ay) * ux) < 2.0 * tolerance
 
 
 def _bridgeable_clutter(
@@ -277,7 +277,7 @@ def extract_segments(runs: Runs, params: PerceptionConfig) -> tuple[Segment, ...
     run_of = np.searchsorted(runs.start, starts, side="right") - 1
     starts, moments = _merge_collinear(starts, moments, run_of, params)
     run_of = np.searchsorted(runs.start, starts, side="right") - 1
-    starts = _dissolve_chamfers(x, y, starts, moments, run_of, params)
+    starts = _dissolve_chamfers(x, y, starts, moments, run_of=run_of, params=params)
     if starts.size != run_of.size:
         moments = np.add.reduceat(table, starts, axis=1)
         run_of = np.searchsorted(runs.start, starts, side="right") - 1
@@ -289,6 +289,7 @@ def _dissolve_chamfers(
     y: FloatArray,
     starts: IntArray,
     moments: FloatArray,
+    *,
     run_of: IntArray,
     params: PerceptionConfig,
 ) -> IntArray:
