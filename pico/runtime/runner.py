@@ -90,7 +90,9 @@ class Runtime(Generic[P]):
 
     def request_stop(self, reason: EndReason, detail: str) -> None:
         """End the run: the base is stopped now, the rest follows on the loop."""
-        self.guard.hold(f"ending: {reason.value}", expected=reason is EndReason.DONE or not self.guard.io.ok())
+        self.guard.hold(
+            f"ending: {reason.value}", expected=reason is EndReason.DONE or not self.guard.io.ok()
+        )
         if self._end is not None and not self._end.done():
             self._end.set_result((reason, detail))
 
