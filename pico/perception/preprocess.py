@@ -12,6 +12,7 @@ everything of a scan whose header is unusable (non-finite, no span).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -82,9 +83,18 @@ def preprocess(scan: LaserScan, params: PerceptionConfig) -> ScanPoints:
     if params.filter_window > 1:
         ranges = smooth(ranges, valid, params.filter_window, params.range_step)
     ranges = np.where(valid, ranges, scan.range_max)
-    angles = scan.angle_min + scan.angle_increment * np.arange(n, dtype=np.float64)
-    x, y = ranges * np.cos(angles), ranges * np.sin(angles)
-    return ScanPoints(angles, ranges, valid, x, y, scan.range_max, scan.angle_increment)
+    angles, cos, sin = beam_directions(scan.angle_min, scan.angle_increment, n)
+    return ScanPoints(angles, ranges, valid, ranges * cos, ranges * sin, scan.range_max, scan.angle_increment)
+
+
+@functools.lru_cache(maxsize=4)
+def beam_directions(angle_min: float, increment: float, n: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Angles, cosines and sines of a header's beams: the same for every scan of one laser."""
+    angles = angle_min + increment * np.arange(n, dtype=np.float64)
+    out = (angles, np.cos(angles), np.sin(angles))
+    for a in out:
+        a.flags.writeable = False  # shared between scans
+    return out
 
 
 def isolated_outliers(ranges: FloatArray, valid: BoolArray, step: float) -> BoolArray:

@@ -4,9 +4,8 @@
    range jumps and at stretches of no return; a few missing or wild beams
    inside a wall (dropouts, outliers) do not cut it.
 2. Each run is split at the point farthest from its chord until every
-   piece lies within ``split_tolerance`` of its chord. All pieces of all
-   runs are split together, one level per numpy pass, so the cost is a few
-   array operations per level rather than per piece.
+   piece lies within ``split_tolerance`` of its chord (iterative end-point
+   fit on a stack, a few numpy operations per piece).
 3. Neighbouring pieces that are collinear are merged again, and every piece
    is refitted by total least squares from summed moments.
 
@@ -29,9 +28,6 @@ from pico.perception.preprocess import BoolArray, ScanPoints
 from pico.types import FloatArray
 
 IntArray = npt.NDArray[np.intp]
-
-MAX_SPLIT_LEVELS = 64
-"""Bound on split passes; each pass at least halves some piece, so 1000 beams need ~10."""
 
 GRAZING_LOOKAROUND = 3
 """Points on either side of a range jump used to tell a grazing wall from a real jump."""
@@ -113,9 +109,14 @@ def _cuts(beam: IntArray, x: FloatArray, y: FloatArray, params: PerceptionConfig
     """cut[k]: points k and k+1 belong to different surfaces."""
     if beam.size < 2:
         return np.zeros(0, dtype=bool)
-    missing = np.diff(beam) - 1 > params.max_dropout_gap
-    jump = np.hypot(np.diff(x), np.diff(y)) > params.jump_distance
-    candidates = np.flatnonzero(jump & ~missing).tolist()
+    missing = beam[1:] - beam[:-1] - 1 > params.max_dropout_gap
+    gap = np.hypot(x[1:] - x[:-1], y[1:] - y[:-1])
+    jump = gap > params.jump_distance
+    # A grazing wall's gap is at most GRAZING_GROWTH times its neighbour's: test only those.
+    step = np.zeros_like(gap)
+    step[:-1] = gap[1:]
+    step[1:] = np.maximum(step[1:], gap[:-1])
+    candidates = np.flatnonzero(jump & ~missing & (gap <= GRAZING_GROWTH * step)).tolist()
     if candidates:
         # Each candidate looks at the points up to the nearest stretch of no return.
         holes = np.flatnonzero(missing).tolist()
@@ -214,34 +215,39 @@ def split_pieces(x: FloatArray, y: FloatArray, start: IntArray, tolerance: float
 
     ``start`` holds the first point of each run (runs tile the arrays); the
     result holds the first point of each piece, the split point ending the
-    piece before it. All pieces are examined together in each pass, with
-    each chord's line repeated over its piece's points (cheaper than
-    gathering per point).
+    piece before it. Each piece costs a handful of numpy operations on a
+    view of its points (the signed distance from the chord is a linear
+    function of the point, so its extremes are an argmax and an argmin),
+    which measured faster than splitting all pieces of a level together.
     """
     m = x.size
-    starts = start.astype(np.intp)
-    for _ in range(MAX_SPLIT_LEVELS):
-        ends = np.empty_like(starts)
-        ends[:-1] = starts[1:] - 1
-        ends[-1] = m - 1
-        lengths = ends - starts + 1
-        x0, y0 = x[starts], y[starts]
-        dx, dy = x[ends] - x0, y[ends] - y0
-        inv = 1.0 / np.maximum(np.hypot(dx, dy), 1e-9)
-        nx, ny = -dy * inv, dx * inv
-        dev = np.abs(
-            x * np.repeat(nx, lengths) + y * np.repeat(ny, lengths) - np.repeat(nx * x0 + ny * y0, lengths)
-        )
-        worst = np.maximum.reduceat(dev, starts)
-        split = np.flatnonzero((worst > tolerance) & (lengths >= 3))
-        if split.size == 0:
-            break
-        at = [int(starts[k]) + int(dev[starts[k] : ends[k] + 1].argmax()) for k in split]
-        cuts = [k for k, e in zip(at, ends[split].tolist(), strict=True) if k < e]
-        if not cuts:
-            break
-        starts = np.sort(np.concatenate((starts, np.array(cuts, dtype=np.intp) + 1)))
-    return starts
+    xl, yl = x.tolist(), y.tolist()
+    bounds = [*start.tolist(), m]
+    stack = [(bounds[i], bounds[i + 1] - 1) for i in range(len(bounds) - 2, -1, -1)]
+    out: list[int] = []
+    while stack:
+        s, e = stack.pop()
+        if e - s < 2:
+            out.append(s)
+            continue
+        x0, y0 = xl[s], yl[s]
+        dx, dy = xl[e] - x0, yl[e] - y0
+        chord = math.hypot(dx, dy)
+        if chord < 1e-9:  # the run returns to where it began: split at its farthest point
+            k = int(np.hypot(x[s : e + 1] - x0, y[s : e + 1] - y0).argmax())
+            worst = math.inf
+        else:
+            d = x[s : e + 1] * dy - y[s : e + 1] * dx
+            c = x0 * dy - y0 * dx
+            hi, lo = int(d.argmax()), int(d.argmin())
+            k, worst = (hi, float(d[hi]) - c) if d[hi] - c >= c - d[lo] else (lo, c - float(d[lo]))
+            worst /= chord
+        if worst <= tolerance or not 0 < k < e - s:
+            out.append(s)
+            continue
+        stack.append((s + k + 1, e))
+        stack.append((s, s + k))
+    return np.array(out, dtype=np.intp)
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -275,20 +281,24 @@ def extract_segments(runs: Runs, params: PerceptionConfig) -> tuple[Segment, ...
     table = np.stack((np.ones_like(x), x, y, x * x, y * y, x * y))
     moments = np.add.reduceat(table, starts, axis=1)
     run_of = np.searchsorted(runs.start, starts, side="right") - 1
-    starts, moments = _merge_collinear(starts, moments, run_of, params)
-    run_of = np.searchsorted(runs.start, starts, side="right") - 1
-    starts = _dissolve_chamfers(x, y, starts, moments, run_of=run_of, params=params)
-    if starts.size != run_of.size:
-        moments = np.add.reduceat(table, starts, axis=1)
+    fits = fit_lines(moments)
+    keep = _not_merged(moments, fits, run_of, params)
+    if not keep.all():
+        starts, moments = starts[keep], np.add.reduceat(moments, np.flatnonzero(keep), axis=1)
+        run_of, fits = run_of[keep], fit_lines(moments)
+    dissolved = _dissolve_chamfers(x, y, starts, fits, run_of=run_of, params=params)
+    if dissolved.size != starts.size:
+        starts, moments = dissolved, np.add.reduceat(table, dissolved, axis=1)
         run_of = np.searchsorted(runs.start, starts, side="right") - 1
-    return _build(runs, starts, fit_lines(moments), run_of, params)
+        fits = fit_lines(moments)
+    return _build(runs, starts, fits, run_of, params)
 
 
 def _dissolve_chamfers(
     x: FloatArray,
     y: FloatArray,
     starts: IntArray,
-    moments: FloatArray,
+    fits: LineFits,
     *,
     run_of: IntArray,
     params: PerceptionConfig,
@@ -305,7 +315,6 @@ def _dissolve_chamfers(
     k_count = starts.size
     if k_count < 3:
         return starts
-    fits = fit_lines(moments)
     ends = np.append(starts[1:] - 1, x.size - 1)
     chord = np.hypot(x[ends] - x[starts], y[ends] - y[starts])
     turn = np.abs(_wrap_half_turn(fits.angle[2:] - fits.angle[:-2]))
@@ -345,21 +354,18 @@ def _dissolve_chamfers(
     return np.array([v for i, v in enumerate(new_starts) if i not in gone], dtype=np.intp)
 
 
-def _merge_collinear(
-    starts: IntArray, moments: FloatArray, run_of: IntArray, params: PerceptionConfig
-) -> tuple[IntArray, FloatArray]:
-    """Merge neighbouring pieces of one run that are one straight wall."""
-    if starts.size < 2:
-        return starts, moments
-    fits = fit_lines(moments)
+def _not_merged(moments: FloatArray, fits: LineFits, run_of: IntArray, params: PerceptionConfig) -> BoolArray:
+    """Which pieces start a wall: False for those that continue the piece before in one straight line."""
+    keep = np.ones(run_of.size, dtype=bool)
+    if run_of.size < 2:
+        return keep
     same_run = run_of[1:] == run_of[:-1]
     turn = np.abs(_wrap_half_turn(fits.angle[1:] - fits.angle[:-1]))
     union = fit_lines(moments[:, 1:] + moments[:, :-1])
-    merge = same_run & (turn < math.radians(params.merge_angle)) & (union.rms < 0.5 * params.split_tolerance)
-    if not merge.any():
-        return starts, moments
-    keep = np.concatenate(([True], ~merge))
-    return starts[keep], np.add.reduceat(moments, np.flatnonzero(keep), axis=1)
+    keep[1:] = ~(
+        same_run & (turn < math.radians(params.merge_angle)) & (union.rms < 0.5 * params.split_tolerance)
+    )
+    return keep
 
 
 def _wrap_half_turn(a: FloatArray) -> FloatArray:
