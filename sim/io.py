@@ -78,6 +78,10 @@ class SimRobotIO(RobotIO):
     def ok(self) -> bool:
         return not self.sim.finished
 
+    def status(self) -> str:
+        result = self.sim.result
+        return "the simulation is running" if result is None else f"the referee ended the attempt: {result.value}"
+
     async def close(self) -> None:
         for task in self._tasks:
             task.cancel()

@@ -37,6 +37,10 @@ class RobotIO(abc.ABC):
     def ok(self) -> bool:
         """False once the backend can no longer be used (link lost, simulation over)."""
 
+    def status(self) -> str:
+        """Why the backend is not ok(), for the log and the run result."""
+        return "the robot backend reported not ok"
+
     async def start(self) -> None:  # noqa: B027 - optional hook, empty by design
         """Open connections; called once on the running loop before the stages start."""
 

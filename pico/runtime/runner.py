@@ -137,7 +137,7 @@ class Runtime(Generic[P]):
 
     def _watch(self, now: float) -> None:
         if not self.guard.io.ok():
-            self.request_stop(EndReason.LINK_LOST, "the robot backend reported not ok")
+            self.request_stop(EndReason.LINK_LOST, self.guard.io.status())
             return
         stale_limit = self.cfg.watchdog.stale_after
         in_grace = now - self._started_at < self.cfg.watchdog.startup_grace
