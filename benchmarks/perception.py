@@ -59,7 +59,7 @@ from benchmarks.perception_truth import (
     find_dead_ends,
     segment_distance,
 )
-from pico.config import Config, default_config
+from pico.config import Config, load_config
 from pico.perception.nodes import NodeType
 from pico.perception.pipeline import Percept, perceive
 from pico.types import FloatArray, Pose2D, wrap_angle
@@ -244,6 +244,7 @@ class Tally:
     dead_end_faced_hit: int = 0
     area_claims: int = 0
     area_false: int = 0
+    corner_errors: list[float] = field(default_factory=list)  # of required corners found, m
     times: list[float] = field(default_factory=list)
 
     def row(self) -> dict[str, float | int]:
@@ -261,6 +262,12 @@ class Tally:
             "doors_detected": self.door_true + self.door_false,
             "doors_faced": self.door_faced,
             "dead_ends_faced": self.dead_end_faced,
+            "corner_error_median_mm": float(np.median(self.corner_errors)) * 1e3
+            if self.corner_errors
+            else math.nan,
+            "corner_error_p95_mm": float(np.percentile(self.corner_errors, 95)) * 1e3
+            if self.corner_errors
+            else math.nan,
             "median_ms": float(np.median(t)) if t.size else math.nan,
             "p99_ms": float(np.percentile(t, 99)) if t.size else math.nan,
         }
@@ -289,7 +296,9 @@ def score(
         tally.corner_found += int((_pairwise(scored, truth.allowed).min(axis=1) <= MATCH).sum())
     tally.required += len(truth.required)
     if len(truth.required) and len(world_xy):
-        tally.required_hit += int((_pairwise(truth.required, world_xy).min(axis=1) <= MATCH).sum())
+        nearest = _pairwise(truth.required, world_xy).min(axis=1)
+        tally.required_hit += int((nearest <= MATCH).sum())
+        tally.corner_errors.extend(nearest[nearest <= MATCH].tolist())
 
     matched: set[int] = set()
     for door in result.doors:
@@ -341,8 +350,8 @@ def worlds(cfg: Config, count: int, seed: int) -> list[World]:
     return out
 
 
-def run(poses_total: int, world_count: int, seed: int) -> dict[str, object]:
-    cfg = default_config()
+def run(poses_total: int, world_count: int, seed: int, overrides: list[str]) -> dict[str, object]:
+    cfg = load_config(overrides=overrides)
     rng = np.random.default_rng(seed)
     degraded = dataclasses.replace(cfg.sim.laser, dropout_probability=DROPOUT, outlier_probability=OUTLIER)
     conditions = {"clean": cfg.sim.laser, "degraded": degraded}
@@ -378,6 +387,7 @@ def run(poses_total: int, world_count: int, seed: int) -> dict[str, object]:
         "worlds": [s.world.name for s in scenes],
         "beams": cfg.sim.laser.beams,
         "seed": seed,
+        "overrides": overrides,
         "machine": f"{platform.machine()} {platform.processor() or ''}".strip(),
         "rows": rows,
     }
@@ -404,7 +414,8 @@ def table(report: dict[str, object]) -> str:
         )
     r0 = rows[0]
     lines.append(
-        f"(segments, clean: {r0['corner_nodes']} corner nodes, {r0['required_corners']} required corners, "
+        f"(segments, clean: corners found within {r0['corner_error_median_mm']:.0f} mm median, "
+        f"{r0['corner_error_p95_mm']:.0f} mm p95; {r0['corner_nodes']} corner nodes, {r0['required_corners']} required corners, "
         f"{r0['doors_detected']} doors detected, {r0['doors_faced']} door and {r0['dead_ends_faced']} dead-end "
         "views faced within 2 m)"
     )
@@ -419,8 +430,15 @@ def main(argv: list[str] | None = None) -> int:
         "--worlds", type=int, default=8, help="generated worlds besides the legacy maze (default 8)"
     )
     ap.add_argument("--seed", type=int, default=1, help="seed of worlds, poses and laser noise (default 1)")
+    ap.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="config override, e.g. perception.filter_window=5",
+    )
     args = ap.parse_args(argv)
-    report = run(args.poses, max(args.worlds, 0 if LEGACY_MAZE.is_file() else 1), args.seed)
+    report = run(args.poses, max(args.worlds, 0 if LEGACY_MAZE.is_file() else 1), args.seed, args.set)
     print(json.dumps(report, indent=2) if args.json else table(report))
     return 0
 

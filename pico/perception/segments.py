@@ -6,8 +6,10 @@
 2. Each run is split at the point farthest from its chord until every
    piece lies within ``split_tolerance`` of its chord (iterative end-point
    fit on a stack, a few numpy operations per piece).
-3. Neighbouring pieces that are collinear are merged again, and every piece
-   is refitted by total least squares from summed moments.
+3. Neighbouring pieces that are collinear are merged again, a short piece
+   cut across a corner (a split a few beams off it) is given back to the
+   two walls, and every piece is fitted by total least squares from summed
+   moments (one ``np.add.reduceat`` for all pieces).
 
 Each segment records how both its ends terminate (``EndKind``), which the
 node detector turns into corner and end nodes.
@@ -31,6 +33,9 @@ IntArray = npt.NDArray[np.intp]
 
 GRAZING_LOOKAROUND = 3
 """Points on either side of a range jump used to tell a grazing wall from a real jump."""
+
+GRAZING_EVEN = 3.0
+"""The spacings of returns on the line side of a grazing gap agree within this factor."""
 
 GRAZING_GROWTH = 2.0
 """Along a wall seen edge-on the spacing of returns s grows by about (1 + s / r)**2 per beam,
@@ -146,7 +151,7 @@ def _grazing(xs: list[float], ys: list[float], gap: int, tolerance: float) -> bo
     if gap < 2 or gap == len(xs):
         return False
     steps = [math.hypot(xs[i + 1] - xs[i], ys[i + 1] - ys[i]) for i in range(gap - 1)]
-    if min(steps) <= 0.0 or max(steps) > 3.0 * min(steps):
+    if min(steps) <= 0.0 or max(steps) > GRAZING_EVEN * min(steps):
         return False  # not an even sampling: a corner, clutter or a wild reading on this side
     ax, ay, bx, by = xs[0], ys[0], xs[gap - 1], ys[gap - 1]
     chord = math.hypot(bx - ax, by - ay)
