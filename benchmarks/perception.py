@@ -244,6 +244,7 @@ class Tally:
     dead_end_faced_hit: int = 0
     area_claims: int = 0
     area_false: int = 0
+    area_missed: int = 0  # a recognised door whose area PICO is in, without the claim
     corner_errors: list[float] = field(default_factory=list)  # of required corners found, m
     times: list[float] = field(default_factory=list)
 
@@ -257,6 +258,9 @@ class Tally:
             "dead_end_recall": _ratio(self.dead_end_faced_hit, self.dead_end_faced),
             "false_area_claims": self.area_false,
             "area_claims": self.area_claims,
+            "area_claim_recall": _ratio(
+                self.area_claims - self.area_false, self.area_claims - self.area_false + self.area_missed
+            ),
             "corner_nodes": self.corner_nodes,
             "required_corners": self.required,
             "doors_detected": self.door_true + self.door_false,
@@ -311,10 +315,12 @@ def score(
             tally.door_false += 1
         elif d.door_shaped:
             tally.door_true += 1
+        truly_in = d is not None and in_door_area(pose, d, cfg)
         if door.robot_in_area:
             tally.area_claims += 1
-            if d is None or not in_door_area(pose, d, cfg):
-                tally.area_false += 1
+            tally.area_false += not truly_in
+        elif truly_in:
+            tally.area_missed += 1
     for k in faced_ends:
         hit = k in matched
         tally.dead_end_faced += 1

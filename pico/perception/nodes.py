@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import enum
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -44,7 +44,7 @@ class NodeCause(enum.Enum):
     RIGHT_ANGLE = "right_angle"  # two walls meet at about 90 degrees
     SPIKE = "spike"  # the surface ends at a range jump to something farther or to no return
     OCCLUDED = "occluded"  # a nearer surface hides the rest of the wall
-    GRAZING = "grazing"  # seen so edge-on that the next beam would land far along: where it ends is unknown
+    GRAZING = "grazing"  # seen so edge-on that its end cannot be placed (segment detector only)
     SCAN_EDGE = "scan_edge"  # the wall leaves the laser's field of view
     CLUTTER = "clutter"  # the wall is interrupted by points that fit no wall
 
@@ -77,7 +77,9 @@ class Location:
 
 @dataclass(frozen=True, slots=True)
 class Node:
-    id: int
+    """A landmark of one scan: a corner or an end of a wall (the 2017 design's Node class)."""
+
+    id: int  # 0 for the rightmost node, counting leftwards in scan order
     type: NodeType
     location: Location
     connections: tuple[int, ...]  # ids of the nodes a wall connects this one to
@@ -97,7 +99,7 @@ class _Candidate:
     chain: int  # candidates of one chain lie on one continuous surface, in order
     angle: float | None = None
     concave: bool = False
-    order: int = field(default=0)
+    order: int = 0  # position in detection order, the tie-break between overlapping nodes
 
 
 def nodes_from_segments(
