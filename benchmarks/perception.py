@@ -60,6 +60,7 @@ from benchmarks.perception_truth import (
     segment_distance,
 )
 from pico.config import Config, load_config
+from pico.errors import UserError
 from pico.perception.nodes import NodeType
 from pico.perception.pipeline import Percept, perceive
 from pico.types import FloatArray, Pose2D, wrap_angle
@@ -444,7 +445,11 @@ def main(argv: list[str] | None = None) -> int:
         help="config override, e.g. perception.filter_window=5",
     )
     args = ap.parse_args(argv)
-    report = run(args.poses, max(args.worlds, 0 if LEGACY_MAZE.is_file() else 1), args.seed, args.set)
+    try:
+        report = run(args.poses, max(args.worlds, 0 if LEGACY_MAZE.is_file() else 1), args.seed, args.set)
+    except UserError as exc:
+        print(f"perception benchmark: {exc}", file=sys.stderr)
+        return 2
     print(json.dumps(report, indent=2) if args.json else table(report))
     return 0
 
