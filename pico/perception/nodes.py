@@ -28,7 +28,8 @@ import numpy as np
 from pico.perception.direction import snap
 from pico.perception.params import PerceptionConfig
 from pico.perception.preprocess import BoolArray, ScanPoints
-from pico.perception.segments import EndKind, IntArray, Runs, Segment
+from pico.perception.runs import EndKind, IntArray, Runs
+from pico.perception.segments import Segment
 from pico.types import FloatArray
 
 SEARCH_STEPS = 11

@@ -15,7 +15,8 @@ from pico.perception.doors import Door, find_doors
 from pico.perception.nodes import Node, nodes_from_beams, nodes_from_segments, walls_of
 from pico.perception.params import PerceptionConfig
 from pico.perception.preprocess import preprocess
-from pico.perception.segments import Segment, extract_segments, find_runs
+from pico.perception.runs import find_runs
+from pico.perception.segments import Segment, extract_segments
 from pico.perception.space import Space, recognise_space
 from pico.types import LaserScan
 

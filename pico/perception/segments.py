@@ -1,8 +1,7 @@
-"""Line segments from an ordered scan: runs, split-and-merge, total-least-squares fits.
+"""Line segments from the runs of a scan: split-and-merge, total-least-squares fits.
 
-1. The valid points are cut into *runs* (one continuous surface each) at
-   range jumps and at stretches of no return; a few missing or wild beams
-   inside a wall (dropouts, outliers) do not cut it.
+1. ``pico.perception.runs`` cuts the valid points into runs, one
+   continuous surface each.
 2. Each run is split at the point farthest from its chord until every
    piece lies within ``split_tolerance`` of its chord (iterative end-point
    fit on a stack, a few numpy operations per piece).
@@ -11,46 +10,22 @@
    two walls, and every piece is fitted by total least squares from summed
    moments (one ``np.add.reduceat`` for all pieces).
 
-Each segment records how both its ends terminate (``EndKind``), which the
-node detector turns into corner and end nodes.
+Each segment records how both its ends terminate (``EndKind``: joined to
+the next segment, or as its run ends), which the node detector turns into
+corner and end nodes.
 """
 
 from __future__ import annotations
 
-import bisect
-import enum
 import math
 from dataclasses import dataclass
 
 import numpy as np
-import numpy.typing as npt
 
 from pico.perception.params import PerceptionConfig
-from pico.perception.preprocess import BoolArray, ScanPoints
+from pico.perception.preprocess import BoolArray
+from pico.perception.runs import EndKind, IntArray, Runs
 from pico.types import FloatArray
-
-IntArray = npt.NDArray[np.intp]
-
-GRAZING_LOOKAROUND = 3
-"""Points on either side of a range jump used to tell a grazing wall from a real jump."""
-
-GRAZING_EVEN = 3.0
-"""The spacings of returns on the line side of a grazing gap agree within this factor."""
-
-GRAZING_GROWTH = 2.0
-"""Along a wall seen edge-on the spacing of returns s grows by about (1 + s / r)**2 per beam,
-under 1.5 unless the wall is seen almost exactly along its length; a wider gap is a real one."""
-
-
-class EndKind(enum.Enum):
-    """How a segment's end terminates."""
-
-    JOINED = "joined"  # the surface continues into the neighbouring segment
-    JUMP_NEAR = "jump_near"  # the scan continues farther away: the surface really ends here
-    JUMP_FAR = "jump_far"  # a nearer surface hides the rest: the end of what is seen
-    NO_RETURN = "no_return"  # next to beams with no return: nothing else within range
-    SCAN_EDGE = "scan_edge"  # the first or last beam of the scan
-    CLUTTER = "clutter"  # next to points too few or scattered to be a wall
 
 
 @dataclass(frozen=True, slots=True)
@@ -75,144 +50,6 @@ class Segment:
     @property
     def length(self) -> float:
         return math.hypot(self.x1 - self.x0, self.y1 - self.y0)
-
-
-@dataclass(frozen=True, slots=True, eq=False)
-class Runs:
-    """The valid points (in scan order) and the runs they form."""
-
-    beam: IntArray  # beam index of each valid point
-    x: FloatArray
-    y: FloatArray
-    r: FloatArray
-    start: IntArray  # first point of each run (index into the arrays above)
-    end: IntArray  # last point of each run, inclusive
-    start_kind: list[EndKind]
-    end_kind: list[EndKind]
-
-
-def find_runs(points: ScanPoints, params: PerceptionConfig) -> Runs:
-    """Cut the valid points into continuous surfaces."""
-    beam = np.flatnonzero(points.valid)
-    x, y, r = points.x[beam], points.y[beam], points.ranges[beam]
-    cut = _cuts(beam, x, y, params)
-    if params.clutter_points > 0 and beam.size:
-        keep = ~_bridgeable_clutter(beam, x, y, cut, params)
-        if not keep.all():
-            beam, x, y, r = beam[keep], x[keep], y[keep], r[keep]
-            cut = _cuts(beam, x, y, params)
-    at = np.flatnonzero(cut)
-    start = np.concatenate(([0], at + 1)).astype(np.intp) if beam.size else np.zeros(0, np.intp)
-    end = np.concatenate((at, [beam.size - 1])).astype(np.intp) if beam.size else np.zeros(0, np.intp)
-    start_kind, end_kind = _run_end_kinds(
-        beam, r, start, end, beams=points.size, max_gap=params.max_dropout_gap
-    )
-    return Runs(beam, x, y, r, start, end, start_kind, end_kind)
-
-
-def _cuts(beam: IntArray, x: FloatArray, y: FloatArray, params: PerceptionConfig) -> BoolArray:
-    """cut[k]: points k and k+1 belong to different surfaces."""
-    if beam.size < 2:
-        return np.zeros(0, dtype=bool)
-    missing = beam[1:] - beam[:-1] - 1 > params.max_dropout_gap
-    gap = np.hypot(x[1:] - x[:-1], y[1:] - y[:-1])
-    jump = gap > params.jump_distance
-    # A grazing wall's gap is at most GRAZING_GROWTH times its neighbour's: test only those.
-    step = np.zeros_like(gap)
-    step[:-1] = gap[1:]
-    step[1:] = np.maximum(step[1:], gap[:-1])
-    candidates = np.flatnonzero(jump & ~missing & (gap <= GRAZING_GROWTH * step)).tolist()
-    if candidates:
-        # Each candidate looks at the points up to the nearest stretch of no return.
-        holes = np.flatnonzero(missing).tolist()
-        last = beam.size - 1
-        for k in candidates:
-            h = bisect.bisect_left(holes, k)
-            lo = holes[h - 1] + 1 if h > 0 else 0
-            hi = holes[h] if h < len(holes) else last
-            a, b = max(lo, k - GRAZING_LOOKAROUND), min(hi, k + 1 + GRAZING_LOOKAROUND)
-            if _grazing(x[a : b + 1].tolist(), y[a : b + 1].tolist(), k + 1 - a, params.split_tolerance):
-                jump[k] = False
-    return missing | jump
-
-
-def _grazing(xs: list[float], ys: list[float], gap: int, tolerance: float) -> bool:
-    """Is the gap before point ``gap`` the sparse sampling of one wall seen edge-on?
-
-    Far along a wall at a glancing angle neighbouring returns are far apart
-    although nothing separates them. Then the points on one side of the gap
-    are evenly spaced along a line, and the first point beyond it continues
-    that line, onwards, after a gap not much wider than their spacing (the
-    wall may end just after it, so the points after that do not matter).
-    """
-    if gap < len(xs) - gap:
-        # Take the line from the longer side, reversed so that it ends at the gap.
-        xs, ys, gap = xs[::-1], ys[::-1], len(xs) - gap
-    if gap < 2 or gap == len(xs):
-        return False
-    steps = [math.hypot(xs[i + 1] - xs[i], ys[i + 1] - ys[i]) for i in range(gap - 1)]
-    if min(steps) <= 0.0 or max(steps) > GRAZING_EVEN * min(steps):
-        return False  # not an even sampling: a corner, clutter or a wild reading on this side
-    ax, ay, bx, by = xs[0], ys[0], xs[gap - 1], ys[gap - 1]
-    chord = math.hypot(bx - ax, by - ay)
-    ux, uy = (bx - ax) / chord, (by - ay) / chord
-    if math.hypot(xs[gap] - bx, ys[gap] - by) > GRAZING_GROWTH * steps[-1]:
-        return False
-    px, py = xs[gap], ys[gap]
-    onwards = (px - bx) * ux + (py - by) * uy > 0.0
-    return onwards and abs((px - ax) * uy - (py - ay) * ux) < 2.0 * tolerance
-
-
-def _bridgeable_clutter(
-    beam: IntArray, x: FloatArray, y: FloatArray, cut: BoolArray, params: PerceptionConfig
-) -> BoolArray:
-    """Points of tiny runs that sit inside one wall: a few wild readings, not a surface.
-
-    At most ``clutter_points`` points, in one or more consecutive tiny runs
-    (two wild readings are rarely close to each other), whose neighbours on
-    both sides meet up (closer than ``jump_distance``, few beams apart)
-    interrupt one wall; dropping them keeps the wall one run.
-    """
-    drop = np.zeros(beam.size, dtype=bool)
-    at = np.flatnonzero(cut).tolist()
-    limit = params.clutter_points
-    for i in range(len(at) - 1):  # the stretch after cut i: interior runs only
-        first = at[i] + 1
-        for j in range(i + 1, len(at)):
-            last = at[j]
-            if last - first + 1 > limit:
-                break
-            before, after = first - 1, last + 1
-            beams_between = int(beam[after] - beam[before]) - 1
-            close = math.hypot(x[after] - x[before], y[after] - y[before]) <= params.jump_distance
-            if close and beams_between <= params.max_dropout_gap + limit:
-                drop[first : last + 1] = True
-                break
-    return drop
-
-
-def _run_end_kinds(
-    beam: IntArray, r: FloatArray, start: IntArray, end: IntArray, *, beams: int, max_gap: int
-) -> tuple[list[EndKind], list[EndKind]]:
-    starts: list[EndKind] = []
-    ends: list[EndKind] = []
-    for i in range(start.size):
-        s, e = int(start[i]), int(end[i])
-        if i == 0:
-            starts.append(EndKind.SCAN_EDGE if beam[s] <= max_gap else EndKind.NO_RETURN)
-        else:
-            starts.append(_boundary_kind(beam, r, s, int(end[i - 1]), max_gap))
-        if i == start.size - 1:
-            ends.append(EndKind.SCAN_EDGE if beams - 1 - beam[e] <= max_gap else EndKind.NO_RETURN)
-        else:
-            ends.append(_boundary_kind(beam, r, e, int(start[i + 1]), max_gap))
-    return starts, ends
-
-
-def _boundary_kind(beam: IntArray, r: FloatArray, here: int, other: int, max_gap: int) -> EndKind:
-    if abs(int(beam[other]) - int(beam[here])) - 1 > max_gap:
-        return EndKind.NO_RETURN
-    return EndKind.JUMP_NEAR if r[here] < r[other] else EndKind.JUMP_FAR
 
 
 def split_pieces(x: FloatArray, y: FloatArray, start: IntArray, tolerance: float) -> IntArray:

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from pico.perception.preprocess import preprocess
-from pico.perception.segments import EndKind, Segment, extract_segments, find_runs
+from pico.perception.runs import EndKind, find_runs
+from pico.perception.segments import Segment, extract_segments
 from tests.perception.scenes import Wall, cast, corridor, dead_end, params, rotate, scan_of, t_junction
 
 
