@@ -114,6 +114,15 @@ class SideLanes:
     open: BoolArray  # (2, J): right (row 0) and left (row 1)
     blocked: BoolArray  # (2, J)
 
+    def open_at(self, row: int, x: float) -> bool | None:
+        """The lane of the column nearest ``x`` on one side; None beyond the first or last column."""
+        c = self.columns
+        step = float(c[1] - c[0]) if c.size > 1 else 1.0
+        j = round((x - float(c[0])) / step)
+        if j < 0 or j >= c.size:
+            return None
+        return bool(self.open[row, j])
+
 
 def side_lanes(reach: FloatArray, beams: Beams, heading_error: float, p: LaneParams) -> SideLanes:
     """Which side lanes are open on the right and on the left, one scan."""

@@ -19,6 +19,7 @@ from pico.skills.beams import beams_of, far_ranges, footprint_extent
 from pico.skills.lanes import (
     LaneParams,
     Opening,
+    SideLanes,
     front_free,
     openings,
     refine_edges,
@@ -56,12 +57,17 @@ class CorridorView:
     nearest_range: float  # m from PICO's centre to the nearest return (rotation clearance)
     x: FloatArray  # returns in the robot frame (no-return beams left out)
     y: FloatArray
+    lanes: SideLanes  # which side lanes are open, per column
 
     def openings(self, side: int) -> tuple[Opening, ...]:
         return self.right_openings if side == RIGHT else self.left_openings
 
     def beside(self, side: int) -> float:
         return self.right if side == RIGHT else self.left
+
+    def lane_open(self, side: int, x: float) -> bool | None:
+        """Whether the side lane at ``x`` (aligned frame) is open; None outside the columns."""
+        return self.lanes.open_at(0 if side == RIGHT else 1, x)
 
 
 def corridor_view(scan: LaserScan, heading_error: float, p: ViewParams) -> CorridorView:
@@ -95,6 +101,7 @@ def corridor_view(scan: LaserScan, heading_error: float, p: ViewParams) -> Corri
         nearest_range=float(np.min(returned)) if far.size else math.inf,
         x=x,
         y=y,
+        lanes=lanes,
     )
 
 

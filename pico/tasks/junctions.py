@@ -21,7 +21,7 @@ front lane goes on for at least ``front_open_distance``.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, replace
 
 from pico.skills.lanes import Opening
@@ -84,15 +84,22 @@ def track(
 ) -> tuple[Gap, ...]:
     """The gaps after merging one scan's openings on ``side``; gaps of the other side are kept.
 
-    An opening that overlaps tracked gaps replaces them: its near edge is
-    the newest measurement (it sharpens as PICO comes closer), its far edge
-    the newest one seen. Gaps far behind PICO are forgotten.
+    An opening that is mostly the same stretch as tracked gaps replaces
+    them: its near edge is the newest measurement (it sharpens as PICO comes
+    closer), its far edge the newest one seen. Two openings either side of a
+    thin wall only touch (their edges meet within the noise), so they stay
+    two gaps. An opening that begins behind the leg's start is the junction
+    PICO has just turned out of (the seed drives on "clear of the corner"
+    for the same reason), not a way to turn into. Gaps far behind PICO are
+    forgotten.
     """
     own = [g for g in gaps if g.side == side]
     other = [g for g in gaps if g.side != side]
     for o in seen:
         near, far = s_scan + o.near, s_scan + o.far
-        hits = [g for g in own if g.near - p.tolerance <= far and near <= g.far + p.tolerance]
+        if near < p.tolerance:
+            continue
+        hits = [g for g in own if _same_stretch(g.near, g.far, near, far)]
         if hits:
             known_far = [g.far for g in hits if math.isfinite(g.far)]
             merged = Gap(
@@ -107,6 +114,16 @@ def track(
             own.append(Gap(side, near, far))
     kept = [g for g in (*own, *other) if _end(g) >= s_now - p.forget_behind]
     return tuple(sorted(kept, key=lambda g: (g.near, g.side)))
+
+
+_UNENDED = 2.0  # m an opening whose end is unseen is taken to span, for matching
+
+
+def _same_stretch(a0: float, a1: float, b0: float, b1: float) -> bool:
+    """True when two stretches overlap by at least half the shorter one."""
+    a1, b1 = min(a1, a0 + _UNENDED), min(b1, b0 + _UNENDED)
+    overlap = min(a1, b1) - max(a0, b0)
+    return overlap > 0.0 and overlap >= 0.5 * min(a1 - a0, b1 - b0)
 
 
 def _end(g: Gap) -> float:
@@ -136,24 +153,32 @@ def front_stop(s_front: float, gaps: Iterable[Gap], p: JunctionParams) -> float:
     return s_front - min(min(0.5 * g.width, p.turn_wall_distance) for g in cross)
 
 
-def spaces_at(at: float, gaps: Iterable[Gap], s_front: float, p: JunctionParams) -> Spaces:
+SideLook = Callable[[int, float], bool | None]
+"""Whether the scan shows the side lane open at an s (None: out of its view)."""
+
+
+def spaces_at(at: float, gaps: Iterable[Gap], s_front: float, look: SideLook, p: JunctionParams) -> Spaces:
+    """The spaces at ``at``: a side is open if a tracked gap fits PICO's lane there or the scan shows
+    the lane open there (a side open since the leg began, an open area, makes no gap but is open)."""
     gaps = tuple(gaps)
-    return Spaces(
-        left=any(g.side == LEFT and covers(g, at, p) for g in gaps),
-        front=s_front - at >= p.front_open_distance,
-        right=any(g.side == RIGHT and covers(g, at, p) for g in gaps),
-    )
+
+    def side_open(side: int) -> bool:
+        return any(g.side == side and covers(g, at, p) for g in gaps) or bool(look(side, at))
+
+    return Spaces(left=side_open(LEFT), front=s_front - at >= p.front_open_distance, right=side_open(RIGHT))
 
 
-def next_junction(gaps: tuple[Gap, ...], s_now: float, s_front: float, p: JunctionParams) -> Junction:
+def next_junction(
+    gaps: tuple[Gap, ...], s_now: float, s_front: float, look: SideLook, p: JunctionParams
+) -> Junction:
     """The nearest point ahead (or just passed) where the spaces may call for a turn."""
     stop = front_stop(s_front, gaps, p)
     points = [turn_point(g, p) for g in gaps if not g.passed]
     ahead = [t for t in points if s_now - p.tolerance <= t < stop]
     if not ahead:
-        return Junction(stop, spaces_at(stop, gaps, s_front, p), front_stop=True)
+        return Junction(stop, spaces_at(stop, gaps, s_front, look, p), front_stop=True)
     at = min(ahead)
-    return Junction(at, spaces_at(at, gaps, s_front, p), front_stop=False)
+    return Junction(at, spaces_at(at, gaps, s_front, look, p), front_stop=False)
 
 
 def pass_by(gaps: tuple[Gap, ...], at: float, p: JunctionParams) -> tuple[Gap, ...]:

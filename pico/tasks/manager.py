@@ -25,6 +25,7 @@ from typing import Generic, TypeVar
 import numpy as np
 
 from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell, RotateBy
+from pico.skills.clearance import freest_direction
 from pico.skills.stall import Motion, StallParams, motion_verdict
 from pico.skills.view import CorridorView
 from pico.skills.wall_follow import LEFT, RIGHT
@@ -35,6 +36,7 @@ from pico.tasks.junctions import (
     Junction,
     JunctionParams,
     Leg,
+    SideLook,
     front_stop,
     gap_for_turn,
     next_junction,
@@ -122,6 +124,9 @@ class Action:
 
 Step = tuple[Intent, Event | None]
 
+# Ways PICO may run out of the maze: within its laser's view (+-114 degrees), every 15 degrees.
+_RUN_OUT_DIRECTIONS = np.radians(np.arange(-105.0, 106.0, 15.0))
+
 
 class TaskManager(Generic[S]):
     def __init__(self, strategy: Strategy[S], p: ManagerParams) -> None:
@@ -140,7 +145,7 @@ class TaskManager(Generic[S]):
         self._rung_at: list[tuple[float, float]] = []
         self._door_opened = False
         self._open_since: float | None = None
-        self._finish_from: tuple[float, float] | None = None
+        self._finish_from: tuple[float, float, float] | None = None  # x, y, heading of the run-out
         self._nudge: Action | None = None
         self._nudge_wanted = False
         self._nudge_sign = 1.0
@@ -190,7 +195,7 @@ class TaskManager(Generic[S]):
         self._action = None
         self._history.clear()
         if self.state is State.FINISH:
-            self._finish_from = (t.odom.x, t.odom.y)
+            self._run_out_from(t)
 
     # -- odometry bookkeeping -------------------------------------------
 
@@ -258,7 +263,7 @@ class TaskManager(Generic[S]):
             )
         s_front = s_scan + view.front
         if self._plan is None:
-            self._plan = self._decide(t, s_now, s_front)
+            self._plan = self._decide(t, s_now, s_front, lambda side, at: view.lane_open(side, at - s_scan))
         to_go = None
         if self._plan is not None:
             target = self._target(self._plan, s_front)
@@ -268,20 +273,30 @@ class TaskManager(Generic[S]):
         follow = self.state is State.STRAIGHT
         return Drive(drive(view, follow, to_go, self.p.drive)), None
 
-    def _decide(self, t: Tick, s_now: float, s_front: float) -> Plan | None:
+    def _decide(self, t: Tick, s_now: float, s_front: float, look: SideLook) -> Plan | None:
         """Ask the strategy at the next junction once it is near enough; None: drive on."""
         jp = self.p.junctions
         motion = self._motion()
         if motion is not Motion.MOVING:
             log.info("%.2f s: %s: handing over to the strategy here", t.now, motion.value)
             self._history.clear()
-            here = Junction(s_now, replace(spaces_at(s_now, self._gaps, s_front, jp), front=False), False)
+            spaces = replace(spaces_at(s_now, self._gaps, s_front, look, jp), front=False)
+            here = Junction(s_now, spaces, front_stop=False)
             return Plan(self.strategy.choose(here.spaces, self.memory), here)
-        junction = next_junction(self._gaps, s_now, s_front, jp)
+        junction = next_junction(self._gaps, s_now, s_front, look, jp)
         if s_now < junction.at - self.p.commit_distance:
             return None
         move = self.strategy.choose(junction.spaces, self.memory)
-        log.debug("%.2f s: junction at s=%.2f %s -> %s", t.now, junction.at, junction.spaces, move.value)
+        log.debug(
+            "%.2f s: junction at s=%.2f (now %.2f, front %.2f) %s -> %s; gaps %s",
+            t.now,
+            junction.at,
+            s_now,
+            s_front,
+            junction.spaces,
+            move.value,
+            self._gaps,
+        )
         if move is Move.STRAIGHT:
             self._gaps = pass_by(self._gaps, junction.at, jp)
             return None
@@ -384,14 +399,30 @@ class TaskManager(Generic[S]):
             self._open_since = t.now
         return t.now - self._open_since >= self.p.finish_hold
 
+    def _run_out_from(self, t: Tick) -> None:
+        """Leave the maze behind: the most open way within PICO's view, fixed on odometry."""
+        d = self.p.drive
+        away = freest_direction(
+            t.view.x,
+            t.view.y,
+            _RUN_OUT_DIRECTIONS,
+            half_length=d.half_length + d.safety_margin,
+            half_width=d.half_width + d.safety_margin,
+            enough=self.p.finish_run_out,
+        )
+        self._finish_from = (t.odom.x, t.odom.y, t.odom.a + away)
+
     def _finish(self, t: Tick) -> Step:
-        start = self._finish_from or (t.odom.x, t.odom.y)
-        if self.outcome_done or math.dist(start, (t.odom.x, t.odom.y)) >= self.p.finish_run_out:
+        assert self._finish_from is not None
+        x0, y0, heading = self._finish_from
+        if self.outcome_done or math.dist((x0, y0), (t.odom.x, t.odom.y)) >= self.p.finish_run_out:
             self.outcome_done = True
             return HALT, None
-        vx, vy = capped(t.view, self.p.drive.max_speed, 0.0, self.p.drive)
+        way = heading - t.odom.a
+        speed = self.p.drive.max_speed
+        vx, vy = capped(t.view, speed * math.cos(way), speed * math.sin(way), self.p.drive)
         if math.hypot(vx, vy) < self.p.drive.approach_speed:
-            self.outcome_done = True  # nothing more to gain: stop where it is clear
+            self.outcome_done = True  # blocked: nothing more to gain, stop where it is clear
             return HALT, None
         return Drive(Twist(vx, vy, 0.0)), None
 
