@@ -15,6 +15,8 @@ from pico.config import Config
 from pico.controller import Inputs, Outcome
 from pico.intent import Intent
 from pico.perception.pipeline import perceive
+from pico.skills.alignment import nearest_right_wall_error
+from pico.skills.beams import beams_of, returns
 from pico.skills.lanes import LaneParams
 from pico.skills.repulsion import RepulsionParams
 from pico.skills.stall import StallParams
@@ -36,9 +38,7 @@ class Brain:
 
     def perceive(self, scan: LaserScan) -> Sight:
         percept = perceive(scan, self.cfg.perception)
-        # Perception gives the maze's axes in the robot frame; PICO's heading error is minus that.
-        heading_error = 0.0 if percept.dominant_direction is None else -percept.dominant_direction
-        view = corridor_view(scan, heading_error, self._view)
+        view = corridor_view(scan, heading_error(scan, percept.dominant_direction), self._view)
         return Sight(view, any(d.robot_in_area for d in percept.doors))
 
     def decide(self, inputs: Inputs[Sight]) -> Intent:
@@ -52,6 +52,19 @@ class Brain:
     @property
     def outcome(self) -> Outcome | None:
         return Outcome.DONE if self.tasks.outcome_done else None
+
+
+def heading_error(scan: LaserScan, dominant_direction: float | None) -> float:
+    """PICO's heading minus the nearest maze axis (rad).
+
+    Perception's dominant direction is the maze's axes in the robot frame,
+    from every wall seen: the heading error is minus that. Without it, the
+    seed's nearest right wall; without that, PICO is taken as aligned.
+    """
+    if dominant_direction is not None:
+        return -dominant_direction
+    correction = nearest_right_wall_error(returns(scan), beams_of(scan))
+    return 0.0 if correction is None else -correction
 
 
 def make_controller(cfg: Config, strategy_name: str, rng: np.random.Generator) -> Brain:
@@ -141,5 +154,6 @@ def manager_params(cfg: Config) -> ManagerParams:
         finish_open_fraction=t.finish_open_fraction,
         finish_hold=t.finish_hold,
         finish_run_out=t.finish_run_out,
+        finish_clear=t.finish_clear,
         nudge_angle=t.nudge_angle,
     )

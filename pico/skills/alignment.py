@@ -20,18 +20,17 @@ from pico.skills.beams import Beams
 from pico.types import FloatArray
 
 
-def nearest_right_wall_error(far: FloatArray, beams: Beams) -> float | None:
+def nearest_right_wall_error(returned: FloatArray, beams: Beams) -> float | None:
     """The seed's correction: angle of the shortest right-side range minus -90 degrees (rad).
 
     Positive means "turn counter-clockwise by this much to be parallel to
-    the right wall". None when no right-side beam has a return (``far``
-    holds no-return beams at the far limit, which never wins against a wall
-    unless there is none).
+    the right wall". ``returned`` holds no-return beams as inf (see
+    ``beams.returns``); None when no right-side beam has a return.
     """
     right = beams.angles < 0.0
     if not np.any(right):
         return None
-    r = np.where(right, far, np.inf)
+    r = np.where(right, returned, np.inf)
     i = int(np.argmin(r))
     if not math.isfinite(float(r[i])):
         return None

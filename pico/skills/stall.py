@@ -43,7 +43,7 @@ def motion_verdict(t: FloatArray, x: FloatArray, y: FloatArray, a: FloatArray, p
     swings = ((x, p.min_swing), (y, p.min_swing), (a, p.min_heading_swing))
     if net < 4.0 * p.min_progress and any(_reversals(v, swing) >= p.reversals for v, swing in swings):
         return Motion.OSCILLATING
-    if net < p.min_progress and float(np.sum(np.hypot(np.diff(x), np.diff(y)))) < p.min_progress:
+    if net < p.min_progress:
         return Motion.STALLED
     return Motion.MOVING
 

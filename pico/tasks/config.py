@@ -38,6 +38,7 @@ class TasksConfig:
     # the finish
     finish_open_fraction: float = bounded(0.0, 1.0)
     finish_hold: float = bounded(0.0, 60.0)
-    finish_run_out: float = bounded(0.0, 10.0)
+    finish_run_out: float = bounded(0.0, 100.0)
+    finish_clear: float = bounded(0.0, 10.0)
     # the watchdog's call to move
     nudge_angle: float = bounded(0.0, 1.0)

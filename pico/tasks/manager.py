@@ -25,7 +25,7 @@ from typing import Generic, TypeVar
 import numpy as np
 
 from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell, RotateBy
-from pico.skills.clearance import freest_direction
+from pico.skills.clearance import free_travel, freest_direction
 from pico.skills.stall import Motion, StallParams, motion_verdict
 from pico.skills.view import CorridorView
 from pico.skills.wall_follow import LEFT, RIGHT
@@ -81,6 +81,7 @@ class ManagerParams:
     finish_open_fraction: float
     finish_hold: float
     finish_run_out: float
+    finish_clear: float
     nudge_angle: float
 
 
@@ -122,6 +123,15 @@ class Action:
     angle: float = 0.0
 
 
+@dataclass(slots=True)
+class RunOut:
+    """The finish's run-out: the heading kept (odometry frame) and the distance covered."""
+
+    heading: float
+    travelled: float
+    last: tuple[float, float]
+
+
 Step = tuple[Intent, Event | None]
 
 # Ways PICO may run out of the maze: within its laser's view (+-114 degrees), every 15 degrees.
@@ -145,7 +155,7 @@ class TaskManager(Generic[S]):
         self._rung_at: list[tuple[float, float]] = []
         self._door_opened = False
         self._open_since: float | None = None
-        self._finish_from: tuple[float, float, float] | None = None  # x, y, heading of the run-out
+        self._run_out: RunOut | None = None
         self._nudge: Action | None = None
         self._nudge_wanted = False
         self._nudge_sign = 1.0
@@ -206,7 +216,8 @@ class TaskManager(Generic[S]):
             self._unwrapped += wrap_angle(odom.a - self._odoms[-1].a)
         self._odoms.append(odom)
         self._history.append((odom.timestamp, odom.x, odom.y, self._unwrapped))
-        while self._history and odom.timestamp - self._history[0][0] > self.p.stall.window:
+        # Keep the newest sample that is at least a window old, so a verdict sees a whole window.
+        while len(self._history) > 1 and odom.timestamp - self._history[1][0] >= self.p.stall.window:
             self._history.popleft()
 
     def _s_at(self, leg: Leg, stamp: float) -> float:
@@ -400,29 +411,43 @@ class TaskManager(Generic[S]):
         return t.now - self._open_since >= self.p.finish_hold
 
     def _run_out_from(self, t: Tick) -> None:
-        """Leave the maze behind: the most open way within PICO's view, fixed on odometry."""
+        self._run_out = RunOut(t.odom.a + self._freest(t), 0.0, (t.odom.x, t.odom.y))
+
+    def _freest(self, t: Tick) -> float:
+        """The most open way within PICO's view (rad, robot frame)."""
         d = self.p.drive
-        away = freest_direction(
+        return freest_direction(
             t.view.x,
             t.view.y,
             _RUN_OUT_DIRECTIONS,
             half_length=d.half_length + d.safety_margin,
             half_width=d.half_width + d.safety_margin,
-            enough=self.p.finish_run_out,
+            enough=self.p.finish_clear,
         )
-        self._finish_from = (t.odom.x, t.odom.y, t.odom.a + away)
 
     def _finish(self, t: Tick) -> Step:
-        assert self._finish_from is not None
-        x0, y0, heading = self._finish_from
-        if self.outcome_done or math.dist((x0, y0), (t.odom.x, t.odom.y)) >= self.p.finish_run_out:
+        """Run out away from the maze (a maze's outline may reach well past its exit), then stop.
+
+        PICO keeps one heading on odometry while the way ahead stays clear for
+        ``finish_clear`` and takes the most open way again when it does not.
+        """
+        r = self._run_out
+        assert r is not None
+        here = (t.odom.x, t.odom.y)
+        r.travelled += math.dist(r.last, here)
+        r.last = here
+        if self.outcome_done or r.travelled >= self.p.finish_run_out:
             self.outcome_done = True
             return HALT, None
-        way = heading - t.odom.a
-        speed = self.p.drive.max_speed
-        vx, vy = capped(t.view, speed * math.cos(way), speed * math.sin(way), self.p.drive)
-        if math.hypot(vx, vy) < self.p.drive.approach_speed:
-            self.outcome_done = True  # blocked: nothing more to gain, stop where it is clear
+        d = self.p.drive
+        grown = {"half_length": d.half_length + d.safety_margin, "half_width": d.half_width + d.safety_margin}
+        way = r.heading - t.odom.a
+        if free_travel(t.view.x, t.view.y, math.cos(way), math.sin(way), **grown) < self.p.finish_clear:
+            way = self._freest(t)
+            r.heading = t.odom.a + way
+        vx, vy = capped(t.view, d.max_speed * math.cos(way), d.max_speed * math.sin(way), d)
+        if math.hypot(vx, vy) < d.approach_speed:
+            self.outcome_done = True  # boxed in: nothing more to gain, stop where it is clear
             return HALT, None
         return Drive(Twist(vx, vy, 0.0)), None
 

@@ -1,0 +1,137 @@
+"""The state machine alone, on synthetic scans: start, turns, the Pledge counter, doors, the finish."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from pico.intent import RotateBy
+from pico.strategy import PledgeState
+from pico.tasks.states import State
+from pico.types import Pose2D
+from tests.synthetic import ascii_walls, in_cell
+from tests.tasks.harness import Kinematic
+
+# A corridor that turns left at its end (cell 3), then runs up two cells and out.
+LEFT_CORNER = ascii_walls(
+    """
+         +  +
+         |  |
+         +  +
+         |  |
++--+--+--+  +
+|           |
++--+--+--+--+
+"""
+)
+
+# A 1.2 m corridor closed ahead by a door 2.5 m away (the door is the last wall).
+DOOR_DEAD_END = [
+    (-0.5, -0.6, -0.5, 0.6),
+    (-0.5, 0.6, 4.0, 0.6),
+    (-0.5, -0.6, 4.0, -0.6),
+    (2.5, -0.6, 2.5, 0.6),
+]
+
+
+def test_start_aligns_with_the_walls_first() -> None:
+    run = Kinematic(LEFT_CORNER, in_cell(0, 2, 12.0))
+    run.run(3.0, until=lambda r: r.state is not State.START)
+    assert isinstance(run.intents[0][1], RotateBy)
+    assert run.intents[0][1].angle == pytest.approx(-math.radians(12.0), abs=0.01)
+    assert run.state is State.STRAIGHT_PREF
+    assert abs(run.pose.a) < 0.03
+
+
+def test_a_left_corner_in_the_preferred_direction() -> None:
+    run = Kinematic(LEFT_CORNER, in_cell(0, 2, 0.0))
+    run.run(10.0, until=lambda r: r.state is State.TURN_LEFT)
+    assert run.visited() == [State.STRAIGHT_PREF, State.TURN_LEFT]
+    # PICO stands in the middle of the corner cell to turn.
+    assert (run.pose.x, run.pose.y) == pytest.approx((3.5, -2.5), abs=0.05)
+    # The counter changes only once the rotation is complete.
+    assert run.brain.tasks.memory == PledgeState(0)
+    run.run(5.0, until=lambda r: r.state is not State.TURN_LEFT)
+    assert run.state is State.STRAIGHT
+    assert run.brain.tasks.memory == PledgeState(-1)
+    assert run.pose.a == pytest.approx(math.pi / 2, abs=0.03)
+    run.run(4.0)
+    assert run.pose.y > -1.0  # on up the side corridor
+    assert run.min_clearance() >= 0.2
+
+
+def test_a_dead_end_rings_the_bell_and_goes_on_once_the_door_opens() -> None:
+    def open_door(r: Kinematic) -> None:
+        r.walls = r.walls[:-1]
+
+    run = Kinematic(list(DOOR_DEAD_END), Pose2D(), on_bell=open_door)
+    run.run(20.0, until=lambda r: r.pose.x > 3.0)
+    assert run.visited()[:3] == [State.STRAIGHT_PREF, State.DOOR, State.STRAIGHT_PREF]
+    assert len(run.bells) == 1
+    stop = run.poses[int(run.bells[0] / run.dt) - 1]
+    assert stop.x == pytest.approx(2.5 - 0.45, abs=0.05)  # stood dead_end_distance before the door
+    assert run.brain.tasks.memory == PledgeState(0)  # going through a door is no turn
+
+
+def test_a_dead_end_that_stays_shut_is_a_wall_after_the_wait() -> None:
+    run = Kinematic(list(DOOR_DEAD_END), Pose2D())
+    run.run(30.0, until=lambda r: r.state is State.STRAIGHT)
+    assert run.visited() == [State.STRAIGHT_PREF, State.DOOR, State.TURN_180, State.STRAIGHT]
+    (bell,) = run.bells
+    door_left = next(t for t, s in run.states if s is State.TURN_180)
+    assert door_left - bell == pytest.approx(
+        run.cfg.tasks.door_wait, abs=2.5 * run.dt
+    )  # ring and notice: a tick each
+    assert run.brain.tasks.memory == PledgeState(-2)  # 180 degrees to the left
+    assert abs(wrap(run.pose.a - math.pi)) < 0.03
+
+
+def test_the_bell_is_not_rung_twice_at_the_same_dead_end() -> None:
+    run = Kinematic(list(DOOR_DEAD_END), Pose2D())
+    run.run(60.0, until=lambda r: r.brain.tasks.turns >= 3)
+    assert len(run.bells) == 2  # this dead end, then the one behind the start; never the first again
+
+
+def test_out_in_the_open_pico_runs_out_and_is_done() -> None:
+    walls = [(-0.5, -0.6, -0.5, 0.6), (-0.5, 0.6, 0.5, 0.6), (-0.5, -0.6, 0.5, -0.6)]  # a stub behind
+    run = Kinematic(walls, Pose2D(0.2, 0.0, 0.0))
+    run.run(20.0, until=lambda r: r.brain.outcome is not None)
+    assert State.FINISH in run.visited()
+    assert run.brain.tasks.outcome_done
+    assert run.pose.x > 3.0  # ran out forward, away from the stub
+
+
+def test_when_the_watchdog_calls_pico_turns_a_little_and_carries_on() -> None:
+    run = Kinematic(list(DOOR_DEAD_END), Pose2D())
+    run.run(20.0, until=lambda r: r.bells != [])
+    run.brain.on_standstill(run.t)
+    before = run.pose.a
+    run.run(1.5)
+    nudges = [
+        i for _, i in run.intents if isinstance(i, RotateBy) and abs(i.angle) == run.cfg.tasks.nudge_angle
+    ]
+    assert nudges, "no nudge"
+    assert abs(wrap(run.pose.a - before)) > 0.1  # it moved enough to count as moving
+    assert run.state is State.DOOR  # and is still waiting for the door
+
+
+def test_a_robot_that_does_not_move_is_handed_to_the_strategy() -> None:
+    """Told to drive but going nowhere (a potential-field trap, or wheels spinning): the
+    stall verdict makes this place a junction with the way ahead closed."""
+    run = Kinematic(ascii_walls(LONG), in_cell(0, 0, 0.0))
+    run.run(1.0)
+    run.stuck = True
+    run.run(run.cfg.skills.stall_window + 1.0, until=lambda r: r.state is not State.STRAIGHT_PREF)
+    assert run.state is State.TURN_180  # nowhere else to go from a corridor with the front closed
+
+
+LONG = """
++--+--+--+--+--+--+--+--+
+|
++--+--+--+--+--+--+--+--+
+"""
+
+
+def wrap(a: float) -> float:
+    return math.remainder(a, 2.0 * math.pi)
