@@ -1,0 +1,65 @@
+"""``pico bench``: jobs on a process pool, error rows instead of crashes, a table and JSON."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+import pico.bench
+from pico.cli import main
+from sim.referee import AttemptReport
+
+WORLDS = Path(__file__).resolve().parents[1] / "sim" / "worlds"
+REPORT_FIELDS = {
+    "world", "strategy", "seed", "attempt", "result", "sim_time_s", "oracle_time_s", "path_length_m",
+    "min_clearance_m", "max_speed_mps", "max_turn_rate_radps", "door_requests", "door_opened", "wall_time_s",
+}  # fmt: skip
+
+
+def test_bench_on_two_tiny_worlds(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "reports.json"
+    worlds = [str(WORLDS / "tiny_corridor.toml"), str(WORLDS / "tiny_room.toml")]
+    assert (
+        main(["bench", *worlds, "--seeds", "2", "--workers", "2", "--time-budget", "60", "--json", str(out)])
+        == 0
+    )
+    rows = json.loads(out.read_text())
+    assert len(rows) == 4
+    for row in rows:
+        assert row.keys() >= REPORT_FIELDS
+        assert row["result"] in {"exited", "collision", "standstill", "timeout", "error"}
+    assert sorted({(Path(r["world_spec"]).name, r["seed"]) for r in rows}) == [
+        ("tiny_corridor.toml", 0), ("tiny_corridor.toml", 1), ("tiny_room.toml", 0), ("tiny_room.toml", 1),
+    ]  # fmt: skip
+    table = capsys.readouterr().out
+    assert "tiny_corridor.toml" in table and "pledge" in table and "success" in table
+
+
+def test_a_crashing_run_is_an_error_row(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    real = pico.bench.simulate_spec
+
+    def flaky(spec: str, *args: object, **kwargs: object) -> list[AttemptReport]:
+        if "tiny_room" in spec:
+            raise RuntimeError("simulated crash")
+        return real(spec, *args, **kwargs)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(pico.bench, "simulate_spec", flaky)  # the forked workers inherit it
+    out = tmp_path / "reports.json"
+    worlds = [str(WORLDS / "tiny_room.toml"), str(WORLDS / "tiny_corridor.toml")]
+    assert main(["bench", *worlds, "--workers", "1", "--time-budget", "60", "--json", str(out)]) == 0
+    rows = {Path(r["world_spec"]).name: r for r in json.loads(out.read_text())}
+    assert rows["tiny_room.toml"]["result"] == "error"
+    assert "simulated crash" in rows["tiny_room.toml"]["error"]
+    assert rows["tiny_corridor.toml"]["result"] != "error"
+
+
+def test_generated_world_ranges_and_bad_arguments(capsys: pytest.CaptureFixture[str]) -> None:
+    assert pico.bench.expand_worlds("gen:3-5") == ["gen:3", "gen:4", "gen:5"]
+    assert main(["bench", "gen:5-3"]) == 2
+    assert "gen:5-3" in capsys.readouterr().err
+    assert main(["bench", "/no/such/dir/*.toml"]) == 2
+    assert "no world files found" in capsys.readouterr().err
