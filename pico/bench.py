@@ -28,7 +28,8 @@ from typing import Any
 from pico.config import Config, load_config
 from pico.errors import UserError, WorldError
 from pico.progress import Progress
-from sim.session import GENERATED, load_world_spec, simulate_spec
+from sim import session
+from sim.session import GENERATED, load_world_spec
 
 log = logging.getLogger("pico.bench")
 
@@ -117,7 +118,7 @@ def run_job(job: Job) -> list[dict[str, Any]]:
     logging.getLogger().setLevel(logging.ERROR)
     try:
         cfg = load_config([Path(p) for p in job.config_files], list(job.overrides))
-        reports = simulate_spec(
+        reports = session.simulate_spec(
             job.world,
             cfg,
             strategy=job.strategy,

@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 import pico.bench
+import sim.session
 from pico.cli import main
 from sim.referee import AttemptReport
 
@@ -40,14 +41,14 @@ def test_bench_on_two_tiny_worlds(tmp_path: Path, capsys: pytest.CaptureFixture[
 def test_a_crashing_run_is_an_error_row(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    real = pico.bench.simulate_spec
+    real = sim.session.simulate_spec
 
     def flaky(spec: str, *args: object, **kwargs: object) -> list[AttemptReport]:
         if "tiny_room" in spec:
             raise RuntimeError("simulated crash")
         return real(spec, *args, **kwargs)  # type: ignore[arg-type]
 
-    monkeypatch.setattr(pico.bench, "simulate_spec", flaky)  # the forked workers inherit it
+    monkeypatch.setattr(sim.session, "simulate_spec", flaky)  # the forked workers inherit it
     out = tmp_path / "reports.json"
     worlds = [str(WORLDS / "tiny_room.toml"), str(WORLDS / "tiny_corridor.toml")]
     assert main(["bench", *worlds, "--workers", "1", "--time-budget", "60", "--json", str(out)]) == 0
