@@ -57,10 +57,12 @@ def returns(scan: LaserScan) -> FloatArray:
     return np.where(scan.valid(), scan.ranges.astype(np.float64), np.inf)
 
 
+@functools.lru_cache(maxsize=8)
 def footprint_extent(beams: Beams, half_length: float, half_width: float) -> FloatArray:
     """Distance from the laser (the robot's centre) to the footprint's edge along each beam."""
     with np.errstate(divide="ignore"):
         along_x = half_length / np.abs(beams.cos)
         along_y = half_width / np.abs(beams.sin)
     result: FloatArray = np.minimum(along_x, along_y)
+    result.flags.writeable = False
     return result

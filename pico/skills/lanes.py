@@ -68,6 +68,10 @@ class _Grid:
     cell_x: FloatArray  # (C,) x of the sample columns, C = J + 2 * half
     depths: FloatArray  # (K,) depth of the sample rows
     half: int  # sample columns on either side of a lane's centre
+    # The samples in polar form, aligned frame, (2, K, C) for right and left. Turning
+    # the frame by the heading error only shifts their angles, so this is computed once.
+    angle: FloatArray
+    distance: FloatArray
 
 
 @functools.lru_cache(maxsize=4)
@@ -79,9 +83,12 @@ def _grid(p: LaneParams) -> _Grid:
     k = max(1, math.floor((p.open_depth - p.near_depth) / p.step + 1e-9) + 1)
     depths = np.asarray(p.near_depth + p.step * np.arange(k), dtype=np.float64)
     depths[-1] = p.open_depth  # the last row is exactly the depth a lane must reach
-    for a in (columns, cell_x, depths):
+    ax = np.broadcast_to(cell_x[None, None, :], (2, k, cell_x.size))
+    ay = np.array([-1.0, 1.0])[:, None, None] * depths[None, :, None]
+    angle, distance = np.arctan2(ay, ax), np.hypot(ax, ay)
+    for a in (columns, cell_x, depths, angle, distance):
         a.flags.writeable = False
-    return _Grid(columns, cell_x, depths, half)
+    return _Grid(columns, cell_x, depths, half, angle, distance)
 
 
 def lane_columns(p: LaneParams) -> FloatArray:
@@ -90,19 +97,19 @@ def lane_columns(p: LaneParams) -> FloatArray:
 
 
 def seen_free(
-    reach: FloatArray, beams: Beams, qx: FloatArray, qy: FloatArray, margin: float
+    reach: FloatArray, beams: Beams, angle: FloatArray, distance: FloatArray, margin: float
 ) -> tuple[BoolArray, BoolArray]:
-    """For query points in the robot frame: (seen free, inside the field of view).
+    """For query points in polar form (robot frame): (seen free, inside the field of view).
 
     ``reach`` is how far each beam saw free space (no return = its far
     limit). A point is seen free when both beams either side of it reach
     ``margin`` beyond it.
     """
-    f = (np.arctan2(qy, qx) - beams.angle_min) / beams.increment
+    f = (angle - beams.angle_min) / beams.increment
     visible = (f >= 0.0) & (f <= beams.n - 1)
     i0 = np.clip(f, 0, beams.n - 1).astype(np.intp)
     i1 = np.minimum(i0 + 1, beams.n - 1)
-    free = visible & (np.minimum(reach[i0], reach[i1]) >= np.hypot(qx, qy) + margin)
+    free = visible & (np.minimum(reach[i0], reach[i1]) >= distance + margin)
     return free, visible
 
 
@@ -127,12 +134,8 @@ class SideLanes:
 def side_lanes(reach: FloatArray, beams: Beams, heading_error: float, p: LaneParams) -> SideLanes:
     """Which side lanes are open on the right and on the left, one scan."""
     g = _grid(p)
-    side = np.array([-1.0, 1.0])[:, None, None]
-    ax = np.broadcast_to(g.cell_x[None, None, :], (2, g.depths.size, g.cell_x.size))
-    ay = side * g.depths[None, :, None]
-    # aligned -> robot frame: turn back by the heading error
-    c, s = math.cos(heading_error), math.sin(heading_error)
-    free, visible = seen_free(reach, beams, c * ax + s * ay, c * ay - s * ax, p.free_margin)
+    # aligned -> robot frame: a direction in the aligned frame is heading_error less in PICO's
+    free, visible = seen_free(reach, beams, g.angle - heading_error, g.distance, p.free_margin)
     # An unseen sample (outside the field of view, beside PICO's back) counts
     # as free: PICO has just been there. The far row must be seen, though,
     # and a beam to it passes the rest of the lane.

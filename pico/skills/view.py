@@ -13,7 +13,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.lib.stride_tricks import sliding_window_view
 
 from pico.skills.beams import beams_of, far_ranges, footprint_extent
 from pico.skills.lanes import (
@@ -107,8 +106,11 @@ def corridor_view(scan: LaserScan, heading_error: float, p: ViewParams) -> Corri
 
 def _erode(far: FloatArray, half: int) -> FloatArray:
     """Each beam's reach as the shortest of its neighbourhood's: a lone dropout opens nothing."""
-    if half <= 0 or far.size < 2 * half + 1:
+    n = far.size
+    if half <= 0 or n < 2 * half + 1:
         return far
-    padded = np.pad(far, half, mode="edge")
-    result: FloatArray = sliding_window_view(padded, 2 * half + 1).min(axis=1)
-    return result
+    out = far.copy()
+    for k in range(1, half + 1):
+        np.minimum(out[k:], far[:-k], out=out[k:])
+        np.minimum(out[:-k], far[k:], out=out[:-k])
+    return out
