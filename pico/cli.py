@@ -57,7 +57,7 @@ def build_run_parser() -> argparse.ArgumentParser:
         description="Drive PICO out of an unknown maze: on the robot, or in the built-in simulator.",
         epilog=(
             "subcommands: 'pico world FILE...' describes and checks worlds; "
-            "'pico bench WORLD...' runs many simulated attempts. Exit codes: 0 done, 1 mission failed, 2 bad input."
+            "'pico bench WORLD...' runs many simulated attempts; 'pico render RUN.mcap' draws a recording. Exit codes: 0 done, 1 mission failed, 2 bad input."
         ),
     )
     parser.add_argument("--version", action="version", version=f"pico {__version__}")
@@ -81,6 +81,21 @@ def build_run_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--realtime", action="store_true", help="pace the simulation to the wall clock")
     parser.add_argument("--json", action="store_true", help="print the attempt reports as JSON")
+    parser.add_argument(
+        "--record", type=Path, default=None, metavar="FILE.mcap", help="record the run for Foxglove (MCAP)"
+    )
+    parser.add_argument(
+        "--live",
+        action="store_true",
+        help="serve the run live to Foxglove on ws://127.0.0.1 (telemetry.live_port)",
+    )
+    parser.add_argument(
+        "--render",
+        type=Path,
+        default=None,
+        metavar="PNG",
+        help="draw the simulated run into a PNG when it ends",
+    )
     parser.add_argument("--laser", metavar="URL", help="laser serial port or URL (robot backend)")
     parser.add_argument("--base", metavar="URL", help="base serial port or URL (robot backend)")
     _common(parser)
@@ -91,6 +106,19 @@ def build_world_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="pico world", description="Load, check and describe world files.")
     parser.add_argument("files", nargs="+", type=Path, metavar="FILE")
     parser.add_argument("--json", action="store_true", help="print the descriptions as a JSON list")
+    parser.add_argument(
+        "--render", type=Path, default=None, metavar="PNG", help="draw each world (several: PNG-<file>.png)"
+    )
+    _common(parser)
+    return parser
+
+
+def build_render_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="pico render", description="Draw a recorded run (an MCAP file from --record).")
+    parser.add_argument("recording", type=Path, metavar="RUN.mcap")
+    parser.add_argument(
+        "-o", "--output", type=Path, default=None, metavar="PNG", help="the picture (default: RUN.png)"
+    )
     _common(parser)
     return parser
 
@@ -145,7 +173,19 @@ def cmd_run(args: argparse.Namespace) -> int:
 def cmd_world(args: argparse.Namespace) -> int:
     from sim.commands import world_command
 
-    return world_command(args)
+    code = world_command(args)
+    if args.render is not None:
+        from pico.config import load_config
+        from pico.telemetry.commands import render_worlds
+
+        render_worlds(args.files, args.render, load_config(args.config, args.set))
+    return code
+
+
+def cmd_render(args: argparse.Namespace) -> int:
+    from pico.telemetry.commands import render_command
+
+    return render_command(args)
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
@@ -157,6 +197,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
 SUBCOMMANDS: dict[str, tuple[Callable[[], argparse.ArgumentParser], Callable[[argparse.Namespace], int]]] = {
     "world": (build_world_parser, cmd_world),
     "bench": (build_bench_parser, cmd_bench),
+    "render": (build_render_parser, cmd_render),
 }
 
 
