@@ -21,7 +21,7 @@ def options(cfg: Config) -> RenderOptions:
     return RenderOptions(scale=tc.render_scale, margin=tc.render_margin, max_size=tc.render_max_px)
 
 
-def _reference(world: World, cfg: Config) -> FloatArray | None:
+def reference_path(world: World, cfg: Config) -> FloatArray | None:
     """The oracle's shortest way out, drawn faintly for comparison (None when there is none)."""
     from sim.oracle import shortest_path
 
@@ -31,7 +31,7 @@ def _reference(world: World, cfg: Config) -> FloatArray | None:
 
 def render_recording(recording: Path, png: Path, cfg: Config) -> None:
     trace = read_run(recording)
-    reference = _reference(trace.world, cfg) if trace.world is not None else None
+    reference = reference_path(trace.world, cfg) if trace.world is not None else None
     save_png(render(trace, options(cfg), reference), png)
 
 
@@ -64,7 +64,7 @@ def render_worlds(files: list[Path], png: Path, cfg: Config) -> list[Path]:
             world = load_world(path, cfg.sim)
         except WorldError:
             continue
-        save_png(render(world_only(world), options(cfg), _reference(world, cfg)), out)
+        save_png(render(world_only(world), options(cfg), reference_path(world, cfg)), out)
         written.append(out)
         log.info("picture of %s written to %s", path, out)
     return written

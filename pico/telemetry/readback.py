@@ -119,7 +119,11 @@ def open_reader(path: Path) -> tuple[McapReader, Any]:
         stream = path.open("rb")
     except OSError as exc:
         raise UserError(f"cannot open the recording: {exc.strerror}", source=str(path)) from exc
-    reader = make_reader(stream, decoder_factories=[ProtobufDecoderFactory(), JsonDecoderFactory()])
+    try:
+        reader = make_reader(stream, decoder_factories=[ProtobufDecoderFactory(), JsonDecoderFactory()])
+    except McapError as exc:
+        stream.close()
+        raise UserError(f"not a readable MCAP recording ({exc})", source=str(path)) from exc
     return reader, stream
 
 

@@ -72,6 +72,29 @@ class LogBuffer(logging.Handler):
         return out
 
 
+class _Every:
+    """Lets one time through per ``period``-long slot of the timeline (all of them for period 0).
+
+    Slots rather than "period since the last one": samples that come every
+    1/30 s then pass every third, not every fourth when the sum rounds low.
+    """
+
+    __slots__ = ("_last", "period")
+
+    def __init__(self, period: float) -> None:
+        self.period = period
+        self._last = -math.inf
+
+    def due(self, stamp: float) -> bool:
+        if self.period <= 0.0:
+            return True
+        slot = math.floor(stamp / self.period + 1e-6)
+        if slot <= self._last:
+            return False
+        self._last = slot
+        return True
+
+
 def _drain(queue: list[T]) -> list[T]:
     """Everything queued, leaving the list (which a tap appends to) empty."""
     out = queue.copy()
@@ -106,7 +129,8 @@ class Recorder:
         self._odometry: list[tuple[Sample[Odometry], Twist, Pose2D | None]] = []
         self._percepts: list[Sample[Any]] = []
         self._intents: list[tuple[Sample[Any], str | None]] = []
-        self._next_pose = self._next_percept = self._next_map = -math.inf
+        self._pose_due, self._percept_due = _Every(cfg.pose_period), _Every(cfg.percept_period)
+        self._map_due = _Every(cfg.map_period)
         self._intent_value: object = None
         self._command: Twist | None = None
         self._state: str | None = None
@@ -219,9 +243,8 @@ class Recorder:
                 self._command = command
                 if sink.command.has_sinks():
                     sink.command.log({"vx": command.vx, "vy": command.vy, "va": command.va}, log_time=ns)
-            if stamp < self._next_pose:
+            if not self._pose_due.due(stamp):
                 continue
-            self._next_pose = stamp + self.cfg.pose_period
             if estimate_ch:
                 sink.pose_estimate.log(encode.poses_in_frame(t.MAP, [believed], stamp), log_time=ns)
             if truth is not None and truth_ch:
@@ -233,9 +256,8 @@ class Recorder:
             return
         for sample in percepts:
             stamp = self.stamp(sample.stamp)
-            if stamp < self._next_percept:
+            if not self._percept_due.due(stamp):
                 continue
-            self._next_percept = stamp + self.cfg.percept_period
             scene = encode.percept_scene(sample.value, stamp)
             self.sink.perception.log(scene, log_time=encode.nanoseconds(stamp))
 
@@ -263,8 +285,8 @@ class Recorder:
             self._plan_id = id(plan[0])
             if sink.plan.has_sinks():
                 sink.plan.log(encode.poses_in_frame(t.MAP, plan[1], stamp), log_time=ns)
-        if stamp >= self._next_map and (grid := probe.occupancy(controller)) is not None:
-            self._next_map = stamp + self.cfg.map_period
+        grid = probe.occupancy(controller)
+        if grid is not None and self._map_due.due(stamp):
             self._last_grid = grid
             if sink.map.has_sinks():
                 sink.map.log(encode.occupancy_grid(grid, stamp), log_time=ns)

@@ -145,8 +145,16 @@ LEGEND: tuple[tuple[str, RGB], ...] = (
 )
 
 
-def render(trace: RunTrace, options: RenderOptions, reference: FloatArray | None = None) -> Image.Image:
-    font = ImageFont.load_default(size=FONT_SIZE)
+@dataclass(frozen=True, slots=True)
+class Layout:
+    projection: Projection
+    width: int
+    height: int
+    lines: list[str]  # the header's
+
+
+def layout(trace: RunTrace, options: RenderOptions, reference: FloatArray | None = None) -> Layout:
+    """Where everything goes: the image's size and the world -> pixel projection."""
     lines = header_lines(trace)
     header = PAD * 2 + LINE_HEIGHT * (len(lines) + 1)
     xmin, ymin, xmax, ymax = _extent(trace, reference)
@@ -156,10 +164,18 @@ def render(trace: RunTrace, options: RenderOptions, reference: FloatArray | None
     height = header + math.ceil((xmax - xmin + 2.0 * options.margin) * scale)
     # Centre the drawing horizontally when the header forces a wider image.
     extra = (width / scale - (ymax - ymin + 2.0 * options.margin)) / 2.0
-    proj = Projection(scale, xmax + options.margin, ymax + options.margin + extra, header)
+    return Layout(
+        Projection(scale, xmax + options.margin, ymax + options.margin + extra, header), width, height, lines
+    )
+
+
+def render(trace: RunTrace, options: RenderOptions, reference: FloatArray | None = None) -> Image.Image:
+    font = ImageFont.load_default(size=FONT_SIZE)
+    frame = layout(trace, options, reference)
+    proj, width, height, scale = frame.projection, frame.width, frame.height, frame.projection.scale
     image = Image.new("RGB", (width, height), BACKGROUND)
     draw = ImageDraw.Draw(image)
-    _draw_header(draw, font, lines, width, header)
+    _draw_header(draw, font, frame.lines, width, proj.top)
     _draw_world(draw, trace, proj)
     if reference is not None and len(reference) >= 2:
         _polyline(draw, proj, reference, REFERENCE, 2)
@@ -169,7 +185,7 @@ def render(trace: RunTrace, options: RenderOptions, reference: FloatArray | None
     for x, y, kind in trace.nodes:
         cx, cy = proj.point(x, y)
         draw.ellipse([cx - dot, cy - dot, cx + dot, cy + dot], fill=CORNER if kind == "corner" else END)
-    for track, colour, width_px in ((trace.estimate, ESTIMATE, 1), (trace.truth, TRUTH, 2)):
+    for track, colour, width_px in ((trace.estimate, ESTIMATE, 2), (trace.truth, TRUTH, 3)):
         for part in _attempt_parts(trace, track):
             _polyline(draw, proj, np.stack([part.x, part.y], axis=1), colour, width_px)
     if trace.collision is not None:

@@ -34,6 +34,7 @@ import numpy as np
 
 from pico.brain import make_controller
 from pico.config import Config
+from pico.controller import Controller
 from pico.runtime.clock import VirtualClockLoop, new_event_loop
 from pico.runtime.rate import StepFn
 from pico.runtime.runner import RunResult, Runtime
@@ -124,6 +125,7 @@ class Attempt:
     trajectory: list[Row]  # t, x, y, a of the true pose at 10 Hz
     wall_s: float
     loop_cpu_s: float  # CPU time of the thread that ran the loop
+    runtime: Runtime[Any]
 
 
 def run_attempt(
@@ -135,13 +137,17 @@ def run_attempt(
     telemetry: Telemetry | None = None,
     strategy: str = "pledge",
     replay: bool = True,
+    controller: Controller[Any] | None = None,
 ) -> Attempt:
-    """``replay`` runs on ReplayLoop (stage order immune to extra stages), else on the shipped loop."""
+    """``replay`` runs on ReplayLoop (stage order immune to extra stages), else on the shipped loop.
+
+    ``controller`` replaces the real one (the strategy is then ignored).
+    """
     sim_seed, controller_seed = np.random.SeedSequence(seed).spawn(2)
     sim = Simulation(world, cfg.sim, np.random.default_rng(sim_seed), time_budget=time_budget)
-    runtime: Runtime[Any] = Runtime(
-        SimRobotIO(sim), make_controller(cfg, strategy, np.random.default_rng(controller_seed)), cfg
-    )
+    if controller is None:
+        controller = make_controller(cfg, strategy, np.random.default_rng(controller_seed))
+    runtime: Runtime[Any] = Runtime(SimRobotIO(sim), controller, cfg)
     trajectory: list[Row] = []
 
     def trace(now: float) -> None:
@@ -163,4 +169,4 @@ def run_attempt(
     report = sim.report(strategy=strategy, seed=seed, attempt=1, oracle_time_s=None, wall_time_s=wall)
     if telemetry is not None:
         telemetry.end_attempt(report.to_dict())
-    return Attempt(report, run, trajectory, wall, cpu)
+    return Attempt(report, run, trajectory, wall, cpu, runtime)

@@ -1,0 +1,149 @@
+"""Pictures: a PNG of the right size, the trajectory where it was, the marks and the header."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from pico.cli import main
+from pico.config import default_config
+from pico.telemetry import render as r
+from pico.telemetry.commands import options, reference_path, world_png_paths
+from pico.telemetry.readback import AttemptTrace, RunTrace, Track, read_run
+from pico.telemetry.session import Telemetry
+from sim.formats import load_world
+from sim.world import World
+from tests.telemetry.simrun import run_attempt
+
+WORLDS = Path(__file__).resolve().parents[2] / "sim" / "worlds"
+OPTIONS = r.RenderOptions(scale=50.0, margin=0.5, max_size=2000)
+
+
+def corridor() -> World:
+    return load_world(WORLDS / "tiny_corridor.toml", default_config().sim)
+
+
+def trace(world: World | None, report: dict[str, object] | None = None) -> RunTrace:
+    s = np.linspace(0.0, 1.0, 200)
+    truth = Track(10.0 * s, 3.0 * s, 0.3 * np.sin(math.pi * s), np.zeros_like(s))
+    estimate = Track(10.0 * s, 3.0 * s, 0.3 * np.sin(math.pi * s) - 0.2, np.zeros_like(s))
+    return RunTrace(
+        source="test",
+        run={"world": "tiny corridor", "strategy": "pledge", "seed": "4"},
+        world=world,
+        truth=truth,
+        estimate=estimate,
+        attempts=[AttemptTrace(1, 0.0, 10.0, report or {"result": "exited", "sim_time_s": 10.0})],
+        nodes=[(3.5, 0.6, "corner"), (1.0, -0.6, "end")],
+        doors=[(2.0, -0.55, 2.0, 0.55)],
+        seen_walls=[(0.0, 0.6, 3.0, 0.6)],
+    )
+
+
+def projection_of(run: RunTrace) -> r.Projection:
+    return r.layout(run, OPTIONS).projection
+
+
+def test_size_follows_the_world_and_the_scale() -> None:
+    world = corridor()
+    run = trace(world)
+    image = r.render(run, OPTIONS)
+    x0, y0, x1, y1 = world.bbox()
+    header = r.PAD * 2 + r.LINE_HEIGHT * (len(r.header_lines(run)) + 1)
+    assert image.height == header + math.ceil((x1 - x0 + 1.0) * OPTIONS.scale)
+    assert image.width == max(360, math.ceil((y1 - y0 + 1.0) * OPTIONS.scale))
+
+
+def test_the_true_path_is_drawn_where_it_went() -> None:
+    run = trace(corridor())
+    image = r.render(run, OPTIONS)
+    proj = projection_of(run)
+    # Skip the ends (start marker, the last point of the line) and check the middle of the path.
+    for i in range(20, 180, 10):
+        px, py = proj.point(float(run.truth.x[i]), float(run.truth.y[i]))
+        assert image.getpixel((round(px), round(py))) == r.TRUTH, i
+        ex, ey = proj.point(float(run.estimate.x[i]), float(run.estimate.y[i]))
+        near = {image.getpixel((round(ex) + dx, round(ey) + dy)) for dx in (-1, 0, 1) for dy in (-1, 0, 1)}
+        assert r.ESTIMATE in near, i  # a 2 px line: within a pixel of the point
+    wall_x, wall_y = proj.point(2.0, 0.6)  # on the left wall of the corridor
+    assert image.getpixel((round(wall_x), round(wall_y))) == r.WALL
+    door_x, door_y = proj.point(2.0, -0.3)
+    assert image.getpixel((round(door_x), round(door_y))) == r.DOOR_SEEN
+    corner = proj.point(3.5, 0.6)
+    assert image.getpixel((round(corner[0]), round(corner[1]))) == r.CORNER
+    assert image.getpixel((2, 2)) == r.HEADER_BG
+
+
+def test_a_collision_is_marked_and_named_in_the_header() -> None:
+    report: dict[str, object] = {"result": "collision", "sim_time_s": 4.2, "collision_point": [1.5, -0.5]}
+    run = trace(corridor(), report)
+    assert "collision in 4.2 s" in r.header_lines(run)[1] and "(1.50, -0.50)" in r.header_lines(run)[1]
+    image = r.render(run, OPTIONS)
+    cx, cy = projection_of(run).point(1.5, -0.5)
+    radius = max(6.0, 0.12 * OPTIONS.scale)
+    ring = [
+        image.getpixel((round(cx + radius * math.cos(a)), round(cy + radius * math.sin(a))))
+        for a in np.linspace(0, 6.2, 24)
+    ]
+    assert sum(p == r.COLLISION for p in ring) >= 12
+
+
+def test_a_real_run_draws_the_walls_it_saw() -> None:
+    run = trace(None)
+    image = r.render(run, OPTIONS)
+    px, py = projection_of(run).point(1.5, 0.6)
+    assert image.getpixel((round(px), round(py))) == r.SEEN_WALL
+    assert r.header_lines(run)[0].startswith("pico: tiny corridor")
+
+
+def test_world_command_renders_each_world(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    files = [WORLDS / "tiny_corridor.toml", WORLDS / "tiny_door.toml"]
+    png = tmp_path / "w.png"
+    assert main(["world", *[str(f) for f in files], "--render", str(png)]) == 0
+    for out in world_png_paths(files, png):
+        with Image.open(out) as image:
+            assert image.format == "PNG"
+            colours = {c for _, c in image.getcolors(maxcolors=1 << 16) or []}
+            assert r.WALL in colours and r.REFERENCE in colours  # the maze and the oracle's way out
+    assert "tiny corridor" in capsys.readouterr().out
+
+
+def test_render_command_draws_a_recording(tmp_path: Path) -> None:
+    cfg = default_config()
+    world = corridor()
+    recording = tmp_path / "run.mcap"
+    telemetry = Telemetry(cfg, record=recording, world=world, run_info={"world": world.name})
+    attempt = run_attempt(world, cfg, time_budget=3.0, telemetry=telemetry)
+    telemetry.close()
+    png = tmp_path / "run.png"
+    assert main(["render", str(recording), "-o", str(png)]) == 0
+    with Image.open(png) as image:
+        rgb = image.convert("RGB")
+    run = read_run(recording)
+    frame = r.layout(run, options(cfg), reference_path(world, cfg))
+    assert (rgb.width, rgb.height) == (frame.width, frame.height)
+    assert frame.lines[1].startswith(f"attempt 1: {attempt.report.result.value}")
+    # The robot drove on from the start: the middle of its path is drawn blue.
+    _, x_mid, y_mid, _ = attempt.trajectory[len(attempt.trajectory) // 2]
+    assert x_mid > 0.2
+    px, py = frame.projection.point(x_mid, y_mid)
+    near = [rgb.getpixel((round(px) + dx, round(py) + dy)) for dx in (-1, 0, 1) for dy in (-1, 0, 1)]
+    assert r.TRUTH in near
+
+
+def test_a_missing_recording_is_the_users_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["render", str(tmp_path / "nope.mcap")]) == 2
+    assert "nope.mcap: no such recording" in capsys.readouterr().err
+
+
+def test_a_file_that_is_not_mcap_is_the_users_error(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    bad = tmp_path / "bad.mcap"
+    bad.write_bytes(b"not an mcap file at all" * 10)
+    assert main(["render", str(bad), "-o", str(tmp_path / "x.png")]) == 2
+    assert "bad.mcap" in capsys.readouterr().err
