@@ -71,6 +71,10 @@ class ManagerParams:
     align_tolerance: float
     rotate_radius: float  # m, half PICO's diagonal: the circle it sweeps turning on the spot
     rotate_margin: float
+    turn_travel: float  # m driven along the new axis while rotating; 0: stop, rotate, go (the seed)
+    rotate_gain: float  # 1/s, rotate_tolerance rad, rotate_min_rate rad/s: as the actuator's RotateBy
+    rotate_tolerance: float
+    rotate_min_rate: float
     back_off_speed: float
     back_off_time: float
     door_wait: float
@@ -120,7 +124,9 @@ class Action:
     phase: Phase
     since: float
     token: int = -1
-    angle: float = 0.0
+    angle: float = 0.0  # rad to rotate
+    heading: float = 0.0  # unwrapped odometry heading when the rotation began
+    origin: tuple[float, float] = (0.0, 0.0)  # odometry position when it began
 
 
 @dataclass(slots=True)
@@ -360,13 +366,43 @@ class TaskManager(Generic[S]):
                 return Drive(away), None
             angle = move.quarter_turns * 0.5 * math.pi - t.view.heading_error
             self._action = a = Action(Phase.ACTING, t.now, self._next_token(), angle)
-        if t.feedback.completed_token != a.token:
+            a.heading, a.origin = self._unwrapped, (t.odom.x, t.odom.y)
+        if self.p.turn_travel > 0.0:
+            on_the_move = self._rotate_on_the_move(t, a)
+            if on_the_move is not None:
+                return Drive(on_the_move), None
+        elif t.feedback.completed_token != a.token:
             return RotateBy(a.angle, a.token), None
         self.memory = self.strategy.after(self.memory, move)
         self.turns += 1
         assert self._leg is not None
-        self._new_leg(t, self._leg.axis + move.quarter_turns * 0.5 * math.pi)
+        # The new leg starts where the turn began, so that a gap right past the corner,
+        # which PICO may pass while it rotates, still counts as ahead of the leg's start.
+        x0, y0 = a.origin
+        self._leg = Leg(x0, y0, self._leg.axis + move.quarter_turns * 0.5 * math.pi, t.now)
+        self._gaps, self._plan = (), None
         return HALT, self._go()
+
+    def _rotate_on_the_move(self, t: Tick, a: Action) -> Twist | None:
+        """The seed's second way to take a corner: rotate while driving on along the new axis.
+
+        The rotation is closed on odometry like RotateBy's; meanwhile PICO moves
+        ``turn_travel`` along the axis it turns to (the direction of what is left to
+        rotate, in its own frame), slowed by the swept outline. None once done.
+        """
+        p = self.p
+        remaining = a.angle - (self._unwrapped - a.heading)
+        if abs(remaining) <= p.rotate_tolerance:
+            return None
+        rate = math.copysign(
+            min(p.drive.max_turn_rate, max(p.rotate_min_rate, p.rotate_gain * abs(remaining))), remaining
+        )
+        travelled = math.dist(a.origin, (t.odom.x, t.odom.y))
+        speed = 0.0
+        if travelled < p.turn_travel:
+            speed = min(p.drive.max_speed, p.turn_travel * p.drive.max_turn_rate / max(abs(a.angle), 1e-9))
+        vx, vy = capped(t.view, speed * math.cos(remaining), speed * math.sin(remaining), p.drive)
+        return Twist(vx, vy, rate)
 
     def _back_off(self, t: Tick) -> Twist | None:
         """A slow move away from the nearest return while it is inside the circle a turn sweeps."""

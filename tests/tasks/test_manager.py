@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import pytest
 
-from pico.intent import RotateBy
+from pico.config import default_config
+from pico.intent import Drive, RotateBy
 from pico.strategy import PledgeState
 from pico.tasks.states import State
 from pico.types import Pose2D
@@ -135,3 +137,26 @@ LONG = """
 
 def wrap(a: float) -> float:
     return math.remainder(a, 2.0 * math.pi)
+
+
+@pytest.mark.parametrize("travel", [0.0, 0.6])
+def test_a_turn_on_the_spot_or_on_the_move(travel: float) -> None:
+    """turn_travel 0 is the seed's stop, rotate (RotateBy), go; above 0 PICO drives on along
+    the new axis while it rotates, and the counter still changes only once it has."""
+    cfg = default_config()
+    cfg = replace(cfg, tasks=replace(cfg.tasks, turn_travel=travel))
+    run = Kinematic(LEFT_CORNER, in_cell(0, 2, 0.0), cfg=cfg)
+    run.run(10.0, until=lambda r: r.state is State.TURN_LEFT)
+    corner = run.pose
+    run.run(5.0, until=lambda r: r.state is not State.TURN_LEFT)
+    turning = [i for t, i in run.intents if t >= run.states[1][0] - run.dt]
+    if travel == 0.0:
+        assert any(isinstance(i, RotateBy) for i in turning)
+    else:
+        assert not any(isinstance(i, RotateBy) for i in turning)
+        assert any(isinstance(i, Drive) and i.twist.va > 0.5 and i.twist.speed > 0.3 for i in turning)
+    moved = math.dist((corner.x, corner.y), (run.pose.x, run.pose.y))
+    assert moved == pytest.approx(travel, abs=0.08)
+    assert run.pose.x == pytest.approx(3.5, abs=0.05)  # straight up the new corridor's middle
+    assert run.brain.tasks.memory == PledgeState(-1)
+    assert run.min_clearance() >= 0.2
