@@ -2,15 +2,28 @@
 
 ``VirtualClockLoop`` is an ordinary selector loop whose clock only moves when
 every task is waiting: it then jumps straight to the next timer. A simulated
-run is therefore as fast as the CPU allows and, since the order of timers is
-fixed by their times alone, replays exactly. Real IO still works (the selector
+run is therefore as fast as the CPU allows. Real IO still works (the selector
 is polled without blocking), so a pty or a socket can be used in virtual time.
+
+It also replays exactly, and adding a stage (a recorder, say) changes nothing
+for the others, which the stock loop does not guarantee. Three rules make it so:
+- timers due at the same instant run in the order they were scheduled (the
+  stock heap breaks ties by heap position, which depends on every timer present);
+- the clock jumps exactly onto the next deadline (adding the wait to the time
+  lands there only up to rounding, which depends on the stops on the way);
+- only timers due at or before now run (the stock loop runs everything within
+  its clock resolution of now together, at the earliest one's time).
 """
 
 from __future__ import annotations
 
 import asyncio
+import heapq
+import itertools
+import math
 import selectors
+from collections.abc import Callable
+from contextvars import Context
 from typing import Any
 
 
@@ -46,18 +59,85 @@ class _FastForwardSelector(selectors.BaseSelector):
         return self._real.get_map()
 
 
+class _SequencedTimer(asyncio.TimerHandle):
+    """A timer ordered by (deadline, scheduling order): first come, first served at a tie."""
+
+    __slots__ = ("_sequence",)
+
+    def __init__(
+        self,
+        when: float,
+        callback: Callable[..., object],
+        args: tuple[Any, ...],
+        loop: asyncio.AbstractEventLoop,
+        context: Context | None,
+        *,
+        sequence: int,
+    ) -> None:
+        super().__init__(when, callback, args, loop, context)
+        self._sequence = sequence
+
+    def _key(self) -> tuple[float, int]:
+        return (self.when(), self._sequence)
+
+    def __lt__(self, other: object) -> bool:
+        return self._key() < other._key() if isinstance(other, _SequencedTimer) else NotImplemented
+
+    def __le__(self, other: object) -> bool:
+        return self._key() <= other._key() if isinstance(other, _SequencedTimer) else NotImplemented
+
+    def __gt__(self, other: object) -> bool:
+        return self._key() > other._key() if isinstance(other, _SequencedTimer) else NotImplemented
+
+    def __ge__(self, other: object) -> bool:
+        return self._key() >= other._key() if isinstance(other, _SequencedTimer) else NotImplemented
+
+    def __eq__(self, other: object) -> bool:
+        return self is other
+
+    def __hash__(self) -> int:
+        return id(self)
+
+
 class VirtualClockLoop(asyncio.SelectorEventLoop):
     """A loop whose ``time()`` is virtual seconds since its creation."""
 
     def __init__(self) -> None:
         self._virtual_now = 0.0
+        self._sequence = itertools.count()
         super().__init__(_FastForwardSelector(self))
 
     def time(self) -> float:
         return self._virtual_now
 
+    # asyncio runs the timers with ``when < now + _clock_resolution``: one ulp
+    # of now makes that ``when <= now``. BaseEventLoop.__init__ assigns the
+    # real clock's resolution, which the setter ignores.
+    @property
+    def _clock_resolution(self) -> float:
+        return math.ulp(self._virtual_now)
+
+    @_clock_resolution.setter
+    def _clock_resolution(self, value: float) -> None:
+        pass
+
+    def call_at(  # type: ignore[override]  # typeshed's variadic generics; same behaviour
+        self, when: float, callback: Callable[..., object], *args: Any, context: Context | None = None
+    ) -> asyncio.TimerHandle:
+        self._check_closed()  # type: ignore[attr-defined]
+        timer = _SequencedTimer(when, callback, args, self, context, sequence=next(self._sequence))
+        heapq.heappush(self._scheduled, timer)  # type: ignore[attr-defined]
+        timer._scheduled = True  # type: ignore[attr-defined]
+        return timer
+
     def advance(self, seconds: float) -> None:
-        self._virtual_now += seconds
+        """Move the clock to the next deadline (exactly), or by ``seconds`` if there is none nearer."""
+        target = self._virtual_now + seconds
+        scheduled: list[asyncio.TimerHandle] = self._scheduled  # type: ignore[attr-defined]
+        # The loop waits exactly until its earliest deadline: land on it, not on now + wait.
+        if scheduled and scheduled[0].when() <= target + 1e-9 * max(1.0, abs(target)):
+            target = scheduled[0].when()
+        self._virtual_now = max(self._virtual_now, target)
 
 
 def new_event_loop(virtual: bool) -> asyncio.AbstractEventLoop:

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import pytest
-
 from pico.config import default_config
 from pico.telemetry.session import Telemetry
 from sim.formats import load_world
@@ -30,11 +28,6 @@ def test_recording_changes_nothing(tmp_path: Path) -> None:
     assert recorded == plain  # bit for bit, every 0.1 s
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="VirtualClockLoop lets any added stage reorder stages due at the same instant "
-    "(tests/telemetry/simrun.py, ReplayLoop, says why and how to fix it); remove this mark once it is fixed",
-)
 def test_recording_changes_nothing_on_the_shipped_loop(tmp_path: Path) -> None:
     plain, recorded = trajectories(tmp_path, replay=False)
     assert recorded == plain
