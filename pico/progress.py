@@ -130,3 +130,21 @@ def _is_tty(stream: TextIO) -> bool:
         return bool(isatty()) if isatty is not None else False
     except ValueError:  # a closed stream
         return False
+
+
+def ticker(progress: Progress) -> Callable[[float], None]:
+    """A stage step (``now`` in loop time) that advances ``progress`` by the time since its last call.
+
+    For a simulated run: ``Progress(time_budget, "sim")`` and the stage
+    ``("progress", 2.0, ticker(progress))`` show simulated seconds done.
+    """
+    last: list[float] = []
+
+    def step(now: float) -> None:
+        if last:
+            progress.update(now - last[0])
+            last[0] = now
+        else:
+            last.append(now)
+
+    return step

@@ -26,7 +26,7 @@ RGB = tuple[int, int, int]
 
 BACKGROUND: RGB = (255, 255, 255)
 WALL: RGB = (60, 64, 72)
-WORLD_DOOR: RGB = (240, 140, 20)
+WORLD_DOOR: RGB = (150, 95, 45)  # brown: apart from the estimate's orange and the seen door's green
 SEEN_WALL: RGB = (150, 150, 150)
 FINISH: RGB = (30, 160, 60)
 REFERENCE: RGB = (185, 185, 185)
@@ -43,6 +43,7 @@ HEADER_BG: RGB = (238, 240, 244)
 FONT_SIZE = 14
 LINE_HEIGHT = 18
 PAD = 8
+MIN_WIDTH = 360  # px: room for the header's text
 
 
 @dataclass(frozen=True, slots=True)
@@ -138,6 +139,8 @@ def _result_text(report: dict[str, object]) -> str:
 LEGEND: tuple[tuple[str, RGB], ...] = (
     ("true path", TRUTH),
     ("estimate", ESTIMATE),
+    ("shortest", REFERENCE),
+    ("door", WORLD_DOOR),
     ("corner", CORNER),
     ("end", END),
     ("door seen", DOOR_SEEN),
@@ -145,28 +148,45 @@ LEGEND: tuple[tuple[str, RGB], ...] = (
 )
 
 
+Font = ImageFont.FreeTypeFont | ImageFont.ImageFont
+LegendItem = tuple[float, int, str, RGB]  # x, row, label, colour
+
+
 @dataclass(frozen=True, slots=True)
 class Layout:
     projection: Projection
     width: int
     height: int
-    lines: list[str]  # the header's
+    lines: list[str]  # the header's text lines
+    legend: list[LegendItem]
+
+
+def _legend(font: Font, width: int) -> list[LegendItem]:
+    """The legend's swatches, wrapped onto as many rows as the image's width needs."""
+    items, x, row = [], float(PAD), 0
+    for label, colour in LEGEND:
+        size = 24 + font.getlength(label)
+        if x > PAD and x + size > width - PAD:
+            x, row = float(PAD), row + 1
+        items.append((x, row, label, colour))
+        x += size
+    return items
 
 
 def layout(trace: RunTrace, options: RenderOptions, reference: FloatArray | None = None) -> Layout:
-    """Where everything goes: the image's size and the world -> pixel projection."""
+    """Where everything goes: the image's size, the header and the world -> pixel projection."""
     lines = header_lines(trace)
-    header = PAD * 2 + LINE_HEIGHT * (len(lines) + 1)
     xmin, ymin, xmax, ymax = _extent(trace, reference)
     span = max(xmax - xmin, ymax - ymin) + 2.0 * options.margin
     scale = min(options.scale, options.max_size / max(span, 1e-6))
-    width = max(360, math.ceil((ymax - ymin + 2.0 * options.margin) * scale))
+    width = max(MIN_WIDTH, math.ceil((ymax - ymin + 2.0 * options.margin) * scale))
+    legend = _legend(ImageFont.load_default(size=FONT_SIZE), width)
+    header = PAD * 2 + LINE_HEIGHT * (len(lines) + 1 + legend[-1][1])
     height = header + math.ceil((xmax - xmin + 2.0 * options.margin) * scale)
-    # Centre the drawing horizontally when the header forces a wider image.
+    # Centre the drawing horizontally when the header asks for a wider image.
     extra = (width / scale - (ymax - ymin + 2.0 * options.margin)) / 2.0
-    return Layout(
-        Projection(scale, xmax + options.margin, ymax + options.margin + extra, header), width, height, lines
-    )
+    proj = Projection(scale, xmax + options.margin, ymax + options.margin + extra, header)
+    return Layout(proj, width, height, lines, legend)
 
 
 def render(trace: RunTrace, options: RenderOptions, reference: FloatArray | None = None) -> Image.Image:
@@ -175,7 +195,7 @@ def render(trace: RunTrace, options: RenderOptions, reference: FloatArray | None
     proj, width, height, scale = frame.projection, frame.width, frame.height, frame.projection.scale
     image = Image.new("RGB", (width, height), BACKGROUND)
     draw = ImageDraw.Draw(image)
-    _draw_header(draw, font, frame.lines, width, proj.top)
+    _draw_header(draw, font, frame)
     _draw_world(draw, trace, proj)
     if reference is not None and len(reference) >= 2:
         _polyline(draw, proj, reference, REFERENCE, 2)
@@ -192,26 +212,19 @@ def render(trace: RunTrace, options: RenderOptions, reference: FloatArray | None
         _cross(draw, proj.point(*trace.collision), max(6.0, 0.12 * scale))
     if trace.world is not None:
         _start_marker(draw, proj, trace.world.start, scale)
+    draw.text((PAD, height - PAD - FONT_SIZE), "x up, y left", fill=SEEN_WALL, font=font)
     return image
 
 
-def _draw_header(
-    draw: ImageDraw.ImageDraw,
-    font: ImageFont.FreeTypeFont | ImageFont.ImageFont,
-    lines: list[str],
-    width: int,
-    header: int,
-) -> None:
-    draw.rectangle([0, 0, width, header - 1], fill=HEADER_BG)
-    for i, text in enumerate(lines):
+def _draw_header(draw: ImageDraw.ImageDraw, font: Font, frame: Layout) -> None:
+    draw.rectangle([0, 0, frame.width, frame.projection.top - 1], fill=HEADER_BG)
+    for i, text in enumerate(frame.lines):
         draw.text((PAD, PAD + i * LINE_HEIGHT), text, fill=TEXT, font=font)
-    x = PAD
-    y = PAD + len(lines) * LINE_HEIGHT + 4
-    for label, colour in LEGEND:
+    top = PAD + len(frame.lines) * LINE_HEIGHT + 4
+    for x, row, label, colour in frame.legend:
+        y = top + row * LINE_HEIGHT
         draw.rectangle([x, y + 2, x + 10, y + 12], fill=colour)
         draw.text((x + 14, y - 1), label, fill=TEXT, font=font)
-        x += 24 + round(draw.textlength(label, font=font))
-    draw.text((width - PAD - 60, y - 1), "x^  <y", fill=TEXT, font=font)
 
 
 def _draw_world(draw: ImageDraw.ImageDraw, trace: RunTrace, proj: Projection) -> None:

@@ -6,7 +6,7 @@ import io
 
 import pytest
 
-from pico.progress import Progress
+from pico.progress import Progress, ticker
 
 
 class Clock:
@@ -74,3 +74,12 @@ def test_done_never_exceeds_the_total_and_close_is_idempotent() -> None:
 def test_a_total_must_be_a_positive_number(total: float) -> None:
     with pytest.raises(ValueError, match="positive"):
         Progress(total, "x", io.StringIO())
+
+
+def test_ticker_counts_loop_time_between_calls() -> None:
+    out = io.StringIO()
+    progress = Progress(10.0, "sim", out, clock=Clock())
+    step = ticker(progress)
+    for now in (100.0, 100.5, 103.0, 104.0):
+        step(now)
+    assert progress.done == 4.0

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from PIL import Image
+from PIL import Image, ImageFont
 
 from pico.cli import main
 from pico.config import default_config
@@ -53,9 +53,12 @@ def test_size_follows_the_world_and_the_scale() -> None:
     run = trace(world)
     image = r.render(run, OPTIONS)
     x0, y0, x1, y1 = world.bbox()
-    header = r.PAD * 2 + r.LINE_HEIGHT * (len(r.header_lines(run)) + 1)
+    header = r.layout(run, OPTIONS).projection.top
     assert image.height == header + math.ceil((x1 - x0 + 1.0) * OPTIONS.scale)
-    assert image.width == max(360, math.ceil((y1 - y0 + 1.0) * OPTIONS.scale))
+    assert image.width == max(r.MIN_WIDTH, math.ceil((y1 - y0 + 1.0) * OPTIONS.scale))
+    # The legend wraps to the width: its last swatch ends inside the image.
+    last_x, _, label, _ = r.layout(run, OPTIONS).legend[-1]
+    assert last_x + 14 + ImageFont.load_default(size=r.FONT_SIZE).getlength(label) <= image.width
 
 
 def test_the_true_path_is_drawn_where_it_went() -> None:
