@@ -1,8 +1,8 @@
 """What ``--record`` costs the control loop: simulated runs with and without it.
 
-Two measurements, both with the real controller in virtual time, on the loop
-of ``tests.telemetry.simrun`` (whose stage order no added stage can change,
-so both runs do exactly the same work, which is checked):
+Two measurements, both with the real controller in virtual time (where an
+added stage changes nothing for the others, so both runs do exactly the same
+work, which is checked):
 
 - time (default): each world ``--repeats`` times without and with recording,
   alternating; the least wall time and the least CPU time of the loop's
