@@ -47,6 +47,7 @@ def run_attempt(
     telemetry: Telemetry | None = None,
     strategy: str = "pledge",
     controller: Controller[Any] | None = None,
+    attempt: int = 1,
 ) -> Attempt:
     """``controller`` replaces the real one (the strategy is then ignored)."""
     sim_seed, controller_seed = np.random.SeedSequence(seed).spawn(2)
@@ -62,7 +63,7 @@ def run_attempt(
 
     stages: list[tuple[str, float, StepFn]] = [("sim.trace", 10.0, trace)]
     if telemetry is not None:
-        stages += telemetry.stages(runtime, sim=sim)
+        stages += telemetry.stages(runtime, sim=sim, attempt=attempt)
     loop = new_event_loop(virtual=True)
     wall, cpu = time.perf_counter(), time.thread_time()
     try:
@@ -72,7 +73,7 @@ def run_attempt(
     wall, cpu = time.perf_counter() - wall, time.thread_time() - cpu
     if not sim.finished:
         sim.abort()
-    report = sim.report(strategy=strategy, seed=seed, attempt=1, oracle_time_s=None, wall_time_s=wall)
+    report = sim.report(strategy=strategy, seed=seed, attempt=attempt, oracle_time_s=None, wall_time_s=wall)
     if telemetry is not None:
         telemetry.end_attempt(report.to_dict())
     return Attempt(report, run, trajectory, wall, cpu, runtime)

@@ -219,3 +219,22 @@ def test_a_percept_of_unknown_shape_records_empty_entities() -> None:
     assert scene is not None  # nothing recognised: every entity sent, each empty, no error
     sight = type("Sight", (), {"percept": None, "view": 3})()
     assert encode.percept_scene(sight, 1.0) is not None
+
+
+def test_attempts_follow_one_another_on_one_timeline(tmp_path: Path) -> None:
+    cfg = default_config()
+    world = load_world(WORLDS / "tiny_corridor.toml", cfg.sim)
+    path = tmp_path / "two.mcap"
+    telemetry = Telemetry(cfg, record=path, world=world)
+    for number in (1, 2):
+        run_attempt(world, cfg, seed=number, time_budget=1.5, telemetry=telemetry, attempt=number)
+    telemetry.close()
+    run = readback.read_run(path)
+    first, second = run.attempts
+    assert (first.number, second.number) == (1, 2)
+    assert first.start == 0.0 and first.end == pytest.approx(1.5, abs=0.05)
+    assert second.start == first.end and second.end == pytest.approx(3.0, abs=0.1)
+    assert first.report["attempt"] == 1 and second.report["attempt"] == 2
+    # Each attempt starts at the start pose again; the picture draws them apart.
+    assert run.truth.between(second.start, second.end).x[0] == pytest.approx(world.start.x, abs=0.02)
+    assert np.all(np.diff(run.truth.t) > 0)
