@@ -48,6 +48,8 @@ WALL_HEIGHT = 0.3  # m: tall enough to read as walls in 3D, low enough to see ov
 NODE_SIZE = 0.08  # m: sphere diameter of a node
 SPACE_ARROW_MAX = 1.5  # m: longer free space is drawn this long
 DEG90 = 0.5 * math.pi
+UNROTATED = Quaternion(x=0.0, y=0.0, z=0.0, w=1.0)
+NODE_BOX = Vector3(x=NODE_SIZE, y=NODE_SIZE, z=NODE_SIZE)
 
 COLOURS = {
     "wall": Color(r=0.55, g=0.57, b=0.62, a=1.0),
@@ -108,6 +110,11 @@ def laser_scan(scan: LaserScan, stamp: float) -> bytes:
     return wire.laser_scan_bytes(nanoseconds(stamp), t.BASE, scan.angle_min, end, ranges)
 
 
+SPACE_POSES = tuple(
+    pose(Pose2D(0.0, 0.0, heading), 0.1) for heading in (DEG90, 0.0, -DEG90)
+)  # left, front, right
+
+
 def transforms(items: Sequence[tuple[str, str, Pose2D]], stamp: float) -> FrameTransforms:
     """Each (parent, child, pose of child in parent) at ``stamp``, as one message."""
     ts = timestamp(stamp)
@@ -138,8 +145,14 @@ def _lines(lines: Sequence[probe.Line], colour: str, thickness: float) -> LinePr
     )
 
 
-def _entity(entity_id: str, frame: str, stamp: float, **primitives: object) -> SceneEntity:
-    return SceneEntity(timestamp=timestamp(stamp), frame_id=frame, id=entity_id, **primitives)  # type: ignore[arg-type]
+def _entity(entity_id: str, frame: str, stamp: float | Timestamp, **primitives: object) -> SceneEntity:
+    ts = stamp if isinstance(stamp, Timestamp) else timestamp(stamp)
+    return SceneEntity(timestamp=ts, frame_id=frame, id=entity_id, **primitives)  # type: ignore[arg-type]
+
+
+def _at(x: float, y: float, z: float) -> Pose:
+    """A pose without rotation (a sphere, a label): the quaternion is a shared constant."""
+    return Pose(position=Vector3(x=x, y=y, z=z), orientation=UNROTATED)
 
 
 def percept_scene(percept: object, stamp: float) -> SceneUpdate:
@@ -149,23 +162,21 @@ def percept_scene(percept: object, stamp: float) -> SceneUpdate:
     door seen a moment ago does not linger in the view.
     """
     percept = probe.percept_of(percept)
+    ts = timestamp(stamp)  # one for every entity of the scene
     nodes_by_kind: dict[str, list[probe.NodeView]] = {"corner": [], "end": []}
     for node in probe.nodes(percept):
         nodes_by_kind.setdefault(node.kind, []).append(node)
     entities = [
-        _entity(t.ENTITY_SEGMENTS, t.BASE, stamp, lines=[_lines(probe.segments(percept), "segment", 0.03)])
+        _entity(t.ENTITY_SEGMENTS, t.BASE, ts, lines=[_lines(probe.segments(percept), "segment", 0.03)])
     ]
     for kind, found in nodes_by_kind.items():
         colour = COLOURS.get(kind, COLOURS["node"])
-        size = Vector3(x=NODE_SIZE, y=NODE_SIZE, z=NODE_SIZE)
-        spheres = [SpherePrimitive(pose=pose(Pose2D(n.x, n.y), 0.05), size=size, color=colour) for n in found]
-        entities.append(_entity(f"{t.ENTITY_NODES}.{kind}", t.BASE, stamp, spheres=spheres))
+        spheres = [SpherePrimitive(pose=_at(n.x, n.y, 0.05), size=NODE_BOX, color=colour) for n in found]
+        entities.append(_entity(f"{t.ENTITY_NODES}.{kind}", t.BASE, ts, spheres=spheres))
     doors = probe.doors(percept)
     door_texts = [
         TextPrimitive(
-            pose=pose(
-                Pose2D(0.5 * (d.end_wall[0] + d.end_wall[2]), 0.5 * (d.end_wall[1] + d.end_wall[3])), 0.3
-            ),
+            pose=_at(0.5 * (d.end_wall[0] + d.end_wall[2]), 0.5 * (d.end_wall[1] + d.end_wall[3]), 0.3),
             billboard=True,
             font_size=14.0,
             scale_invariant=True,
@@ -174,26 +185,19 @@ def percept_scene(percept: object, stamp: float) -> SceneUpdate:
         )
         for d in doors
     ]
-    entities.append(
-        _entity(
-            t.ENTITY_DOORS,
-            t.BASE,
-            stamp,
-            lines=[
-                _lines([d.end_wall for d in doors], "door", 0.08),
-                _lines([s for d in doors for s in d.side_walls], "door_side", 0.04),
-            ],
-            texts=door_texts,
-        )
-    )
+    door_lines = [
+        _lines([d.end_wall for d in doors], "door", 0.08),
+        _lines([s for d in doors for s in d.side_walls], "door_side", 0.04),
+    ]
+    entities.append(_entity(t.ENTITY_DOORS, t.BASE, ts, lines=door_lines, texts=door_texts))
     space = probe.space(percept)
     arrows = []
     if space is not None:
-        for heading, free, dist in zip((DEG90, 0.0, -DEG90), space.free, space.distance, strict=True):
+        for heading, free, dist in zip(SPACE_POSES, space.free, space.distance, strict=True):
             length = max(0.1, min(SPACE_ARROW_MAX, dist))
             arrows.append(
                 ArrowPrimitive(
-                    pose=pose(Pose2D(0.0, 0.0, heading), 0.1),
+                    pose=heading,
                     shaft_length=0.8 * length,
                     shaft_diameter=0.03,
                     head_length=0.2 * length,
@@ -201,7 +205,7 @@ def percept_scene(percept: object, stamp: float) -> SceneUpdate:
                     color=COLOURS["free" if free else "blocked"],
                 )
             )
-    entities.append(_entity(t.ENTITY_SPACE, t.BASE, stamp, arrows=arrows))
+    entities.append(_entity(t.ENTITY_SPACE, t.BASE, ts, arrows=arrows))
     return SceneUpdate(entities=entities)
 
 

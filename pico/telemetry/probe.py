@@ -63,19 +63,28 @@ class GridView:
     probabilities: FloatArray  # (rows, cols), rows along +y, columns along +x
 
 
+_REAL = (int, float, np.floating, np.integer)
+
+
 def _num(value: object) -> float | None:
     """A finite number as float (numpy scalars too, bools not), else None."""
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        return None
-    x = float(value)
-    return x if math.isfinite(x) else None
+    if type(value) is not float:  # the common case first: this runs for every node of every scan
+        if isinstance(value, bool) or not isinstance(value, _REAL):
+            return None
+        value = float(value)
+    return value if math.isfinite(value) else None
 
 
 def _nums(values: object, n: int) -> tuple[float, ...] | None:
     if not isinstance(values, (tuple, list, np.ndarray)) or len(values) != n:
         return None
-    out = [x for v in values if (x := _num(v)) is not None]
-    return tuple(out) if len(out) == n else None
+    out = []
+    for v in values:
+        x = _num(v)
+        if x is None:
+            return None
+        out.append(x)
+    return tuple(out)
 
 
 def _line(obj: object) -> Line | None:
@@ -108,9 +117,9 @@ def nodes(percept: object) -> list[NodeView]:
     found = []
     for n in _items(percept, "nodes"):
         where = getattr(n, "location", n)
-        xy = _nums([getattr(where, "x", None), getattr(where, "y", None)], 2)
-        if xy is not None:
-            found.append(NodeView(xy[0], xy[1], label(getattr(n, "type", "node"))))
+        x, y = _num(getattr(where, "x", None)), _num(getattr(where, "y", None))
+        if x is not None and y is not None:
+            found.append(NodeView(x, y, label(getattr(n, "type", "node"))))
     return found
 
 

@@ -5,8 +5,9 @@ one more 50 Hz stage alone would cost about that), so the work is split:
 
 - while the run goes on, taps (``telemetry.tap``) queue every scan,
   odometry sample, percept and intent as it is published, with what belongs
-  to that instant (the command in force and the true pose at an odometry
-  sample, the task manager's state at an intent): a list append each;
+  to that instant (the command in force, the true pose and the estimate at
+  an odometry sample, the task manager's state at an intent): a list append
+  each;
 - every ``record_period`` (``live_period`` when a live view is served) the
   recorder's stage turns the queue into Foxglove messages and hands them to
   foxglove-sdk, which encodes them and compresses MCAP chunks on zstd's own
@@ -126,7 +127,8 @@ class Recorder:
         self.origin: float | None = None  # loop time of the first tick: the attempt's t = 0
         self.last_time = base
         self._scans: list[Sample[Any]] = []
-        self._odometry: list[tuple[Sample[Odometry], Twist, Pose2D | None]] = []
+        # each with the command in force, the true pose and the estimate at that instant
+        self._odometry: list[tuple[Sample[Odometry], Twist, Pose2D | None, Pose2D | None]] = []
         self._percepts: list[Sample[Any]] = []
         self._intents: list[tuple[Sample[Any], str | None]] = []
         self._pose_due, self._percept_due = _Every(cfg.pose_period), _Every(cfg.percept_period)
@@ -146,7 +148,8 @@ class Recorder:
 
     def _on_odometry(self, sample: Sample[Odometry]) -> None:
         truth = None if self.truth is None else self.truth.true_pose
-        self._odometry.append((sample, self.runtime.guard.last_sent, truth))
+        estimate = probe.pose_estimate(self.runtime.controller)
+        self._odometry.append((sample, self.runtime.guard.last_sent, truth, estimate))
 
     def _on_intent(self, sample: Sample[Any]) -> None:
         # The task manager's state changes only when it decides: look at it right after.
@@ -218,19 +221,18 @@ class Recorder:
     def _write_odometry(self) -> None:
         """Every odometry sample moves the frames; the pose topics follow at pose_period."""
         queued = _drain(self._odometry)
-        sink, controller = self.sink, self.runtime.controller
+        sink = self.sink
         tf, estimate_ch, truth_ch = (
             sink.tf.has_sinks(),
             sink.pose_estimate.has_sinks(),
             sink.pose_truth.has_sinks(),
         )
-        for sample, command, truth in queued:
+        for sample, command, truth, estimate in queued:
             stamp = self.stamp(sample.stamp)
             self.last_time = max(self.last_time, stamp)
             ns = encode.nanoseconds(stamp)
             reading: Odometry = sample.value
             odom = Pose2D(reading.x, reading.y, reading.a)
-            estimate = probe.pose_estimate(controller)
             believed = odom if estimate is None else estimate
             if tf:
                 # map -> odom is what the estimate corrects; without an estimator it is the identity.
