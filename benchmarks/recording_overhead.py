@@ -42,9 +42,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from pico.config import Config, default_config
 from pico.telemetry.session import Telemetry
 from sim.formats import load_world
-from sim.session import resolve_world
+from sim.session import Attempt, resolve_world
 from sim.world import World
-from tests.telemetry.simrun import Attempt, run_attempt
+from tests.telemetry.simrun import run_attempt
 
 
 def recorded_attempt(world: World, cfg: Config, seconds: float, path: Path) -> tuple[Attempt, int]:

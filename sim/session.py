@@ -19,11 +19,14 @@ from typing import Any
 
 import numpy as np
 
+from pico.brain import make_controller
 from pico.config import Config
 from pico.controller import Controller
 from pico.errors import UserError
 from pico.runtime.clock import new_event_loop
+from pico.runtime.rate import StepFn
 from pico.runtime.runner import RunResult, Runtime
+from pico.telemetry.session import Telemetry
 from sim.config import SimConfig
 from sim.formats import load_world, validate_world
 from sim.generate import generate
@@ -37,17 +40,23 @@ log = logging.getLogger("pico.sim.session")
 
 WORLDS_DIR = Path(__file__).resolve().parent / "worlds"
 
+GENERATED = "gen:"  # world spec prefix: gen:SEED is the generator's maze of that seed
+
 ControllerFactory = Callable[[int, np.random.Generator], Controller[Any]]
+
+
+TracePoint = tuple[float, float, float, float]
+TRACE_HZ = 10.0  # the true pose is sampled this often for the report's trajectory and the tests
 
 
 @dataclass(slots=True)
 class Attempt:
     report: AttemptReport
     run: RunResult
-    trajectory: list[tuple[float, float, float, float]]  # t, x, y, a of the true pose
-
-
-GENERATED = "gen:"  # world spec prefix: gen:SEED is the generator's maze of that seed
+    trajectory: list[TracePoint]  # t, x, y, a of the true pose at TRACE_HZ
+    wall_s: float
+    loop_cpu_s: float  # CPU time of the thread that ran the loop
+    runtime: Runtime[Any]
 
 
 def resolve_world(name: str) -> Path:
@@ -68,6 +77,50 @@ def load_world_spec(spec: str, cfg: SimConfig) -> World:
     return load_world(resolve_world(spec), cfg)
 
 
+def run_attempt(
+    sim: Simulation,
+    controller: Controller[Any],
+    cfg: Config,
+    *,
+    strategy: str,
+    seed: int,
+    attempt: int = 1,
+    oracle_time_s: float | None = None,
+    telemetry: Telemetry | None = None,
+    realtime: bool = False,
+) -> Attempt:
+    """One attempt: the runtime drives ``controller`` against ``sim`` until either ends."""
+    runtime: Runtime[Any] = Runtime(SimRobotIO(sim), controller, cfg)
+    trajectory: list[TracePoint] = []
+
+    def trace(now: float) -> None:
+        p = sim.true_pose
+        trajectory.append((sim.time, p.x, p.y, p.a))
+
+    stages: list[tuple[str, float, StepFn]] = [("sim.trace", TRACE_HZ, trace)]
+    if telemetry is not None:
+        stages += telemetry.stages(runtime, sim=sim, attempt=attempt)  # taps the channels: before run()
+    loop = new_event_loop(virtual=not realtime)
+    wall, cpu = time.perf_counter(), time.thread_time()
+    try:
+        run = loop.run_until_complete(runtime.run(extra_stages=stages))
+    finally:
+        loop.close()
+    wall, cpu = time.perf_counter() - wall, time.thread_time() - cpu
+    if not sim.finished:
+        log.warning("attempt %d ended before the referee's verdict: %s", attempt, run.detail)
+        sim.abort()
+    report = sim.report(
+        strategy=strategy, seed=seed, attempt=attempt, oracle_time_s=oracle_time_s, wall_time_s=wall
+    )
+    if telemetry is not None:
+        telemetry.end_attempt(report.to_dict())
+    log.info(
+        "attempt %d: %s after %.1f s (%.1f s wall)", attempt, report.result.value, report.sim_time_s, wall
+    )
+    return Attempt(report, run, trajectory, wall, cpu, runtime)
+
+
 def simulate(
     world: World,
     cfg: Config,
@@ -78,51 +131,52 @@ def simulate(
     attempts: int | None = None,
     time_budget: float | None = None,
     realtime: bool = False,
+    telemetry: Telemetry | None = None,
 ) -> list[Attempt]:
     """Run up to ``attempts`` attempts within ``time_budget`` seconds of simulated time."""
     attempts = cfg.sim.referee.attempts if attempts is None else attempts
     budget = cfg.sim.referee.time_budget if time_budget is None else time_budget
     oracle = shortest_path(world, cfg.sim.oracle)
     oracle_time = None if oracle is None else oracle.time_s
-    sim_seeds = np.random.SeedSequence(seed).spawn(attempts + 1)
-    controller_rng = np.random.default_rng(sim_seeds[-1])
+    # attempt k's simulator takes stream k-1, the controller the last one
+    seeds = np.random.SeedSequence(seed).spawn(attempts + 1)
+    controller_rng = np.random.default_rng(seeds[-1])
     used = 0.0
     results: list[Attempt] = []
     for number in range(1, attempts + 1):
         if budget - used <= 0.0:
             break
-        sim = Simulation(
-            world, cfg.sim, np.random.default_rng(sim_seeds[number - 1]), time_budget=budget - used
+        sim = Simulation(world, cfg.sim, np.random.default_rng(seeds[number - 1]), time_budget=budget - used)
+        result = run_attempt(
+            sim,
+            make_controller(number, controller_rng),
+            cfg,
+            strategy=strategy,
+            seed=seed,
+            attempt=number,
+            oracle_time_s=oracle_time,
+            telemetry=telemetry,
+            realtime=realtime,
         )
-        controller = make_controller(number, controller_rng)
-        runtime: Runtime[Any] = Runtime(SimRobotIO(sim), controller, cfg)
-        trajectory: list[tuple[float, float, float, float]] = []
-
-        def trace(
-            now: float, sim: Simulation = sim, out: list[tuple[float, float, float, float]] = trajectory
-        ) -> None:
-            p = sim.true_pose
-            out.append((sim.time, p.x, p.y, p.a))
-
-        loop = new_event_loop(virtual=not realtime)
-        started = time.perf_counter()
-        try:
-            run = loop.run_until_complete(runtime.run(extra_stages=[("sim.trace", 10.0, trace)]))
-        finally:
-            loop.close()
-        wall = time.perf_counter() - started
-        if not sim.finished:
-            log.warning("attempt %d ended before the referee's verdict: %s", number, run.detail)
-            sim.abort()
-        report = sim.report(
-            strategy=strategy, seed=seed, attempt=number, oracle_time_s=oracle_time, wall_time_s=wall
-        )
-        used += report.sim_time_s
-        results.append(Attempt(report, run, trajectory))
-        log.info(
-            "attempt %d: %s after %.1f s (%.1f s wall)", number, report.result.value, report.sim_time_s, wall
-        )
+        used += result.report.sim_time_s
+        results.append(result)
     return results
+
+
+def prepare_world(spec: str, cfg: SimConfig) -> World:
+    """Load a world spec and check it is a maze one can leave (the user's to fix if not)."""
+    world = load_world_spec(spec, cfg)
+    validate_world(world, cfg)
+    return world
+
+
+def controller_factory(cfg: Config, strategy: str) -> ControllerFactory:
+    """Fresh controllers of one strategy, one per attempt."""
+
+    def factory(attempt: int, rng: np.random.Generator) -> Controller[Any]:
+        return make_controller(cfg, strategy, rng)
+
+    return factory
 
 
 def simulate_spec(
@@ -133,25 +187,17 @@ def simulate_spec(
     seed: int,
     attempts: int | None = None,
     time_budget: float | None = None,
-    realtime: bool = False,
 ) -> list[AttemptReport]:
-    from pico.brain import make_controller
-
-    world = load_world_spec(spec, cfg.sim)
-    validate_world(world, cfg.sim)  # a start inside a wall or no way out is the user's to fix
-
-    def factory(attempt: int, rng: np.random.Generator) -> Controller[Any]:
-        return make_controller(cfg, strategy, rng)
-
+    """A whole mission on a world spec, as a bench job runs it."""
+    world = prepare_world(spec, cfg.sim)
     runs = simulate(
         world,
         cfg,
-        factory,
+        controller_factory(cfg, strategy),
         strategy=strategy,
         seed=seed,
         attempts=attempts,
         time_budget=time_budget,
-        realtime=realtime,
     )
     return [a.report for a in runs]
 
@@ -159,19 +205,30 @@ def simulate_spec(
 def run_cli_session(args: argparse.Namespace, cfg: Config) -> int:
     """``./pico --sim [WORLD]``: exit 0 when an attempt exited the maze, else 1."""
     strategy = args.strategy or "pledge"
-    reports = simulate_spec(
-        args.sim,
-        cfg,
-        strategy=strategy,
-        seed=args.seed,
-        attempts=args.attempts,
-        time_budget=args.time_budget,
-        realtime=args.realtime,
-    )
+    world = prepare_world(args.sim, cfg.sim)
+    run_info = {"world": world.name, "strategy": strategy, "seed": args.seed}
+    telemetry = Telemetry.from_args(args, cfg, world=world, run_info=run_info)
+    try:
+        runs = simulate(
+            world,
+            cfg,
+            controller_factory(cfg, strategy),
+            strategy=strategy,
+            seed=args.seed,
+            attempts=args.attempts,
+            time_budget=args.time_budget,
+            realtime=args.realtime,
+            telemetry=telemetry,
+        )
+    finally:
+        written = telemetry.close()
+    reports = [a.report for a in runs]
     if args.json:
         print(json.dumps([r.to_dict() for r in reports], indent=1))
     else:
         for r in reports:
             print(format_report(r))
             print()
+        for path in written:
+            print(f"wrote {path}")
     return 0 if any(r.result is Result.EXITED for r in reports) else 1

@@ -22,8 +22,9 @@ from pico.telemetry import topics as t
 from pico.telemetry.session import Telemetry
 from pico.types import LaserScan, Pose2D, Twist
 from sim.formats import load_world
+from sim.session import Attempt
 from sim.world import World
-from tests.telemetry.simrun import Attempt, run_attempt
+from tests.telemetry.simrun import run_attempt
 
 WORLDS = Path(__file__).resolve().parents[2] / "sim" / "worlds"
 SECONDS = 3.0
