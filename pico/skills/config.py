@@ -33,6 +33,7 @@ class SkillsConfig:
     side_band: float = bounded(0.0, 2.0)
     # lanes and openings
     open_depth: float = bounded(0.1, 10.0)
+    roomy_depth: float = bounded(0.1, 10.0)
     lane_step: float = bounded(0.005, 0.5)
     lane_x_start: float = bounded(-2.0, 2.0)
     lookahead: float = bounded(0.1, 10.0)

@@ -40,6 +40,7 @@ class LaneParams:
     lane_width: float  # m; PICO's width plus its clearance on both sides
     near_depth: float  # m from PICO's centre where a side lane starts
     open_depth: float  # m from PICO's centre a side lane must be free to, to count as open
+    roomy_depth: float  # m it must be free to for PICO to be able to go that way
     step: float  # m between samples, both ways
     x_start: float  # m; first side-lane column (aligned frame)
     lookahead: float  # m; last side-lane column
@@ -72,6 +73,7 @@ class _Grid:
     # the frame by the heading error only shifts their angles, so this is computed once.
     angle: FloatArray
     distance: FloatArray
+    roomy_rows: int  # the rows a roomy lane must be free in (depths up to roomy_depth)
 
 
 @functools.lru_cache(maxsize=4)
@@ -88,7 +90,8 @@ def _grid(p: LaneParams) -> _Grid:
     angle, distance = np.arctan2(ay, ax), np.hypot(ax, ay)
     for a in (columns, cell_x, depths, angle, distance):
         a.flags.writeable = False
-    return _Grid(columns, cell_x, depths, half, angle, distance)
+    roomy_rows = max(1, int(np.count_nonzero(depths <= p.roomy_depth + 1e-9)))
+    return _Grid(columns, cell_x, depths, half, angle, distance, roomy_rows)
 
 
 def lane_columns(p: LaneParams) -> FloatArray:
@@ -115,36 +118,55 @@ def seen_free(
 
 @dataclass(frozen=True, slots=True, eq=False)
 class SideLanes:
-    """Per side-lane column (aligned frame): open, or with a seen obstacle in it."""
+    """Per side-lane column (aligned frame): open (a gap), roomy (PICO can go), or blocked.
+
+    ``open`` lanes are free to ``open_depth``: deeper than a corridor's own
+    walls, so a run of them is a gap in the wall. ``roomy`` lanes are free to
+    ``roomy_depth``: PICO, turned there, could drive on a little before it
+    stopped again; in a room every side is roomy though none is a gap.
+    """
 
     columns: FloatArray
     open: BoolArray  # (2, J): right (row 0) and left (row 1)
-    blocked: BoolArray  # (2, J)
+    roomy: BoolArray  # (2, J)
+    blocked: BoolArray  # (2, J): something was seen within open_depth
 
     def open_at(self, row: int, x: float) -> bool | None:
-        """The lane of the column nearest ``x`` on one side; None beyond the first or last column."""
+        """The open lane of the column nearest ``x``; None beyond the first or last column."""
+        j = self._column(x)
+        return None if j is None else bool(self.open[row, j])
+
+    def roomy_at(self, row: int, x: float) -> bool | None:
+        """The roomy lane of the column nearest ``x``; None beyond the first or last column."""
+        j = self._column(x)
+        return None if j is None else bool(self.roomy[row, j])
+
+    def _column(self, x: float) -> int | None:
         c = self.columns
         step = float(c[1] - c[0]) if c.size > 1 else 1.0
         j = round((x - float(c[0])) / step)
-        if j < 0 or j >= c.size:
-            return None
-        return bool(self.open[row, j])
+        return j if 0 <= j < c.size else None
 
 
 def side_lanes(reach: FloatArray, beams: Beams, heading_error: float, p: LaneParams) -> SideLanes:
-    """Which side lanes are open on the right and on the left, one scan."""
+    """Which side lanes are open and roomy on the right and on the left, one scan."""
     g = _grid(p)
     # aligned -> robot frame: a direction in the aligned frame is heading_error less in PICO's
     free, visible = seen_free(reach, beams, g.angle - heading_error, g.distance, p.free_margin)
     # An unseen sample (outside the field of view, beside PICO's back) counts
-    # as free: PICO has just been there. The far row must be seen, though,
-    # and a beam to it passes the rest of the lane.
-    bad = np.sum(visible & ~free, axis=1)  # (2, C) seen-but-not-free samples per column
-    far_unseen = ~visible[:, -1, :]
+    # as free: PICO has just been there. The lane's far row must be seen,
+    # though, and a beam to it passes the rest of the lane.
+    seen_bad = visible & ~free
     width = 2 * g.half + 1
-    bad_in_lane = _window_sum(bad, width)
-    unseen_in_lane = _window_sum(far_unseen.astype(np.int64), width)
-    return SideLanes(g.columns, (bad_in_lane == 0) & (unseen_in_lane == 0), bad_in_lane > 0)
+
+    def lane_free(rows: int) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.int64]]:
+        bad_in_lane = _window_sum(np.sum(seen_bad[:, :rows, :], axis=1), width)
+        unseen_in_lane = _window_sum((~visible[:, rows - 1, :]).astype(np.int64), width)
+        return (bad_in_lane == 0) & (unseen_in_lane == 0), bad_in_lane
+
+    is_open, bad_deep = lane_free(g.depths.size)
+    is_roomy, _ = lane_free(g.roomy_rows)
+    return SideLanes(g.columns, is_open, is_roomy, bad_deep > 0)
 
 
 def _window_sum(a: npt.NDArray[np.int64], width: int) -> npt.NDArray[np.int64]:

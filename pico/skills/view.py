@@ -65,8 +65,12 @@ class CorridorView:
         return self.right if side == RIGHT else self.left
 
     def lane_open(self, side: int, x: float) -> bool | None:
-        """Whether the side lane at ``x`` (aligned frame) is open; None outside the columns."""
+        """Whether the side lane at ``x`` (aligned frame) is a gap; None outside the columns."""
         return self.lanes.open_at(0 if side == RIGHT else 1, x)
+
+    def lane_roomy(self, side: int, x: float) -> bool | None:
+        """Whether PICO could go that way from ``x`` (aligned frame); None outside the columns."""
+        return self.lanes.roomy_at(0 if side == RIGHT else 1, x)
 
 
 def corridor_view(scan: LaserScan, heading_error: float, p: ViewParams) -> CorridorView:

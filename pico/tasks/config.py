@@ -28,6 +28,7 @@ class TasksConfig:
     align_tolerance: float = bounded(0.0, 0.5)
     rotate_margin: float = bounded(0.0, 1.0)
     turn_travel: float = bounded(0.0, 2.0)
+    turn_gain: float = bounded(0.0, 19.0)
     back_off_speed: float = bounded(0.0, 0.5)
     back_off_time: float = bounded(0.0, 30.0)
     # the door

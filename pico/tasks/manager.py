@@ -37,6 +37,7 @@ from pico.tasks.junctions import (
     JunctionParams,
     Leg,
     SideLook,
+    covers,
     front_stop,
     gap_for_turn,
     next_junction,
@@ -72,8 +73,8 @@ class ManagerParams:
     rotate_radius: float  # m, half PICO's diagonal: the circle it sweeps turning on the spot
     rotate_margin: float
     turn_travel: float  # m driven along the new axis while rotating; 0: stop, rotate, go (the seed)
-    rotate_gain: float  # 1/s, rotate_tolerance rad, rotate_min_rate rad/s: as the actuator's RotateBy
-    rotate_tolerance: float
+    rotate_gain: float  # 1/s of the rotation on the move, closed on odometry each control tick
+    rotate_tolerance: float  # rad, rad/s: as the actuator's RotateBy
     rotate_min_rate: float
     back_off_speed: float
     back_off_time: float
@@ -280,7 +281,7 @@ class TaskManager(Generic[S]):
             )
         s_front = s_scan + view.front
         if self._plan is None:
-            self._plan = self._decide(t, s_now, s_front, lambda side, at: view.lane_open(side, at - s_scan))
+            self._plan = self._decide(t, s_now, s_front, lambda side, at: view.lane_roomy(side, at - s_scan))
         to_go = None
         if self._plan is not None:
             target = self._target(self._plan, s_front)
@@ -332,14 +333,22 @@ class TaskManager(Generic[S]):
         return plan.junction.at
 
     def _arrive(self, t: Tick, plan: Plan) -> Event:
-        if plan.move is Move.BACK and self._may_be_door(t, plan):
+        if self._may_be_door(t, plan):
             return Event.DEAD_END
         return TURN_EVENTS[plan.move]
 
     def _may_be_door(self, t: Tick, plan: Plan) -> bool:
-        """A dead end worth ringing at: the door could be its end wall, and PICO has not rung here."""
-        if self._door_opened or not plan.junction.front_stop:
+        """A dead end worth ringing at: the door could be its end wall, and PICO has not rung here.
+
+        Whatever the strategy means to do next (in a wide dead end it may turn
+        left twice rather than back), a closed end with no gap beside PICO is
+        where the door can be, so the bell comes first.
+        """
+        j = plan.junction
+        if self._door_opened or not j.front_stop:
             return False
+        if any(covers(g, j.at, self.p.junctions) for g in self._gaps):
+            return False  # a junction, not a dead end
         here = (t.odom.x, t.odom.y)
         if any(math.dist(here, place) <= self.p.door_revisit_radius for place in self._rung_at):
             return False
@@ -433,8 +442,21 @@ class TaskManager(Generic[S]):
             self._plan = None
             return HALT, self._go()
         if t.now - a.since >= self.p.door_wait:
-            return HALT, Event.TURN_BACK
+            return HALT, self._door_stays_shut(t)
         return HALT, None
+
+    def _door_stays_shut(self, t: Tick) -> Event:
+        """The end wall is a wall: the strategy decides here again, the way ahead closed."""
+        leg = self._leg
+        assert leg is not None
+        s_now = leg.s(t.odom.x, t.odom.y)
+        s_scan = self._s_at(leg, t.view.stamp)
+        look: SideLook = lambda side, at: t.view.lane_roomy(side, at - s_scan)  # noqa: E731
+        spaces = replace(
+            spaces_at(s_now, self._gaps, s_scan + t.view.front, look, self.p.junctions), front=False
+        )
+        move = self.strategy.choose(spaces, self.memory)
+        return TURN_EVENTS.get(move, Event.TURN_BACK)
 
     # -- FINISH: run out clear of the maze, then stop ---------------------
 

@@ -38,7 +38,7 @@ class Event(enum.Enum):
     TURN_LEFT = "turn_left"  # the strategy chose left and PICO stands where it turns
     TURN_RIGHT = "turn_right"
     TURN_BACK = "turn_back"
-    DEAD_END = "dead_end"  # a dead end that may be the door, not rung at yet
+    DEAD_END = "dead_end"  # a closed end that may be the door, not rung at yet
     EXITED = "exited"  # open space all around: out of the maze
 
 
@@ -56,7 +56,7 @@ TRANSITIONS: dict[tuple[State, Event], State] = {
     **{(State.START, e): s for e, s in (_GO | _OUT).items()},
     **{(d, e): s for d in _DRIVING for e, s in (_GO | _TURN | _OUT | {Event.DEAD_END: State.DOOR}).items()},
     **{(t, e): s for t in _TURNING for e, s in (_GO | _OUT).items()},
-    **{(State.DOOR, e): s for e, s in (_GO | _OUT | {Event.TURN_BACK: State.TURN_180}).items()},
+    **{(State.DOOR, e): s for e, s in (_GO | _TURN | _OUT).items()},
 }
 
 TURN_EVENTS = {Move.LEFT: Event.TURN_LEFT, Move.RIGHT: Event.TURN_RIGHT, Move.BACK: Event.TURN_BACK}

@@ -40,7 +40,9 @@ def test_after_a_turn_or_a_door_the_strategy_picks_the_straight_state() -> None:
     for state in (State.START, State.TURN_LEFT, State.TURN_RIGHT, State.TURN_180, State.DOOR):
         assert next_state(state, Event.GO_PREF) is State.STRAIGHT_PREF
         assert next_state(state, Event.GO_FOLLOW) is State.STRAIGHT
+    # A door that stays shut is a wall: the strategy decides again.
     assert next_state(State.DOOR, Event.TURN_BACK) is State.TURN_180
+    assert next_state(State.DOOR, Event.TURN_LEFT) is State.TURN_LEFT
 
 
 def test_a_pair_not_in_the_table_is_an_error() -> None:
