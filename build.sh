@@ -48,7 +48,7 @@ build_binary() {
     --collect-submodules sim \
     --add-data "$PWD/config.toml:." \
     --add-data "$PWD/sim/worlds:sim/worlds" \
-    --exclude-module matplotlib --exclude-module tkinter \
+    --exclude-module matplotlib --exclude-module tkinter --exclude-module zstandard.backend_cffi \
     --exclude-module pytest --exclude-module hypothesis --exclude-module mypy \
     pico.py
   mv build/dist/pico ./pico
