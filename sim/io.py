@@ -80,7 +80,11 @@ class SimRobotIO(RobotIO):
 
     def status(self) -> str:
         result = self.sim.result
-        return "the simulation is running" if result is None else f"the referee ended the attempt: {result.value}"
+        return (
+            "the simulation is running"
+            if result is None
+            else f"the referee ended the attempt: {result.value}"
+        )
 
     async def close(self) -> None:
         for task in self._tasks:
