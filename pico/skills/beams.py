@@ -52,6 +52,22 @@ def far_ranges(scan: LaserScan) -> FloatArray:
     return np.where(bad, scan.range_max, r)
 
 
+def despeckle(far: FloatArray) -> FloatArray:
+    """Each range as the median of itself and its two neighbours.
+
+    A lone wild reading (an outlier, or a dropout read as far) is replaced by
+    its neighbours' range, while a real step in range (a corner, a wall's
+    end) stays where it is: a median moves no edge. Walls seen end-on span
+    several beams at any range that matters, so nothing real is lost.
+    """
+    if far.size < 3:
+        return far
+    a, b, c = far[:-2], far[1:-1], far[2:]
+    mid = np.maximum(np.minimum(a, b), np.minimum(np.maximum(a, b), c))
+    result: FloatArray = np.concatenate([far[:1], mid, far[-1:]])
+    return result
+
+
 def returns(scan: LaserScan) -> FloatArray:
     """Ranges with no-return beams as +inf (they carry no point)."""
     return np.where(scan.valid(), scan.ranges.astype(np.float64), np.inf)

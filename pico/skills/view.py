@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pico.skills.beams import beams_of, far_ranges, footprint_extent
+from pico.skills.beams import beams_of, despeckle, far_ranges, footprint_extent
 from pico.skills.lanes import (
     LaneParams,
     Opening,
@@ -76,8 +76,8 @@ class CorridorView:
 def corridor_view(scan: LaserScan, heading_error: float, p: ViewParams) -> CorridorView:
     """The view of ``scan`` in the frame turned by ``heading_error`` (rad, heading minus axis)."""
     beams = beams_of(scan)
-    far = far_ranges(scan)
-    has_return = scan.valid()
+    far = despeckle(far_ranges(scan))
+    has_return = far < scan.range_max
     x, y = (far * beams.cos)[has_return], (far * beams.sin)[has_return]
     e = heading_error
     c, s = math.cos(e), math.sin(e)

@@ -129,3 +129,24 @@ def test_lane_queries_outside_the_columns_are_unknown() -> None:
 
 def test_opening_width() -> None:
     assert Opening(1.0, 2.5).width == 1.5
+
+
+def with_readings(scan: LaserScan, changes: dict[int, float]) -> LaserScan:
+    r = np.array(scan.ranges)
+    for i, v in changes.items():
+        r[i] = v
+    return LaserScan(
+        scan.range_min, scan.range_max, scan.angle_min, scan.angle_max, scan.angle_increment, r, 0.0
+    )
+
+
+def test_a_lone_outlier_blocks_nothing() -> None:
+    """A wild reading 0.4 m ahead in the front lane, and one deep in the side gap."""
+    scan = scan_from(MAZE, in_cell(0, 0, 0.0, dx=2.35), noise=0.01)
+    ahead = round((0.0 - scan.angle_min) / scan.angle_increment)
+    into_gap = round((-1.2 - scan.angle_min) / scan.angle_increment)
+    v = corridor_view(with_readings(scan, {ahead: 0.4, into_gap: 0.6}), 0.0, PARAMS)
+    clean = corridor_view(scan, 0.0, PARAMS)
+    assert v.front == pytest.approx(clean.front, abs=0.02)
+    assert v.right_openings == pytest.approx(clean.right_openings) and len(v.right_openings) == 1
+    assert v.nearest_gap == pytest.approx(clean.nearest_gap, abs=0.02)
