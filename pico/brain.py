@@ -22,9 +22,11 @@ from pico.skills.repulsion import RepulsionParams
 from pico.skills.stall import StallParams
 from pico.skills.view import ViewParams, corridor_view
 from pico.strategy import make_strategy
+from pico.tasks.finish import FinishParams
 from pico.tasks.junctions import JunctionParams
-from pico.tasks.manager import ManagerParams, Sight, TaskManager
+from pico.tasks.manager import DoorParams, ManagerParams, Sight, TaskManager
 from pico.tasks.motion import DriveParams
+from pico.tasks.turning import TurnParams
 from pico.types import LaserScan
 
 
@@ -141,24 +143,30 @@ def manager_params(cfg: Config) -> ManagerParams:
             min_swing=k.stall_min_swing,
             min_heading_swing=k.stall_min_heading_swing,
         ),
+        turn=TurnParams(
+            travel=t.turn_travel,
+            gain=t.turn_gain,
+            tolerance=cfg.actuation.rotate_tolerance,
+            min_rate=cfg.actuation.rotate_min_rate,
+            sweep_radius=math.hypot(0.5 * k.robot_length, 0.5 * k.robot_width),
+            margin=t.rotate_margin,
+            back_off_speed=t.back_off_speed,
+            back_off_time=t.back_off_time,
+        ),
+        door=DoorParams(
+            wait=t.door_wait,
+            open_distance=t.door_open_distance,
+            width_min=t.door_width_min,
+            width_max=t.door_width_max,
+            revisit_radius=t.door_revisit_radius,
+        ),
+        finish=FinishParams(
+            open_fraction=t.finish_open_fraction,
+            hold=t.finish_hold,
+            run_out=t.finish_run_out,
+            clear=t.finish_clear,
+        ),
         commit_distance=t.commit_distance,
         align_tolerance=t.align_tolerance,
-        rotate_radius=math.hypot(0.5 * k.robot_length, 0.5 * k.robot_width),
-        rotate_margin=t.rotate_margin,
-        turn_travel=t.turn_travel,
-        rotate_gain=t.turn_gain,
-        rotate_tolerance=cfg.actuation.rotate_tolerance,
-        rotate_min_rate=cfg.actuation.rotate_min_rate,
-        back_off_speed=t.back_off_speed,
-        back_off_time=t.back_off_time,
-        door_wait=t.door_wait,
-        door_open_distance=t.door_open_distance,
-        door_width_min=t.door_width_min,
-        door_width_max=t.door_width_max,
-        door_revisit_radius=t.door_revisit_radius,
-        finish_open_fraction=t.finish_open_fraction,
-        finish_hold=t.finish_hold,
-        finish_run_out=t.finish_run_out,
-        finish_clear=t.finish_clear,
         nudge_angle=t.nudge_angle,
     )
