@@ -11,10 +11,20 @@ PYTHON=${PYTHON:-python3.11}
 VENV=.venv
 STAMP=$VENV/.requirements.sha1
 
+put_checkout_on_path() {
+  # The checkout on the venv's path (src/ for the controller, the root for sim/,
+  # tests/ and benchmarks/), so every script run with .venv/bin/python finds them.
+  # Written on every run: cheap, and right even after the checkout moved.
+  local site
+  site=$("$VENV/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
+  printf '%s\n%s\n' "$PWD/src" "$PWD" >"$site/pico-checkout.pth"
+}
+
 setup_env() {
   local want
   want=$(sha1sum requirements.txt | cut -d' ' -f1)
   if [[ -x $VENV/bin/python && -f $STAMP && "$(cat "$STAMP")" == "$want" ]]; then
+    put_checkout_on_path
     return 0
   fi
   if ! command -v "$PYTHON" >/dev/null 2>&1; then
@@ -26,12 +36,13 @@ setup_env() {
   "$PYTHON" -m venv "$VENV"
   "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -r requirements.txt
   echo "$want" >"$STAMP"
+  put_checkout_on_path
 }
 
 sources_newer_than() {
   # true when any input of the binary is newer than $1
   [[ ! -e $1 ]] && return 0
-  [[ -n "$(find pico.py pico sim config.toml build.sh requirements.txt -newer "$1" -print -quit)" ]]
+  [[ -n "$(find src sim config.toml build.sh requirements.txt -newer "$1" -print -quit)" ]]
 }
 
 build_binary() {
@@ -45,12 +56,12 @@ build_binary() {
   "$VENV/bin/pyinstaller" --noconfirm --clean --log-level WARN --onefile --name pico \
     --distpath build/dist --workpath build/work --specpath build \
     --collect-submodules serial.urlhandler \
-    --collect-submodules sim \
+    --paths src --collect-submodules pico --collect-submodules sim \
     --add-data "$PWD/config.toml:." \
     --add-data "$PWD/sim/worlds:sim/worlds" \
     --exclude-module matplotlib --exclude-module tkinter --exclude-module zstandard.backend_cffi \
     --exclude-module pytest --exclude-module hypothesis --exclude-module mypy \
-    pico.py
+    src/pico/__main__.py
   mv build/dist/pico ./pico
 }
 

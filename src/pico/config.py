@@ -78,7 +78,7 @@ def shipped_config_path() -> Path:
     """
     exe_dir = Path(sys.argv[0]).resolve().parent if getattr(sys, "frozen", False) else None
     candidates = [exe_dir / "config.toml"] if exe_dir else []
-    candidates.append(Path(__file__).resolve().parent.parent / "config.toml")
+    candidates.append(Path(__file__).resolve().parents[2] / "config.toml")  # src/pico/config.py -> repo
     bundle = getattr(sys, "_MEIPASS", None)
     if bundle:
         candidates.append(Path(bundle) / "config.toml")
