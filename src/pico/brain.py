@@ -167,6 +167,7 @@ def manager_params(cfg: Config) -> ManagerParams:
             clear=t.finish_clear,
         ),
         commit_distance=t.commit_distance,
+        max_reverse=t.max_reverse,
         align_tolerance=t.align_tolerance,
         nudge_angle=t.nudge_angle,
     )

@@ -160,3 +160,18 @@ def test_a_turn_on_the_spot_or_on_the_move(travel: float) -> None:
     assert run.pose.x == pytest.approx(3.5, abs=0.05)  # straight up the new corridor's middle
     assert run.brain.tasks.memory == PledgeState(-1)
     assert run.min_clearance() >= 0.2
+
+
+def test_starting_too_close_to_a_wall_does_not_back_up_blind() -> None:
+    """The dead-end stop is 0.45 m before the wall: 0.2 m behind PICO, past max_reverse, so
+    PICO takes the stop where it stands (and rings: the end may be the door)."""
+    walls = [
+        (0.25, -0.6, 0.25, 0.6),
+        (-3.0, -0.6, 0.25, -0.6),
+        (-3.0, 0.6, 0.25, 0.6),
+        (-3.0, -0.6, -3.0, 0.6),
+    ]
+    run = Kinematic(walls, Pose2D(0.0, 0.0, 0.0))
+    run.run(3.0, until=lambda r: r.state not in (State.START, State.STRAIGHT_PREF))
+    assert run.state is State.DOOR
+    assert abs(run.pose.x) < 0.03

@@ -19,6 +19,7 @@ class TasksConfig:
     safety_deceleration: float = bounded(0.01, 100.0)
     # junctions
     commit_distance: float = bounded(0.0, 5.0)
+    max_reverse: float = bounded(0.0, 1.0)
     turn_wall_distance: float = bounded(0.2, 2.0)
     dead_end_distance: float = bounded(0.2, 2.0)
     front_open_distance: float = bounded(0.0, 10.0)

@@ -83,6 +83,7 @@ class ManagerParams:
     door: DoorParams
     finish: FinishParams
     commit_distance: float  # m before a junction the strategy decides
+    max_reverse: float  # m PICO backs up at most to a stop point it has passed
     align_tolerance: float  # rad: at the start, rotate to the walls if further off
     nudge_angle: float  # rad turned when the watchdog calls
 
@@ -247,7 +248,9 @@ class TaskManager(Generic[S]):
         to_go = None
         if self._plan is not None:
             to_go = self._target(self._plan, s_front) - s_now
-            if abs(to_go) <= self.p.drive.stop_tolerance:
+            # A point passed by more than max_reverse counts as reached: PICO
+            # cannot see behind itself, so it does not back up far to get there.
+            if abs(to_go) <= self.p.drive.stop_tolerance or to_go < -self.p.max_reverse:
                 return HALT, self._arrive(t, self._plan)
         return Drive(drive(view, self.state is State.STRAIGHT, to_go, self.p.drive)), None
 
