@@ -175,3 +175,11 @@ def test_starting_too_close_to_a_wall_does_not_back_up_blind() -> None:
     run.run(3.0, until=lambda r: r.state not in (State.START, State.STRAIGHT_PREF))
     assert run.state is State.DOOR
     assert abs(run.pose.x) < 0.03
+
+
+def test_stuck_short_of_a_turn_point_pico_turns_where_it_is() -> None:
+    run = Kinematic(LEFT_CORNER, in_cell(0, 2, 0.0))
+    run.run(10.0, until=lambda r: r.brain.tasks.plan is not None)  # the left turn is planned
+    run.stuck = True
+    run.run(run.cfg.skills.stall_window + 1.0, until=lambda r: r.state is not State.STRAIGHT_PREF)
+    assert run.state is State.TURN_LEFT

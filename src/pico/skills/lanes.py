@@ -7,12 +7,14 @@ is a rectangle as wide as PICO plus its clearance on both sides:
 * the front lane runs straight ahead; the first return inside it is the
   free distance ahead (the lane holds the laser, so nothing in it can hide
   behind something outside it);
-* a side lane at column x runs from PICO's side outward to ``open_depth``,
-  centred on x: the lane PICO would drive along after turning there. It is
-  open only if every sample in it has been *seen* free: the beam towards the
-  sample reaches beyond it. A corner in front of the lane casts a shadow over
-  its far part, so an opening seen from afar appears later than it is and
-  shrinks to its real place as PICO comes closer.
+* a side lane at column x runs from PICO's side outward, centred on x: the
+  lane PICO would drive along after turning there. It is *open* (a gap in
+  the wall) if every sample in it out to ``open_depth`` has been seen free,
+  the beam towards the sample reaching beyond it, and *roomy* (PICO could go
+  that way) if that holds out to ``roomy_depth``. A corner in front of the
+  lane casts a shadow over its far part, so an opening seen from afar
+  appears later than it is and shrinks to its real place as PICO comes
+  closer.
 
 An opening is a run of open side lanes that starts after a column where a
 wall (or its shadow) was seen: a run that starts at the back of the window

@@ -184,6 +184,20 @@ class TaskManager(Generic[S]):
             self._fire(t, event)
         return intent
 
+    @property
+    def plan(self) -> Plan | None:
+        """The junction decision being carried out, if any."""
+        return self._plan
+
+    @property
+    def gaps(self) -> tuple[Gap, ...]:
+        """The gaps tracked along the current leg."""
+        return self._gaps
+
+    @property
+    def leg(self) -> Leg | None:
+        return self._leg
+
     def request_nudge(self) -> None:
         """The watchdog saw PICO stand still too long: turn a little on the spot soon."""
         self._nudge_wanted = True
@@ -243,8 +257,16 @@ class TaskManager(Generic[S]):
                 self._gaps, side, view.openings(side), s_scan=s_scan, s_now=s_now, p=self.p.junctions
             )
         s_front = s_scan + view.front
+        stuck = motion_verdict(*self._odometry.window(), self.p.stall) is not Motion.MOVING
+        if stuck:
+            log.info("%.2f s: stalled or oscillating at s=%.2f", t.now, s_now)
+            self._odometry.restart_window()
+            if self._plan is not None:
+                return HALT, self._arrive(t, self._plan)  # it gets no nearer: carry the plan out here
         if self._plan is None:
-            self._plan = self._decide(t, s_now, s_front, look)
+            self._plan = (
+                self._stalled(s_now, s_front, look) if stuck else self._decide(t, s_now, s_front, look)
+            )
         to_go = None
         if self._plan is not None:
             to_go = self._target(self._plan, s_front) - s_now
@@ -254,18 +276,15 @@ class TaskManager(Generic[S]):
                 return HALT, self._arrive(t, self._plan)
         return Drive(drive(view, self.state is State.STRAIGHT, to_go, self.p.drive)), None
 
+    def _stalled(self, s_now: float, s_front: float, look: SideLook) -> Plan:
+        """A potential-field trap (or wheels going nowhere): here is a junction, the way ahead closed."""
+        spaces = replace(spaces_at(s_now, self._gaps, s_front, look, self.p.junctions), front=False)
+        here = Junction(s_now, spaces, front_stop=False)
+        return Plan(self.strategy.choose(here.spaces, self.memory), here)
+
     def _decide(self, t: Tick, s_now: float, s_front: float, look: SideLook) -> Plan | None:
         """Ask the strategy at the next junction once it is near enough; None: drive on."""
         jp = self.p.junctions
-        motion = motion_verdict(*self._odometry.window(), self.p.stall)
-        if motion is not Motion.MOVING:
-            # A potential-field trap (or wheels going nowhere): this place is a junction
-            # with the way ahead closed.
-            log.info("%.2f s: %s: handing over to the strategy here", t.now, motion.value)
-            self._odometry.restart_window()
-            spaces = replace(spaces_at(s_now, self._gaps, s_front, look, jp), front=False)
-            here = Junction(s_now, spaces, front_stop=False)
-            return Plan(self.strategy.choose(here.spaces, self.memory), here)
         junction = next_junction(self._gaps, s_now, s_front, look, jp)
         if s_now < junction.at - self.p.commit_distance:
             return None
