@@ -64,3 +64,57 @@ def test_generated_world_ranges_and_bad_arguments(capsys: pytest.CaptureFixture[
     assert "gen:5-3" in capsys.readouterr().err
     assert main(["bench", "/no/such/dir/*.toml"]) == 2
     assert "no world files found" in capsys.readouterr().err
+
+
+def test_a_journal_lets_a_bench_stop_and_go_on(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    journal, first, second = tmp_path / "runs.jsonl", tmp_path / "first.json", tmp_path / "second.json"
+    worlds = [str(WORLDS / "tiny_corridor.toml"), str(WORLDS / "tiny_room.toml")]
+    common = ["bench", *worlds, "--workers", "1", "--time-budget", "60", "--journal", str(journal)]
+    assert main([*common, "--json", str(first)]) == 0
+    assert len(journal.read_text().splitlines()) == 2
+
+    def must_not_run(*args: object, **kwargs: object) -> list[AttemptReport]:
+        raise AssertionError("a run already in the journal ran again")
+
+    monkeypatch.setattr(sim.session, "simulate_spec", must_not_run)  # the forked workers inherit it
+    assert main([*common, "--json", str(second)]) == 0
+    assert json.loads(second.read_text()) == json.loads(first.read_text())
+    assert "2 of 2 runs already in" in capsys.readouterr().err
+
+
+def test_a_journal_runs_again_what_crashed_or_was_cut_off(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    real = sim.session.simulate_spec
+    calls = tmp_path / "calls"
+
+    def counted(spec: str, *args: object, **kwargs: object) -> list[AttemptReport]:
+        with calls.open("a") as f:
+            f.write(Path(spec).name + "\n")
+        if "tiny_room" in spec and not (tmp_path / "fixed").exists():
+            raise RuntimeError("simulated crash")
+        return real(spec, *args, **kwargs)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(sim.session, "simulate_spec", counted)
+    journal = tmp_path / "runs.jsonl"
+    worlds = [str(WORLDS / "tiny_corridor.toml"), str(WORLDS / "tiny_room.toml")]
+    common = ["bench", *worlds, "--workers", "1", "--time-budget", "60", "--journal", str(journal)]
+    assert main(common) == 0
+    # The crashed run counts as not done; a torn line (the process died mid-write) is dropped.
+    (tmp_path / "fixed").touch()
+    calls.unlink()
+    with journal.open("a") as f:
+        f.write('{"key": "torn')
+    assert main(common) == 0
+    assert calls.read_text().split() == ["tiny_room.toml"]
+    assert "incomplete last line 3" in capsys.readouterr().err
+    assert journal.read_text().endswith("\n") and len(journal.read_text().splitlines()) == 3
+
+
+def test_a_broken_journal_line_is_named(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    journal = tmp_path / "runs.jsonl"
+    journal.write_text('{"key": "a", "rows": []}\n[1, 2]\n')
+    assert main(["bench", str(WORLDS / "tiny_room.toml"), "--journal", str(journal)]) == 2
+    assert f"{journal}: line 2: not a journal entry" in capsys.readouterr().err

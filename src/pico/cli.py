@@ -147,6 +147,13 @@ def build_bench_parser() -> argparse.ArgumentParser:
     parser.add_argument(
         "--json", type=Path, default=None, metavar="FILE", help="write every report as a JSON list"
     )
+    parser.add_argument(
+        "--journal",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="append each finished run to FILE (JSON Lines) and skip the runs already in it: a long bench can stop and go on",
+    )
     _common(parser)
     return parser
 
