@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 import pytest
@@ -118,3 +119,17 @@ def test_a_broken_journal_line_is_named(tmp_path: Path, capsys: pytest.CaptureFi
     journal.write_text('{"key": "a", "rows": []}\n[1, 2]\n')
     assert main(["bench", str(WORLDS / "tiny_room.toml"), "--journal", str(journal)]) == 2
     assert f"{journal}: line 2: not a journal entry" in capsys.readouterr().err
+
+
+def test_a_worker_that_dies_is_an_error_row(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    def dies(spec: str, *args: object, **kwargs: object) -> list[AttemptReport]:
+        os._exit(3)  # as a worker killed by the OS would
+
+    monkeypatch.setattr(sim.session, "simulate_spec", dies)
+    out = tmp_path / "reports.json"
+    assert main(["bench", str(WORLDS / "tiny_room.toml"), "--workers", "1", "--json", str(out)]) == 0
+    (row,) = json.loads(out.read_text())
+    assert row["result"] == "error" and "worker died" in row["error"]
+    assert row["world_spec"] == str(WORLDS / "tiny_room.toml")
