@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-import pico.bench
+import pico.bench.jobs
 import sim.session
 from pico.cli import main
 from sim.referee import AttemptReport
@@ -60,7 +60,7 @@ def test_a_crashing_run_is_an_error_row(
 
 
 def test_generated_world_ranges_and_bad_arguments(capsys: pytest.CaptureFixture[str]) -> None:
-    assert pico.bench.expand_worlds("gen:3-5") == ["gen:3", "gen:4", "gen:5"]
+    assert pico.bench.jobs.expand_worlds("gen:3-5") == ["gen:3", "gen:4", "gen:5"]
     assert main(["bench", "gen:5-3"]) == 2
     assert "gen:5-3" in capsys.readouterr().err
     assert main(["bench", "/no/such/dir/*.toml"]) == 2

@@ -196,7 +196,7 @@ def cmd_render(args: argparse.Namespace) -> int:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    from pico.bench import bench_command
+    from pico.bench.command import bench_command
 
     return bench_command(args)
 

@@ -20,11 +20,10 @@ import logging
 from pathlib import Path
 from typing import Any
 
+from pico.bench.jobs import ERROR
 from pico.errors import UserError
 
-log = logging.getLogger("pico.journal")
-
-ERROR = "error"
+log = logging.getLogger("pico.bench.journal")
 
 
 class Journal:

@@ -1,0 +1,100 @@
+"""``pico bench``: many independent simulated runs on a process pool, one table per world set.
+
+Each (world, strategy, seed) is one job in its own process: a run that
+crashes becomes an error row and never stops the bench. Every attempt's
+report goes into the JSON list; the tables summarise per world set (one
+WORLD argument: a file, a directory or a glob) and strategy.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import multiprocessing
+import os
+import signal
+import sys
+import time
+from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from pathlib import Path
+from typing import Any
+
+from pico.bench.jobs import ERROR, INVALID, Job, failure_row, job_key, make_jobs, run_job
+from pico.bench.journal import Journal
+from pico.bench.table import format_table, summarise
+from pico.errors import UserError
+from pico.progress import Progress
+
+
+def _run(jobs: list[Job], workers: int, journal: Journal | None) -> list[dict[str, Any]]:
+    """Run the jobs on a pool of ``workers`` processes; each finished one goes into the journal at once.
+
+    On Ctrl-C the workers are killed rather than waited for (a run can take
+    a minute): what finished is in the journal, the rest runs next time.
+    """
+    rows: list[dict[str, Any]] = []
+    if not jobs:
+        return rows
+    progress = Progress(len(jobs), "bench", sys.stderr)
+    pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_sigint)
+    try:
+        futures: dict[Future[list[dict[str, Any]]], Job] = {pool.submit(run_job, job): job for job in jobs}
+        for fut in as_completed(futures):
+            job = futures[fut]
+            try:
+                new = fut.result()
+            except Exception as exc:  # the worker process itself died
+                new = [failure_row(job, ERROR, f"worker died: {exc}")]
+                new[0] |= {"world_set": job.world_set, "world_spec": job.world}
+            if journal is not None:
+                journal.record(job_key(job), new)
+            rows.extend(new)
+            progress.update(1, f"{Path(job.world).name} {job.strategy} seed {job.seed}: {new[-1]['result']}")
+    except KeyboardInterrupt:
+        pool.shutdown(wait=False, cancel_futures=True)
+        for child in multiprocessing.active_children():
+            child.terminate()
+        if journal is not None:
+            print(
+                f"\n{len(journal)} finished runs are in {journal.path}: run the same command to go on",
+                file=sys.stderr,
+            )
+        raise
+    pool.shutdown()
+    progress.close()
+    return rows
+
+
+def _ignore_sigint() -> None:
+    """Workers leave Ctrl-C to the parent, which stops them (no traceback from every worker)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def bench_command(args: argparse.Namespace) -> int:
+    jobs = make_jobs(args)
+    workers = args.workers or os.cpu_count() or 1
+    if workers < 1:
+        raise UserError("--workers must be at least 1")
+    journal = Journal(args.journal) if args.journal is not None else None
+    started = time.perf_counter()
+    rows: list[dict[str, Any]] = []
+    pending: list[Job] = []
+    for job in jobs:
+        earlier = journal.done(job_key(job)) if journal is not None else None
+        if earlier is None:
+            pending.append(job)
+        else:  # the world set is this command line's, the rest the run's
+            rows.extend(row | {"world_set": job.world_set} for row in earlier)
+    if journal is not None:
+        print(f"{len(jobs) - len(pending)} of {len(jobs)} runs already in {args.journal}", file=sys.stderr)
+    rows.extend(_run(pending, workers, journal))
+    rows.sort(key=lambda r: (r["world_set"], r["world_spec"], r["strategy"], r["seed"], r.get("attempt", 1)))
+    print(format_table(summarise(rows)))
+    invalid = [r for r in rows if r["result"] == INVALID]
+    if invalid:
+        print(f"{len(invalid)} worlds are no usable maze and were not run, e.g. {invalid[0]['error']}")
+    print(f"{len(pending)} runs on {workers} workers in {time.perf_counter() - started:.1f} s wall time")
+    if args.json is not None:
+        args.json.write_text(json.dumps(rows, indent=1) + "\n", encoding="utf-8")
+        print(f"reports written to {args.json}")
+    return 0

@@ -1,0 +1,136 @@
+"""The runs of a bench: which worlds, one job per (world, strategy, seed), and one job run in a worker.
+
+A job carries everything its outcome depends on (world, strategy, seed,
+budget, config layers), so a worker process can run it alone and a journal
+can recognise it later (``job_key``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import glob
+import hashlib
+import json
+import logging
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from pico.config import Config, load_config
+from pico.errors import UserError, WorldError
+from sim import session
+from sim.session import GENERATED, load_world_spec
+
+WORLD_SUFFIXES = (".toml", ".pgm", ".png", ".txt", ".maz")
+INVALID = "invalid"  # result of a world that is no usable maze: listed, not counted as a run
+ERROR = "error"  # result of a run that crashed: a row, never the end of the bench
+
+
+@dataclass(frozen=True, slots=True)
+class Job:
+    world_set: str
+    world: str
+    strategy: str
+    seed: int
+    time_budget: float | None
+    config_files: tuple[str, ...]
+    overrides: tuple[str, ...]
+
+
+def expand_worlds(arg: str) -> list[str]:
+    """A file, a directory (its world files, sorted), a glob, or ``gen:A-B`` (generated seeds A..B)."""
+    if arg.startswith(GENERATED):
+        first, _, last = arg.removeprefix(GENERATED).partition("-")
+        if not first.isdigit() or not (last or first).isdigit() or int(last or first) < int(first):
+            raise UserError("expected gen:SEED or gen:FIRST-LAST", source=arg)
+        return [f"{GENERATED}{seed}" for seed in range(int(first), int(last or first) + 1)]
+    path = Path(arg)
+    if path.is_dir():
+        files = sorted(p for p in path.iterdir() if p.suffix.lower() in WORLD_SUFFIXES and p.is_file())
+    elif path.is_file():
+        files = [path]
+    else:
+        files = sorted(Path(p) for p in glob.glob(arg, recursive=True) if Path(p).is_file())
+    if not files:
+        raise UserError("no world files found", source=arg)
+    return [str(f) for f in files]
+
+
+def unique_worlds(specs: list[str], cfg: Config) -> list[str]:
+    """Drop every world whose walls repeat an earlier one's exactly (the corpus has duplicates)."""
+    seen: set[bytes] = set()
+    kept = []
+    for spec in specs:
+        key = hashlib.sha1(load_world_spec(spec, cfg.sim).walls.tobytes()).digest()
+        if key not in seen:
+            seen.add(key)
+            kept.append(spec)
+    return kept
+
+
+def make_jobs(args: argparse.Namespace) -> list[Job]:
+    strategies = [s.strip() for s in args.strategy.split(",") if s.strip()]
+    if not strategies:
+        raise UserError("--strategy names no strategy")
+    if args.seeds < 1:
+        raise UserError("--seeds must be at least 1")
+    cfg = load_config(args.config, args.set)
+    jobs = []
+    for world_set in args.worlds:
+        specs = expand_worlds(world_set)
+        if args.unique:
+            specs = unique_worlds(specs, cfg)
+        for world in specs:
+            for strategy in strategies:
+                for seed in range(args.seeds):
+                    jobs.append(
+                        Job(
+                            world_set,
+                            world,
+                            strategy,
+                            seed,
+                            args.time_budget,
+                            tuple(str(p) for p in args.config),
+                            tuple(args.set),
+                        )
+                    )
+    return jobs
+
+
+def job_key(job: Job) -> str:
+    """What identifies a run in a journal: everything that decides its outcome (not the world set's spelling)."""
+    world = job.world if job.world.startswith(GENERATED) else str(Path(job.world).resolve())
+    return json.dumps(
+        {"world": world, "strategy": job.strategy, "seed": job.seed, "time_budget": job.time_budget,
+         "config_files": [str(Path(p).resolve()) for p in job.config_files], "overrides": list(job.overrides)},
+        sort_keys=True,
+    )  # fmt: skip
+
+
+def failure_row(job: Job, result: str, error: str) -> dict[str, Any]:
+    return {"world": job.world, "strategy": job.strategy, "seed": job.seed, "attempt": 1, "result": result,
+            "error": error}  # fmt: skip
+
+
+def run_job(job: Job) -> list[dict[str, Any]]:
+    """One simulated run in a worker process; any failure becomes an error row."""
+    logging.getLogger().setLevel(logging.ERROR)
+    try:
+        cfg = load_config([Path(p) for p in job.config_files], list(job.overrides))
+        reports = session.simulate_spec(
+            job.world,
+            cfg,
+            strategy=job.strategy,
+            seed=job.seed,
+            attempts=1,
+            time_budget=job.time_budget,
+        )
+        rows = [r.to_dict() for r in reports]
+    except WorldError as exc:  # not a maze one can leave (e.g. the sealed corpus files): not a run
+        rows = [failure_row(job, INVALID, str(exc))]
+    except Exception as exc:  # a crashing run is a row, not the end of the bench
+        rows = [failure_row(job, ERROR, f"{type(exc).__name__}: {exc}")]
+    for row in rows:
+        row["world_set"] = job.world_set
+        row["world_spec"] = job.world
+    return rows
