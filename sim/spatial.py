@@ -19,6 +19,9 @@ from sim.geometry import IntArray
 # Grid cell (m) for maze worlds: about one maze cell, so that a query box of a
 # few metres touches tens of cells holding a few walls each.
 MAZE_CELL = 1.0
+# Cell ranges whose near() result is kept: the laser's and the footprint
+# check's boxes around PICO's last few positions.
+NEAR_CACHE_ENTRIES = 64
 
 
 class GridIndex:
@@ -61,19 +64,28 @@ class GridIndex:
         iy = np.clip(np.floor((y - self.y0) / self.cell), 0, self.ny - 1).astype(np.intp)
         return ix, iy
 
+    def cell_range(self, xmin: float, ymin: float, xmax: float, ymax: float) -> tuple[int, int, int, int]:
+        """The cells (ix0, iy0, ix1, iy1, inclusive) that the box overlaps: all a query depends on."""
+        c = self.cell
+        ix0 = min(max(math.floor((xmin - self.x0) / c), 0), self.nx - 1)
+        ix1 = min(max(math.floor((xmax - self.x0) / c), 0), self.nx - 1)
+        iy0 = min(max(math.floor((ymin - self.y0) / c), 0), self.ny - 1)
+        iy1 = min(max(math.floor((ymax - self.y0) / c), 0), self.ny - 1)
+        return ix0, iy0, ix1, iy1
+
     def query(self, xmin: float, ymin: float, xmax: float, ymax: float) -> IntArray:
         """Sorted ids of every item stored in a cell that the box overlaps.
 
         A superset of the items whose boxes overlap the query box: callers
         apply their exact test to the (few) ids returned.
         """
+        return self.query_cells(self.cell_range(xmin, ymin, xmax, ymax))
+
+    def query_cells(self, cells: tuple[int, int, int, int]) -> IntArray:
+        """Sorted ids of every item stored in the cells of ``cell_range``."""
         if self.size == 0:
             return np.empty(0, dtype=np.intp)
-        c = self.cell
-        ix0 = min(max(math.floor((xmin - self.x0) / c), 0), self.nx - 1)
-        ix1 = min(max(math.floor((xmax - self.x0) / c), 0), self.nx - 1)
-        iy0 = min(max(math.floor((ymin - self.y0) / c), 0), self.ny - 1)
-        iy1 = min(max(math.floor((ymax - self.y0) / c), 0), self.ny - 1)
+        ix0, iy0, ix1, iy1 = cells
         start, items = self._start, self._items
         # One row of cells is a contiguous run of cell ids, hence one slice.
         parts = [
@@ -102,6 +114,10 @@ class RectangleSet:
         self.index = GridIndex(np.concatenate([self.rects.min(axis=1), self.rects.max(axis=1)], axis=1), cell)
         self.enabled = np.ones(len(self.rects), dtype=np.bool_)
         self.version = 0
+        # near() by cell range: the laser asks for the same few metres around
+        # PICO 30 times a second, and the cells it overlaps change only when
+        # PICO crosses a cell border. Entries are (version, ids).
+        self._near: dict[tuple[int, int, int, int], tuple[int, IntArray]] = {}
 
     def set_enabled(self, rect: int, enabled: bool) -> None:
         if bool(self.enabled[rect]) != enabled:
@@ -112,6 +128,15 @@ class RectangleSet:
         return len(self.rects)
 
     def near(self, xmin: float, ymin: float, xmax: float, ymax: float) -> IntArray:
-        """Ids of the present rectangles in the grid cells that the box overlaps."""
-        ids = self.index.query(xmin, ymin, xmax, ymax)
-        return ids[self.enabled[ids]]
+        """Ids of the present rectangles in the grid cells that the box overlaps (read-only)."""
+        cells = self.index.cell_range(xmin, ymin, xmax, ymax)
+        cached = self._near.get(cells)
+        if cached is not None and cached[0] == self.version:
+            return cached[1]
+        ids = self.index.query_cells(cells)
+        present = ids[self.enabled[ids]]
+        present.flags.writeable = False
+        if len(self._near) >= NEAR_CACHE_ENTRIES:
+            self._near.clear()
+        self._near[cells] = (self.version, present)
+        return present

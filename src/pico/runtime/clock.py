@@ -62,7 +62,7 @@ class _FastForwardSelector(selectors.BaseSelector):
 class _SequencedTimer(asyncio.TimerHandle):
     """A timer ordered by (deadline, scheduling order): first come, first served at a tie."""
 
-    __slots__ = ("_sequence",)
+    __slots__ = ("_key",)
 
     def __init__(
         self,
@@ -75,22 +75,21 @@ class _SequencedTimer(asyncio.TimerHandle):
         sequence: int,
     ) -> None:
         super().__init__(when, callback, args, loop, context)
-        self._sequence = sequence
-
-    def _key(self) -> tuple[float, int]:
-        return (self.when(), self._sequence)
+        # A timer's deadline never changes: the heap compares this tuple
+        # (built once) hundreds of times per simulated second.
+        self._key = (when, sequence)
 
     def __lt__(self, other: object) -> bool:
-        return self._key() < other._key() if isinstance(other, _SequencedTimer) else NotImplemented
+        return self._key < other._key if isinstance(other, _SequencedTimer) else NotImplemented
 
     def __le__(self, other: object) -> bool:
-        return self._key() <= other._key() if isinstance(other, _SequencedTimer) else NotImplemented
+        return self._key <= other._key if isinstance(other, _SequencedTimer) else NotImplemented
 
     def __gt__(self, other: object) -> bool:
-        return self._key() > other._key() if isinstance(other, _SequencedTimer) else NotImplemented
+        return self._key > other._key if isinstance(other, _SequencedTimer) else NotImplemented
 
     def __ge__(self, other: object) -> bool:
-        return self._key() >= other._key() if isinstance(other, _SequencedTimer) else NotImplemented
+        return self._key >= other._key if isinstance(other, _SequencedTimer) else NotImplemented
 
     def __eq__(self, other: object) -> bool:
         return self is other
