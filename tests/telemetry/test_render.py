@@ -61,6 +61,16 @@ def test_size_follows_the_world_and_the_scale() -> None:
     assert last_x + 14 + ImageFont.load_default(size=r.FONT_SIZE).getlength(label) <= image.width
 
 
+def test_the_image_is_as_wide_as_the_longest_header_line() -> None:
+    report: dict[str, object] = {"result": "timeout", "sim_time_s": 1200.0, "oracle_time_s": 285.3,
+        "path_length_m": 498.6, "min_clearance_m": 0.19, "door_requests": 12, "collision_point": [12.25, -3.5]}  # fmt: skip
+    run = trace(corridor(), report)
+    font = ImageFont.load_default(size=r.FONT_SIZE)
+    longest = max(font.getlength(line) for line in r.header_lines(run))
+    assert longest > r.MIN_WIDTH  # the case: the corridor's map alone is narrower than the text
+    assert r.render(run, OPTIONS).width >= longest + 2 * r.PAD
+
+
 def test_the_true_path_is_drawn_where_it_went() -> None:
     run = trace(corridor())
     image = r.render(run, OPTIONS)

@@ -179,8 +179,11 @@ def layout(trace: RunTrace, options: RenderOptions, reference: FloatArray | None
     xmin, ymin, xmax, ymax = _extent(trace, reference)
     span = max(xmax - xmin, ymax - ymin) + 2.0 * options.margin
     scale = min(options.scale, options.max_size / max(span, 1e-6))
-    width = max(MIN_WIDTH, math.ceil((ymax - ymin + 2.0 * options.margin) * scale))
-    legend = _legend(ImageFont.load_default(size=FONT_SIZE), width)
+    font = ImageFont.load_default(size=FONT_SIZE)
+    # Wide enough for the map and for the longest header line (a narrow world's run has long ones).
+    text = max(font.getlength(line) for line in lines) + 2 * PAD
+    width = max(MIN_WIDTH, math.ceil(text), math.ceil((ymax - ymin + 2.0 * options.margin) * scale))
+    legend = _legend(font, width)
     header = PAD * 2 + LINE_HEIGHT * (len(lines) + 1 + legend[-1][1])
     height = header + math.ceil((xmax - xmin + 2.0 * options.margin) * scale)
     # Centre the drawing horizontally when the header asks for a wider image.
