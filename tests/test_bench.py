@@ -133,3 +133,15 @@ def test_a_worker_that_dies_is_an_error_row(
     (row,) = json.loads(out.read_text())
     assert row["result"] == "error" and "worker died" in row["error"]
     assert row["world_spec"] == str(WORLDS / "tiny_room.toml")
+
+
+def test_an_unwritable_json_file_is_named_before_any_run(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    def must_not_run(*args: object, **kwargs: object) -> list[AttemptReport]:
+        raise AssertionError("ran before the output was checked")
+
+    monkeypatch.setattr(sim.session, "simulate_spec", must_not_run)
+    out = tmp_path / "no" / "such" / "dir" / "reports.json"
+    assert main(["bench", str(WORLDS / "tiny_room.toml"), "--workers", "1", "--json", str(out)]) == 2
+    assert f"{out}: cannot write the reports" in capsys.readouterr().err

@@ -75,6 +75,8 @@ def bench_command(args: argparse.Namespace) -> int:
     workers = args.workers or os.cpu_count() or 1
     if workers < 1:
         raise UserError("--workers must be at least 1")
+    if args.json is not None:
+        _check_writable(args.json)  # now, not after hours of runs
     journal = Journal(args.journal) if args.journal is not None else None
     started = time.perf_counter()
     rows: list[dict[str, Any]] = []
@@ -95,6 +97,17 @@ def bench_command(args: argparse.Namespace) -> int:
         print(f"{len(invalid)} worlds are no usable maze and were not run, e.g. {invalid[0]['error']}")
     print(f"{len(pending)} runs on {workers} workers in {time.perf_counter() - started:.1f} s wall time")
     if args.json is not None:
-        args.json.write_text(json.dumps(rows, indent=1) + "\n", encoding="utf-8")
+        try:
+            args.json.write_text(json.dumps(rows, indent=1) + "\n", encoding="utf-8")
+        except OSError as exc:
+            raise UserError(f"cannot write the reports: {exc.strerror}", source=str(args.json)) from exc
         print(f"reports written to {args.json}")
     return 0
+
+
+def _check_writable(path: Path) -> None:
+    try:
+        with path.open("a", encoding="utf-8"):
+            pass
+    except OSError as exc:
+        raise UserError(f"cannot write the reports: {exc.strerror}", source=str(path)) from exc
