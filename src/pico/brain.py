@@ -165,6 +165,7 @@ def manager_params(cfg: Config) -> ManagerParams:
             hold=t.finish_hold,
             run_out=t.finish_run_out,
             clear=t.finish_clear,
+            confirm_void=t.finish_confirm_void,
         ),
         commit_distance=t.commit_distance,
         max_reverse=t.max_reverse,

@@ -104,6 +104,20 @@ def test_out_in_the_open_pico_runs_out_and_is_done() -> None:
     assert run.pose.x > 3.0  # ran out forward, away from the stub
 
 
+def test_a_room_bigger_than_the_open_range_is_not_the_outside() -> None:
+    # 14 m square: from the middle every wall is beyond open_range, yet in the laser's range.
+    room = [(-7.0, -7.0, 7.0, -7.0), (7.0, -7.0, 7.0, 7.0), (7.0, 7.0, -7.0, 7.0), (-7.0, 7.0, -7.0, -7.0)]
+    run = Kinematic(room, Pose2D(-2.0, 0.0, 0.0))
+    run.run(30.0, until=lambda r: State.FINISH in r.visited() and r.state is not State.FINISH)
+    seen = run.visited()
+    assert seen[seen.index(State.FINISH) + 1] is State.START  # ran out, saw walls all around, started again
+    assert run.brain.outcome is None
+    run.run(60.0)
+    assert run.visited().count(State.FINISH) == 1  # the watch now wants an empty view: not fooled twice
+    assert run.brain.outcome is None
+    assert run.min_clearance() >= 0.15
+
+
 def test_when_the_watchdog_calls_pico_turns_a_little_and_carries_on() -> None:
     run = Kinematic(list(DOOR_DEAD_END), Pose2D())
     run.run(20.0, until=lambda r: r.bells != [])

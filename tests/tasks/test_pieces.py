@@ -10,7 +10,7 @@ import pytest
 from pico.brain import manager_params, view_params
 from pico.config import default_config
 from pico.skills.view import corridor_view
-from pico.tasks.finish import ExitWatch, RunOut
+from pico.tasks.finish import ExitWatch, RunOut, is_out
 from pico.tasks.odometry import OdometryTrack
 from pico.tasks.turning import back_off, on_the_move, rotation_rate
 from pico.types import Odometry, Pose2D, wrap_angle
@@ -96,6 +96,23 @@ def test_the_exit_watch_needs_open_space_for_a_while() -> None:
     assert watch.update(MP.finish.hold, outside)
     assert not watch.update(MP.finish.hold + 0.1, inside)  # back inside: start again
     assert not watch.update(MP.finish.hold + 0.2, outside)
+
+
+def test_a_strict_exit_watch_wants_the_view_empty_as_far_as_the_laser_reaches() -> None:
+    far_room = [
+        (-0.5, -5.0, -0.5, 5.0),
+        (6.0, -6.0, 6.0, 6.0),
+        (-0.5, 6.0, 6.0, 6.0),
+        (-0.5, -6.0, 6.0, -6.0),
+    ]
+    in_room = corridor_view(scan_from(far_room, Pose2D()), 0.0, VIEW)
+    outside = corridor_view(scan_from([(-0.5, -5.0, -0.5, 5.0)], Pose2D()), 0.0, VIEW)
+    assert in_room.open_fraction >= MP.finish.open_fraction  # open for metres: the first test is fooled
+    assert not is_out(in_room, MP.finish) and is_out(outside, MP.finish)
+    watch = ExitWatch(MP.finish)
+    watch.strict = True
+    assert not watch.update(0.0, in_room) and not watch.update(MP.finish.hold, in_room)
+    assert not watch.update(0.0, outside) and watch.update(MP.finish.hold, outside)
 
 
 def test_the_run_out_goes_the_open_way_until_done() -> None:

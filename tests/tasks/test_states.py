@@ -11,7 +11,10 @@ from pico.tasks.states import TRANSITIONS, TURN_EVENTS, TURN_MOVES, Event, State
 def test_every_state_but_finish_can_see_the_exit() -> None:
     for state in State:
         if state is State.FINISH:
-            assert not any(s is State.FINISH for s, _ in TRANSITIONS)
+            # Only a big room mistaken for the outside leaves it: exploring starts again.
+            assert {(e, t) for (s, e), t in TRANSITIONS.items() if s is State.FINISH} == {
+                (Event.NOT_OUT, State.START)
+            }
         else:
             assert TRANSITIONS[(state, Event.EXITED)] is State.FINISH
 

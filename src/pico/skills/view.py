@@ -52,6 +52,7 @@ class CorridorView:
     left_openings: tuple[Opening, ...]
     repulsion: Force  # robot frame
     open_fraction: float  # share of beams seeing nothing within open_range
+    void_fraction: float  # share of beams seeing nothing at all (no return within the laser's range)
     nearest_gap: float  # m from PICO's outline to the nearest return along its beam
     nearest_range: float  # m from PICO's centre to the nearest return (rotation clearance)
     x: FloatArray  # returns in the robot frame (no-return beams left out)
@@ -100,6 +101,7 @@ def corridor_view(scan: LaserScan, heading_error: float, p: ViewParams) -> Corri
         left_openings=found[LEFT],
         repulsion=repulsion(far, beams, p.repulsion),
         open_fraction=float(np.mean(~has_return | (far > p.open_range))) if far.size else 1.0,
+        void_fraction=1.0 - x.size / far.size if far.size else 1.0,
         nearest_gap=float(np.min(returned - extent)) if far.size else math.inf,
         nearest_range=float(np.min(returned)) if far.size else math.inf,
         x=x,

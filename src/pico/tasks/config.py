@@ -43,5 +43,6 @@ class TasksConfig:
     finish_hold: float = bounded(0.0, 60.0)
     finish_run_out: float = bounded(0.0, 100.0)
     finish_clear: float = bounded(0.0, 10.0)
+    finish_confirm_void: float = bounded(0.0, 1.0)
     # the watchdog's call to move
     nudge_angle: float = bounded(0.0, 1.0)

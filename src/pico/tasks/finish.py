@@ -31,22 +31,36 @@ class FinishParams:
     hold: float  # s it must last
     run_out: float  # m PICO drives on once out
     clear: float  # m of free way ahead PICO keeps its heading for
+    confirm_void: float  # share of beams seeing nothing at all that confirms PICO is out
 
 
 class ExitWatch:
-    """True once the view has been open all around for ``hold`` seconds."""
+    """True once the view has been open all around for ``hold`` seconds.
+
+    Open means no return within ``open_range`` (a few metres): outside, the
+    hall beyond a real maze may still be in the laser's range. A room inside
+    the maze bigger than that looks the same, which the run-out's end shows
+    (``is_out``); from then on the watch is ``strict`` and wants the view
+    empty as far as the laser reaches, too.
+    """
 
     def __init__(self, p: FinishParams) -> None:
         self._p = p
         self._since: float | None = None
+        self.strict = False
 
     def update(self, now: float, view: CorridorView) -> bool:
-        if view.open_fraction < self._p.open_fraction:
+        if view.open_fraction < self._p.open_fraction or (self.strict and not is_out(view, self._p)):
             self._since = None
             return False
         if self._since is None:
             self._since = now
         return now - self._since >= self._p.hold
+
+
+def is_out(view: CorridorView, p: FinishParams) -> bool:
+    """Whether enough of the view is empty as far as the laser reaches: outside the maze, not in a room."""
+    return view.void_fraction >= p.confirm_void
 
 
 @dataclass(slots=True)

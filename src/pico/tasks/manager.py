@@ -27,7 +27,7 @@ from pico.skills.stall import Motion, StallParams, motion_verdict
 from pico.skills.view import CorridorView
 from pico.skills.wall_follow import LEFT, RIGHT
 from pico.strategy.base import Move, Strategy
-from pico.tasks.finish import ExitWatch, FinishParams, RunOut
+from pico.tasks.finish import ExitWatch, FinishParams, RunOut, is_out
 from pico.tasks.junctions import (
     SIDES,
     Gap,
@@ -401,15 +401,24 @@ class TaskManager(Generic[S]):
         move = self.strategy.choose(replace(spaces, front=False), self.memory)
         return TURN_EVENTS.get(move, Event.TURN_BACK)
 
-    # -- FINISH: run out clear of the maze, then stop ---------------------
+    # -- FINISH: run out clear of the maze, make sure, then stop ------------
 
     def _finish(self, t: Tick) -> Step:
         assert self._run_out is not None
-        twist = None if self.outcome_done else self._run_out.step(t.view, t.odom, self.p.finish, self.p.drive)
-        if twist is None:
+        if self.outcome_done:
+            return HALT, None
+        twist = self._run_out.step(t.view, t.odom, self.p.finish, self.p.drive)
+        if twist is not None:
+            return Drive(twist), None
+        if is_out(t.view, self.p.finish):
             self.outcome_done = True
             return HALT, None
-        return Drive(twist), None
+        # Open for metres around, yet walls on nearly every beam: a room inside
+        # the maze bigger than open_range. Explore on; the watch trusts only an
+        # empty view from now on.
+        log.info("%.2f s: walls all around after the run-out: a big room, not the outside", t.now)
+        self._exit.strict = True
+        return HALT, Event.NOT_OUT
 
     # -- the watchdog's nudge ---------------------------------------------
 

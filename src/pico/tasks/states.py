@@ -11,7 +11,8 @@ that is not in the table is a bug in a handler, not a situation to guess at.
   TURN_RIGHT     rotate 90 degrees right
   TURN_180       rotate 180 degrees (to the left, as the seed)
   DOOR           stand still, ring the bell, wait for the door to open
-  FINISH         out of the maze: run out clear of it, then stop
+  FINISH         out of the maze: run out clear of it, then stop (or, if walls
+                 are all around after all, a big room: start again)
 """
 
 from __future__ import annotations
@@ -40,6 +41,7 @@ class Event(enum.Enum):
     TURN_BACK = "turn_back"
     DEAD_END = "dead_end"  # a closed end that may be the door, not rung at yet
     EXITED = "exited"  # open space all around: out of the maze
+    NOT_OUT = "not_out"  # after the run-out, walls within the laser's range all around: a big room
 
 
 _DRIVING = (State.STRAIGHT_PREF, State.STRAIGHT)
@@ -57,6 +59,7 @@ TRANSITIONS: dict[tuple[State, Event], State] = {
     **{(d, e): s for d in _DRIVING for e, s in (_GO | _TURN | _OUT | {Event.DEAD_END: State.DOOR}).items()},
     **{(t, e): s for t in _TURNING for e, s in (_GO | _OUT).items()},
     **{(State.DOOR, e): s for e, s in (_GO | _TURN | _OUT).items()},
+    (State.FINISH, Event.NOT_OUT): State.START,
 }
 
 TURN_EVENTS = {Move.LEFT: Event.TURN_LEFT, Move.RIGHT: Event.TURN_RIGHT, Move.BACK: Event.TURN_BACK}
