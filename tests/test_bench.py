@@ -4,6 +4,10 @@ from __future__ import annotations
 
 import json
 import os
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -145,3 +149,35 @@ def test_an_unwritable_json_file_is_named_before_any_run(
     out = tmp_path / "no" / "such" / "dir" / "reports.json"
     assert main(["bench", str(WORLDS / "tiny_room.toml"), "--workers", "1", "--json", str(out)]) == 2
     assert f"{out}: cannot write the reports" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_a_stopped_bench_kills_its_workers_and_keeps_its_journal(tmp_path: Path, sig: signal.Signals) -> None:
+    journal = tmp_path / "bench.jsonl"
+    command = [
+        sys.executable,
+        "-m",
+        "pico",
+        "bench",
+        str(WORLDS / "tiny_room.toml"),
+        "--seeds",
+        "20",
+        "--workers",
+        "2",
+        "--journal",
+        str(journal),
+    ]
+    # A session of its own: afterwards its process group must be empty (no orphaned worker).
+    bench = subprocess.Popen(command, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    deadline = time.monotonic() + 60
+    while not (journal.exists() and journal.read_text().count("\n") >= 1):
+        assert bench.poll() is None and time.monotonic() < deadline, "the bench ended before a run finished"
+        time.sleep(0.1)
+    bench.send_signal(sig)
+    _, err = bench.communicate(timeout=20)
+    assert bench.returncode == 1
+    assert "run the same command to go on" in err and "Traceback" not in err
+    time.sleep(0.5)
+    with pytest.raises(ProcessLookupError):
+        os.killpg(bench.pid, 0)
+    assert all(json.loads(line)["rows"] for line in journal.read_text().splitlines())

@@ -29,14 +29,16 @@ from pico.progress import Progress
 def _run(jobs: list[Job], workers: int, journal: Journal | None) -> list[dict[str, Any]]:
     """Run the jobs on a pool of ``workers`` processes; each finished one goes into the journal at once.
 
-    On Ctrl-C the workers are killed rather than waited for (a run can take
-    a minute): what finished is in the journal, the rest runs next time.
+    On Ctrl-C or SIGTERM the workers are killed rather than waited for (a run
+    can take a minute): what finished is in the journal, the rest runs next time.
+    SIGTERM matters because a bench started in the background ignores SIGINT.
     """
     rows: list[dict[str, Any]] = []
     if not jobs:
         return rows
     progress = Progress(len(jobs), "bench", sys.stderr)
-    pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_sigint)
+    previous_sigterm = signal.signal(signal.SIGTERM, _interrupt)
+    pool = ProcessPoolExecutor(max_workers=workers, initializer=_leave_signals_to_parent)
     try:
         futures: dict[Future[list[dict[str, Any]]], Job] = {pool.submit(run_job, job): job for job in jobs}
         for fut in as_completed(futures):
@@ -60,14 +62,21 @@ def _run(jobs: list[Job], workers: int, journal: Journal | None) -> list[dict[st
                 file=sys.stderr,
             )
         raise
+    finally:
+        signal.signal(signal.SIGTERM, previous_sigterm)
     pool.shutdown()
     progress.close()
     return rows
 
 
-def _ignore_sigint() -> None:
-    """Workers leave Ctrl-C to the parent, which stops them (no traceback from every worker)."""
+def _interrupt(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt
+
+
+def _leave_signals_to_parent() -> None:
+    """Workers ignore Ctrl-C and die on SIGTERM: the parent stops them, with no traceback from each."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not the parent's handler, inherited through fork
 
 
 def bench_command(args: argparse.Namespace) -> int:
