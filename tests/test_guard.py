@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import math
 
+import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
 from pico.config import LimitsConfig, default_config
-from pico.runtime.guard import GuardedIO, limit_twist
+from pico.runtime.guard import GuardedIO, Hold, limit_twist
 from pico.types import Twist
 from tests.fakes import FakeRobot
 
@@ -56,9 +57,23 @@ def test_direction_is_kept(vx: float, vy: float, va: float) -> None:
 def test_a_held_guard_sends_only_zero() -> None:
     robot = RecordingRobot()
     guard = GuardedIO(robot, LIMITS)
-    guard.hold("test")
+    guard.hold(Hold.LASER_SILENT)
+    guard.hold(Hold.ODOMETRY_SILENT)
     guard.send(Twist(0.3, 0.0, 0.5))
     assert robot.sent[-1] == (0.0, 0.0, 0.0)
-    guard.release("test")
+    guard.release(Hold.LASER_SILENT)
+    guard.send(Twist(0.3, 0.0, 0.5))
+    assert robot.sent[-1] == (0.0, 0.0, 0.0)  # one reason left: still held
+    guard.release(Hold.ODOMETRY_SILENT)
     guard.send(Twist(0.3, 0.0, 0.5))
     assert robot.sent[-1] == (0.3, 0.0, 0.5)
+
+
+def test_a_misspelt_reason_is_an_error_not_a_base_left_held() -> None:
+    guard = GuardedIO(RecordingRobot(), LIMITS)
+    guard.hold(Hold.LASER_SILENT)
+    with pytest.raises(TypeError, match="Hold"):
+        guard.release("laser silnet")  # type: ignore[arg-type]
+    with pytest.raises(TypeError, match="Hold"):
+        guard.hold("laser silent")  # type: ignore[arg-type]
+    assert guard.held

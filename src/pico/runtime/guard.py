@@ -8,6 +8,7 @@ holds the base (stale sensors, a fault, shutdown) only zero is sent.
 
 from __future__ import annotations
 
+import enum
 import logging
 import math
 
@@ -38,13 +39,25 @@ def limit_twist(vx: float, vy: float, va: float, max_speed: float, max_turn_rate
     return Twist(vx, vy, va)
 
 
+class Hold(enum.Enum):
+    """Why the base is held. A closed set: a release can only name a reason that exists,
+    so a misspelt one is an error (mypy, and TypeError at run time), never a base left held."""
+
+    LASER_SILENT = "laser silent"  # released when scans return
+    ODOMETRY_SILENT = "odometry silent"  # released when odometry returns
+    STAGE_FAULT = "stage fault"  # never released: the run ends
+    SIGNAL = "signal received"  # never released: the run ends
+    ENDING = "run ending"  # never released: the run ends
+    RUN_OVER = "run over"  # never released: the run has ended
+
+
 class GuardedIO:
     """Wraps the robot IO: limits every command; sends zero while held."""
 
     def __init__(self, io: RobotIO, limits: LimitsConfig) -> None:
         self._io = io
         self._limits = limits
-        self._holds: set[str] = set()
+        self._holds: set[Hold] = set()
         self.last_sent = Twist()
         self.commands_sent = 0
 
@@ -56,20 +69,27 @@ class GuardedIO:
     def held(self) -> bool:
         return bool(self._holds)
 
-    def hold(self, reason: str, *, expected: bool = False) -> None:
+    def hold(self, reason: Hold, detail: str = "", *, expected: bool = False) -> None:
         """Stop the base now and keep it stopped until ``release(reason)``.
 
         ``expected`` holds (the run ending as planned) are logged at debug level.
         """
+        _check_reason(reason)
         if reason not in self._holds:
-            log.log(logging.DEBUG if expected else logging.WARNING, "base held: %s", reason)
+            log.log(
+                logging.DEBUG if expected else logging.WARNING,
+                "base held: %s%s",
+                reason.value,
+                f" ({detail})" if detail else "",
+            )
             self._holds.add(reason)
         self.stop()
 
-    def release(self, reason: str) -> None:
+    def release(self, reason: Hold) -> None:
+        _check_reason(reason)
         if reason in self._holds:
             self._holds.discard(reason)
-            log.info("base released: %s", reason)
+            log.info("base released: %s", reason.value)
 
     def send(self, twist: Twist) -> Twist:
         """Send a limited command (zero while held); returns what was sent."""
@@ -92,3 +112,9 @@ class GuardedIO:
 
     def ring_bell(self) -> None:
         self._io.send_open_door_request()
+
+
+def _check_reason(reason: object) -> None:
+    # mypy catches a string here; this catches it in code mypy does not see (a test, a plugin).
+    if not isinstance(reason, Hold):
+        raise TypeError(f"a hold reason must be a Hold, not {reason!r}")

@@ -31,7 +31,7 @@ from pico.controller import Controller, Inputs, Outcome
 from pico.intent import Intent
 from pico.robotio.base import RobotIO
 from pico.runtime.channel import Latest
-from pico.runtime.guard import GuardedIO
+from pico.runtime.guard import GuardedIO, Hold
 from pico.runtime.rate import StageStats, StepFn, run_at_rate
 from pico.runtime.watchdog import Standstill, StandstillMonitor, wiggle
 from pico.types import LaserScan, Odometry
@@ -39,9 +39,6 @@ from pico.types import LaserScan, Odometry
 log = logging.getLogger("pico.runtime")
 
 P = TypeVar("P")
-
-_STALE_LASER = "laser silent"
-_STALE_ODOM = "odometry silent"
 
 
 class EndReason(enum.Enum):
@@ -91,7 +88,7 @@ class Runtime(Generic[P]):
     def request_stop(self, reason: EndReason, detail: str) -> None:
         """End the run: the base is stopped now, the rest follows on the loop."""
         self.guard.hold(
-            f"ending: {reason.value}", expected=reason is EndReason.DONE or not self.guard.io.ok()
+            Hold.ENDING, reason.value, expected=reason is EndReason.DONE or not self.guard.io.ok()
         )
         if self._end is not None and not self._end.done():
             self._end.set_result((reason, detail))
@@ -141,7 +138,7 @@ class Runtime(Generic[P]):
             return
         stale_limit = self.cfg.watchdog.stale_after
         in_grace = now - self._started_at < self.cfg.watchdog.startup_grace
-        for channel, reason in ((self.scans, _STALE_LASER), (self.odometry, _STALE_ODOM)):
+        for channel, reason in ((self.scans, Hold.LASER_SILENT), (self.odometry, Hold.ODOMETRY_SILENT)):
             age = channel.age(now) if channel.sample is not None else now - self._started_at
             if age > stale_limit and not in_grace:
                 self.guard.hold(reason)
@@ -195,7 +192,7 @@ class Runtime(Generic[P]):
         try:
             reason, detail = await self._end
         finally:
-            self.guard.hold("run over", expected=True)  # zero first, whatever happens next
+            self.guard.hold(Hold.RUN_OVER, expected=True)  # zero first, whatever happens next
             for remove in removers:
                 remove()
             for task in tasks:
@@ -213,14 +210,14 @@ class Runtime(Generic[P]):
             try:
                 await pending
             except Exception:
-                self.guard.hold("stage fault")
+                self.guard.hold(Hold.STAGE_FAULT)
                 raise
 
         def guarded(now: float) -> Awaitable[None] | None:
             try:
                 result = step(now)
             except Exception:
-                self.guard.hold("stage fault")
+                self.guard.hold(Hold.STAGE_FAULT)
                 raise
             return finish(result) if inspect.isawaitable(result) else None
 
@@ -231,14 +228,14 @@ class Runtime(Generic[P]):
             return
         exc = task.exception()
         # The stage loops never return, so a finished stage has raised.
-        self.guard.hold("stage fault")
+        self.guard.hold(Hold.STAGE_FAULT)
         detail = f"stage {task.get_name()} raised {type(exc).__name__}: {exc}"
         log.error("%s", detail)
         log.debug("traceback of the fault", exc_info=exc)
         self.request_stop(EndReason.FAULT, detail)
 
     def _on_signal(self, signame: str) -> None:
-        self.guard.hold(f"{signame} received")
+        self.guard.hold(Hold.SIGNAL, signame)
         self.request_stop(EndReason.SIGNAL, f"{signame} received")
 
 
