@@ -121,6 +121,8 @@ class Runtime(Generic[P]):
             self.request_stop(EndReason.FAILED, "the controller gave up")
 
     def _actuate(self, now: float) -> None:
+        if not self._check_inputs(now):
+            return
         if self._wiggle_from is not None:
             forced = wiggle(self.cfg.watchdog, now - self._wiggle_from)
             if forced is not None:
@@ -132,10 +134,15 @@ class Runtime(Generic[P]):
         if cmd.ring_bell and not self.guard.held:
             self.guard.ring_bell()
 
-    def _watch(self, now: float) -> None:
+    def _check_inputs(self, now: float) -> bool:
+        """Hold the base on stale sensors, end the run on a lost link; False once the link is lost.
+
+        Run before every command (actuation) as well as by the watchdog, so the base
+        gets zero within one actuation period of data going stale or the link dropping.
+        """
         if not self.guard.io.ok():
             self.request_stop(EndReason.LINK_LOST, self.guard.io.status())
-            return
+            return False
         stale_limit = self.cfg.watchdog.stale_after
         in_grace = now - self._started_at < self.cfg.watchdog.startup_grace
         for channel, reason in ((self.scans, Hold.LASER_SILENT), (self.odometry, Hold.ODOMETRY_SILENT)):
@@ -144,6 +151,11 @@ class Runtime(Generic[P]):
                 self.guard.hold(reason)
             else:
                 self.guard.release(reason)
+        return True
+
+    def _watch(self, now: float) -> None:
+        if not self._check_inputs(now):
+            return
         odom = self.odometry.value
         if odom is None or self.guard.held:
             return
