@@ -84,8 +84,13 @@ def test_the_clock_jumps_exactly_onto_a_deadline_that_a_sum_would_miss(
 
     async def scenario() -> None:
         await asyncio.sleep(0.1)
-        fut = loop.create_future()
-        loop.call_at(0.42, lambda: (seen.append(loop.time()), fut.set_result(None)))
+        fut: asyncio.Future[None] = loop.create_future()
+
+        def fire() -> None:
+            seen.append(loop.time())
+            fut.set_result(None)
+
+        loop.call_at(0.42, fire)
         await fut
 
     loop.run_until_complete(scenario())
