@@ -25,7 +25,7 @@ from pico.controller import Controller
 from pico.errors import UserError
 from pico.runtime.clock import new_event_loop
 from pico.runtime.rate import StepFn
-from pico.runtime.runner import RunResult, Runtime
+from pico.runtime.runner import EndReason, RunResult, Runtime
 from pico.telemetry.session import Telemetry
 from sim.config import SimConfig
 from sim.formats import load_world, validate_world
@@ -160,6 +160,8 @@ def simulate(
         )
         used += result.report.sim_time_s
         results.append(result)
+        if result.run.reason is EndReason.SIGNAL:
+            break  # Ctrl-C or SIGTERM ends the mission, not just this attempt
     return results
 
 
@@ -204,7 +206,7 @@ def simulate_spec(
 
 def run_cli_session(args: argparse.Namespace, cfg: Config) -> int:
     """``./pico --sim [WORLD]``: exit 0 when an attempt exited the maze, else 1."""
-    strategy = args.strategy or "pledge"
+    strategy = args.strategy or cfg.strategy.name
     world = prepare_world(args.sim, cfg.sim)
     run_info = {"world": world.name, "strategy": strategy, "seed": args.seed}
     telemetry = Telemetry.from_args(args, cfg, world=world, run_info=run_info)
