@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import re
-import tomllib
 from pathlib import Path
 
 import pytest
@@ -83,6 +82,17 @@ def test_layers_override_in_order(tmp_path: Path) -> None:
             r"--set runtime\.control_hz=true: runtime\.control_hz: expected a finite number, found boolean true",
         ),
         ("", ["justaword"], r"--set justaword: expected section\.key=value"),
+        (
+            "[perception]\nfootprint_x = 0.3\n",
+            [],
+            r"mine\.toml: perception\.footprint_x: unknown key",
+        ),
+        (
+            "[perception.footprint]\nwidth = 0.5\n",
+            [],
+            r"mine\.toml: perception\.footprint: set \[robot\] instead: it is shared",
+        ),
+        ("[robot]\nwidth = 0\n", [], r"mine\.toml: robot\.width: expected a number in \[0\.01, 2\]"),
     ],
 )
 def test_each_error_names_the_file_the_key_and_what_was_wrong(
@@ -102,11 +112,6 @@ def test_each_error_names_the_file_the_key_and_what_was_wrong(
 def test_a_missing_config_file_is_named(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["--config", str(tmp_path / "nope.toml"), "--sim"]) == 2
     assert "nope.toml: cannot read config file" in capsys.readouterr().err
-
-
-def test_the_shipped_file_parses_as_toml() -> None:
-    with shipped_config_path().open("rb") as f:
-        assert "runtime" in tomllib.load(f)
 
 
 def test_usage_errors_exit_2(capsys: pytest.CaptureFixture[str]) -> None:

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from pico.config_loader import Layers, bounded, build
+from pico.footprint import Footprint
 from pico.perception.params import PerceptionConfig
 from pico.skills.config import SkillsConfig
 from pico.strategy.config import StrategyConfig
@@ -57,6 +58,7 @@ class ActuationConfig:
 
 @dataclass(frozen=True, slots=True, kw_only=True)
 class Config:
+    robot: Footprint
     runtime: RuntimeConfig
     limits: LimitsConfig
     watchdog: WatchdogConfig

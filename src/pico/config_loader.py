@@ -27,6 +27,15 @@ def bounded(lo: float | None = None, hi: float | None = None) -> Any:
     return dataclasses.field(metadata={"lo": lo, "hi": hi})
 
 
+def shared(table: str) -> Any:
+    """A dataclass field built from the top-level table ``table``, not from its own section.
+
+    For a value several sections need (PICO's footprint): it is written once,
+    and every section that declares the field gets the same one.
+    """
+    return dataclasses.field(metadata={"shared": table})
+
+
 @dataclasses.dataclass(slots=True)
 class Layers:
     """The merged raw tables plus, for every leaf key path, where it came from."""
@@ -89,6 +98,20 @@ def build(cls: type[T], layers: Layers) -> T:
     return _build(cls, layers.data, layers, "")
 
 
+def _shared(tp: Any, f: dataclasses.Field[Any], table: Mapping[str, Any], layers: Layers, prefix: str) -> Any:
+    """The value of a ``shared`` field: its own top-level table, built like any section."""
+    home = f.metadata["shared"]
+    if f.name in table:
+        path = f"{prefix}{f.name}"
+        raise ConfigError(f"set [{home}] instead: it is shared", source=_source_of(layers, path), where=path)
+    sub = layers.data.get(home, {})
+    if not isinstance(sub, Mapping):
+        raise ConfigError(
+            f"expected a table, found {_describe(sub)}", source=_source_of(layers, home), where=home
+        )
+    return _build(tp, sub, layers, f"{home}.")
+
+
 def _build(cls: type[T], table: Mapping[str, Any], layers: Layers, prefix: str) -> T:
     hints = typing.get_type_hints(cls)
     fields = {f.name: f for f in dataclasses.fields(cls)}  # type: ignore[arg-type]
@@ -102,6 +125,9 @@ def _build(cls: type[T], table: Mapping[str, Any], layers: Layers, prefix: str) 
     for name, f in fields.items():
         path = f"{prefix}{name}"
         tp = hints[name]
+        if "shared" in f.metadata:
+            values[name] = _shared(tp, f, table, layers, prefix)
+            continue
         if dataclasses.is_dataclass(tp):
             sub = table.get(name, {})
             if not isinstance(sub, Mapping):

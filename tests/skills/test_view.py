@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from pico.brain import view_params
 from pico.config import default_config
 from pico.skills.lanes import Opening
+from pico.skills.params import view_params
 from pico.skills.view import CorridorView, corridor_view
 from pico.skills.wall_follow import LEFT, RIGHT
 from pico.types import LaserScan, Pose2D

@@ -7,11 +7,12 @@ import math
 import numpy as np
 import pytest
 
-from pico.brain import manager_params, view_params
 from pico.config import default_config
+from pico.skills.params import view_params
 from pico.skills.view import corridor_view
 from pico.tasks.finish import ExitWatch, RunOut, is_out
 from pico.tasks.odometry import OdometryTrack
+from pico.tasks.params import manager_params
 from pico.tasks.turning import back_off, on_the_move, rotation_rate
 from pico.types import Odometry, Pose2D, wrap_angle
 from tests.synthetic import scan_from

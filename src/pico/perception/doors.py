@@ -133,7 +133,7 @@ def _footprint_reach(a: Point, b: Point, params: PerceptionConfig) -> float:
     The footprint is convex and the distance to a segment is a convex
     function, so the farthest part is one of the footprint's corners.
     """
-    hx, hy = 0.5 * params.footprint_x, 0.5 * params.footprint_y
+    hx, hy = params.footprint.half_length, params.footprint.half_width
     dx, dy = b[0] - a[0], b[1] - a[1]
     length2 = dx * dx + dy * dy
     reach = 0.0
@@ -151,8 +151,7 @@ def _stand_point(a: Point, b: Point, robot_side: float, params: PerceptionConfig
     nx, ny = -dy / length, dx / length
     if _side(a, b, (a[0] + nx, a[1] + ny)) * robot_side < 0.0:
         nx, ny = -nx, -ny  # point into the dead end, towards PICO's side
-    half_diagonal = math.hypot(0.5 * params.footprint_x, 0.5 * params.footprint_y)
-    reach = params.door_bell_radius - params.door_area_margin - half_diagonal
+    reach = params.door_bell_radius - params.door_area_margin - params.footprint.half_diagonal
     depth = max(0.0, min(params.door_stand_distance, reach))
     stand = (0.5 * (a[0] + b[0]) + depth * nx, 0.5 * (a[1] + b[1]) + depth * ny)
     return stand, math.atan2(-ny, -nx)

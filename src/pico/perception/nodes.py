@@ -282,7 +282,7 @@ def _neighbour_at(
 
 def _finish(found: list[_Candidate], params: PerceptionConfig) -> tuple[Node, ...]:
     """Drop nodes on the robot and overlapping ones, number them, connect them."""
-    hx, hy = 0.5 * params.footprint_x, 0.5 * params.footprint_y
+    hx, hy = params.footprint.half_length, params.footprint.half_width
     found = [c for c in found if not (abs(c.x) <= hx and abs(c.y) <= hy)]
     for i, c in enumerate(found):
         c.order = i

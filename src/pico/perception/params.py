@@ -9,7 +9,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-from pico.config_loader import bounded
+from pico.config_loader import bounded, shared
+from pico.footprint import Footprint
 
 
 @dataclass(frozen=True, slots=True)
@@ -35,9 +36,8 @@ class PerceptionConfig:
     right_angle_tolerance: float = bounded(0.0, 45.0)
     node_overlap_radius: float = bounded(0.0, 10.0)
     edge_resolution: float = bounded(0.0, 10.0)
-    # the robot as perception assumes it
-    footprint_x: float = bounded(0.01, 2.0)
-    footprint_y: float = bounded(0.01, 2.0)
+    # the robot as the whole controller knows it: [robot], not a copy here
+    footprint: Footprint = shared("robot")  # noqa: RUF009  # a loader marker, never a default
     # doors
     door_side_min: float = bounded(0.0, 10.0)
     door_end_min: float = bounded(0.0, 10.0)

@@ -13,9 +13,7 @@ from pico.config_loader import bounded
 
 @dataclass(frozen=True, slots=True, kw_only=True)
 class SkillsConfig:
-    # PICO as the controller knows it
-    robot_length: float = bounded(0.01, 2.0)
-    robot_width: float = bounded(0.01, 2.0)
+    # the gap kept around PICO's footprint ([robot])
     clearance: float = bounded(0.0, 1.0)
     # the seed's potential field
     repulsion_gain: float = bounded(0.0, 100.0)

@@ -1,0 +1,105 @@
+"""The task manager's parameter objects, built from the run's configuration.
+
+Each value is taken or derived here once: speed limits from ``[limits]``, the
+rotation's tolerance and floor from ``[actuation]`` (the task manager closes
+turns on the move with the same ones), PICO's footprint from ``[robot]``, the
+lane width from the skills, the rest from ``[skills]`` and ``[tasks]``.
+"""
+
+from __future__ import annotations
+
+from pico.config import Config
+from pico.skills.params import lane_width, stall_params
+from pico.tasks.finish import FinishParams
+from pico.tasks.junctions import JunctionParams
+from pico.tasks.manager import DoorParams, ManagerParams
+from pico.tasks.motion import DriveParams
+from pico.tasks.turning import TurnParams
+
+
+def drive_params(cfg: Config) -> DriveParams:
+    k, t = cfg.skills, cfg.tasks
+    return DriveParams(
+        max_speed=cfg.limits.max_speed,
+        max_turn_rate=cfg.limits.max_turn_rate,
+        braking=t.braking,
+        approach_speed=t.approach_speed,
+        stop_tolerance=t.stop_tolerance,
+        max_lateral_speed=t.max_lateral_speed,
+        wall_near=k.wall_near,
+        wall_far=k.wall_far,
+        wall_reach=k.open_depth,  # the wall follower looks as far as a side lane must be free to be open
+        push_gain=k.wall_push_gain,
+        pull_gain=k.wall_pull_gain,
+        centring_gain=k.centring_gain,
+        repulsion_scale=t.repulsion_scale,
+        alignment_gain=k.alignment_gain,
+        half_length=cfg.robot.half_length,
+        half_width=cfg.robot.half_width,
+        safety_margin=t.safety_margin,
+        safety_deceleration=t.safety_deceleration,
+    )
+
+
+def junction_params(cfg: Config) -> JunctionParams:
+    t = cfg.tasks
+    return JunctionParams(
+        lane_width=lane_width(cfg),
+        turn_wall_distance=t.turn_wall_distance,
+        dead_end_distance=t.dead_end_distance,
+        front_open_distance=t.front_open_distance,
+        tolerance=t.junction_tolerance,
+        forget_behind=t.forget_behind,
+    )
+
+
+def turn_params(cfg: Config) -> TurnParams:
+    t = cfg.tasks
+    return TurnParams(
+        travel=t.turn_travel,
+        gain=t.turn_gain,
+        tolerance=cfg.actuation.rotate_tolerance,
+        min_rate=cfg.actuation.rotate_min_rate,
+        sweep_radius=cfg.robot.half_diagonal,
+        margin=t.rotate_margin,
+        back_off_speed=t.back_off_speed,
+        back_off_time=t.back_off_time,
+    )
+
+
+def door_params(cfg: Config) -> DoorParams:
+    t = cfg.tasks
+    return DoorParams(
+        wait=t.door_wait,
+        open_distance=t.door_open_distance,
+        width_min=t.door_width_min,
+        width_max=t.door_width_max,
+        revisit_radius=t.door_revisit_radius,
+    )
+
+
+def finish_params(cfg: Config) -> FinishParams:
+    t = cfg.tasks
+    return FinishParams(
+        open_fraction=t.finish_open_fraction,
+        hold=t.finish_hold,
+        run_out=t.finish_run_out,
+        clear=t.finish_clear,
+        confirm_void=t.finish_confirm_void,
+    )
+
+
+def manager_params(cfg: Config) -> ManagerParams:
+    t = cfg.tasks
+    return ManagerParams(
+        drive=drive_params(cfg),
+        junctions=junction_params(cfg),
+        stall=stall_params(cfg),
+        turn=turn_params(cfg),
+        door=door_params(cfg),
+        finish=finish_params(cfg),
+        commit_distance=t.commit_distance,
+        max_reverse=t.max_reverse,
+        align_tolerance=t.align_tolerance,
+        nudge_angle=t.nudge_angle,
+    )
