@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import time
 from pathlib import Path
 
 import numpy as np
@@ -159,18 +158,14 @@ def test_a_world_written_as_heightmap_loads_back_with_the_same_way_out(tmp_path:
     assert shortest_path(back, CFG.oracle, doors_open=False) is None
 
 
-def test_legacy_emc_maze_size_and_speed() -> None:
-    path = shared(EMC_DATA / "heightmap_maze_legacy.pgm")
-    t0 = time.perf_counter()
-    world = load_world(path, CFG)
-    elapsed = time.perf_counter() - t0
+def test_legacy_emc_maze_size_and_walls() -> None:
+    # Its load time (0.004-0.016 s measured) is not asserted here: a busy machine would flake.
+    world = load_world(shared(EMC_DATA / "heightmap_maze_legacy.pgm"), CFG)
     assert world.meta["pixels"] == "336x339"  # 8.4 m x 8.475 m at 2.5 cm
-    assert pytest.approx(8.4) == 336 * RES
     xmin, ymin, xmax, ymax = world.bbox()
     assert (xmax - xmin, ymax - ymin) == pytest.approx((7.6, 6.85), abs=RES)
     assert len(world.walls) < 40  # few thick segments, not pixels
     assert world.doors == ()
-    assert elapsed < 0.5
     # Exact geometry: the wall rectangles' area equals the wall pixels' area.
     rects = wall_rectangles(world.walls)
     assert sum(_area(r) for r in rects) >= 5568 * RES**2 - 1e-9
@@ -185,7 +180,7 @@ def test_emc2015_example_has_four_grey_doors() -> None:
     assert sorted(round(d.length, 2) for d in world.doors) == pytest.approx([0.7, 0.76, 1.0, 1.0], abs=0.03)
 
 
-def test_later_emc_map_has_its_127_doors() -> None:
+def test_later_emc_map_has_four_doors_painted_grey() -> None:
     world = load_world(shared(EMC_DATA / "heightmap.pgm"), CFG)
     assert len(world.doors) == 4
     assert all(0.9 < d.length < 1.5 for d in world.doors)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import numpy as np
@@ -107,11 +106,11 @@ def test_halfsize_goal_rectangles_and_crlf_files_load() -> None:
     assert taiwan.meta["cells"] == "21x21"
 
 
-def test_oracle_on_a_16x16_maze_is_fast() -> None:
+def test_oracle_solves_a_long_16x16_maze() -> None:
+    # Its time (0.24-0.48 s measured on the shared 2-core machine, against a 1 s assert that was) is
+    # not asserted here: a busy machine would flake;
+    # the suite's per-test timeout still catches a search that never ends.
     world = load_world(shared(MICROMOUSE / "classic" / "long.txt"), CFG)
-    t0 = time.perf_counter()
     path = shortest_path(world, CFG.oracle)
-    elapsed = time.perf_counter() - t0
     assert path is not None
     assert path.length_m > 100.0  # a deliberately long maze
-    assert elapsed < 1.0
