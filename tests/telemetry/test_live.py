@@ -40,7 +40,8 @@ async def json_until(ws: Any, op: str) -> dict[str, Any]:
 
 async def run_for(runtime: Runtime[Any], telemetry: Telemetry, seconds: float) -> None:
     asyncio.get_running_loop().call_later(seconds, runtime.request_stop, EndReason.SIGNAL, "test over")
-    await runtime.run(extra_stages=telemetry.stages(runtime))
+    # the run ends on the stop request; the limit makes a broken end fail instead of hang
+    await asyncio.wait_for(runtime.run(extra_stages=telemetry.stages(runtime)), timeout=seconds + 10.0)
 
 
 async def test_a_client_subscribes_and_receives_scans() -> None:
