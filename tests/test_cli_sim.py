@@ -60,6 +60,26 @@ def test_a_world_not_left_in_time_exits_1(capsys: pytest.CaptureFixture[str]) ->
     assert report["result"] == "timeout"
 
 
+def test_without_json_each_report_is_printed_as_text(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["--sim", TINY, "--time-budget", "1", "-q"]) == 1
+    out = capsys.readouterr().out
+    assert re.search(r"^result\s+timeout$", out, flags=re.MULTILINE), out
+    assert re.search(r"^world\s+tiny corridor$", out, flags=re.MULTILINE), out
+
+
+def test_attempts_share_the_time_budget(capsys: pytest.CaptureFixture[str]) -> None:
+    # the first attempt times out with the whole budget: no second one starts
+    assert main(["--sim", TINY, "--attempts", "2", "--time-budget", "1", "--json", "-q"]) == 1
+    assert [r["attempt"] for r in reports(capsys.readouterr().out)] == [1]
+
+
+def test_a_generated_world_runs_and_a_bad_spec_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["--sim", "gen:3", "--time-budget", "1", "--json", "-q"]) == 1
+    assert [r["world"] for r in reports(capsys.readouterr().out)] == ["generated-3"]
+    assert main(["--sim", "gen:three"]) == 2
+    assert "expected gen:SEED with a whole number" in capsys.readouterr().err
+
+
 def test_the_default_strategy_comes_from_the_config(capsys: pytest.CaptureFixture[str]) -> None:
     main(["--sim", TINY, "--json", "-q", "--time-budget", "1", "--set", "strategy.name=random"])
     assert [r["strategy"] for r in reports(capsys.readouterr().out)] == ["random"]

@@ -18,6 +18,8 @@ import pytest
 
 from pico.config import Config, WatchdogConfig, default_config
 from pico.intent import Drive, Intent
+from pico.runtime.clock import VirtualClockLoop
+from pico.runtime.rate import StepFn
 from pico.runtime.runner import EndReason, RunResult, Runtime
 from pico.runtime.watchdog import Standstill, StandstillMonitor
 from pico.types import Odometry, Twist
@@ -241,6 +243,49 @@ async def test_a_crashing_task_stops_the_base_before_the_exit(cfg: Config) -> No
     assert_zero_after(robot, "fault", 1.0 / cfg.runtime.actuation_hz)
     assert robot.events[-1].kind == "close"
     assert robot.events[-2].kind == "cmd" and robot.events[-2].twist.is_zero()
+
+
+@pytest.mark.parametrize("kind", ["sync", "async"])
+def test_a_stage_that_raises_stops_the_base_before_any_other_stage_runs(kind: str, cfg: Config) -> None:
+    # On VirtualClockLoop, whose same-instant timers run first-come, the broken stage's
+    # step at 2.0 s (sync: a 25 Hz tick scheduled at 1.96 s) or its wake-up at 2.02 s
+    # (async: scheduled at 1.98 s) comes before actuation's tick at that instant
+    # (scheduled at 1.98 s or 2.00 s): actuation runs right after the raise, before the
+    # task's done callback could stop the base. Only a hold inside the call keeps it zero.
+    robot = FakeRobot()
+    broke = False
+
+    def sync_step(now: float) -> None:
+        nonlocal broke
+        if now >= 2.0 and not broke:
+            broke = True
+            robot.mark("fault")
+            raise ValueError("a stage broke")
+
+    async def async_step(now: float) -> None:
+        nonlocal broke
+        if now >= 1.97 and not broke:
+            broke = True
+            await asyncio.sleep(0.04)
+            robot.mark("fault")
+            raise ValueError("a stage broke")
+
+    stage: tuple[str, float, StepFn] = (
+        ("broken", 25.0, sync_step) if kind == "sync" else ("broken", 50.0, async_step)
+    )
+
+    async def scenario() -> RunResult:
+        runtime = Runtime(robot, ScriptedController(forward), cfg)
+        return await asyncio.wait_for(runtime.run(extra_stages=[stage]), timeout=LIMIT)
+
+    loop = VirtualClockLoop()
+    try:
+        result = loop.run_until_complete(scenario())
+    finally:
+        loop.close()
+    assert result.reason is EndReason.FAULT and "a stage broke" in result.detail
+    assert_zero_after(robot, "fault", 0.0)
+    assert robot.events[-1].kind == "close"
 
 
 async def test_the_controller_finishing_ends_the_run_with_success(cfg: Config) -> None:
