@@ -13,6 +13,7 @@ import asyncio
 from pico.robotio.base import RobotIO
 from pico.runtime.rate import StageStats, run_at_rate
 from pico.types import LaserScan, Odometry, Twist
+from sim.referee import Result
 from sim.simulation import Simulation
 
 
@@ -80,11 +81,14 @@ class SimRobotIO(RobotIO):
 
     def status(self) -> str:
         result = self.sim.result
-        return (
-            "the simulation is running"
-            if result is None
-            else f"the referee ended the attempt: {result.value}"
-        )
+        if result is None:
+            return "the simulation is running"
+        if result is Result.EXITED:
+            return "the referee's verdict: exited, PICO is out of the maze"
+        return f"the referee's verdict: {result.value}"
+
+    def ended_on_purpose(self) -> bool:
+        return self.sim.finished  # the referee ends every attempt, out or failed
 
     async def close(self) -> None:
         for task in self._tasks:

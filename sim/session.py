@@ -59,12 +59,24 @@ class Attempt:
     runtime: Runtime[Any]
 
 
+def shipped_worlds() -> list[str]:
+    """The names of the worlds that ship with pico (``sim/worlds/*.toml``)."""
+    return sorted(p.stem for p in WORLDS_DIR.glob("*.toml"))
+
+
 def resolve_world(name: str) -> Path:
     """A path, or the name of a shipped world (``default``, ``corridor``, ...)."""
     path = Path(name)
     if path.exists() or path.suffix:
         return path
-    return WORLDS_DIR / f"{name}.toml"
+    shipped = WORLDS_DIR / f"{name}.toml"
+    if not shipped.exists():
+        # Name the choices, not the shipped folder: inside the binary it is a temporary directory.
+        raise UserError(
+            f"{name}: no such world file, and no shipped world of that name "
+            f"(shipped: {', '.join(shipped_worlds())}; or gen:SEED for a generated maze)"
+        )
+    return shipped
 
 
 def load_world_spec(spec: str, cfg: SimConfig) -> World:

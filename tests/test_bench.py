@@ -71,6 +71,13 @@ def test_generated_world_ranges_and_bad_arguments(capsys: pytest.CaptureFixture[
     assert "no world files found" in capsys.readouterr().err
 
 
+def test_an_unknown_strategy_stops_the_bench_before_any_run(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["bench", str(WORLDS / "tiny_room.toml"), "--strategy", "pledge,tremaux"]) == 2
+    captured = capsys.readouterr()
+    assert "unknown strategy 'tremaux'" in captured.err
+    assert "tiny_room" not in captured.out  # no table: nothing ran
+
+
 def test_a_journal_lets_a_bench_stop_and_go_on(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -11,7 +11,9 @@ import pytest
 
 from pico.config import Config, default_config
 from pico.controller import Controller
+from pico.errors import UserError
 from pico.intent import HALT, Drive, Intent
+from pico.runtime.runner import EndReason
 from pico.types import Twist
 from sim.formats import load_world
 from sim.referee import Result
@@ -90,3 +92,17 @@ def test_attempts_share_the_time_budget(cfg: Config) -> None:
 def test_shipped_worlds_resolve_by_name() -> None:
     assert resolve_world("default") == WORLDS / "default.toml"
     assert resolve_world("some/file.pgm") == Path("some/file.pgm")
+
+
+def test_an_unknown_world_name_lists_the_shipped_worlds_not_their_folder() -> None:
+    with pytest.raises(UserError) as caught:
+        resolve_world("nosuchworld")
+    message = str(caught.value)
+    assert "nosuchworld" in message and "default" in message and "gen:SEED" in message
+    assert str(WORLDS) not in message
+
+
+def test_an_attempt_the_referee_ends_is_not_a_lost_link(cfg: Config) -> None:
+    (out,) = run(cfg, "tiny_corridor", forward)
+    assert out.run.reason is EndReason.ENDED_BY_BACKEND
+    assert "out of the maze" in out.run.detail and "link" not in out.run.detail

@@ -18,6 +18,7 @@ from typing import Any
 
 from pico.config import Config, load_config
 from pico.errors import UserError, WorldError
+from pico.strategy import check_strategy
 from sim import session
 from sim.session import GENERATED, load_world_spec
 
@@ -69,7 +70,7 @@ def unique_worlds(specs: list[str], cfg: Config) -> list[str]:
 
 
 def make_jobs(args: argparse.Namespace) -> list[Job]:
-    strategies = [s.strip() for s in args.strategy.split(",") if s.strip()]
+    strategies = [check_strategy(s.strip()) for s in args.strategy.split(",") if s.strip()]
     if not strategies:
         raise UserError("--strategy names no strategy")
     if args.seeds < 1:

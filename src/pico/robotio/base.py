@@ -41,6 +41,14 @@ class RobotIO(abc.ABC):
         """Why the backend is not ok(), for the log and the run result."""
         return "the robot backend reported not ok"
 
+    def ended_on_purpose(self) -> bool:
+        """True when not ok() because the other side ended the run by design, not a lost link.
+
+        The simulator's referee ends every attempt with a verdict; a real robot's
+        link only ever ends by being lost.
+        """
+        return False
+
     async def start(self) -> None:  # noqa: B027 - optional hook, empty by design
         """Open connections; called once on the running loop before the stages start."""
 

@@ -48,6 +48,7 @@ class EndReason(enum.Enum):
     DONE = "done"  # mission accomplished -> exit 0
     FAILED = "failed"  # the controller gave up -> exit 1
     LINK_LOST = "link lost"  # the backend is no longer ok() -> exit 1
+    ENDED_BY_BACKEND = "the backend ended it"  # by design: the simulator's referee gave its verdict
     FAULT = "fault"  # a stage raised -> exit 1
     SIGNAL = "signal"  # SIGINT / SIGTERM -> exit 1
 
@@ -136,8 +137,10 @@ class Runtime(Generic[P]):
             self.guard.ring_bell()
 
     def _watch(self, now: float) -> None:
-        if not self.guard.io.ok():
-            self.request_stop(EndReason.LINK_LOST, self.guard.io.status())
+        io = self.guard.io
+        if not io.ok():
+            ending = EndReason.ENDED_BY_BACKEND if io.ended_on_purpose() else EndReason.LINK_LOST
+            self.request_stop(ending, io.status())
             return
         stale_limit = self.cfg.watchdog.stale_after
         in_grace = now - self._started_at < self.cfg.watchdog.startup_grace
