@@ -116,7 +116,7 @@ MUTATIONS = (
         (
             (
                 RUNNER,
-                "            self.request_stop(EndReason.LINK_LOST, self.guard.io.status())\n            return False",
+                "            self.request_stop(ending, io.status())\n            return False",
                 "            return True",
             ),
         ),
