@@ -67,7 +67,9 @@ def test_without_json_each_report_is_printed_as_text(capsys: pytest.CaptureFixtu
     assert re.search(r"^world\s+tiny corridor$", out, flags=re.MULTILINE), out
 
 
-def test_an_attempt_that_uses_the_whole_budget_leaves_none_for_the_next(capsys: pytest.CaptureFixture[str]) -> None:
+def test_an_attempt_that_uses_the_whole_budget_leaves_none_for_the_next(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
     # the first attempt times out with the whole budget: no second one starts
     assert main(["--sim", TINY, "--attempts", "2", "--time-budget", "1", "--json", "-q"]) == 1
     assert [r["attempt"] for r in reports(capsys.readouterr().out)] == [1]
