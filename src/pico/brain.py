@@ -14,7 +14,9 @@ import numpy as np
 from pico.config import Config
 from pico.controller import Inputs, Outcome
 from pico.intent import Intent
-from pico.perception.pipeline import perceive
+from pico.mapping.anchor import AnchorParams, AxisSighting, HeadingAnchor, axis_support
+from pico.mapping.history import OdometryHistory
+from pico.perception.pipeline import Percept, perceive
 from pico.skills.alignment import nearest_right_wall_error
 from pico.skills.beams import beams_of, returns
 from pico.skills.lanes import LaneParams
@@ -27,26 +29,57 @@ from pico.tasks.junctions import JunctionParams
 from pico.tasks.manager import DoorParams, ManagerParams, Sight, TaskManager
 from pico.tasks.motion import DriveParams
 from pico.tasks.turning import TurnParams
-from pico.types import LaserScan
+from pico.types import LaserScan, Odometry, Pose2D
 
 
 class Brain:
-    """The 2017 design's controller: pure perception per scan, the task manager per tick."""
+    """The 2017 design's controller: pure perception per scan, the task manager per tick.
+
+    The task manager sees odometry through the heading anchor's map -> odom
+    correction (``to_map``), so its legs, junctions and turns, and Pledge's
+    counter with them, are measured in the maze's frame.
+    """
 
     def __init__(self, cfg: Config, tasks: TaskManager[Any]) -> None:
         self.cfg = cfg
         self.tasks = tasks
         self._view = view_params(cfg)
+        self.anchor = HeadingAnchor(anchor_params(cfg))
+        self._history = OdometryHistory(cfg.mapping.odometry_kept)
+        self._odom: Odometry | None = None
+        self._fused_seq = 0
 
     def perceive(self, scan: LaserScan) -> Sight:
         percept = perceive(scan, self.cfg.perception)
         view = corridor_view(scan, heading_error(scan, percept.dominant_direction), self._view)
-        return Sight(view, any(d.robot_in_area for d in percept.doors))
+        return Sight(view, any(d.robot_in_area for d in percept.doors), axes_seen(percept, self.cfg))
 
     def decide(self, inputs: Inputs[Sight]) -> Intent:
-        sight = None if inputs.percept is None else inputs.percept.value
-        odom = None if inputs.odometry is None else inputs.odometry.value
+        if inputs.odometry is not None:
+            self._odom = inputs.odometry.value
+            self._history.add(self._odom)
+        sample = inputs.percept
+        if sample is not None and sample.seq != self._fused_seq:
+            self._fused_seq = sample.seq
+            axes = sample.value.axes
+            then = self._history.pose_at(axes.stamp)
+            if then is not None:
+                self.anchor.observe(axes, then)
+        sight = None if sample is None else sample.value
+        odom = None if self._odom is None else self.to_map(self._odom)
         return self.tasks.tick(inputs.now, sight, odom, inputs.feedback)
+
+    def to_map(self, odom: Odometry) -> Odometry:
+        """``odom`` in the map frame, by the newest correction (the actuator's rotations use it too)."""
+        return self.anchor.correction.apply(odom)
+
+    @property
+    def pose_estimate(self) -> Pose2D | None:
+        """The newest pose in the map frame, for recordings."""
+        if self._odom is None:
+            return None
+        p = self.to_map(self._odom)
+        return Pose2D(p.x, p.y, p.a)
 
     def on_standstill(self, now: float) -> None:
         self.tasks.request_nudge()
@@ -67,6 +100,29 @@ def heading_error(scan: LaserScan, dominant_direction: float | None) -> float:
         return -dominant_direction
     correction = nearest_right_wall_error(returns(scan), beams_of(scan))
     return 0.0 if correction is None else -correction
+
+
+def axes_seen(percept: Percept, cfg: Config) -> AxisSighting:
+    """The maze's axes in this scan, with the wall length that supports them."""
+    d = percept.dominant_direction
+    segments = percept.segments
+    support = axis_support(
+        [g.angle for g in segments],
+        [g.length for g in segments],
+        d,
+        math.radians(cfg.perception.snap_tolerance),
+    )
+    return AxisSighting(d, support, percept.timestamp)
+
+
+def anchor_params(cfg: Config) -> AnchorParams:
+    m = cfg.mapping
+    return AnchorParams(
+        gain=m.heading_gain,
+        gate=m.heading_gate,
+        min_support=m.heading_min_support,
+        learn_scans=m.axis_learn_scans,
+    )
 
 
 def make_controller(cfg: Config, strategy_name: str, rng: np.random.Generator) -> Brain:

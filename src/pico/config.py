@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from pico.config_loader import Layers, bounded, build
+from pico.mapping.config import MappingConfig
 from pico.perception.params import PerceptionConfig
 from pico.skills.config import SkillsConfig
 from pico.strategy.config import StrategyConfig
@@ -65,6 +66,7 @@ class Config:
     skills: SkillsConfig
     strategy: StrategyConfig
     tasks: TasksConfig
+    mapping: MappingConfig
     telemetry: TelemetryConfig
     sim: SimConfig
 

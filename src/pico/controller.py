@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import enum
 from dataclasses import dataclass
-from typing import Generic, Protocol, TypeVar
+from typing import Generic, Protocol, TypeVar, runtime_checkable
 
 from pico.intent import ActuationFeedback, Intent
 from pico.runtime.channel import Sample
@@ -51,4 +51,13 @@ class Controller(Protocol[P]):
     @property
     def outcome(self) -> Outcome | None:
         """Set once the mission is over."""
+        ...
+
+
+@runtime_checkable
+class Localising(Protocol):
+    """A controller that keeps a map -> odom correction (optional: without it odometry is the pose)."""
+
+    def to_map(self, odom: Odometry) -> Odometry:
+        """``odom`` in the map frame, by the newest correction."""
         ...

@@ -1,14 +1,17 @@
 """Intent -> base command, with rotate-by-angle closed on odometry.
 
-A rotation integrates the odometry heading's increments, each wrapped to
-(-pi, pi], so a turn across the -pi/pi seam of the odometry counts correctly
-(the seed's fix for the same problem). Ringing the bell waits until the base
+A rotation integrates the heading's increments, each wrapped to (-pi, pi],
+so a turn across the -pi/pi seam of the odometry counts correctly (the seed's
+fix for the same problem). The heading is odometry's, or with ``to_map`` the
+newest map -> odom correction applied to the newest odometry: then the
+rotation is measured against the maze, not against the wheels' slip. Ringing the bell waits until the base
 is commanded to zero and odometry shows it still, then sends one request.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from pico.config import ActuationConfig
@@ -30,8 +33,9 @@ class BaseCommand:
 class Actuator:
     """Stateful only in what an action in progress needs (rotation so far, bell rung)."""
 
-    def __init__(self, cfg: ActuationConfig) -> None:
+    def __init__(self, cfg: ActuationConfig, to_map: Callable[[Odometry], Odometry] | None = None) -> None:
         self._cfg = cfg
+        self._to_map = to_map
         self._token = -1
         self._completed = -1
         self._rotated = 0.0
@@ -65,9 +69,10 @@ class Actuator:
         self._start(intent.token)
         if intent.token == self._completed or odom is None:
             return Twist()
+        heading = odom.a if self._to_map is None else self._to_map(odom).a
         if self._last_heading is not None:
-            self._rotated += wrap_angle(odom.a - self._last_heading)
-        self._last_heading = odom.a
+            self._rotated += wrap_angle(heading - self._last_heading)
+        self._last_heading = heading
         remaining = intent.angle - self._rotated
         if abs(remaining) <= self._cfg.rotate_tolerance:
             self._completed = intent.token

@@ -27,7 +27,7 @@ from typing import Any, Generic, TypeVar
 
 from pico.actuation import Actuator
 from pico.config import Config
-from pico.controller import Controller, Inputs, Outcome
+from pico.controller import Controller, Inputs, Localising, Outcome
 from pico.intent import Intent
 from pico.robotio.base import RobotIO
 from pico.runtime.channel import Latest
@@ -72,7 +72,10 @@ class Runtime(Generic[P]):
         self.cfg = cfg
         self.controller = controller
         self.guard = GuardedIO(io, cfg.limits)
-        self.actuator = Actuator(cfg.actuation)
+        # Rotations are measured in the map frame when the controller keeps one.
+        self.actuator = Actuator(
+            cfg.actuation, controller.to_map if isinstance(controller, Localising) else None
+        )
         self.scans: Latest[LaserScan] = Latest("scan")
         self.odometry: Latest[Odometry] = Latest("odometry")
         self.percepts: Latest[P] = Latest("percept")

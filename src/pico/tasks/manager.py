@@ -23,6 +23,7 @@ from dataclasses import dataclass, replace
 from typing import Generic, TypeVar
 
 from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell, RotateBy
+from pico.mapping.anchor import AxisSighting
 from pico.skills.stall import Motion, StallParams, motion_verdict
 from pico.skills.view import CorridorView
 from pico.skills.wall_follow import LEFT, RIGHT
@@ -63,6 +64,7 @@ class Sight:
 
     view: CorridorView
     door_in_reach: bool  # perception sees a door and PICO stands in its area
+    axes: AxisSighting  # the maze's axes in this scan, for the heading anchor
 
 
 @dataclass(frozen=True, slots=True)
