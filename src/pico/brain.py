@@ -84,6 +84,9 @@ class Brain:
     def on_standstill(self, now: float) -> None:
         self.tasks.request_nudge()
 
+    def on_no_progress(self, now: float) -> None:
+        self.tasks.request_replan(now + self.cfg.watchdog.progress_escape_time)
+
     @property
     def outcome(self) -> Outcome | None:
         return Outcome.DONE if self.tasks.outcome_done else None

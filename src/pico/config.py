@@ -47,6 +47,10 @@ class WatchdogConfig:
     wiggle_rate: float = bounded(0.0, 1.2)
     wiggle_time: float = bounded(0.1, 5.0)
     startup_grace: float = bounded(0.0, 60.0)
+    progress_window: float = bounded(1.0, 420.0)
+    progress_radius: float = bounded(0.0, 5.0)
+    progress_min_path: float = bounded(0.0, 100.0)
+    progress_escape_time: float = bounded(0.0, 420.0)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

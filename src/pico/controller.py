@@ -61,3 +61,12 @@ class Localising(Protocol):
     def to_map(self, odom: Odometry) -> Odometry:
         """``odom`` in the map frame, by the newest correction."""
         ...
+
+
+@runtime_checkable
+class Replanning(Protocol):
+    """A controller the progress watchdog can ask for another plan (optional: without it only logged)."""
+
+    def on_no_progress(self, now: float) -> None:
+        """PICO has been moving for a while without covering new ground: carry on differently."""
+        ...

@@ -27,13 +27,13 @@ from typing import Any, Generic, TypeVar
 
 from pico.actuation import Actuator
 from pico.config import Config
-from pico.controller import Controller, Inputs, Localising, Outcome
+from pico.controller import Controller, Inputs, Localising, Outcome, Replanning
 from pico.intent import Intent
 from pico.robotio.base import RobotIO
 from pico.runtime.channel import Latest
 from pico.runtime.guard import GuardedIO
 from pico.runtime.rate import StageStats, StepFn, run_at_rate
-from pico.runtime.watchdog import Standstill, StandstillMonitor, wiggle
+from pico.runtime.watchdog import ProgressMonitor, Standstill, StandstillMonitor, wiggle
 from pico.types import LaserScan, Odometry
 
 log = logging.getLogger("pico.runtime")
@@ -63,6 +63,7 @@ class RunResult:
     stats: dict[str, StageStats] = field(default_factory=dict)
     standstill_asks: int = 0
     standstill_forces: int = 0
+    no_progress_asks: int = 0
 
 
 class Runtime(Generic[P]):
@@ -81,6 +82,7 @@ class Runtime(Generic[P]):
         self.percepts: Latest[P] = Latest("percept")
         self.intents: Latest[Intent] = Latest("intent")
         self.standstill = StandstillMonitor(cfg.watchdog)
+        self.progress = ProgressMonitor(cfg.watchdog)
         self.stats: dict[str, StageStats] = {}
         self._end: asyncio.Future[tuple[EndReason, str]] | None = None
         self._started_at = 0.0
@@ -88,6 +90,7 @@ class Runtime(Generic[P]):
         self._last_scan_seq = 0
         self._asks = 0
         self._forces = 0
+        self._no_progress = 0
 
     # -- ending ----------------------------------------------------------
 
@@ -167,6 +170,15 @@ class Runtime(Generic[P]):
                 self.cfg.watchdog.standstill_force_after,
             )
             self._wiggle_from = now
+        if self.progress.update(now, odom):
+            self._no_progress += 1
+            log.warning(
+                "moving for %.0f s without leaving a %.1f m circle: asking for another plan",
+                self.cfg.watchdog.progress_window,
+                self.cfg.watchdog.progress_radius,
+            )
+            if isinstance(self.controller, Replanning):
+                self.controller.on_no_progress(now)
 
     def stages(self) -> list[tuple[str, float, StepFn]]:
         rt = self.cfg.runtime
@@ -207,7 +219,7 @@ class Runtime(Generic[P]):
             self.guard.stop()
             await self.guard.io.close()
         log.info("run ended: %s (%s)", reason.value, detail)
-        return RunResult(reason, detail, self.stats, self._asks, self._forces)
+        return RunResult(reason, detail, self.stats, self._asks, self._forces, self._no_progress)
 
     def _stop_base_on_fault(self, step: StepFn) -> StepFn:
         """The step, with the base stopped synchronously if it raises, before any other stage runs."""

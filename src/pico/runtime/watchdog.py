@@ -1,18 +1,28 @@
-"""The watchdog: stale sensors stop the base; a robot that stands still is made to move.
+"""The watchdog: stale sensors stop the base; a robot that stands still is made to move,
+one that moves without getting anywhere is asked for another plan.
 
 The rules fail an attempt after 30 s of standing still, door waits included.
 Two levels make that impossible whatever the task manager does: after
 ``standstill_after`` the task manager is asked to move (it knows how to do so
 safely); after ``standstill_force_after`` the watchdog wiggles the base on the
 spot itself, a motion that needs no map and moves PICO's corners by < 1 cm.
+
+Moving is not progress: a controller can shuttle back and forth in a pocket
+for the whole attempt, never still long enough for the standstill rule. The
+progress monitor sees that as a window of ``progress_window`` seconds in
+which PICO drove at least ``progress_min_path`` yet every position stayed
+within ``progress_radius`` of their centre: no new ground covered.
 """
 
 from __future__ import annotations
 
+import collections
 import enum
 import logging
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+
+import numpy as np
 
 from pico.config import WatchdogConfig
 from pico.types import Odometry, Twist, wrap_angle
@@ -61,6 +71,37 @@ class StandstillMonitor:
 
     def _rearm(self, now: float, odom: Odometry) -> None:
         self._anchor, self._anchor_time, self._asked = odom, now, False
+
+
+@dataclass(slots=True)
+class ProgressMonitor:
+    """Pure: fed odometry and the time, says when PICO has been moving without covering new ground."""
+
+    cfg: WatchdogConfig
+    # (time, x, y, path length driven up to here), oldest first: a little more than one window
+    _trail: collections.deque[tuple[float, float, float, float]] = field(default_factory=collections.deque)
+
+    def update(self, now: float, odom: Odometry) -> bool:
+        """True once per window of motion without progress (then the window starts afresh)."""
+        trail = self._trail
+        path = 0.0
+        if trail:
+            _, x, y, path = trail[-1]
+            path += math.hypot(odom.x - x, odom.y - y)
+        trail.append((now, odom.x, odom.y, path))
+        window = self.cfg.progress_window
+        # Keep the newest sample that is at least a window old, so a verdict sees a whole window.
+        while len(trail) > 1 and now - trail[1][0] >= window:
+            trail.popleft()
+        if now - trail[0][0] < window or path - trail[0][3] < self.cfg.progress_min_path:
+            return False
+        xy = np.array([(p[1], p[2]) for p in trail])
+        spread = float(np.hypot(*(xy - xy.mean(axis=0)).T).max())
+        if spread > self.cfg.progress_radius:
+            return False
+        trail.clear()
+        trail.append((now, odom.x, odom.y, 0.0))
+        return True
 
 
 def wiggle(cfg: WatchdogConfig, t_since_start: float) -> Twist | None:

@@ -128,6 +128,7 @@ class Action:
     angle: float = 0.0  # rad to rotate
     heading: float = 0.0  # unwrapped odometry heading when the rotation began
     origin: tuple[float, float] = (0.0, 0.0)  # odometry position when it began
+    on_the_spot: bool = True  # a rotation with RotateBy, not while driving on
 
 
 Step = tuple[Intent, Event | None]
@@ -155,6 +156,7 @@ class TaskManager(Generic[S]):
         self._nudge: Action | None = None
         self._nudge_wanted = False
         self._nudge_sign = 1.0
+        self._spot_turns_until = -math.inf
         self._handlers: dict[State, Callable[[Tick], Step]] = {
             State.START: self._start,
             State.STRAIGHT_PREF: self._straight,
@@ -203,6 +205,18 @@ class TaskManager(Generic[S]):
     def request_nudge(self) -> None:
         """The watchdog saw PICO stand still too long: turn a little on the spot soon."""
         self._nudge_wanted = True
+
+    def request_replan(self, until: float) -> None:
+        """The watchdog saw PICO move without progress: decide afresh, and turn on the spot until ``until``.
+
+        Turning while driving carries PICO ``turn_travel`` into the new corridor
+        before it looks again; in a pocket shorter than that it ends up in the
+        mouth, off centre, its front lane grazing the side walls, and takes the
+        way out for a dead end. On the spot it turns where it could see.
+        """
+        self._spot_turns_until = until
+        self._plan = None
+        log.info("no progress: deciding afresh, turning on the spot until %.1f s", until)
 
     def _fire(self, t: Tick, event: Event) -> None:
         before = self.state
@@ -353,10 +367,17 @@ class TaskManager(Generic[S]):
             if away is not None and t.now - a.since < p.back_off_time:
                 return Drive(away), None
             angle = move.quarter_turns * QUARTER - t.view.heading_error
+            spot = p.travel == 0.0 or t.now < self._spot_turns_until
             self._action = a = Action(
-                Phase.ACTING, t.now, self._next_token(), angle, self._odometry.heading, (t.odom.x, t.odom.y)
+                Phase.ACTING,
+                t.now,
+                self._next_token(),
+                angle,
+                self._odometry.heading,
+                (t.odom.x, t.odom.y),
+                on_the_spot=spot,
             )
-        if p.travel > 0.0:
+        if not a.on_the_spot:
             remaining = a.angle - (self._odometry.heading - a.heading)
             travelled = math.dist(a.origin, (t.odom.x, t.odom.y))
             twist = on_the_move(
