@@ -30,7 +30,7 @@ class OdometryHistory:
         arrives at 50 Hz, a scan is never ahead of it by more than a tick).
         """
         samples = self._samples
-        if not samples or stamp < samples[0][0]:
+        if not samples:
             return None
         newer = samples[-1]
         if stamp >= newer[0]:
