@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
-from pico.config import default_config
+from pico.config import Config, default_config, load_config
 from pico.runtime.watchdog import ProgressMonitor
 from pico.types import Odometry
 from sim.referee import Result
@@ -34,17 +35,23 @@ def test_shuttling_on_the_spot_is_seen_once_per_window() -> None:
     fired = feed(ProgressMonitor(W), 3.5 * W.progress_window, shuttle)
     assert len(fired) == 3
     assert W.progress_window <= fired[0] <= W.progress_window + 0.1
-    assert all(b - a >= W.progress_window for a, b in zip(fired, fired[1:], strict=False))
+    assert all(b - a >= W.progress_window for a, b in itertools.pairwise(fired))
 
 
 def test_driving_on_and_standing_still_are_progress_enough() -> None:
     assert feed(ProgressMonitor(W), 3.0 * W.progress_window, lambda t: (0.3 * t, 0.0)) == []
-    assert feed(ProgressMonitor(W), 3.0 * W.progress_window, lambda t: (1.0, 2.0)) == []  # the standstill rule's
+    assert (
+        feed(ProgressMonitor(W), 3.0 * W.progress_window, lambda t: (1.0, 2.0)) == []
+    )  # the standstill rule's
 
 
 def test_circling_a_room_wider_than_the_radius_is_progress() -> None:
     r = 2.0 * W.progress_radius
-    assert feed(ProgressMonitor(W), 3.0 * W.progress_window, lambda t: (r * math.cos(0.3 * t), r * math.sin(0.3 * t))) == []
+
+    def circle(t: float) -> tuple[float, float]:
+        return r * math.cos(0.3 * t), r * math.sin(0.3 * t)
+
+    assert feed(ProgressMonitor(W), 3.0 * W.progress_window, circle) == []
 
 
 def test_the_pocket_start_livelocks_without_the_watchdog_and_escapes_with_it() -> None:
@@ -60,7 +67,5 @@ def test_the_pocket_start_livelocks_without_the_watchdog_and_escapes_with_it() -
     assert free.violations == 0
 
 
-def _without_progress_watchdog() -> object:
-    from pico.config import load_config
-
-    return load_config(overrides=[f"watchdog.progress_window={420.0}"])
+def _without_progress_watchdog() -> Config:
+    return load_config(overrides=["watchdog.progress_window=420.0"])  # no window ever fills in 70 s

@@ -50,8 +50,8 @@ def worst_heading_errors(world: str, seconds: float, overrides: list[str]) -> tu
 
 
 def test_the_anchored_heading_stays_within_two_and_a_half_degrees_while_odometry_drifts_far() -> None:
-    """Measured: odometry 25.5 degrees off at worst, the anchored heading 1.8 (in a turn, the slip unseen until the
-    next scans)."""
-    raw, anchored = worst_heading_errors("default", 60.0, SLIPPING)
-    assert raw > 15.0
+    """Measured over these 30 s: odometry 11.2 degrees off at worst, the anchored heading 1.8 (in a turn,
+    the slip unseen until the next scans); over 60 s odometry reaches 25.5, the anchored heading the same 1.8."""
+    raw, anchored = worst_heading_errors("default", 30.0, SLIPPING)
+    assert raw > 8.0
     assert anchored < 2.5
