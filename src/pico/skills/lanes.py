@@ -220,10 +220,19 @@ def refine_edges(opening: Opening, ax: FloatArray, ay: FloatArray, side: int, p:
     return Opening(near, far)
 
 
+# Returns a front needs before it counts. Two wild readings side by side
+# survive the 3-beam median (1% outliers: about one scan in a hundred has such
+# a pair in the front lane), and one pair ahead made a dead end of an open
+# corridor; a real wall or a wall end seen end-on gives more within 3 m.
+_FRONT_RETURNS = 3
+
+
 def front_free(ax: FloatArray, ay: FloatArray, lane_width: float, limit: float) -> float:
-    """Free distance straight ahead in the front lane: the nearest return in it (or ``limit``)."""
-    ahead = (ax > 0.0) & (np.abs(ay) <= 0.5 * lane_width)
-    return float(np.min(ax[ahead])) if np.any(ahead) else limit
+    """Free distance straight ahead in the front lane: the third-nearest return in it (or ``limit``)."""
+    ahead = ax[(ax > 0.0) & (np.abs(ay) <= 0.5 * lane_width)]
+    if ahead.size < _FRONT_RETURNS:
+        return limit
+    return float(np.partition(ahead, _FRONT_RETURNS - 1)[_FRONT_RETURNS - 1])
 
 
 def side_distance(ax: FloatArray, ay: FloatArray, side: int, band: float) -> float:
