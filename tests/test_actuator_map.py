@@ -18,7 +18,7 @@ CFG = default_config().actuation
 def test_a_correction_during_the_rotation_shortens_it_by_as_much() -> None:
     """The wheels slip: odometry shows 0.2 rad less than PICO turned, and the anchor says so mid-turn."""
     correction = MapFromOdom()
-    act = Actuator(CFG, lambda odom: correction.apply(odom))
+    act = Actuator(CFG, lambda odom: correction.apply(odom))  # noqa: PLW0108 - the newest correction, rebound below
     heading, t, dt = 0.0, 0.0, 0.02
     for _ in range(1000):
         cmd = act.command(RotateBy(math.pi / 2, token=3), Odometry(0.0, 0.0, heading, t), t)
