@@ -73,6 +73,9 @@ class StandstillMonitor:
         self._anchor, self._anchor_time, self._asked = odom, now, False
 
 
+_CHECK_SHARE = 0.025  # of the window between two whole-window tests (0.5 s of a 20 s window)
+
+
 @dataclass(slots=True)
 class ProgressMonitor:
     """Pure: fed odometry and the time, says when PICO has been moving without covering new ground."""
@@ -80,6 +83,7 @@ class ProgressMonitor:
     cfg: WatchdogConfig
     # (time, x, y, path length driven up to here), oldest first: a little more than one window
     _trail: collections.deque[tuple[float, float, float, float]] = field(default_factory=collections.deque)
+    _checked_at: float = -math.inf
 
     def update(self, now: float, odom: Odometry) -> bool:
         """True once per window of motion without progress (then the window starts afresh)."""
@@ -95,9 +99,15 @@ class ProgressMonitor:
             trail.popleft()
         if now - trail[0][0] < window or path - trail[0][3] < self.cfg.progress_min_path:
             return False
+        radius = self.cfg.progress_radius
+        if math.hypot(odom.x - trail[0][1], odom.y - trail[0][2]) > 2.0 * radius:
+            return False  # two points this far apart fit no circle of the radius: the usual case, cheaply
+        if now - self._checked_at < _CHECK_SHARE * window:
+            return False  # the whole-window test costs ~0.4 ms: a verdict a little late costs nothing
+        self._checked_at = now
         xy = np.array([(p[1], p[2]) for p in trail])
         spread = float(np.hypot(*(xy - xy.mean(axis=0)).T).max())
-        if spread > self.cfg.progress_radius:
+        if spread > radius:
             return False
         trail.clear()
         trail.append((now, odom.x, odom.y, 0.0))
