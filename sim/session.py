@@ -25,7 +25,7 @@ from pico.controller import Controller
 from pico.errors import UserError
 from pico.runtime.clock import new_event_loop
 from pico.runtime.rate import StepFn
-from pico.runtime.runner import RunResult, Runtime
+from pico.runtime.runner import EndReason, RunResult, Runtime
 from pico.telemetry.session import Telemetry
 from sim.config import SimConfig
 from sim.formats import load_world, validate_world
@@ -59,12 +59,24 @@ class Attempt:
     runtime: Runtime[Any]
 
 
+def shipped_worlds() -> list[str]:
+    """The names of the worlds that ship with pico (``sim/worlds/*.toml``)."""
+    return sorted(p.stem for p in WORLDS_DIR.glob("*.toml"))
+
+
 def resolve_world(name: str) -> Path:
     """A path, or the name of a shipped world (``default``, ``corridor``, ...)."""
     path = Path(name)
     if path.exists() or path.suffix:
         return path
-    return WORLDS_DIR / f"{name}.toml"
+    shipped = WORLDS_DIR / f"{name}.toml"
+    if not shipped.exists():
+        # Name the choices, not the shipped folder: inside the binary it is a temporary directory.
+        raise UserError(
+            f"{name}: no such world file, and no shipped world of that name "
+            f"(shipped: {', '.join(shipped_worlds())}; or gen:SEED for a generated maze)"
+        )
+    return shipped
 
 
 def load_world_spec(spec: str, cfg: SimConfig) -> World:
@@ -160,6 +172,8 @@ def simulate(
         )
         used += result.report.sim_time_s
         results.append(result)
+        if result.run.reason is EndReason.SIGNAL:
+            break  # Ctrl-C or SIGTERM ends the mission, not just this attempt
     return results
 
 
@@ -204,7 +218,7 @@ def simulate_spec(
 
 def run_cli_session(args: argparse.Namespace, cfg: Config) -> int:
     """``./pico --sim [WORLD]``: exit 0 when an attempt exited the maze, else 1."""
-    strategy = args.strategy or "pledge"
+    strategy = args.strategy or cfg.strategy.name
     world = prepare_world(args.sim, cfg.sim)
     run_info = {"world": world.name, "strategy": strategy, "seed": args.seed}
     telemetry = Telemetry.from_args(args, cfg, world=world, run_info=run_info)

@@ -7,9 +7,10 @@ from dataclasses import replace
 
 import numpy as np
 
-from pico.brain import anchor_params, axes_seen
+from pico.brain import axes_seen
 from pico.config import default_config
 from pico.mapping.anchor import AxisSighting, HeadingAnchor
+from pico.mapping.params import anchor_params
 from pico.perception.pipeline import perceive
 from pico.types import Odometry, Pose2D, wrap_angle
 from tests.perception.scenes import rotate

@@ -6,8 +6,8 @@ import dataclasses
 
 import numpy as np
 
-from pico.brain import view_params
 from pico.config import default_config
+from pico.skills.params import view_params
 from pico.skills.view import corridor_view
 from tests.synthetic import ascii_walls, in_cell, scan_from
 
