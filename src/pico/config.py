@@ -13,6 +13,7 @@ from pathlib import Path
 
 from pico.config_loader import Layers, bounded, build
 from pico.footprint import Footprint
+from pico.mapping.config import MappingConfig
 from pico.perception.params import PerceptionConfig
 from pico.skills.config import SkillsConfig
 from pico.strategy.config import StrategyConfig
@@ -47,6 +48,10 @@ class WatchdogConfig:
     wiggle_rate: float = bounded(0.0, 1.2)
     wiggle_time: float = bounded(0.1, 5.0)
     startup_grace: float = bounded(0.0, 60.0)
+    progress_window: float = bounded(1.0, 420.0)
+    progress_radius: float = bounded(0.0, 5.0)
+    progress_min_path: float = bounded(0.0, 100.0)
+    progress_escape_time: float = bounded(0.0, 420.0)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -67,6 +72,7 @@ class Config:
     skills: SkillsConfig
     strategy: StrategyConfig
     tasks: TasksConfig
+    mapping: MappingConfig
     telemetry: TelemetryConfig
     sim: SimConfig
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import enum
 from dataclasses import dataclass
-from typing import Generic, Protocol, TypeVar
+from typing import Generic, Protocol, TypeVar, runtime_checkable
 
 from pico.intent import ActuationFeedback, Intent
 from pico.runtime.channel import Sample
@@ -51,4 +51,22 @@ class Controller(Protocol[P]):
     @property
     def outcome(self) -> Outcome | None:
         """Set once the mission is over."""
+        ...
+
+
+@runtime_checkable
+class Localising(Protocol):
+    """A controller that keeps a map -> odom correction (optional: without it odometry is the pose)."""
+
+    def to_map(self, odom: Odometry) -> Odometry:
+        """``odom`` in the map frame, by the newest correction."""
+        ...
+
+
+@runtime_checkable
+class Replanning(Protocol):
+    """A controller the progress watchdog can ask for another plan (optional: without it only logged)."""
+
+    def on_no_progress(self, now: float) -> None:
+        """PICO has been moving for a while without covering new ground: carry on differently."""
         ...
