@@ -14,9 +14,10 @@ import numpy as np
 from pico.config import Config
 from pico.controller import Inputs, Outcome
 from pico.intent import Intent
-from pico.perception.pipeline import perceive
+from pico.perception.pipeline import perceive_clean
+from pico.perception.scan import CleanScan, Rejected, clean_scan
+from pico.scan_rejects import RejectLog
 from pico.skills.alignment import nearest_right_wall_error
-from pico.skills.beams import beams_of, returns
 from pico.skills.lanes import LaneParams
 from pico.skills.repulsion import RepulsionParams
 from pico.skills.stall import StallParams
@@ -37,10 +38,17 @@ class Brain:
         self.cfg = cfg
         self.tasks = tasks
         self._view = view_params(cfg)
+        self._rejects = RejectLog(cfg.perception.reject_log_every)
 
-    def perceive(self, scan: LaserScan) -> Sight:
-        percept = perceive(scan, self.cfg.perception)
-        view = corridor_view(scan, heading_error(scan, percept.dominant_direction), self._view)
+    def perceive(self, scan: LaserScan) -> Sight | None:
+        """What one scan shows; None for a scan whose header is unusable (as if none had come)."""
+        cleaned = clean_scan(scan, self.cfg.perception.range_step)
+        if isinstance(cleaned, Rejected):
+            self._rejects.rejected(cleaned.reason)
+            return None
+        self._rejects.accepted()
+        percept = perceive_clean(cleaned, self.cfg.perception)
+        view = corridor_view(cleaned, heading_error(cleaned, percept.dominant_direction), self._view)
         return Sight(view, any(d.robot_in_area for d in percept.doors))
 
     def decide(self, inputs: Inputs[Sight]) -> Intent:
@@ -56,7 +64,7 @@ class Brain:
         return Outcome.DONE if self.tasks.outcome_done else None
 
 
-def heading_error(scan: LaserScan, dominant_direction: float | None) -> float:
+def heading_error(scan: CleanScan, dominant_direction: float | None) -> float:
     """PICO's heading minus the nearest maze axis (rad).
 
     Perception's dominant direction is the maze's axes in the robot frame,
@@ -65,7 +73,7 @@ def heading_error(scan: LaserScan, dominant_direction: float | None) -> float:
     """
     if dominant_direction is not None:
         return -dominant_direction
-    correction = nearest_right_wall_error(returns(scan), beams_of(scan))
+    correction = nearest_right_wall_error(np.where(scan.valid, scan.ranges, np.inf), scan.beams)
     return 0.0 if correction is None else -correction
 
 

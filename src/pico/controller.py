@@ -36,8 +36,8 @@ class Inputs(Generic[P]):
 
 
 class Controller(Protocol[P]):
-    def perceive(self, scan: LaserScan) -> P:
-        """Features of one scan (pure)."""
+    def perceive(self, scan: LaserScan) -> P | None:
+        """Features of one scan (pure); None when the scan cannot be read (as if none had come)."""
         ...
 
     def decide(self, inputs: Inputs[P]) -> Intent:

@@ -30,8 +30,9 @@ class LaserScan:
     """One sweep of the laser range finder, in the robot frame (x forward, y left).
 
     Beam ``i`` points at ``angle_min + i * angle_increment``; index 0 is the
-    rightmost beam. Readings outside [range_min, range_max] or not finite mean
+    rightmost beam. Readings outside [range_min, range_max) or not finite mean
     "no return" (the 2017 simulator reported a miss as ~0, later ones as +inf).
+    The controller reads a scan only through ``pico.perception.scan.clean_scan``.
     """
 
     range_min: float
@@ -57,9 +58,17 @@ class LaserScan:
         return self.angle_min + self.angle_increment * np.arange(self.ranges.size, dtype=np.float64)
 
     def valid(self) -> npt.NDArray[np.bool_]:
-        """Mask of beams that carry a real return."""
-        r = self.ranges
-        return np.isfinite(r) & (r >= self.range_min) & (r <= self.range_max)
+        """Mask of beams that carry a return: finite and in [range_min, range_max).
+
+        A reading of exactly range_max cannot be told from a miss read as far.
+        """
+        return returns_mask(self.ranges.astype(np.float64), self.range_min, self.range_max)
+
+
+def returns_mask(ranges: FloatArray, range_min: float, range_max: float) -> npt.NDArray[np.bool_]:
+    """The one meaning of "a return": a finite reading in [range_min, range_max)."""
+    with np.errstate(invalid="ignore"):
+        return np.isfinite(ranges) & (ranges >= range_min) & (ranges < range_max)
 
 
 @dataclass(frozen=True, slots=True)

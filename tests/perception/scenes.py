@@ -14,6 +14,7 @@ import numpy as np
 import numpy.typing as npt
 
 from pico.perception.params import PerceptionConfig
+from pico.perception.scan import CleanScan, Rejected, clean_scan
 from pico.types import LaserScan
 
 Wall = tuple[float, float, float, float]
@@ -109,3 +110,10 @@ def params(**changes: object) -> PerceptionConfig:
     from pico.config import default_config
 
     return replace(default_config().perception, **changes)  # type: ignore[arg-type]
+
+
+def cleaned(scan: LaserScan) -> CleanScan:
+    """``scan`` as the controller cleans it; the test's scan must have a usable header."""
+    result = clean_scan(scan, params().range_step)
+    assert not isinstance(result, Rejected), result.reason
+    return result

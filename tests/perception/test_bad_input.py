@@ -1,4 +1,4 @@
-"""Malformed scans never raise: the result is empty or partial."""
+"""Malformed scans never raise: perception gives an empty or partial result, the controller skips them."""
 
 from __future__ import annotations
 
@@ -6,11 +6,16 @@ import math
 from dataclasses import replace
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
+from pico.brain import make_controller
+from pico.config import default_config
+from pico.controller import Inputs
+from pico.intent import ActuationFeedback, Drive, Halt, RingBell, RotateBy
 from pico.perception.pipeline import Percept, perceive
-from pico.types import LaserScan
+from pico.runtime.channel import Sample
+from pico.types import LaserScan, Odometry
 from tests.perception.scenes import cast, dead_end, params, scan_of
 
 
@@ -38,12 +43,11 @@ def test_nan_and_inf_readings_are_no_return() -> None:
     assert check(scan_of(np.full(1000, math.nan))).nodes == ()
 
 
-def test_a_scan_of_the_wrong_length_is_seen_as_far_as_it_goes() -> None:
+def test_a_scan_of_the_wrong_length_is_rejected_as_a_whole() -> None:
     full = np.array(cast(dead_end(1.0)).ranges)
-    half = check(scan_of(full[:500]))  # the right half only
-    assert half.segments and all(n.location.phi < 0.01 for n in half.nodes)
-    longer = check(scan_of(np.concatenate([full, full])))
-    assert len(longer.doors) == 1  # the beams past the header's field of view are dropped
+    for ranges in (full[:500], np.concatenate([full, full])):  # the header no longer says where a beam points
+        result = check(scan_of(ranges))
+        assert result.segments == () and result.nodes == () and result.doors == ()
 
 
 def test_one_beam_and_no_beams() -> None:
@@ -88,3 +92,52 @@ def test_any_scan_whatsoever_is_handled(
     )
     result = check(scan)
     assert len(result.walls) <= max(len(result.nodes) - 1, 0)
+
+
+# -- the whole controller: a scan nothing can read is skipped, never a fault ----------------------
+
+huge = st.sampled_from([math.nan, math.inf, -math.inf, 0.0, -0.0, 1e-300, 1e300, -1e300])
+any_float = st.floats(allow_nan=True, allow_infinity=True) | huge
+
+
+@st.composite
+def any_header(draw: st.DrawFn, n: int) -> tuple[float, float, float, float, float, float]:
+    """(range_min, range_max, angle_min, angle_max, angle_increment, timestamp): consistent or not."""
+    if draw(st.booleans()):  # whatever the bytes say
+        return tuple(draw(any_float) for _ in range(6))  # type: ignore[return-value]
+    angle_min = draw(st.floats(-7.0, 7.0))
+    span = draw(st.floats(0.0, 2.0 * math.pi))
+    increment = span / (n - 1) if n > 1 else draw(st.floats(1e-6, 1.0))
+    range_min = draw(st.floats(0.0, 2.0))
+    range_max = draw(st.floats(range_min + 1e-3, 1000.0))
+    return range_min, range_max, angle_min, angle_min + span, increment, draw(st.floats(-1e6, 1e6))
+
+
+@st.composite
+def any_scan(draw: st.DrawFn) -> LaserScan:
+    ranges = draw(st.lists(readings | st.sampled_from([-1.0, 3e38, -3e38, 1e-30]), max_size=1100))
+    return LaserScan(*draw(any_header(len(ranges)))[:5], np.array(ranges, dtype=np.float32), 0.0)
+
+
+@settings(max_examples=120, deadline=None)
+@given(scans=st.lists(any_scan(), min_size=1, max_size=4), stamps=st.lists(any_float, min_size=4, max_size=4))
+@example(  # found by this test: a denormal angle made the footprint's extent overflow
+    scans=[LaserScan(0.0, 1.0, 5e-324, 1.0, 1.0, np.zeros(2, dtype=np.float32), 0.0)], stamps=[0.0] * 4
+)
+@example(  # and an increment of 1e-308 rad overflowed a beam index
+    scans=[LaserScan(0.0, 1.0, 0.0, 1e-308, 1e-308, np.zeros(2, dtype=np.float32), 0.0)], stamps=[0.0] * 4
+)
+def test_the_controller_perceives_and_decides_on_any_scan_without_raising(
+    scans: list[LaserScan], stamps: list[float]
+) -> None:
+    brain = make_controller(default_config(), "pledge", np.random.default_rng(0))
+    for k, (raw, stamp) in enumerate(zip(scans, stamps, strict=False), start=1):
+        scan = replace(raw, timestamp=stamp)
+        now = 0.05 * k
+        sight = brain.perceive(scan)
+        if sight is not None:
+            assert math.isfinite(scan.timestamp) and scan.ranges.size > 0  # only a readable scan is seen
+        odom = Sample(Odometry(0.01 * k, 0.0, 0.0, now), now, k)
+        percept = None if sight is None else Sample(sight, now, k)
+        intent = brain.decide(Inputs(now, percept, odom, ActuationFeedback()))
+        assert isinstance(intent, Drive | RotateBy | Halt | RingBell)

@@ -13,6 +13,7 @@ from pico.perception.pipeline import Percept, perceive
 from tests.perception.scenes import (
     Wall,
     cast,
+    cleaned,
     corridor,
     dead_end,
     params,
@@ -143,7 +144,7 @@ def test_nodes_one_and_four_on_opposite_sides_of_the_end_wall_are_no_door() -> N
         cause = NodeCause.RIGHT_ANGLE if corner else NodeCause.SPIKE
         return Node(i, kind, Location.at(x, y), links, 0, cause, math.pi / 2 if corner else None, corner)
 
-    points = preprocess(scan_of(np.zeros(1000)), params(door_line_coverage=0.0))
+    points = preprocess(cleaned(scan_of(np.zeros(1000))), params(door_line_coverage=0.0))
     p = params(door_line_coverage=0.0)
     u_shape = (
         node(0, 0.5, -0.5, False),

@@ -10,14 +10,24 @@ import pytest
 from pico.perception.preprocess import preprocess
 from pico.perception.runs import EndKind, find_runs
 from pico.perception.segments import Segment, extract_segments
-from tests.perception.scenes import Wall, cast, corridor, dead_end, params, rotate, scan_of, t_junction
+from tests.perception.scenes import (
+    Wall,
+    cast,
+    cleaned,
+    corridor,
+    dead_end,
+    params,
+    rotate,
+    scan_of,
+    t_junction,
+)
 
 
 def segments_of(
     walls: list[Wall], pose: tuple[float, float, float] = (0.0, 0.0, 0.0), **kw: object
 ) -> tuple[Segment, ...]:
     p = params()
-    return extract_segments(find_runs(preprocess(cast(walls, pose, **kw), p), p), p)  # type: ignore[arg-type]
+    return extract_segments(find_runs(preprocess(cleaned(cast(walls, pose, **kw)), p), p), p)  # type: ignore[arg-type]
 
 
 def test_a_corridor_is_two_straight_walls() -> None:
@@ -72,7 +82,7 @@ def test_dropouts_and_outliers_do_not_break_a_wall() -> None:
     ranges[[600, 601]] = [3.0, 7.0]  # two of them, far apart
     ranges[[550, 551]] = [0.0, 8.0]  # a dropout beside a wild reading
     p = params()
-    segs = extract_segments(find_runs(preprocess(scan_of(ranges), p), p), p)
+    segs = extract_segments(find_runs(preprocess(cleaned(scan_of(ranges)), p), p), p)
     assert len(segs) == 2
     assert all(s.rms < 0.01 for s in segs)
 
@@ -81,4 +91,4 @@ def test_too_few_points_make_no_segment() -> None:
     ranges = np.zeros(1000)
     ranges[500:503] = 1.0
     p = params()
-    assert extract_segments(find_runs(preprocess(scan_of(ranges), p), p), p) == ()
+    assert extract_segments(find_runs(preprocess(cleaned(scan_of(ranges)), p), p), p) == ()

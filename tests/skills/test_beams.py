@@ -1,20 +1,12 @@
-"""Beam geometry and cleaning the ranges: no return as far, lone wild readings."""
+"""Beam geometry: per header, and PICO's outline along each beam."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from pico.skills.beams import beams_for, despeckle, footprint_extent
-
-
-def test_despeckle_replaces_lone_readings_and_keeps_steps() -> None:
-    r = np.array([1.0, 1.0, 5.0, 1.0, 1.0, 2.0, 2.0, 2.0, 0.3, 2.0, 10.0, 10.0, 1.0, 10.0, 10.0])
-    np.testing.assert_array_equal(
-        despeckle(r), [1.0, 1.0, 1.0, 1.0, 1.0, 2.0, 2.0, 2.0, 2.0, 2.0, 10.0, 10.0, 10.0, 10.0, 10.0]
-    )
-    step = np.array([1.0, 1.0, 1.0, 3.0, 3.0, 3.0])
-    np.testing.assert_array_equal(despeckle(step), step)
+from pico.perception.scan import beams_for
+from pico.skills.beams import footprint_extent
 
 
 def test_beam_geometry_is_shared_per_header() -> None:

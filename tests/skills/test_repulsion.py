@@ -8,9 +8,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from pico.skills.beams import beams_for, beams_of, far_ranges
+from pico.perception.scan import beams_for
 from pico.skills.repulsion import RepulsionParams, repulsion
 from pico.types import LaserScan, Pose2D
+from tests.perception.scenes import cleaned
 from tests.synthetic import scan_from
 
 P = RepulsionParams(
@@ -26,7 +27,8 @@ P = RepulsionParams(
 
 def force(walls: list[tuple[float, float, float, float]], p: RepulsionParams = P) -> tuple[float, float]:
     scan = scan_from(walls, Pose2D())
-    f = repulsion(far_ranges(scan), beams_of(scan), p)
+    c = cleaned(scan)
+    f = repulsion(c.ranges, c.beams, p)
     return f.fx, f.fy
 
 
@@ -73,9 +75,9 @@ def test_the_width_correction_measures_gaps_from_the_outline() -> None:
 def test_no_return_readings_count_as_far_as_the_seed_says() -> None:
     for miss in (0.0, 0.005, np.nan, np.inf, 11.0):
         scan = LaserScan(0.01, 10.0, -2.0, 2.0, 4.0 / 999, np.full(1000, miss, dtype=np.float32), 0.0)
-        far = far_ranges(scan)
-        assert np.all(far == 10.0)
-        f = repulsion(far, beams_of(scan), P)
+        c = cleaned(scan)
+        assert np.all(c.ranges == 10.0)
+        f = repulsion(c.ranges, c.beams, P)
         assert (f.fx, f.fy) == (0.0, 0.0)
 
 

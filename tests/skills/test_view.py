@@ -13,6 +13,7 @@ from pico.skills.lanes import Opening
 from pico.skills.view import CorridorView, corridor_view
 from pico.skills.wall_follow import LEFT, RIGHT
 from pico.types import LaserScan, Pose2D
+from tests.perception.scenes import cleaned
 from tests.synthetic import ascii_walls, in_cell, scan_from
 
 PARAMS = view_params(default_config())
@@ -32,7 +33,7 @@ MAZE = ascii_walls(
 
 def view_at(x: float, heading_deg: float = 0.0, dy: float = 0.0, noise: float = 0.01) -> CorridorView:
     pose = in_cell(0, 0, heading_deg, dx=x - 0.5, dy=dy)
-    return corridor_view(scan_from(MAZE, pose, noise=noise), math.radians(heading_deg), PARAMS)
+    return corridor_view(cleaned(scan_from(MAZE, pose, noise=noise)), math.radians(heading_deg), PARAMS)
 
 
 def test_a_corridor_shows_its_walls_and_the_way_ahead() -> None:
@@ -86,7 +87,7 @@ def test_an_opening_at_the_end_of_the_corridor_is_bounded_by_the_end_wall() -> N
 +--+--+--+  +
 """
     )
-    v = corridor_view(scan_from(walls, in_cell(0, 0, 0.0, dx=2.35), noise=0.01), 0.0, PARAMS)
+    v = corridor_view(cleaned(scan_from(walls, in_cell(0, 0, 0.0, dx=2.35), noise=0.01)), 0.0, PARAMS)
     (o,) = v.right_openings
     assert o.near == pytest.approx(0.15, abs=0.03)
     assert o.far == pytest.approx(v.front, abs=0.03)  # the far edge is the end wall
@@ -109,13 +110,15 @@ def test_a_single_dropout_opens_no_lane() -> None:
     holed = LaserScan(
         scan.range_min, scan.range_max, scan.angle_min, scan.angle_max, scan.angle_increment, r, 0.0
     )
-    v = corridor_view(holed, 0.0, PARAMS)
+    v = corridor_view(cleaned(holed), 0.0, PARAMS)
     assert v.right_openings == () and v.lane_open(RIGHT, 0.0) is False
 
 
 def test_open_space_all_around_is_the_finish() -> None:
     inside = view_at(0.8)
-    outside = corridor_view(scan_from([(-0.5, -5.0, -0.5, 5.0)], Pose2D()), 0.0, PARAMS)  # a wall behind only
+    outside = corridor_view(
+        cleaned(scan_from([(-0.5, -5.0, -0.5, 5.0)], Pose2D())), 0.0, PARAMS
+    )  # a wall behind only
     assert inside.open_fraction < 0.2
     assert outside.open_fraction > 0.8  # the wall behind fills the beams past ~100 degrees
 
@@ -145,8 +148,8 @@ def test_a_lone_outlier_blocks_nothing() -> None:
     scan = scan_from(MAZE, in_cell(0, 0, 0.0, dx=2.35), noise=0.01)
     ahead = round((0.0 - scan.angle_min) / scan.angle_increment)
     into_gap = round((-1.2 - scan.angle_min) / scan.angle_increment)
-    v = corridor_view(with_readings(scan, {ahead: 0.4, into_gap: 0.6}), 0.0, PARAMS)
-    clean = corridor_view(scan, 0.0, PARAMS)
+    v = corridor_view(cleaned(with_readings(scan, {ahead: 0.4, into_gap: 0.6})), 0.0, PARAMS)
+    clean = corridor_view(cleaned(scan), 0.0, PARAMS)
     assert v.front == pytest.approx(clean.front, abs=0.02)
     assert v.right_openings == pytest.approx(clean.right_openings) and len(v.right_openings) == 1
     assert v.nearest_gap == pytest.approx(clean.nearest_gap, abs=0.02)

@@ -14,6 +14,7 @@ from pico.tasks.finish import ExitWatch, RunOut, is_out
 from pico.tasks.odometry import OdometryTrack
 from pico.tasks.turning import back_off, on_the_move, rotation_rate
 from pico.types import Odometry, Pose2D, wrap_angle
+from tests.perception.scenes import cleaned
 from tests.synthetic import scan_from
 
 CFG = default_config()
@@ -69,7 +70,7 @@ CORRIDOR = [(-5.0, -0.5, 5.0, -0.5), (-5.0, 0.5, 5.0, 0.5)]
 
 
 def test_on_the_move_drives_along_the_axis_it_turns_to() -> None:
-    view = corridor_view(scan_from(CORRIDOR, Pose2D()), 0.0, VIEW)
+    view = corridor_view(cleaned(scan_from(CORRIDOR, Pose2D())), 0.0, VIEW)
     twist = on_the_move(view, angle=math.pi, remaining=math.pi, travelled=0.0, p=MP.turn, d=MP.drive)
     assert twist is not None
     assert twist.va == pytest.approx(CFG.limits.max_turn_rate)
@@ -80,17 +81,17 @@ def test_on_the_move_drives_along_the_axis_it_turns_to() -> None:
 
 
 def test_backing_off_a_wall_too_close_to_turn() -> None:
-    near = corridor_view(scan_from([(-5.0, -0.26, 5.0, -0.26)], Pose2D()), 0.0, VIEW)
+    near = corridor_view(cleaned(scan_from([(-5.0, -0.26, 5.0, -0.26)], Pose2D())), 0.0, VIEW)
     away = back_off(near, MP.turn, MP.drive)
     assert away is not None and away.vy > 0.0 and abs(away.vx) < 0.02
-    clear = corridor_view(scan_from(CORRIDOR, Pose2D()), 0.0, VIEW)
+    clear = corridor_view(cleaned(scan_from(CORRIDOR, Pose2D())), 0.0, VIEW)
     assert back_off(clear, MP.turn, MP.drive) is None
 
 
 def test_the_exit_watch_needs_open_space_for_a_while() -> None:
     watch = ExitWatch(MP.finish)
-    outside = corridor_view(scan_from([(-0.5, -5.0, -0.5, 5.0)], Pose2D()), 0.0, VIEW)
-    inside = corridor_view(scan_from(CORRIDOR, Pose2D()), 0.0, VIEW)
+    outside = corridor_view(cleaned(scan_from([(-0.5, -5.0, -0.5, 5.0)], Pose2D())), 0.0, VIEW)
+    inside = corridor_view(cleaned(scan_from(CORRIDOR, Pose2D())), 0.0, VIEW)
     assert not watch.update(0.0, outside)
     assert not watch.update(MP.finish.hold - 0.1, outside)
     assert watch.update(MP.finish.hold, outside)
@@ -105,8 +106,8 @@ def test_a_strict_exit_watch_wants_the_view_empty_as_far_as_the_laser_reaches() 
         (-0.5, 6.0, 6.0, 6.0),
         (-0.5, -6.0, 6.0, -6.0),
     ]
-    in_room = corridor_view(scan_from(far_room, Pose2D()), 0.0, VIEW)
-    outside = corridor_view(scan_from([(-0.5, -5.0, -0.5, 5.0)], Pose2D()), 0.0, VIEW)
+    in_room = corridor_view(cleaned(scan_from(far_room, Pose2D())), 0.0, VIEW)
+    outside = corridor_view(cleaned(scan_from([(-0.5, -5.0, -0.5, 5.0)], Pose2D())), 0.0, VIEW)
     assert in_room.open_fraction >= MP.finish.open_fraction  # open for metres: the first test is fooled
     assert not is_out(in_room, MP.finish) and is_out(outside, MP.finish)
     watch = ExitWatch(MP.finish)
@@ -117,7 +118,7 @@ def test_a_strict_exit_watch_wants_the_view_empty_as_far_as_the_laser_reaches() 
 
 def test_the_run_out_goes_the_open_way_until_done() -> None:
     wall_ahead = [(1.0, -3.0, 1.0, 3.0), (-0.5, -5.0, -0.5, 5.0), (-0.5, -0.5, 0.8, -0.5)]
-    view = corridor_view(scan_from(wall_ahead, Pose2D()), 0.0, VIEW)
+    view = corridor_view(cleaned(scan_from(wall_ahead, Pose2D())), 0.0, VIEW)
     odom = Odometry(0.0, 0.0, 0.0, 0.0)
     run = RunOut.begin(view, odom, MP.finish, MP.drive)
     assert run.heading > 0.5  # left: ahead is a wall, right a wall stub

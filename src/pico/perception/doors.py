@@ -28,7 +28,7 @@ import numpy as np
 
 from pico.perception.nodes import Node, NodeType
 from pico.perception.params import PerceptionConfig
-from pico.perception.preprocess import ScanPoints
+from pico.perception.scan import CleanScan
 
 Line = tuple[float, float, float, float]
 Point = tuple[float, float]
@@ -49,7 +49,7 @@ class Door:
     stand_heading: float  # the heading (rad, robot frame) that faces the door from there
 
 
-def find_doors(nodes: tuple[Node, ...], points: ScanPoints, params: PerceptionConfig) -> tuple[Door, ...]:
+def find_doors(nodes: tuple[Node, ...], points: CleanScan, params: PerceptionConfig) -> tuple[Door, ...]:
     doors = []
     for i in range(len(nodes) - 3):
         door = _check(nodes[i : i + 4], points, params)
@@ -58,7 +58,7 @@ def find_doors(nodes: tuple[Node, ...], points: ScanPoints, params: PerceptionCo
     return tuple(doors)
 
 
-def _check(quad: tuple[Node, ...], points: ScanPoints, params: PerceptionConfig) -> Door | None:
+def _check(quad: tuple[Node, ...], points: CleanScan, params: PerceptionConfig) -> Door | None:
     n1, n2, n3, n4 = quad
     if not (n2.id in n1.connections and n3.id in n2.connections and n4.id in n3.connections):
         return None
@@ -112,7 +112,7 @@ def _side(a: Point, b: Point, p: Point) -> float:
     return (p[0] - a[0]) * (b[1] - a[1]) - (p[1] - a[1]) * (b[0] - a[0])
 
 
-def _coverage(points: ScanPoints, a: Node, b: Node, tolerance: float) -> float:
+def _coverage(points: CleanScan, a: Node, b: Node, tolerance: float) -> float:
     """Fraction of the beams from node a to node b that return from the wall a-b."""
     lo, hi = sorted((a.lrf_index, b.lrf_index))
     if hi <= lo:

@@ -27,8 +27,8 @@ import numpy as np
 
 from pico.perception.direction import snap
 from pico.perception.params import PerceptionConfig
-from pico.perception.preprocess import BoolArray, ScanPoints
 from pico.perception.runs import EndKind, IntArray, Runs
+from pico.perception.scan import BoolArray, CleanScan
 from pico.perception.segments import Segment
 from pico.types import FloatArray
 
@@ -184,7 +184,7 @@ def _right_angle(
     return x, y, abs(turn), turn > 0.0
 
 
-def nodes_from_beams(points: ScanPoints, runs: Runs, params: PerceptionConfig) -> tuple[Node, ...]:
+def nodes_from_beams(points: CleanScan, runs: Runs, params: PerceptionConfig) -> tuple[Node, ...]:
     """The design's per-beam detector: run ends (SPIKE, scan edges) and the 90-degree test."""
     found: list[_Candidate] = []
     corner_at, cosines, concave = right_angle_test(

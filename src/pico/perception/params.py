@@ -52,3 +52,5 @@ class PerceptionConfig:
     space_beam_width: float = bounded(0.1, 180.0)
     space_side_threshold: float = bounded(0.0, 100.0)
     space_front_threshold: float = bounded(0.0, 100.0)
+    # scans the controller cannot read
+    reject_log_every: int = bounded(1, 1_000_000)

@@ -4,6 +4,8 @@ The controller's perception stage calls ``perceive`` once per scan. It is a
 pure function (no IO, no clock, no state between scans), cheap enough for
 the simulator to run the whole controller many times faster than real time,
 and it never raises on a malformed scan: the result is then empty or partial.
+The controller cleans each scan once (``pico.perception.scan``) and hands the
+same ``CleanScan`` to ``perceive_clean`` and to the skills.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from pico.perception.nodes import Node, nodes_from_beams, nodes_from_segments, w
 from pico.perception.params import PerceptionConfig
 from pico.perception.preprocess import preprocess
 from pico.perception.runs import find_runs
+from pico.perception.scan import CleanScan, Rejected, clean_scan, empty_scan
 from pico.perception.segments import Segment, extract_segments
 from pico.perception.space import Space, recognise_space
 from pico.types import LaserScan
@@ -35,6 +38,12 @@ class Percept:
 
 
 def perceive(scan: LaserScan, params: PerceptionConfig) -> Percept:
+    """The percept of a raw scan; a rejected scan gives an empty one (nothing seen, nothing free)."""
+    cleaned = clean_scan(scan, params.range_step)
+    return perceive_clean(empty_scan(scan.timestamp) if isinstance(cleaned, Rejected) else cleaned, params)
+
+
+def perceive_clean(scan: CleanScan, params: PerceptionConfig) -> Percept:
     points = preprocess(scan, params)
     runs = find_runs(points, params)
     segments = extract_segments(runs, params)

@@ -25,7 +25,7 @@ import numpy as np
 import numpy.typing as npt
 
 from pico.perception.params import PerceptionConfig
-from pico.perception.preprocess import BoolArray, ScanPoints
+from pico.perception.scan import BoolArray, CleanScan
 from pico.types import FloatArray
 
 IntArray = npt.NDArray[np.intp]
@@ -66,7 +66,7 @@ class Runs:
     end_kind: list[EndKind]
 
 
-def find_runs(points: ScanPoints, params: PerceptionConfig) -> Runs:
+def find_runs(points: CleanScan, params: PerceptionConfig) -> Runs:
     """Cut the valid points into continuous surfaces."""
     beam = np.flatnonzero(points.valid)
     x, y, r = points.x[beam], points.y[beam], points.ranges[beam]

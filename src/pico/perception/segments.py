@@ -23,8 +23,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from pico.perception.params import PerceptionConfig
-from pico.perception.preprocess import BoolArray
 from pico.perception.runs import EndKind, IntArray, Runs
+from pico.perception.scan import BoolArray
 from pico.types import FloatArray
 
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pico.perception.params import PerceptionConfig
-from pico.perception.preprocess import ScanPoints
+from pico.perception.scan import CleanScan
 
 
 @dataclass(frozen=True, slots=True)
@@ -28,7 +28,7 @@ class Space:
     right_distance: float
 
 
-def recognise_space(points: ScanPoints, params: PerceptionConfig) -> Space:
+def recognise_space(points: CleanScan, params: PerceptionConfig) -> Space:
     half = 0.5 * math.radians(params.space_beam_width)
     left = _nearest(points, 0.5 * math.pi, half)
     front = _nearest(points, 0.0, half)
@@ -43,7 +43,7 @@ def recognise_space(points: ScanPoints, params: PerceptionConfig) -> Space:
     )
 
 
-def _nearest(points: ScanPoints, centre: float, half_width: float) -> float:
+def _nearest(points: CleanScan, centre: float, half_width: float) -> float:
     """The nearest reading in a beam; 0 when no beam of the scan points that way.
 
     A direction the laser does not cover is not known to be free.

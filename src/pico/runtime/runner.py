@@ -42,6 +42,7 @@ P = TypeVar("P")
 
 _STALE_LASER = "laser silent"
 _STALE_ODOM = "odometry silent"
+_STALE_PERCEPT = "no usable scan"  # scans come, but the controller rejects them
 
 
 class EndReason(enum.Enum):
@@ -112,7 +113,9 @@ class Runtime(Generic[P]):
         if sample is None or sample.seq == self._last_scan_seq:
             return
         self._last_scan_seq = sample.seq
-        self.percepts.publish(self.controller.perceive(sample.value), now)
+        percept = self.controller.perceive(sample.value)
+        if percept is not None:
+            self.percepts.publish(percept, now)
 
     def _control(self, now: float) -> None:
         inputs = Inputs(now, self.percepts.sample, self.odometry.sample, self.actuator.feedback)
@@ -141,7 +144,11 @@ class Runtime(Generic[P]):
             return
         stale_limit = self.cfg.watchdog.stale_after
         in_grace = now - self._started_at < self.cfg.watchdog.startup_grace
-        for channel, reason in ((self.scans, _STALE_LASER), (self.odometry, _STALE_ODOM)):
+        for channel, reason in (
+            (self.scans, _STALE_LASER),
+            (self.percepts, _STALE_PERCEPT),
+            (self.odometry, _STALE_ODOM),
+        ):
             age = channel.age(now) if channel.sample is not None else now - self._started_at
             if age > stale_limit and not in_grace:
                 self.guard.hold(reason)

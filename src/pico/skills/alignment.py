@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from pico.skills.beams import Beams
+from pico.perception.scan import Beams
 from pico.types import FloatArray
 
 
@@ -25,7 +25,7 @@ def nearest_right_wall_error(returned: FloatArray, beams: Beams) -> float | None
 
     Positive means "turn counter-clockwise by this much to be parallel to
     the right wall". ``returned`` holds no-return beams as inf (see
-    ``beams.returns``); None when no right-side beam has a return.
+    ``CleanScan.valid``); None when no right-side beam has a return.
     """
     right = beams.angles < 0.0
     if not np.any(right):

@@ -31,7 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from pico.skills.beams import Beams
+from pico.perception.scan import Beams
 from pico.types import FloatArray
 
 BoolArray = npt.NDArray[np.bool_]

@@ -20,7 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pico.skills.beams import Beams, footprint_extent
+from pico.perception.scan import Beams
+from pico.skills.beams import footprint_extent
 from pico.types import FloatArray
 
 
@@ -44,7 +45,7 @@ class RepulsionParams:
 
 
 def repulsion(far: FloatArray, beams: Beams, p: RepulsionParams) -> Force:
-    """The repulsive force of one scan whose no-return beams read far (see ``far_ranges``)."""
+    """The repulsive force of one scan whose no-return beams read far (``CleanScan.ranges``)."""
     extent = footprint_extent(beams, p.half_length, p.half_width)
     gap = np.maximum(far - p.width_correction * extent, p.min_gap)
     push = np.where(gap < p.influence, p.gain / (beams.n * gap * gap), 0.0)

@@ -4,7 +4,9 @@ It ties the skills together around the heading error perception measured
 (PICO's heading minus the nearest maze axis): the free distance ahead, the
 walls beside PICO, the openings on either side (aligned frame), the seed's
 repulsive force, how open the surroundings are (the finish test) and how
-close the nearest return is to PICO's outline.
+close the nearest return is to PICO's outline. It reads the scan as the
+controller cleaned it once for perception and the skills alike
+(``pico.perception.scan``).
 """
 
 from __future__ import annotations
@@ -14,7 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pico.skills.beams import beams_of, despeckle, far_ranges, footprint_extent
+from pico.perception.scan import CleanScan
+from pico.skills.beams import footprint_extent
 from pico.skills.lanes import (
     LaneParams,
     Opening,
@@ -27,7 +30,7 @@ from pico.skills.lanes import (
 )
 from pico.skills.repulsion import Force, RepulsionParams, repulsion
 from pico.skills.wall_follow import LEFT, RIGHT
-from pico.types import FloatArray, LaserScan
+from pico.types import FloatArray
 
 
 @dataclass(frozen=True, slots=True)
@@ -74,12 +77,12 @@ class CorridorView:
         return self.lanes.roomy_at(0 if side == RIGHT else 1, x)
 
 
-def corridor_view(scan: LaserScan, heading_error: float, p: ViewParams) -> CorridorView:
+def corridor_view(scan: CleanScan, heading_error: float, p: ViewParams) -> CorridorView:
     """The view of ``scan`` in the frame turned by ``heading_error`` (rad, heading minus axis)."""
-    beams = beams_of(scan)
-    far = despeckle(far_ranges(scan))
-    has_return = far < scan.range_max
-    x, y = (far * beams.cos)[has_return], (far * beams.sin)[has_return]
+    beams = scan.beams
+    far = scan.ranges  # no return reads range_max
+    has_return = scan.valid
+    x, y = scan.x[has_return], scan.y[has_return]
     e = heading_error
     c, s = math.cos(e), math.sin(e)
     ax, ay = c * x - s * y, s * x + c * y
