@@ -77,6 +77,7 @@ class MicromouseConfig:
 class HeightmapConfig:
     resolution: float = bounded(0.001, 1.0)
     finish_margin: float = bounded(0.0, 10.0)
+    max_pixels: int = bounded(1, 1_000_000_000)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

@@ -36,7 +36,7 @@ DOOR_GREY = 127  # what the writer paints doors with (EMC: < 128 opens in the ne
 
 
 def load_heightmap(path: Path, cfg: HeightmapConfig) -> World:
-    grey = read_grey_image(path)
+    grey = read_grey_image(path, cfg.max_pixels)
     return heightmap_world(grey, cfg.resolution, cfg.finish_margin, name=path.stem, source=str(path))
 
 

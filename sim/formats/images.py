@@ -7,6 +7,8 @@ image, 0 = black, 255 = white, whatever the file's bit depth or colour model.
 from __future__ import annotations
 
 import re
+import struct
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -28,20 +30,25 @@ def is_png(data: bytes) -> bool:
     return data.startswith(_PNG_MAGIC)
 
 
-def read_grey_image(path: Path) -> GreyImage:
-    """A PGM or PNG file as grey levels, chosen by content rather than by name."""
+def read_grey_image(path: Path, max_pixels: int) -> GreyImage:
+    """A PGM or PNG file as grey levels, chosen by content rather than by name.
+
+    An image whose header claims more than ``max_pixels`` is refused before
+    its raster is decoded, so a corrupt or hostile header cannot make the
+    loader allocate gigabytes.
+    """
     try:
         data = path.read_bytes()
     except OSError as exc:
         raise WorldError(f"cannot read the image ({exc.strerror})", source=str(path)) from None
     if is_pgm(data):
-        return parse_pgm(data, str(path))
+        return parse_pgm(data, str(path), max_pixels)
     if is_png(data):
-        return parse_png(path)
+        return parse_png(path, max_pixels)
     raise WorldError("not a PGM (P2/P5) or PNG image", source=str(path))
 
 
-def parse_pgm(data: bytes, source: str) -> GreyImage:
+def parse_pgm(data: bytes, source: str, max_pixels: int) -> GreyImage:
     """Decode a plain (P2) or raw (P5) PGM; maxval other than 255 is rescaled to 0..255."""
     magic = data[:2]
     pos = 2
@@ -57,6 +64,7 @@ def parse_pgm(data: bytes, source: str) -> GreyImage:
     if cols == 0 or rows == 0 or not 0 < maxval < 65536:
         raise WorldError(f"PGM header: bad size {cols}x{rows} or maxval {maxval}", source=source)
     count = rows * cols
+    _check_size(cols, rows, max_pixels, source)
     if magic == b"P5":
         pos += 1  # exactly one whitespace byte separates the header from the raster
         dtype = np.dtype(">u2") if maxval > 255 else np.dtype(np.uint8)
@@ -89,12 +97,25 @@ def parse_pgm(data: bytes, source: str) -> GreyImage:
     return grey.astype(np.uint8).reshape(rows, cols)
 
 
-def parse_png(path: Path) -> GreyImage:
+def _check_size(cols: int, rows: int, max_pixels: int, source: str) -> None:
+    if cols * rows > max_pixels:
+        raise WorldError(
+            f"image header claims {cols}x{rows} pixels, more than sim.heightmap.max_pixels ({max_pixels})",
+            source=source,
+        )
+
+
+def parse_png(path: Path, max_pixels: int) -> GreyImage:
     """Decode a PNG of any colour model into grey levels; transparency counts as white (free)."""
     from PIL import Image, UnidentifiedImageError  # imported here: only PNG worlds need Pillow
 
     try:
-        with Image.open(path) as img:
+        with warnings.catch_warnings():
+            # Pillow's own decompression-bomb limit is far above max_pixels: ours speaks first.
+            warnings.simplefilter("ignore", Image.DecompressionBombWarning)
+            img = Image.open(path)  # reads the header only
+        with img:
+            _check_size(img.width, img.height, max_pixels, str(path))
             img.load()
             if img.mode in ("I", "I;16", "I;16B", "I;16L", "F"):
                 wide = np.asarray(img, dtype=np.float64)
@@ -105,7 +126,12 @@ def parse_png(path: Path) -> GreyImage:
                 white = Image.new("RGBA", rgba.size, (255, 255, 255, 255))
                 return np.asarray(Image.alpha_composite(white, rgba).convert("L"), dtype=np.uint8).copy()
             return np.asarray(img.convert("L"), dtype=np.uint8).copy()
-    except (OSError, UnidentifiedImageError, ValueError) as exc:
+    except Image.DecompressionBombError:
+        raise WorldError(
+            f"image header claims more pixels than sim.heightmap.max_pixels ({max_pixels})", source=str(path)
+        ) from None
+    except (OSError, UnidentifiedImageError, ValueError, SyntaxError, EOFError, struct.error) as exc:
+        # Pillow reports a broken PNG chunk as SyntaxError and a short read as struct.error
         raise WorldError(f"cannot decode the PNG image ({exc})", source=str(path)) from None
 
 

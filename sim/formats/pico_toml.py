@@ -36,6 +36,8 @@ def load_pico_world(path: Path) -> World:
         table = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise WorldError(f"not valid TOML: {exc}", source=source) from None
+    except RecursionError:  # tomllib recurses per nesting level
+        raise WorldError("not valid TOML: nested too deeply", source=source) from None
     return world_from_table(table, source, default_name=path.stem)
 
 

@@ -42,10 +42,14 @@ class Layers:
             text = path.read_text(encoding="utf-8")
         except OSError as exc:
             raise ConfigError(f"cannot read config file ({exc.strerror})", source=str(path)) from None
+        except UnicodeDecodeError as exc:
+            raise ConfigError(f"not a UTF-8 text file (byte {exc.start})", source=str(path)) from None
         try:
             table = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
             raise ConfigError(f"not valid TOML: {exc}", source=str(path)) from None
+        except RecursionError:  # tomllib recurses per nesting level
+            raise ConfigError("not valid TOML: nested too deeply", source=str(path)) from None
         self.add(table, str(path))
 
     def add_override(self, assignment: str) -> None:
@@ -57,7 +61,7 @@ class Layers:
             raise ConfigError("expected section.key=value", source=source)
         try:
             value = tomllib.loads(f"v = {raw.strip()}")["v"]
-        except tomllib.TOMLDecodeError:
+        except (tomllib.TOMLDecodeError, RecursionError):
             value = raw.strip()  # a bare word such as --set sim.laser.miss=inf
         table: dict[str, Any] = {}
         node = table

@@ -17,7 +17,14 @@ class UserError(Exception):
         prefix = source
         if where:
             prefix = f"{source}: {where}" if source else where
-        super().__init__(f"{prefix}: {message}" if prefix else message)
+        super().__init__(_one_line(f"{prefix}: {message}" if prefix else message))
+
+
+def _one_line(text: str) -> str:
+    """The message as one line: a newline or other control character (from the input) as its escape."""
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
 class ConfigError(UserError):

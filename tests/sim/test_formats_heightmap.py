@@ -53,9 +53,9 @@ def test_p5_and_p2_decode_to_the_same_pixels(tmp_path: Path) -> None:
 
 def test_pgm_with_another_maxval_is_rescaled() -> None:
     data = b"P2\n3 1\n15\n0 7 15\n"
-    np.testing.assert_array_equal(parse_pgm(data, "x.pgm"), [[0, 119, 255]])
+    np.testing.assert_array_equal(parse_pgm(data, "x.pgm", 100), [[0, 119, 255]])
     wide = b"P5 2 1 65535\n" + np.array([0, 65535], dtype=">u2").tobytes()
-    np.testing.assert_array_equal(parse_pgm(wide, "y.pgm"), [[0, 255]])
+    np.testing.assert_array_equal(parse_pgm(wide, "y.pgm", 100), [[0, 255]])
 
 
 def test_room_walls_cover_the_pixels_exactly_and_the_door_is_one_door(tmp_path: Path) -> None:
