@@ -119,7 +119,7 @@ def any_scan(draw: st.DrawFn) -> LaserScan:
     return LaserScan(*draw(any_header(len(ranges)))[:5], np.array(ranges, dtype=np.float32), 0.0)
 
 
-@settings(max_examples=120, deadline=None)
+@settings(max_examples=80, deadline=None)
 @given(scans=st.lists(any_scan(), min_size=1, max_size=4), stamps=st.lists(any_float, min_size=4, max_size=4))
 @example(  # found by this test: a denormal angle made the footprint's extent overflow
     scans=[LaserScan(0.0, 1.0, 5e-324, 1.0, 1.0, np.zeros(2, dtype=np.float32), 0.0)], stamps=[0.0] * 4

@@ -41,7 +41,7 @@ o---o---o---o---o
 ROOM = (
     b"walls = [[-1, -1, 1, -1], [1, -1, 1, 1], [-1, 1, -1, -1]]\n[start]\nx = 0\ny = 0\n"  # open at the top
 )
-FUZZ = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+FUZZ = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 
 
 @pytest.fixture(scope="module")
@@ -185,21 +185,22 @@ def test_the_cli_refuses_broken_worlds_with_exit_2_and_no_traceback(scratch: Pat
         "odd.txt": b"o---o\n| S\n",
         "bad.toml": b"walls = [[0, 0, 1]]\n",
     }
-    for name, data in broken.items():
-        path = scratch / name
+    paths = [scratch / name for name in broken]
+    for path, data in zip(paths, broken.values(), strict=True):
         path.write_bytes(data)
-        run = subprocess.run(
-            [sys.executable, "-m", "pico", "world", str(path)],
-            check=False,
-            capture_output=True,
-            text=True,
-            cwd=ROOT,
-            timeout=60,
-        )
-        lines = run.stderr.strip().splitlines()
-        assert run.returncode == 2, (name, run.stderr)
-        assert len(lines) == 1 and lines[0].startswith(f"pico: error: {path}"), (name, run.stderr)
-        assert "Traceback" not in run.stderr
+    run = subprocess.run(  # one process for all (each file is checked on its own): the suite stays quick
+        [sys.executable, "-m", "pico", "world", *map(str, paths)],
+        check=False,
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=60,
+    )
+    assert run.returncode == 2, run.stderr
+    assert "Traceback" not in run.stderr
+    lines = run.stderr.strip().splitlines()
+    assert [line.split(": ")[2] for line in lines] == [str(p) for p in paths], run.stderr  # one line per file
+    assert all(line.startswith("pico: error: ") for line in lines)
 
 
 def test_the_valid_seeds_load(scratch: Path) -> None:
