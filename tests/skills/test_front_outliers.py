@@ -9,6 +9,7 @@ import numpy as np
 from pico.config import default_config
 from pico.skills.params import view_params
 from pico.skills.view import corridor_view
+from tests.perception.scenes import cleaned
 from tests.synthetic import ascii_walls, in_cell, scan_from
 
 PARAMS = view_params(default_config())
@@ -26,10 +27,10 @@ CORRIDOR = ascii_walls(
 def test_two_wild_readings_side_by_side_ahead_leave_the_front_open() -> None:
     scan = scan_from(CORRIDOR, in_cell(0, 0, 0.0), noise=0.005)
     ahead = int(np.argmin(np.abs(np.arange(scan.ranges.size) * scan.angle_increment + scan.angle_min)))
-    clean = corridor_view(scan, 0.0, PARAMS).front
+    clean = corridor_view(cleaned(scan), 0.0, PARAMS).front
     ranges = scan.ranges.copy()
-    ranges[ahead : ahead + 2] = 0.3  # two outliers next to each other survive the 3-beam median
-    wild = corridor_view(dataclasses.replace(scan, ranges=ranges), 0.0, PARAMS).front
+    ranges[ahead : ahead + 2] = 0.3  # two outliers next to each other survive the lone-reading rule
+    wild = corridor_view(cleaned(dataclasses.replace(scan, ranges=ranges)), 0.0, PARAMS).front
     assert clean > 5.0
     assert wild > 5.0
 
@@ -37,5 +38,8 @@ def test_two_wild_readings_side_by_side_ahead_leave_the_front_open() -> None:
 def test_a_wall_ahead_still_closes_the_front() -> None:
     walls = [*CORRIDOR, (1.5, 0.0, 1.5, -1.0)]
     assert (
-        abs(corridor_view(scan_from(walls, in_cell(0, 0, 0.0), noise=0.005), 0.0, PARAMS).front - 1.0) < 0.03
+        abs(
+            corridor_view(cleaned(scan_from(walls, in_cell(0, 0, 0.0), noise=0.005)), 0.0, PARAMS).front - 1.0
+        )
+        < 0.03
     )

@@ -45,6 +45,7 @@ class Hold(enum.Enum):
 
     LASER_SILENT = "laser silent"  # released when scans return
     ODOMETRY_SILENT = "odometry silent"  # released when odometry returns
+    NO_USABLE_SCAN = "no usable scan"  # scans come but the controller rejects them; released on a usable one
     STAGE_FAULT = "stage fault"  # never released: the run ends
     SIGNAL = "signal received"  # never released: the run ends
     ENDING = "run ending"  # never released: the run ends

@@ -116,7 +116,9 @@ class Runtime(Generic[P]):
         if sample is None or sample.seq == self._last_scan_seq:
             return
         self._last_scan_seq = sample.seq
-        self.percepts.publish(self.controller.perceive(sample.value), now)
+        percept = self.controller.perceive(sample.value)
+        if percept is not None:
+            self.percepts.publish(percept, now)
 
     def _control(self, now: float) -> None:
         inputs = Inputs(now, self.percepts.sample, self.odometry.sample, self.actuator.feedback)
@@ -154,7 +156,11 @@ class Runtime(Generic[P]):
             return False
         stale_limit = self.cfg.watchdog.stale_after
         in_grace = now - self._started_at < self.cfg.watchdog.startup_grace
-        for channel, reason in ((self.scans, Hold.LASER_SILENT), (self.odometry, Hold.ODOMETRY_SILENT)):
+        for channel, reason in (
+            (self.scans, Hold.LASER_SILENT),
+            (self.percepts, Hold.NO_USABLE_SCAN),
+            (self.odometry, Hold.ODOMETRY_SILENT),
+        ):
             age = channel.age(now) if channel.sample is not None else now - self._started_at
             if age > stale_limit and not in_grace:
                 self.guard.hold(reason)
