@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from pico.config_loader import Layers, bounded, build
+from pico.mapping.params import MatchingConfig, OccupancyConfig
 from pico.perception.params import PerceptionConfig
 from pico.skills.config import SkillsConfig
 from pico.strategy.config import StrategyConfig
@@ -66,6 +67,8 @@ class Config:
     strategy: StrategyConfig
     tasks: TasksConfig
     telemetry: TelemetryConfig
+    occupancy: OccupancyConfig
+    matching: MatchingConfig
     sim: SimConfig
 
 
