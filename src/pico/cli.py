@@ -57,7 +57,7 @@ def build_run_parser() -> argparse.ArgumentParser:
         description="Drive PICO out of an unknown maze: on the robot, or in the built-in simulator.",
         epilog=(
             "subcommands: 'pico world FILE...' describes and checks worlds; "
-            "'pico bench WORLD...' runs many simulated attempts; 'pico render RUN.mcap' draws a recording. Exit codes: 0 done, 1 mission failed, 2 bad input."
+            "'pico bench WORLD...' runs many simulated attempts; 'pico render RUN.mcap' draws a recording, 'pico render MAP.yaml' a saved map. Exit codes: 0 done, 1 mission failed, 2 bad input."
         ),
     )
     parser.add_argument("--version", action="version", version=f"pico {__version__}")
@@ -114,8 +114,11 @@ def build_world_parser() -> argparse.ArgumentParser:
 
 
 def build_render_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="pico render", description="Draw a recorded run (an MCAP file from --record).")
-    parser.add_argument("recording", type=Path, metavar="RUN.mcap")
+    parser = _Parser(
+        prog="pico render",
+        description="Draw a recorded run (an MCAP file from --record) or a saved map (its YAML).",
+    )
+    parser.add_argument("recording", type=Path, metavar="RUN.mcap|MAP.yaml")
     parser.add_argument(
         "-o", "--output", type=Path, default=None, metavar="PNG", help="the picture (default: RUN.png)"
     )

@@ -26,3 +26,7 @@ class ConfigError(UserError):
 
 class WorldError(UserError):
     """A world file that cannot be loaded or is not a usable maze."""
+
+
+class MapFileError(UserError):
+    """A saved map (YAML + PGM) that is unreadable, corrupt or made for another grid."""

@@ -160,3 +160,34 @@ def test_a_file_that_is_not_mcap_is_the_users_error(
     bad.write_bytes(b"not an mcap file at all" * 10)
     assert main(["render", str(bad), "-o", str(tmp_path / "x.png")]) == 2
     assert "bad.mcap" in capsys.readouterr().err
+
+
+def test_render_command_draws_a_saved_map(tmp_path: Path) -> None:
+    from pico.mapping.grid import OccupancyGrid
+    from pico.mapping.mapfile import save_map
+
+    cfg = default_config()
+    grid = OccupancyGrid(cfg.occupancy)
+    logodds = np.zeros((40, 60), dtype=np.float32)  # 3 m along x, 2 m along y
+    logodds[:, :30] = cfg.occupancy.logodds_min
+    logodds[5, :] = cfg.occupancy.logodds_max
+    grid.replace((0, 0), logodds)
+    save_map(grid, tmp_path / "m.yaml")
+    png = tmp_path / "m.png"
+    assert main(["render", str(tmp_path / "m.yaml"), "-o", str(png)]) == 0
+    image = Image.open(png).convert("RGB")
+    scale = cfg.telemetry.render_scale * cfg.occupancy.resolution  # px per cell
+    # Runs' orientation: +x up (60 cells -> rows), +y left (40 cells -> columns).
+    assert image.size == (round(40 * scale), round(60 * scale))
+    row_wall = (40 - 1 - 5 + 0.5) * scale  # grid row 5 (y = 0.25 m) is column 34 from the left
+    assert image.getpixel((int(row_wall), int(10 * scale))) == r.WALL
+    assert image.getpixel((int(10 * scale), int(50 * scale))) == r.BACKGROUND  # x = 0.45 m: free
+    assert image.getpixel((int(10 * scale), int(10 * scale))) == r.MAP_UNKNOWN  # x = 2.5 m: unknown
+
+
+def test_a_corrupt_map_is_the_users_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("image: nothing.pgm\n")
+    assert main(["render", str(bad), "-o", str(tmp_path / "x.png")]) == 2
+    err = capsys.readouterr().err
+    assert "bad.yaml: resolution: missing key" in err and err.count("\n") == 1

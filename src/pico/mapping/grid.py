@@ -44,6 +44,15 @@ def scan_points(scan: LaserScan) -> tuple[FloatArray, FloatArray]:
     return np.column_stack((r * np.cos(a), r * np.sin(a))), r
 
 
+QUADRANTS = 4
+
+
+def quadrant(dx: FloatArray, dy: FloatArray) -> IntArray:
+    """Which quadrant a beam's map-frame direction points into: 2 (dx > 0) + (dy > 0)."""
+    q: IntArray = 2 * (dx > 0).astype(np.intp) + (dy > 0).astype(np.intp)
+    return q
+
+
 def logodds_of(probability: float) -> float:
     return math.log(probability / (1.0 - probability))
 
@@ -59,6 +68,12 @@ class OccupancyGrid:
         # Lower-left cell in lattice units (cells from the map frame's origin).
         self.cell0 = (0, 0)
         self.logodds = np.zeros((0, 0), dtype=np.float32)
+        # Where in its cell the returns fell, on average (m from the cell's lower-left
+        # corner), and over how many scans: the wall's face to better than a cell.
+        # Kept per quadrant of the beam's direction (``quadrant``): the two faces
+        # of a 5 cm wall often share a cell but are never hit from the same quadrant.
+        self.hit_offset = np.zeros((0, 0, QUADRANTS, 2), dtype=np.float16)
+        self.hit_scans = np.zeros((0, 0, QUADRANTS), dtype=np.uint16)
         self.version = 0  # bumped by every change, so a matcher can reuse its distance field until then
 
     # --- views --------------------------------------------------------------------------------------
@@ -103,10 +118,35 @@ class OccupancyGrid:
     # --- building -----------------------------------------------------------------------------------
 
     def replace(self, cell0: tuple[int, int], logodds: npt.NDArray[np.float32]) -> None:
-        """Take over a whole grid (a loaded map file); cell0 is its lower-left cell in lattice units."""
+        """Take over a whole grid (a loaded map file); cell0 is its lower-left cell in lattice units.
+
+        A map file keeps no sub-cell hit positions: walls sit at their cells' centres.
+        """
         self.cell0 = cell0
         self.logodds = np.clip(logodds.astype(np.float32), self.cfg.logodds_min, self.cfg.logodds_max)
+        self.hit_offset = np.full((*logodds.shape, QUADRANTS, 2), 0.5 * self.resolution, dtype=np.float16)
+        self.hit_scans = np.zeros((*logodds.shape, QUADRANTS), dtype=np.uint16)
         self.version += 1
+
+    def face_points(self) -> FloatArray:
+        """Map-frame mean return per cell and quadrant, (ny, nx, 4, 2); the cell's centre where none."""
+        ny, nx = self.shape
+        r = self.resolution
+        ox, oy = self.origin
+        pts = np.where(self.hit_scans[..., None] > 0, self.hit_offset.astype(np.float64), 0.5 * r)
+        pts[..., 0] += ox + r * np.arange(nx)[:, None]
+        pts[..., 1] += oy + r * np.arange(ny)[:, None, None]
+        return pts
+
+    def wall_points(self) -> FloatArray:
+        """Map-frame mean return per cell over all quadrants, (ny, nx, 2); the cell's centre where none."""
+        w = self.hit_scans.astype(np.float64)
+        total = w.sum(axis=2)
+        pts = self.face_points()
+        mean = (pts * w[..., None]).sum(axis=2) / np.maximum(total, 1.0)[..., None]
+        centre = pts[:, :, 0, :] if pts.shape[2] else mean
+        out: FloatArray = np.where(total[..., None] > 0, mean, centre)
+        return out
 
     def integrate(self, scan: LaserScan, pose: Pose2D) -> None:
         """Add one scan taken with the laser at ``pose`` (map frame)."""
@@ -131,8 +171,9 @@ class OccupancyGrid:
         beam = np.repeat(np.arange(ranges.size), counts)
         k = np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
         t = k * step
-        free = self._flat(pose.x + t * dx[beam], pose.y + t * dy[beam])
-        hit = self._flat(ex, ey)
+        free, _ = self._flat(pose.x + t * dx[beam], pose.y + t * dy[beam])
+        hit, inside = self._flat(ex, ey)
+        self._add_hit_positions(hit, ex[inside], ey[inside], quadrant(dx[inside], dy[inside]))
         flat = self.logodds.reshape(-1)
         # Buffered fancy indexing applies each update once per cell however many
         # beams share it: one scan is one observation of a cell, not forty.
@@ -142,13 +183,33 @@ class OccupancyGrid:
         flat[touched] = np.clip(flat[touched], self.cfg.logodds_min, self.cfg.logodds_max)
         self.version += 1
 
-    def _flat(self, x: FloatArray, y: FloatArray) -> IntArray:
-        """Flat indices of the points that fall inside the grid (the others are dropped)."""
+    def _flat(self, x: FloatArray, y: FloatArray) -> tuple[IntArray, BoolArray]:
+        """Flat indices of the points that fall inside the grid (the others are dropped), and which."""
         ix, iy = self.cells(x, y)
         ny, nx = self.shape
         inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
         flat: IntArray = iy[inside] * nx + ix[inside]
-        return flat
+        return flat, inside
+
+    def _add_hit_positions(self, hit: IntArray, x: FloatArray, y: FloatArray, quad: IntArray) -> None:
+        """Blend this scan's mean return per cell and quadrant into the running mean (capped memory)."""
+        if hit.size == 0:
+            return
+        keys, which = np.unique(hit * QUADRANTS + quad, return_inverse=True)
+        n = np.bincount(which).astype(np.float64)
+        nx = self.shape[1]
+        ox, oy = self.origin
+        r = self.resolution
+        mx = np.bincount(which, weights=x - ox - r * (hit % nx)) / n
+        my = np.bincount(which, weights=y - oy - r * (hit // nx)) / n
+        offset = self.hit_offset.reshape(-1, 2)
+        scans = self.hit_scans.reshape(-1)
+        seen = scans[keys].astype(np.float64)
+        gain = 1.0 / (seen + 1.0)
+        old = offset[keys].astype(np.float64)
+        offset[keys, 0] = old[:, 0] + gain * (mx - old[:, 0])
+        offset[keys, 1] = old[:, 1] + gain * (my - old[:, 1])
+        scans[keys] = np.minimum(seen + 1.0, self.cfg.hit_memory).astype(np.uint16)
 
     def _grow(self, xmin: float, ymin: float, xmax: float, ymax: float) -> None:
         """Extend the box by whole chunks to hold [xmin, xmax] x [ymin, ymax], within max_side."""
@@ -175,9 +236,14 @@ class OccupancyGrid:
                 hi[axis] -= cut_hi
         if nx and (lo[0], lo[1]) == have_lo and (hi[0], hi[1]) == have_hi:
             return
-        grown = np.zeros((hi[1] - lo[1], hi[0] - lo[0]), dtype=np.float32)
+        shape = (hi[1] - lo[1], hi[0] - lo[0])
+        logodds = np.zeros(shape, dtype=np.float32)
+        offset = np.zeros((*shape, QUADRANTS, 2), dtype=np.float16)
+        scans = np.zeros((*shape, QUADRANTS), dtype=np.uint16)
         if nx:
             x0, y0 = have_lo[0] - lo[0], have_lo[1] - lo[1]
-            grown[y0 : y0 + ny, x0 : x0 + nx] = self.logodds
+            logodds[y0 : y0 + ny, x0 : x0 + nx] = self.logodds
+            offset[y0 : y0 + ny, x0 : x0 + nx] = self.hit_offset
+            scans[y0 : y0 + ny, x0 : x0 + nx] = self.hit_scans
         self.cell0 = (lo[0], lo[1])
-        self.logodds = grown
+        self.logodds, self.hit_offset, self.hit_scans = logodds, offset, scans

@@ -27,19 +27,25 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pico.mapping.grid import BoolArray, OccupancyGrid, scan_points
+from pico.mapping.grid import QUADRANTS, BoolArray, IntArray, OccupancyGrid, quadrant, scan_points
 from pico.mapping.params import MatchingConfig
 from pico.types import FloatArray, LaserScan, Pose2D, wrap_angle
+
+STEEP = 0.5  # |cos| between a ray and a wall's normal above which the ray crosses the wall (30 degrees off the face)
 
 
 @dataclass(frozen=True, slots=True, eq=False)
 class DistanceField:
-    """Distance to the nearest wall cell per grid cell, and what the grid has seen."""
+    """Per grid cell: the distance to the nearest wall cell, which one it is, and that wall's line."""
 
     resolution: float
     origin: tuple[float, float]
     reach: float
-    distance: FloatArray  # (ny, nx) m, capped at reach
+    distance: FloatArray  # (ny, nx) m between cell centres, capped at reach
+    nearest: IntArray  # (ny, nx) flat index of the nearest wall cell within reach, -1 beyond
+    faces: FloatArray  # (ny * nx, 4, 2) the mean return per cell and beam quadrant (map frame)
+    face_seen: BoolArray  # (ny * nx, 4) which quadrants have returns
+    normals: FloatArray  # (ny * nx, 2) unit normal of the wall through each wall cell; 0 where none
     score: FloatArray  # (ny + 2 pad, nx + 2 pad): exp(-d^2 / 2 sigma^2), zero border
     pad: int
     known: BoolArray  # (ny, nx) cells the grid has seen
@@ -51,21 +57,78 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig) -> DistanceField:
     k = max(1, math.ceil(cfg.field_reach / r))
     wall = grid.occupied()
     ny, nx = wall.shape
+    # Per row: cells to the nearest wall cell within k, and its column.
     base = np.where(wall, 0.0, np.inf)
-    along = base.copy()  # cells to the nearest wall in the same row, within k
+    cols = np.where(wall, np.arange(nx)[None, :], -1)
+    along, along_col = base.copy(), cols.copy()
     for d in range(1, min(k, nx - 1) + 1):
-        np.minimum(along[:, d:], base[:, :-d] + d, out=along[:, d:])
-        np.minimum(along[:, :-d], base[:, d:] + d, out=along[:, :-d])
+        _relax(along[:, d:], along_col[:, d:], base[:, :-d] + d, cols[:, :-d])
+        _relax(along[:, :-d], along_col[:, :-d], base[:, d:] + d, cols[:, d:])
+    # Per column: the best row's squared distance, which row and that row's column.
     sq = along * along
-    best = sq.copy()
+    rows = np.where(np.isfinite(along), np.arange(ny)[:, None], -1)
+    best, best_row, best_col = sq.copy(), rows.copy(), along_col.copy()
     for d in range(1, min(k, ny - 1) + 1):
-        np.minimum(best[d:], sq[:-d] + d * d, out=best[d:])
-        np.minimum(best[:-d], sq[d:] + d * d, out=best[:-d])
+        _relax(best[d:], best_row[d:], sq[:-d] + d * d, rows[:-d], best_col[d:], along_col[:-d])
+        _relax(best[:-d], best_row[:-d], sq[d:] + d * d, rows[d:], best_col[:-d], along_col[d:])
+    within = best <= k * k
+    nearest = np.where(within, best_row * nx + best_col, -1)
     distance = np.minimum(np.sqrt(best) * r, cfg.field_reach)
+    points = grid.wall_points().reshape(-1, 2)
+    seen = grid.hit_scans.reshape(-1, QUADRANTS) > 0
     pad = math.ceil(cfg.search_xy / r) + 1
     score = np.zeros((ny + 2 * pad, nx + 2 * pad))
     score[pad : pad + ny, pad : pad + nx] = np.exp(-0.5 * (distance / cfg.coarse_sigma) ** 2)
-    return DistanceField(r, grid.origin, cfg.field_reach, distance, score, pad, grid.known(), grid.version)
+    return DistanceField(
+        r,
+        grid.origin,
+        cfg.field_reach,
+        distance,
+        nearest,
+        grid.face_points().reshape(-1, QUADRANTS, 2),
+        seen,
+        _normals(wall, points, cfg.normal_window),
+        score,
+        pad,
+        grid.known(),
+        grid.version,
+    )
+
+
+def _relax(dist: FloatArray, idx: IntArray, cand: FloatArray, cand_idx: IntArray, *more: IntArray) -> None:
+    """Where ``cand`` is nearer, take it and its indices (in place, on views)."""
+    better = cand < dist
+    np.copyto(dist, cand, where=better)
+    np.copyto(idx, cand_idx, where=better)
+    for dst, src in zip(more[0::2], more[1::2], strict=True):
+        np.copyto(dst, src, where=better)
+
+
+def _normals(wall: BoolArray, points: FloatArray, window: int) -> FloatArray:
+    """Each wall cell's normal: the least-spread direction of the mean returns of the wall cells around it."""
+    ny, nx = wall.shape
+    normals = np.zeros((ny * nx, 2))
+    iy, ix = np.nonzero(wall)
+    if iy.size == 0:
+        return normals
+    off = np.arange(-window, window + 1)
+    ny_, nx_ = iy[:, None] + np.repeat(off, off.size)[None, :], ix[:, None] + np.tile(off, off.size)[None, :]
+    inside = (ny_ >= 0) & (ny_ < ny) & (nx_ >= 0) & (nx_ < nx)
+    flat = np.clip(ny_, 0, ny - 1) * nx + np.clip(nx_, 0, nx - 1)
+    use = inside & wall.reshape(-1)[flat]
+    p = points[flat]  # (W, K, 2)
+    n = use.sum(axis=1)
+    mean = (p * use[..., None]).sum(axis=1) / n[:, None]
+    q = (p - mean[:, None, :]) * use[..., None]
+    cxx, cyy, cxy = (q[..., 0] ** 2).sum(1), (q[..., 1] ** 2).sum(1), (q[..., 0] * q[..., 1]).sum(1)
+    along = 0.5 * np.arctan2(2.0 * cxy, cxx - cyy)  # the principal axis: the wall's direction
+    # Fewer than three returns, or a blob as wide as long (a corner, clutter), is no line.
+    spread = np.sqrt((cxx - cyy) ** 2 + 4.0 * cxy**2)
+    line = (n >= 3) & (spread > 0.5 * (cxx + cyy))
+    cells = iy * nx + ix
+    normals[cells[line], 0] = -np.sin(along[line])
+    normals[cells[line], 1] = np.cos(along[line])
+    return normals
 
 
 @dataclass(frozen=True, slots=True)
@@ -77,6 +140,7 @@ class Match:
     reason: str  # why it was rejected; "" when accepted
     mapped_beams: int  # valid beams whose end falls on a mapped cell (seen, or near a wall)
     inlier_fraction: float  # of those, the share within inlier_distance of a wall
+    crossing_fraction: float  # share of beams whose ray runs through a mapped wall
     conditioning: float  # smallest / largest eigenvalue of the translation information, 0..1
     information: FloatArray  # (3, 3) Gauss-Newton information of x, y, a at the result
 
@@ -124,32 +188,42 @@ def _coarse(field: DistanceField, local: FloatArray, seed: Pose2D, cfg: Matching
     # A flat score (a corridor's length) has many equal peaks: a penalty far below one
     # beam's worth picks the one nearest the seed instead of an arbitrary one.
     span = max(cfg.search_xy, r) ** 2
-    near = (dyx**2).sum(axis=1)[None, :] / span + (d_ang[:, None] / max(np.radians(cfg.search_angle), 1e-9)) ** 2
+    near = (dyx**2).sum(axis=1)[None, :] / span + (
+        d_ang[:, None] / max(np.radians(cfg.search_angle), 1e-9)
+    ) ** 2
     a_best, t_best = np.unravel_index(int(np.argmax(totals - 1e-3 * near)), totals.shape)
     return Pose2D(
         seed.x + float(dyx[t_best, 1]), seed.y + float(dyx[t_best, 0]), wrap_angle(float(ang[a_best]))
     )
 
 
-def _sample(field: DistanceField, x: FloatArray, y: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, BoolArray]:
-    """Bilinear distance and its gradient at points, and which points lie inside the field."""
+def _lines(
+    field: DistanceField, x: FloatArray, y: FloatArray, dx: FloatArray, dy: FloatArray
+) -> tuple[FloatArray, FloatArray, BoolArray]:
+    """For beam ends (x, y) of beams along (dx, dy): the nearest wall's mean return as seen
+    from the beam's side, its normal, and whether there is one (in reach, a line, that side seen).
+
+    The side: the mean of the beam's own quadrant, else of the neighbouring quadrant that
+    approaches along the same dominant axis; never the opposite quadrant, which is the
+    wall's other face. A cell with no returns at all (a loaded map file) gives its centre.
+    """
     r = field.resolution
-    u = (x - field.origin[0]) / r - 0.5  # cell centres sit at integer u, v
-    v = (y - field.origin[1]) / r - 0.5
     ny, nx = field.distance.shape
-    i0, j0 = np.floor(u).astype(np.intp), np.floor(v).astype(np.intp)
-    inside = (i0 >= 0) & (i0 < nx - 1) & (j0 >= 0) & (j0 < ny - 1)
-    if nx < 2 or ny < 2:
-        zero = np.zeros_like(x)
-        return zero, zero, zero, np.zeros(x.shape, dtype=np.bool_)
-    i0, j0 = np.clip(i0, 0, nx - 2), np.clip(j0, 0, ny - 2)
-    fu, fv = u - i0, v - j0
-    f = field.distance
-    d00, d10, d01, d11 = f[j0, i0], f[j0, i0 + 1], f[j0 + 1, i0], f[j0 + 1, i0 + 1]
-    d = (1 - fv) * ((1 - fu) * d00 + fu * d10) + fv * ((1 - fu) * d01 + fu * d11)
-    gx = ((1 - fv) * (d10 - d00) + fv * (d11 - d01)) / r
-    gy = ((1 - fu) * (d01 - d00) + fu * (d11 - d10)) / r
-    return d, gx, gy, inside
+    ix = np.floor((x - field.origin[0]) / r).astype(np.intp)
+    iy = np.floor((y - field.origin[1]) / r).astype(np.intp)
+    inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+    w = np.where(inside, field.nearest.reshape(-1)[np.clip(iy, 0, ny - 1) * nx + np.clip(ix, 0, nx - 1)], -1)
+    found = w >= 0
+    w = np.maximum(w, 0)
+    normal = field.normals[w]
+    found &= normal.any(axis=1)
+    q = quadrant(dx, dy)
+    side = np.where(np.abs(dx) >= np.abs(dy), q ^ 1, q ^ 2)  # keeps the dominant component's sign
+    seen = field.face_seen[w]
+    own, near = seen[np.arange(w.size), q], seen[np.arange(w.size), side]
+    pick = np.where(own | ~near, q, side)
+    found &= own | near | ~seen.any(axis=1)
+    return field.faces[w, pick], normal, found
 
 
 def _refine(
@@ -159,7 +233,12 @@ def _refine(
     cfg: MatchingConfig,
     heading_prior: tuple[float, float] | None,
 ) -> tuple[Pose2D, FloatArray]:
-    """Gauss-Newton with Cauchy weights on every valid beam; returns the pose and its information."""
+    """Point-to-line Gauss-Newton with Cauchy weights on every valid beam; the pose and its information.
+
+    Each beam end is paired with the nearest wall cell's mean return and the
+    wall's normal there, afresh every step, so the result is not bound to
+    the 5 cm cells.
+    """
     x, y, a = start.x, start.y, start.a
     info = np.zeros((3, 3))
     scale2 = cfg.robust_scale**2
@@ -167,11 +246,11 @@ def _refine(
         c, s = math.cos(a), math.sin(a)
         rx = c * local[:, 0] - s * local[:, 1]
         ry = s * local[:, 0] + c * local[:, 1]
-        d, gx, gy, inside = _sample(field, x + rx, y + ry)
-        use = inside & (d < field.reach)  # a capped distance has no gradient to follow
-        d, gx, gy, rx, ry = d[use], gx[use], gy[use], rx[use], ry[use]
+        m, n, found = _lines(field, x + rx, y + ry, rx, ry)
+        m, n, rx, ry = m[found], n[found], rx[found], ry[found]
+        d = n[:, 0] * (x + rx - m[:, 0]) + n[:, 1] * (y + ry - m[:, 1])
         w = 1.0 / (1.0 + d * d / scale2)
-        jac = np.column_stack((gx, gy, -ry * gx + rx * gy))  # d(distance) / d(x, y, a)
+        jac = np.column_stack((n[:, 0], n[:, 1], -ry * n[:, 0] + rx * n[:, 1]))  # d(residual) / d(x, y, a)
         info = (jac * w[:, None]).T @ jac
         if it == cfg.refine_iterations or d.size < 3:
             break
@@ -202,24 +281,60 @@ def _verdict(
     iy = np.floor((y - field.origin[1]) / r).astype(np.intp)
     inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
     ix, iy = ix[inside], iy[inside]
-    near = field.distance[iy, ix]
-    mapped = field.known[iy, ix] | (near < field.reach)
-    d, _, _, _ = _sample(field, x[inside], y[inside])
-    fits = mapped & (np.minimum(d, near) < cfg.inlier_distance)
+    mapped = field.known[iy, ix] | (field.distance[iy, ix] < field.reach)
+    m, _, found = _lines(field, x[inside], y[inside], (x - pose.x)[inside], (y - pose.y)[inside])
+    gap = np.hypot(x[inside] - m[:, 0], y[inside] - m[:, 1])
+    fits = mapped & found & (gap < cfg.inlier_distance)
     n_mapped = int(mapped.sum())
     fraction = float(fits.sum()) / n_mapped if n_mapped else 0.0
     eig = np.linalg.eigvalsh(info[:2, :2])
     conditioning = float(eig[0] / eig[1]) if eig[1] > 0.0 else 0.0
+    crossing = _crossing_fraction(field, local, pose, cfg)
     reason = ""
     if n_mapped < cfg.min_known_beams:
         reason = f"{n_mapped} beams on mapped cells (< {cfg.min_known_beams})"
     elif fraction < cfg.min_inlier_fraction:
         reason = f"{fraction:.2f} of the beams fit the map (< {cfg.min_inlier_fraction})"
+    elif crossing > cfg.max_crossing_fraction:
+        reason = f"{crossing:.2f} of the beams pass through mapped walls (> {cfg.max_crossing_fraction})"
     elif conditioning < cfg.min_conditioning:
         reason = f"translation poorly constrained (conditioning {conditioning:.3f} < {cfg.min_conditioning})"
-    return Match(pose, not reason, reason, n_mapped, fraction, conditioning, info)
+    return Match(pose, not reason, reason, n_mapped, fraction, crossing, conditioning, info)
+
+
+def _crossing_fraction(field: DistanceField, local: FloatArray, pose: Pose2D, cfg: MatchingConfig) -> float:
+    """The share of (a subset of) beams whose ray runs through a mapped wall before its end.
+
+    A beam ending in front of a wall is a new obstacle or a wild reading; one
+    ending behind it says the map (or the pose) is wrong. Sampled one cell
+    apart up to inlier_distance plus a cell short of the end, so the end's own
+    wall does not count; only a wall met at more than 30 degrees from its
+    face counts as crossed.
+    """
+    pts = local[np.linspace(0, len(local) - 1, min(cfg.coarse_beams, len(local))).astype(np.intp)]
+    r = field.resolution
+    reach = np.hypot(pts[:, 0], pts[:, 1])
+    counts = np.maximum(np.floor((reach - cfg.inlier_distance - r) / r), 0.0).astype(np.intp)
+    beam = np.repeat(np.arange(len(pts)), counts)
+    t = (np.arange(int(counts.sum())) - np.repeat(np.cumsum(counts) - counts, counts)) * r
+    ux, uy = pts[beam, 0] / reach[beam], pts[beam, 1] / reach[beam]
+    c, s = math.cos(pose.a), math.sin(pose.a)
+    dx, dy = c * ux - s * uy, s * ux + c * uy
+    x, y = pose.x + t * dx, pose.y + t * dy
+    ny, nx = field.distance.shape
+    ix = np.floor((x - field.origin[0]) / r).astype(np.intp)
+    iy = np.floor((y - field.origin[1]) / r).astype(np.intp)
+    inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+    wall = np.zeros(beam.size, dtype=np.bool_)
+    flat = iy[inside] * nx + ix[inside]
+    normal = field.normals[flat]
+    # Through, not along: a ray grazing a wall's face runs through the cells that hold it.
+    steep = np.abs(normal[:, 0] * dx[inside] + normal[:, 1] * dy[inside]) > STEEP
+    wall[inside] = (field.distance.reshape(-1)[flat] == 0.0) & steep
+    crossed = np.zeros(len(pts), dtype=np.bool_)
+    crossed[beam[wall]] = True
+    return float(crossed.mean()) if len(pts) else 0.0
 
 
 def _rejected(guess: Pose2D, reason: str) -> Match:
-    return Match(guess, False, reason, 0, 0.0, 0.0, np.zeros((3, 3)))
-
+    return Match(guess, False, reason, 0, 0.0, 0.0, 0.0, np.zeros((3, 3)))

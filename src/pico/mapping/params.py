@@ -20,6 +20,7 @@ class OccupancyConfig:
     logodds_max: float = bounded(0.0, 20.0)
     occupied_probability: float = bounded(0.5, 1.0)
     free_probability: float = bounded(0.0, 0.5)
+    hit_memory: int = bounded(1, 60000)
     chunk: float = bounded(0.1, 20.0)
     max_side: float = bounded(1.0, 200.0)
 
@@ -33,8 +34,10 @@ class MatchingConfig:
     coarse_beams: int = bounded(10, 10000)
     coarse_sigma: float = bounded(0.01, 1.0)
     refine_iterations: int = bounded(0, 100)
+    normal_window: int = bounded(1, 5)
     robust_scale: float = bounded(0.001, 1.0)
     inlier_distance: float = bounded(0.001, 1.0)
     min_known_beams: int = bounded(1, 10000)
     min_inlier_fraction: float = bounded(0.0, 1.0)
+    max_crossing_fraction: float = bounded(0.0, 1.0)
     min_conditioning: float = bounded(0.0, 1.0)

@@ -1,4 +1,4 @@
-"""``pico render RUN.mcap -o run.png`` and ``pico world FILE... --render world.png``."""
+"""``pico render RUN.mcap -o run.png``, ``pico render MAP.yaml -o map.png`` and ``pico world FILE... --render world.png``."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from pathlib import Path
 from pico.config import Config, load_config
 from pico.errors import UserError
 from pico.telemetry.readback import read_run
-from pico.telemetry.render import RenderOptions, render, save_png, world_only
+from pico.telemetry.render import RenderOptions, render, render_grid, save_png, world_only
 from pico.types import FloatArray
 from sim.world import World
 
@@ -35,10 +35,24 @@ def render_recording(recording: Path, png: Path, cfg: Config) -> None:
     save_png(render(trace, options(cfg), reference), png)
 
 
+MAP_SUFFIXES = (".yaml", ".yml")  # a saved map's description; anything else is a recording
+
+
+def render_map(map_yaml: Path, png: Path, cfg: Config) -> None:
+    from pico.mapping.mapfile import load_map, trinary
+
+    grid = load_map(map_yaml, cfg.occupancy)
+    save_png(render_grid(trinary(grid), grid.resolution, options(cfg)), png)
+
+
 def render_command(args: argparse.Namespace) -> int:
     """``pico render``: exit 0 when the picture was written, 2 for a bad recording or path."""
     cfg = load_config(args.config, args.set)
     out = args.output if args.output is not None else args.recording.with_suffix(".png")
+    if args.recording.suffix in MAP_SUFFIXES:
+        render_map(args.recording, out, cfg)
+        print(out)
+        return 0
     if not args.recording.is_file():
         raise UserError("no such recording", source=str(args.recording))
     render_recording(args.recording, out, cfg)

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import numpy.typing as npt
 from PIL import Image, ImageDraw, ImageFont
 
 from pico.errors import UserError
@@ -39,6 +40,7 @@ COLLISION: RGB = (230, 0, 0)
 START: RGB = (0, 0, 0)
 TEXT: RGB = (20, 20, 20)
 HEADER_BG: RGB = (238, 240, 244)
+MAP_UNKNOWN: RGB = (205, 205, 205)  # a saved map's unknown cells, the grey of its PGM
 
 FONT_SIZE = 14
 LINE_HEIGHT = 18
@@ -284,6 +286,18 @@ def _start_marker(draw: ImageDraw.ImageDraw, proj: Projection, start: Pose2D, sc
         start.y + 0.5 * size / scale * math.sin(back - 0.6),
     )
     draw.polygon([proj.point(*tip), proj.point(*left), proj.point(*right)], outline=START, width=2)
+
+
+def render_grid(pixels: npt.NDArray[np.uint8], resolution: float, options: RenderOptions) -> Image.Image:
+    """A saved map's trinary pixels (indexed [iy, ix], as the grid) drawn the way runs are: +x up, +y left."""
+    wall, free = pixels == 0, pixels == 254
+    rgb = np.full((*pixels.shape, 3), MAP_UNKNOWN, dtype=np.uint8)
+    rgb[free] = BACKGROUND
+    rgb[wall] = WALL
+    image = Image.fromarray(np.ascontiguousarray(rgb[::-1, ::-1].transpose(1, 0, 2)), "RGB")
+    scale = min(options.scale * resolution, options.max_size / max(image.size))
+    size = (max(1, round(image.width * scale)), max(1, round(image.height * scale)))
+    return image.resize(size, Image.Resampling.NEAREST)
 
 
 def save_png(image: Image.Image, path: Path) -> None:

@@ -1,0 +1,146 @@
+"""The scan matcher: it recovers known offsets, says when a scan does not fit, and flags a corridor."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from pico.config import default_config
+from pico.mapping.grid import OccupancyGrid
+from pico.mapping.matcher import DistanceField, distance_field, match
+from pico.types import LaserScan, Pose2D, wrap_angle
+from tests.mapping.scenes import cell_centres, laser, mapped, world_of
+from tests.sim.sim_builders import make_world
+
+CFG = default_config()
+OFFSETS = [(0.3, 0.0, 0.0), (0.0, -0.3, 0.0), (0.0, 0.0, 5.0), (-0.2, 0.2, -5.0), (0.21, 0.21, 4.0)]
+
+
+@pytest.fixture(scope="module")
+def maze() -> tuple[list[Pose2D], DistanceField]:
+    world = world_of(3, CFG)
+    poses = cell_centres(world, CFG)
+    return poses, distance_field(mapped(world, CFG, poses), CFG.matching)
+
+
+def errors(got: Pose2D, truth: Pose2D) -> tuple[float, float]:
+    return math.hypot(got.x - truth.x, got.y - truth.y), math.degrees(abs(wrap_angle(got.a - truth.a)))
+
+
+@pytest.mark.parametrize("degraded", [False, True], ids=["clean", "degraded"])
+@pytest.mark.parametrize("offset", OFFSETS, ids=lambda o: f"{o[0]}m,{o[1]}m,{o[2]}deg")
+def test_known_offsets_are_recovered(
+    maze: tuple[list[Pose2D], DistanceField], offset: tuple[float, float, float], degraded: bool
+) -> None:
+    poses, field = maze
+    las = laser(
+        world_of(3, CFG),
+        CFG.sim.laser,
+        seed=5,
+        dropout=0.02 if degraded else 0.0,
+        outlier=0.01 if degraded else 0.0,
+    )
+    rng = np.random.default_rng(7)
+    accepted = 0
+    for p in poses[::3]:
+        truth = Pose2D(
+            p.x + rng.uniform(-0.15, 0.15), p.y + rng.uniform(-0.15, 0.15), rng.uniform(-math.pi, math.pi)
+        )
+        guess = Pose2D(truth.x + offset[0], truth.y + offset[1], truth.a + math.radians(offset[2]))
+        m = match(field, las.scan(truth, 0.0), guess, CFG.matching)
+        if m.accepted:
+            accepted += 1
+            dist, ang = errors(m.pose, truth)
+            assert dist < 0.02 and ang < 0.5, (truth, m)
+    assert accepted >= 0.8 * len(poses[::3])
+
+
+def test_a_scan_of_another_world_is_rejected(maze: tuple[list[Pose2D], DistanceField]) -> None:
+    _, field = maze
+    other = world_of(11, CFG)
+    las = laser(other, CFG.sim.laser, seed=6)
+    verdicts = [match(field, las.scan(p, 0.0), p, CFG.matching) for p in cell_centres(other, CFG)]
+    assert not any(m.accepted for m in verdicts), [m for m in verdicts if m.accepted]
+
+
+def test_a_scan_of_junk_is_rejected(maze: tuple[list[Pose2D], DistanceField]) -> None:
+    poses, field = maze
+    lc = CFG.sim.laser
+    rng = np.random.default_rng(3)
+    for p in poses[::4]:
+        ranges = rng.uniform(lc.range_min, lc.range_max, lc.beams).astype(np.float32)
+        scan = LaserScan(
+            lc.range_min,
+            lc.range_max,
+            lc.angle_min,
+            lc.angle_max,
+            (lc.angle_max - lc.angle_min) / (lc.beams - 1),
+            ranges,
+            0.0,
+        )
+        m = match(field, scan, p, CFG.matching)
+        assert not m.accepted and m.inlier_fraction < CFG.matching.min_inlier_fraction
+
+
+def test_a_scan_without_returns_is_rejected_and_keeps_the_guess(
+    maze: tuple[list[Pose2D], DistanceField],
+) -> None:
+    _, field = maze
+    lc = CFG.sim.laser
+    scan = LaserScan(lc.range_min, lc.range_max, -2.0, 2.0, 0.004, np.zeros(1000, dtype=np.float32), 0.0)
+    guess = Pose2D(1.0, 2.0, 0.5)
+    m = match(field, scan, guess, CFG.matching)
+    assert not m.accepted and m.pose == guess and "no valid beams" in m.reason
+
+
+def test_a_long_corridor_is_flagged_and_its_length_left_alone() -> None:
+    walls = np.array([[-6.0, -0.55, 6.0, -0.55, 0.05], [-6.0, 0.55, 6.0, 0.55, 0.05]])
+    world = make_world(walls)
+    grid = OccupancyGrid(CFG.occupancy)
+    las = laser(world, CFG.sim.laser, seed=8)
+    for x in np.arange(-3.0, 3.01, 0.5):
+        for a in (0.0, math.pi):
+            pose = Pose2D(float(x), 0.0, a)
+            grid.integrate(las.scan(pose, 0.0), pose)
+    field = distance_field(grid, CFG.matching)
+    truth = Pose2D(0.2, 0.1, 0.05)
+    guess = Pose2D(0.35, 0.2, 0.05)  # 15 cm off along the corridor, 10 cm across
+    m = match(field, las.scan(truth, 0.0), guess, CFG.matching)
+    assert not m.accepted and "poorly constrained" in m.reason
+    assert abs(m.pose.y - truth.y) < 0.02  # across: pinned by the walls
+    assert abs(m.pose.x - guess.x) < 0.06  # along: stays near the guess, no jump
+
+
+def test_a_heading_prior_centres_the_search_and_pulls_the_refinement(
+    maze: tuple[list[Pose2D], DistanceField],
+) -> None:
+    poses, field = maze
+    las = laser(world_of(3, CFG), CFG.sim.laser, seed=9)
+    truth = Pose2D(poses[8].x, poses[8].y, 0.7)
+    scan = las.scan(truth, 0.0)
+    guess = Pose2D(truth.x + 0.1, truth.y - 0.1, truth.a + math.radians(40.0))
+    without = match(field, scan, guess, CFG.matching)
+    assert errors(without.pose, truth)[1] > 5.0  # 40 degrees off is out of reach alone
+    good = match(field, scan, guess, CFG.matching, heading_prior=(truth.a, math.radians(1.0)))
+    assert good.accepted
+    dist, ang = errors(good.pose, truth)
+    assert dist < 0.02 and ang < 0.5
+    # A prior far surer than the scan wins: the heading follows it.
+    biased = truth.a + math.radians(1.0)
+    pulled = match(field, scan, truth, CFG.matching, heading_prior=(biased, math.radians(0.01)))
+    assert abs(math.degrees(wrap_angle(pulled.pose.a - biased))) < 0.05
+
+
+def test_the_coarse_search_alone_lands_within_a_cell_and_a_step(
+    maze: tuple[list[Pose2D], DistanceField],
+) -> None:
+    poses, field = maze
+    las = laser(world_of(3, CFG), CFG.sim.laser, seed=10)
+    cfg = dataclasses.replace(CFG.matching, refine_iterations=0)
+    truth = Pose2D(poses[20].x, poses[20].y, -1.0)
+    m = match(field, las.scan(truth, 0.0), Pose2D(truth.x - 0.25, truth.y + 0.15, truth.a - 0.07), cfg)
+    dist, ang = errors(m.pose, truth)
+    assert dist <= 0.05 * math.sqrt(2) and ang <= CFG.matching.angle_step
