@@ -67,16 +67,15 @@ def test_the_grid_of_a_small_world_matches_its_walls() -> None:
 
 def test_each_face_of_a_thin_wall_keeps_its_own_position_within_its_cells() -> None:
     grid = room_grid()
-    faces = grid.face_points()
-    seen = grid.hit_scans > 0
-    # The middle wall: faces at x = -0.025 (seen going +x, quadrants 2 and 3) and x = +0.025.
+    # The middle wall's cells: faces at x = -0.025 (hit going +x, quadrants 2 and 3) and x = +0.025.
+    mid = centres(grid, grid.occupied())
     iy, ix = np.nonzero(grid.occupied())
-    ox = grid.origin[0]
-    middle = np.abs(ox + (ix + 0.5) * grid.resolution) < 0.06
-    middle &= np.abs(grid.origin[1] + (iy + 0.5) * grid.resolution) < 0.7
+    middle = (np.abs(mid[:, 0]) < 0.06) & (np.abs(mid[:, 1]) < 0.7)
+    cells = iy[middle] * grid.shape[1] + ix[middle]
+    faces = grid.face_points(cells)
+    seen = grid.hit_scans.reshape(-1, 4)[cells] > 0
     for quads, face_x in (((2, 3), -0.025), ((0, 1), 0.025)):
-        xs = [faces[iy[middle], ix[middle], q, 0][seen[iy[middle], ix[middle], q]] for q in quads]
-        got = np.concatenate(xs)
+        got = np.concatenate([faces[seen[:, q], q, 0] for q in quads])
         assert got.size > 20
         assert np.abs(got - face_x).max() < 0.006
 

@@ -128,24 +128,27 @@ class OccupancyGrid:
         self.hit_scans = np.zeros((*logodds.shape, QUADRANTS), dtype=np.uint16)
         self.version += 1
 
-    def face_points(self) -> FloatArray:
-        """Map-frame mean return per cell and quadrant, (ny, nx, 4, 2); the cell's centre where none."""
-        ny, nx = self.shape
+    def face_points(self, cells: IntArray) -> FloatArray:
+        """Map-frame mean return per quadrant of the given cells (flat indices), (W, 4, 2);
+        the cell's centre for a quadrant without returns."""
         r = self.resolution
         ox, oy = self.origin
-        pts = np.where(self.hit_scans[..., None] > 0, self.hit_offset.astype(np.float64), 0.5 * r)
-        pts[..., 0] += ox + r * np.arange(nx)[:, None]
-        pts[..., 1] += oy + r * np.arange(ny)[:, None, None]
+        nx = self.shape[1]
+        seen = self.hit_scans.reshape(-1, QUADRANTS)[cells] > 0
+        pts = np.where(
+            seen[..., None], self.hit_offset.reshape(-1, QUADRANTS, 2)[cells].astype(np.float64), 0.5 * r
+        )
+        pts[..., 0] += (ox + r * (cells % nx))[:, None]
+        pts[..., 1] += (oy + r * (cells // nx))[:, None]
         return pts
 
-    def wall_points(self) -> FloatArray:
-        """Map-frame mean return per cell over all quadrants, (ny, nx, 2); the cell's centre where none."""
-        w = self.hit_scans.astype(np.float64)
-        total = w.sum(axis=2)
-        pts = self.face_points()
-        mean = (pts * w[..., None]).sum(axis=2) / np.maximum(total, 1.0)[..., None]
-        centre = pts[:, :, 0, :] if pts.shape[2] else mean
-        out: FloatArray = np.where(total[..., None] > 0, mean, centre)
+    def wall_points(self, cells: IntArray) -> FloatArray:
+        """Map-frame mean return over all quadrants of the given cells, (W, 2); the centre where none."""
+        w = self.hit_scans.reshape(-1, QUADRANTS)[cells].astype(np.float64)
+        pts = self.face_points(cells)
+        total = w.sum(axis=1)
+        mean = (pts * w[..., None]).sum(axis=1) / np.maximum(total, 1.0)[:, None]
+        out: FloatArray = np.where(total[:, None] > 0, mean, pts[:, 0, :])
         return out
 
     def integrate(self, scan: LaserScan, pose: Pose2D) -> None:

@@ -26,11 +26,13 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from pico.mapping.grid import QUADRANTS, BoolArray, IntArray, OccupancyGrid, quadrant, scan_points
 from pico.mapping.params import MatchingConfig
 from pico.types import FloatArray, LaserScan, Pose2D, wrap_angle
 
+IntArray32 = npt.NDArray[np.int32]
 STEEP = 0.5  # |cos| between a ray and a wall's normal above which the ray crosses the wall (30 degrees off the face)
 
 
@@ -42,10 +44,14 @@ class DistanceField:
     origin: tuple[float, float]
     reach: float
     distance: FloatArray  # (ny, nx) m between cell centres, capped at reach
-    nearest: IntArray  # (ny, nx) flat index of the nearest wall cell within reach, -1 beyond
-    faces: FloatArray  # (ny * nx, 4, 2) the mean return per cell and beam quadrant (map frame)
-    face_seen: BoolArray  # (ny * nx, 4) which quadrants have returns
-    normals: FloatArray  # (ny * nx, 2) unit normal of the wall through each wall cell; 0 where none
+    nearest: (
+        IntArray  # (ny, nx) which wall cell is nearest within reach (its row in the arrays below), -1 beyond
+    )
+    faces: FloatArray  # (W, 4, 2) per wall cell, the mean return per beam quadrant (map frame)
+    face_seen: BoolArray  # (W, 4) which quadrants have returns
+    normals: FloatArray  # (W, 2) unit normal of the wall through each wall cell; 0 where it is no line
+    lined: BoolArray  # (W,) whether the cell has a normal
+    any_seen: BoolArray  # (W,) whether the cell has returns in any quadrant (not a loaded map's)
     score: FloatArray  # (ny + 2 pad, nx + 2 pad): exp(-d^2 / 2 sigma^2), zero border
     pad: int
     known: BoolArray  # (ny, nx) cells the grid has seen
@@ -57,25 +63,30 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig) -> DistanceField:
     k = max(1, math.ceil(cfg.field_reach / r))
     wall = grid.occupied()
     ny, nx = wall.shape
-    # Per row: cells to the nearest wall cell within k, and its column.
-    base = np.where(wall, 0.0, np.inf)
-    cols = np.where(wall, np.arange(nx)[None, :], -1)
-    along, along_col = base.copy(), cols.copy()
+    # Per row: squared cells to the nearest wall cell within k, and which cell (flat index).
+    # int32 throughout: the passes are memory bound and k^2 + k^2 is tiny.
+    far = np.int32(2 * (k + 1) ** 2)
+    base = np.where(wall, np.int32(0), far).astype(np.int32)
+    flat = np.arange(ny * nx, dtype=np.int32).reshape(ny, nx)
+    along, along_at = base.copy(), flat.copy()
     for d in range(1, min(k, nx - 1) + 1):
-        _relax(along[:, d:], along_col[:, d:], base[:, :-d] + d, cols[:, :-d])
-        _relax(along[:, :-d], along_col[:, :-d], base[:, d:] + d, cols[:, d:])
-    # Per column: the best row's squared distance, which row and that row's column.
-    sq = along * along
-    rows = np.where(np.isfinite(along), np.arange(ny)[:, None], -1)
-    best, best_row, best_col = sq.copy(), rows.copy(), along_col.copy()
+        dd = np.int32(d * d)
+        _relax(along[:, d:], along_at[:, d:], base[:, :-d] + dd, flat[:, :-d])
+        _relax(along[:, :-d], along_at[:, :-d], base[:, d:] + dd, flat[:, d:])
+    # Per column: the best row's squared distance (exact: the nearest cell within k along both axes).
+    best, best_at = along.copy(), along_at.copy()
     for d in range(1, min(k, ny - 1) + 1):
-        _relax(best[d:], best_row[d:], sq[:-d] + d * d, rows[:-d], best_col[d:], along_col[:-d])
-        _relax(best[:-d], best_row[:-d], sq[d:] + d * d, rows[d:], best_col[:-d], along_col[d:])
+        dd = np.int32(d * d)
+        _relax(best[d:], best_at[d:], along[:-d] + dd, along_at[:-d])
+        _relax(best[:-d], best_at[:-d], along[d:] + dd, along_at[d:])
+    cells = np.flatnonzero(wall)
+    ordinal = np.full(ny * nx, -1, dtype=np.intp)
+    ordinal[cells] = np.arange(cells.size)
     within = best <= k * k
-    nearest = np.where(within, best_row * nx + best_col, -1)
-    distance = np.minimum(np.sqrt(best) * r, cfg.field_reach)
-    points = grid.wall_points().reshape(-1, 2)
-    seen = grid.hit_scans.reshape(-1, QUADRANTS) > 0
+    nearest = np.where(within, ordinal[best_at], -1)
+    distance = np.minimum(np.sqrt(best.astype(np.float64)) * r, cfg.field_reach)
+    seen = grid.hit_scans.reshape(-1, QUADRANTS)[cells] > 0
+    normals = _normals(wall, ordinal, grid.wall_points(cells), cfg.normal_window)
     pad = math.ceil(cfg.search_xy / r) + 1
     score = np.zeros((ny + 2 * pad, nx + 2 * pad))
     score[pad : pad + ny, pad : pad + nx] = np.exp(-0.5 * (distance / cfg.coarse_sigma) ** 2)
@@ -85,9 +96,11 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig) -> DistanceField:
         cfg.field_reach,
         distance,
         nearest,
-        grid.face_points().reshape(-1, QUADRANTS, 2),
+        grid.face_points(cells),
         seen,
-        _normals(wall, points, cfg.normal_window),
+        normals,
+        normals.any(axis=1),
+        seen.any(axis=1),
         score,
         pad,
         grid.known(),
@@ -95,19 +108,20 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig) -> DistanceField:
     )
 
 
-def _relax(dist: FloatArray, idx: IntArray, cand: FloatArray, cand_idx: IntArray, *more: IntArray) -> None:
-    """Where ``cand`` is nearer, take it and its indices (in place, on views)."""
+def _relax(dist: IntArray32, at: IntArray32, cand: IntArray32, cand_at: IntArray32) -> None:
+    """Where ``cand`` is nearer, take it and the cell it points at (in place, on views)."""
     better = cand < dist
     np.copyto(dist, cand, where=better)
-    np.copyto(idx, cand_idx, where=better)
-    for dst, src in zip(more[0::2], more[1::2], strict=True):
-        np.copyto(dst, src, where=better)
+    np.copyto(at, cand_at, where=better)
 
 
-def _normals(wall: BoolArray, points: FloatArray, window: int) -> FloatArray:
-    """Each wall cell's normal: the least-spread direction of the mean returns of the wall cells around it."""
+def _normals(wall: BoolArray, ordinal: IntArray, points: FloatArray, window: int) -> FloatArray:
+    """Each wall cell's normal: the least-spread direction of the mean returns of the wall cells around it.
+
+    ``ordinal`` maps a flat cell index to its row in ``points`` (the wall cells' mean returns).
+    """
     ny, nx = wall.shape
-    normals = np.zeros((ny * nx, 2))
+    normals = np.zeros((points.shape[0], 2))
     iy, ix = np.nonzero(wall)
     if iy.size == 0:
         return normals
@@ -116,7 +130,7 @@ def _normals(wall: BoolArray, points: FloatArray, window: int) -> FloatArray:
     inside = (ny_ >= 0) & (ny_ < ny) & (nx_ >= 0) & (nx_ < nx)
     flat = np.clip(ny_, 0, ny - 1) * nx + np.clip(nx_, 0, nx - 1)
     use = inside & wall.reshape(-1)[flat]
-    p = points[flat]  # (W, K, 2)
+    p = points[np.maximum(ordinal[flat], 0)]  # (W, K, 2)
     n = use.sum(axis=1)
     mean = (p * use[..., None]).sum(axis=1) / n[:, None]
     q = (p - mean[:, None, :]) * use[..., None]
@@ -125,9 +139,8 @@ def _normals(wall: BoolArray, points: FloatArray, window: int) -> FloatArray:
     # Fewer than three returns, or a blob as wide as long (a corner, clutter), is no line.
     spread = np.sqrt((cxx - cyy) ** 2 + 4.0 * cxy**2)
     line = (n >= 3) & (spread > 0.5 * (cxx + cyy))
-    cells = iy * nx + ix
-    normals[cells[line], 0] = -np.sin(along[line])
-    normals[cells[line], 1] = np.cos(along[line])
+    normals[line, 0] = -np.sin(along[line])
+    normals[line, 1] = np.cos(along[line])
     return normals
 
 
@@ -197,33 +210,40 @@ def _coarse(field: DistanceField, local: FloatArray, seed: Pose2D, cfg: Matching
     )
 
 
-def _lines(
-    field: DistanceField, x: FloatArray, y: FloatArray, dx: FloatArray, dy: FloatArray
-) -> tuple[FloatArray, FloatArray, BoolArray]:
-    """For beam ends (x, y) of beams along (dx, dy): the nearest wall's mean return as seen
-    from the beam's side, its normal, and whether there is one (in reach, a line, that side seen).
+def _sides(dx: FloatArray, dy: FloatArray) -> tuple[IntArray, IntArray]:
+    """Per beam along (dx, dy): its quadrant, and the neighbouring quadrant that shares the
+    sign of its dominant component (the same face, approached from a little further round)."""
+    q = quadrant(dx, dy)
+    side: IntArray = np.where(np.abs(dx) >= np.abs(dy), q ^ 1, q ^ 2)
+    return q, side
 
-    The side: the mean of the beam's own quadrant, else of the neighbouring quadrant that
-    approaches along the same dominant axis; never the opposite quadrant, which is the
-    wall's other face. A cell with no returns at all (a loaded map file) gives its centre.
+
+def _lines(
+    field: DistanceField, x: FloatArray, y: FloatArray, q: IntArray, side: IntArray
+) -> tuple[FloatArray, FloatArray, BoolArray]:
+    """For beam ends (x, y) of beams in quadrants ``q`` (``_sides``): the nearest wall's mean
+    return as seen from the beam's side, its normal, and whether there is one (in reach, a
+    line, that side seen).
+
+    The side: the mean of the beam's own quadrant, else of the neighbouring quadrant; never
+    the opposite quadrant, which is the wall's other face. A cell with no returns at all (a
+    loaded map file) gives its centre.
     """
     r = field.resolution
     ny, nx = field.distance.shape
     ix = np.floor((x - field.origin[0]) / r).astype(np.intp)
     iy = np.floor((y - field.origin[1]) / r).astype(np.intp)
     inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
-    w = np.where(inside, field.nearest.reshape(-1)[np.clip(iy, 0, ny - 1) * nx + np.clip(ix, 0, nx - 1)], -1)
+    w = np.full(x.shape, -1, dtype=np.intp)
+    w[inside] = field.nearest.reshape(-1)[iy[inside] * nx + ix[inside]]
     found = w >= 0
     w = np.maximum(w, 0)
     normal = field.normals[w]
-    found &= normal.any(axis=1)
-    q = quadrant(dx, dy)
-    side = np.where(np.abs(dx) >= np.abs(dy), q ^ 1, q ^ 2)  # keeps the dominant component's sign
-    seen = field.face_seen[w]
-    own, near = seen[np.arange(w.size), q], seen[np.arange(w.size), side]
+    seen = field.face_seen.reshape(-1)
+    own, near = seen[w * QUADRANTS + q], seen[w * QUADRANTS + side]
     pick = np.where(own | ~near, q, side)
-    found &= own | near | ~seen.any(axis=1)
-    return field.faces[w, pick], normal, found
+    found &= field.lined[w] & (own | near | ~field.any_seen[w])
+    return field.faces.reshape(-1, 2)[w * QUADRANTS + pick], normal, found
 
 
 def _refine(
@@ -242,11 +262,14 @@ def _refine(
     x, y, a = start.x, start.y, start.a
     info = np.zeros((3, 3))
     scale2 = cfg.robust_scale**2
+    c, s = math.cos(a), math.sin(a)
+    # A beam's quadrant, taken once: the refinement turns it by a degree or two at most.
+    q, side = _sides(c * local[:, 0] - s * local[:, 1], s * local[:, 0] + c * local[:, 1])
     for it in range(cfg.refine_iterations + 1):
         c, s = math.cos(a), math.sin(a)
         rx = c * local[:, 0] - s * local[:, 1]
         ry = s * local[:, 0] + c * local[:, 1]
-        m, n, found = _lines(field, x + rx, y + ry, rx, ry)
+        m, n, found = _lines(field, x + rx, y + ry, q, side)
         m, n, rx, ry = m[found], n[found], rx[found], ry[found]
         d = n[:, 0] * (x + rx - m[:, 0]) + n[:, 1] * (y + ry - m[:, 1])
         w = 1.0 / (1.0 + d * d / scale2)
@@ -282,7 +305,7 @@ def _verdict(
     inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
     ix, iy = ix[inside], iy[inside]
     mapped = field.known[iy, ix] | (field.distance[iy, ix] < field.reach)
-    m, _, found = _lines(field, x[inside], y[inside], (x - pose.x)[inside], (y - pose.y)[inside])
+    m, _, found = _lines(field, x[inside], y[inside], *_sides((x - pose.x)[inside], (y - pose.y)[inside]))
     gap = np.hypot(x[inside] - m[:, 0], y[inside] - m[:, 1])
     fits = mapped & found & (gap < cfg.inlier_distance)
     n_mapped = int(mapped.sum())
@@ -327,7 +350,7 @@ def _crossing_fraction(field: DistanceField, local: FloatArray, pose: Pose2D, cf
     inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
     wall = np.zeros(beam.size, dtype=np.bool_)
     flat = iy[inside] * nx + ix[inside]
-    normal = field.normals[flat]
+    normal = field.normals[np.maximum(field.nearest.reshape(-1)[flat], 0)]
     # Through, not along: a ray grazing a wall's face runs through the cells that hold it.
     steep = np.abs(normal[:, 0] * dx[inside] + normal[:, 1] * dy[inside]) > STEEP
     wall[inside] = (field.distance.reshape(-1)[flat] == 0.0) & steep
