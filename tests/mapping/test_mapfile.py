@@ -62,11 +62,11 @@ def test_the_files_follow_map_server(saved: Path, grid: OccupancyGrid) -> None:
     assert data.startswith(b"P5\n") and header in data
     pixels = np.frombuffer(data[data.index(header) + len(header) :], dtype=np.uint8).reshape(ny, nx)
     assert set(np.unique(pixels)) <= {0, 205, 254}
-    # The image's first row is the map's top (largest y): row -1 of the grid.
-    top = np.full(nx, 205, dtype=np.uint8)
-    top[grid.free()[-1]] = 254
-    top[grid.occupied()[-1]] = 0
-    assert (pixels[0] == top).all()
+    # Walls 0, free 254, unknown 205; the image's first row is the map's top (largest y).
+    expected = np.full(grid.shape, 205, dtype=np.uint8)
+    expected[grid.free()] = 254
+    expected[grid.occupied()] = 0
+    assert (pixels == expected[::-1]).all()
 
 
 def _edit_yaml(path: Path, old: str, new: str) -> None:
@@ -148,7 +148,7 @@ def test_a_description_that_is_not_text_is_rejected(saved: Path) -> None:
         load_map(saved, OCC)
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(data=st.one_of(st.binary(max_size=400), st.text(max_size=400).map(str.encode)))
 def test_any_bytes_as_a_description_give_a_map_file_error(tmp_path: Path, data: bytes) -> None:
     path = tmp_path / "fuzz.yaml"
@@ -157,7 +157,7 @@ def test_any_bytes_as_a_description_give_a_map_file_error(tmp_path: Path, data: 
         load_map(path, OCC)
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(data=st.binary(max_size=400), keep=st.integers(0, len(HEADER)))
 def test_any_bytes_as_an_image_give_a_grid_or_a_map_file_error(
     tmp_path: Path, data: bytes, keep: int

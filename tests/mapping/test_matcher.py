@@ -114,6 +114,23 @@ def test_a_long_corridor_is_flagged_and_its_length_left_alone() -> None:
     assert abs(m.pose.x - guess.x) < 0.06  # along: stays near the guess, no jump
 
 
+def test_a_corridor_on_a_loaded_map_leaves_its_length_free_without_failing() -> None:
+    # A map file keeps cell centres only: exactly parallel walls, so the information along the
+    # corridor is exactly zero, and an undamped step would be a singular solve.
+    grid = OccupancyGrid(CFG.occupancy)
+    logodds = np.full((40, 240), CFG.occupancy.logodds_min, dtype=np.float32)  # 12 m x 2 m, origin (-6, -1)
+    logodds[[8, 31], :] = CFG.occupancy.logodds_max  # walls at y = -0.575 and +0.575
+    grid.replace((-120, -20), logodds)
+    field = distance_field(grid, CFG.matching)
+    walls = np.array([[-6.0, -0.575, 6.0, -0.575, 0.05], [-6.0, 0.575, 6.0, 0.575, 0.05]])
+    las = laser(make_world(walls), CFG.sim.laser, seed=4)
+    truth = Pose2D(0.0, 0.05, 0.0)
+    guess = Pose2D(0.1, 0.1, 0.02)
+    m = match(field, las.scan(truth, 0.0), guess, CFG.matching)
+    assert not m.accepted and "poorly constrained" in m.reason
+    assert abs(m.pose.x - guess.x) < 0.06 and abs(m.pose.y - truth.y) < 0.03
+
+
 def test_a_heading_prior_centres_the_search_and_pulls_the_refinement(
     maze: tuple[list[Pose2D], DistanceField],
 ) -> None:
