@@ -18,8 +18,10 @@ to 15 cm, any heading) are scanned with the clean and with the degraded laser
 
 Reported per case: the share of matches accepted; of the accepted ones the
 position and heading error (median, p99, max) and how many are wrong
-(> 5 cm or > 2 degrees); the time per match (median, p99). One core: the
-BLAS threads are pinned before numpy loads. One seeded generator.
+(> 5 cm or > 2 degrees); the time per match (median, p99), as wall time and
+as the process's CPU time: the machine is shared, and CPU time leaves out
+the time another process held the core. One core: the BLAS threads are
+pinned before numpy loads. One seeded generator.
 """
 
 from __future__ import annotations
@@ -76,12 +78,12 @@ def run(worlds: int, poses: int, seed: int, overrides: list[str]) -> dict[str, o
             for k in range(4):
                 pose = Pose2D(p.x, p.y, p.a + k * math.pi / 2)
                 scan = clean.scan(pose, 0.0)
-                t0 = time.perf_counter()
+                t0 = time.process_time()
                 grid.integrate(scan, pose)
-                grid_ms.append((time.perf_counter() - t0) * 1e3)
-        t0 = time.perf_counter()
+                grid_ms.append((time.process_time() - t0) * 1e3)
+        t0 = time.process_time()
         field = distance_field(grid, cfg.matching)
-        field_ms.append((time.perf_counter() - t0) * 1e3)
+        field_ms.append((time.process_time() - t0) * 1e3)
         lasers = {
             "clean": clean,
             "degraded": laser(
@@ -103,11 +105,14 @@ def run(worlds: int, poses: int, seed: int, overrides: list[str]) -> dict[str, o
                         truth.y + r * math.sin(phi),
                         wrap_angle(truth.a + math.radians(rng.uniform(-dang, dang))),
                     )
-                    t0 = time.perf_counter()
+                    t0, c0 = time.perf_counter(), time.process_time()
                     m = match(field, scan, guess, mcfg)
-                    dt = (time.perf_counter() - t0) * 1e3
-                    s = stats.setdefault(f"{case}/{cond}", {"ms": [], "pos": [], "deg": [], "accepted": []})
+                    dt, dc = (time.perf_counter() - t0) * 1e3, (time.process_time() - c0) * 1e3
+                    s = stats.setdefault(
+                        f"{case}/{cond}", {"ms": [], "cpu_ms": [], "pos": [], "deg": [], "accepted": []}
+                    )
                     s["ms"].append(dt)
+                    s["cpu_ms"].append(dc)
                     s["accepted"].append(float(m.accepted))
                     if m.accepted:
                         s["pos"].append(math.hypot(m.pose.x - truth.x, m.pose.y - truth.y))
@@ -135,6 +140,7 @@ def run(worlds: int, poses: int, seed: int, overrides: list[str]) -> dict[str, o
             ],
             "heading_deg": [pct(s["deg"], 50), pct(s["deg"], 99), max(s["deg"], default=math.nan)],
             "ms": [pct(s["ms"], 50), pct(s["ms"], 99)],
+            "cpu_ms": [pct(s["cpu_ms"], 50), pct(s["cpu_ms"], 99)],
         }
     return out
 
@@ -143,18 +149,20 @@ def print_table(res: dict[str, object]) -> None:
     g, f = res["grid_update_ms"], res["distance_field_ms"]
     assert isinstance(g, dict) and isinstance(f, dict)
     print(f"load average {res['load_average_1min']:.1f} on {os.cpu_count()} cores")
+    print("times are CPU time of this process unless said: wall time counts the others' load too")
     print(f"grid update per scan: median {g['median']:.2f} ms, p99 {g['p99']:.2f} ms ({g['scans']} scans)")
     print(f"distance field per build: median {f['median']:.2f} ms, max {f['max']:.2f} ms")
     print(
-        f"{'case':<18}{'n':>6}{'accepted':>10}{'wrong':>7}{'pos cm med/p99/max':>22}{'deg med/p99/max':>20}{'ms med/p99':>13}"
+        f"{'case':<18}{'n':>6}{'accepted':>10}{'wrong':>7}{'pos cm med/p99/max':>22}{'deg med/p99/max':>20}{'wall ms med/p99':>17}{'cpu ms med/p99':>16}"
     )
     for key, v in res.items():
         if not (isinstance(v, dict) and "matches" in v):
             continue
-        pos, deg, ms = v["pos_cm"], v["heading_deg"], v["ms"]
+        pos, deg, ms, cpu = v["pos_cm"], v["heading_deg"], v["ms"], v["cpu_ms"]
         print(
             f"{key:<18}{v['matches']:>6}{v['accepted']:>10.1%}{v['wrong_accepted']:>7}"
-            f"{pos[0]:>8.2f}/{pos[1]:.2f}/{pos[2]:.2f}{deg[0]:>8.2f}/{deg[1]:.2f}/{deg[2]:.2f}{ms[0]:>7.2f}/{ms[1]:.2f}"
+            f"{pos[0]:>8.2f}/{pos[1]:.2f}/{pos[2]:.2f}{deg[0]:>8.2f}/{deg[1]:.2f}/{deg[2]:.2f}"
+            f"{ms[0]:>10.2f}/{ms[1]:.2f}{cpu[0]:>10.2f}/{cpu[1]:.2f}"
         )
 
 

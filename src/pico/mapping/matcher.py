@@ -87,7 +87,7 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig) -> DistanceField:
     distance = np.minimum(np.sqrt(best.astype(np.float64)) * r, cfg.field_reach)
     seen = grid.hit_scans.reshape(-1, QUADRANTS)[cells] > 0
     normals = _normals(wall, ordinal, grid.wall_points(cells), cfg.normal_window)
-    pad = math.ceil(cfg.search_xy / r) + 1
+    pad = 2 * math.ceil(cfg.search_xy / r) + 1  # the corner's window, +-search, stays in the border
     score = np.zeros((ny + 2 * pad, nx + 2 * pad))
     score[pad : pad + ny, pad : pad + nx] = np.exp(-0.5 * (distance / cfg.coarse_sigma) ** 2)
     return DistanceField(
@@ -183,7 +183,7 @@ def _coarse(field: DistanceField, local: FloatArray, seed: Pose2D, cfg: Matching
     """The best (heading, cell offset) in the window, ties going to the one nearest the seed."""
     pts = local[np.linspace(0, len(local) - 1, min(cfg.coarse_beams, len(local))).astype(np.intp)]
     r, pad = field.resolution, field.pad
-    m = pad - 1
+    m = min(round(cfg.search_xy / r), pad - 1)  # the field's border was sized for its own config's window
     n_ang = round(cfg.search_angle / cfg.angle_step)
     d_ang = np.radians(cfg.angle_step) * np.arange(-n_ang, n_ang + 1)
     ang = seed.a + d_ang
@@ -191,9 +191,11 @@ def _coarse(field: DistanceField, local: FloatArray, seed: Pose2D, cfg: Matching
     qx = seed.x + c * pts[:, 0] - s * pts[:, 1]  # (A, N)
     qy = seed.y + s * pts[:, 0] + c * pts[:, 1]
     rows, cols = field.score.shape
-    ix = np.clip(np.floor((qx - field.origin[0]) / r).astype(np.intp) + pad, m, cols - 1 - m)
-    iy = np.clip(np.floor((qy - field.origin[1]) / r).astype(np.intp) + pad, m, rows - 1 - m)
-    base = iy * cols + ix  # clipped into the zero border, which scores nothing
+    ix = np.floor((qx - field.origin[0]) / r).astype(np.intp) + pad
+    iy = np.floor((qy - field.origin[1]) / r).astype(np.intp) + pad
+    off_grid = (ix < pad) | (ix >= cols - pad) | (iy < pad) | (iy >= rows - pad)
+    # A beam end off the grid looks up the corner, whose whole window lies in the zero border.
+    base = np.where(off_grid, m * cols + m, iy * cols + ix)
     shift = np.arange(-m, m + 1)
     offsets = (shift[:, None] * cols + shift[None, :]).reshape(-1)  # (T,): row-major (dy, dx)
     totals = field.score.reshape(-1)[base[:, None, :] + offsets[None, :, None]].sum(axis=2)  # (A, T)
