@@ -49,6 +49,12 @@ from pico.types import Pose2D, wrap_angle
 from tests.mapping.scenes import cell_centres, laser, world_of
 
 WRONG_M, WRONG_DEG = 0.05, 2.0  # an accepted match this far off is a wrong answer (issue 13's bounds)
+REASONS = {  # a fragment of Match.reason -> what the bench calls it
+    "poorly constrained": "corridor",
+    "fit the map": "misfit",
+    "pass through": "crossing",
+    "mapped cells": "unmapped",
+}
 CASES = {"recover": (0.3, 5.0), "track": (0.05, 1.0)}  # max offset (m, degrees) of the seed
 
 
@@ -69,6 +75,7 @@ def run(worlds: int, poses: int, seed: int, overrides: list[str]) -> dict[str, o
     grid_ms: list[float] = []
     field_ms: list[float] = []
     stats: dict[str, dict[str, list[float]]] = {}
+    rejections: dict[str, dict[str, int]] = {}
     for w in range(1, worlds + 1):
         world = world_of(w, cfg)
         centres = cell_centres(world, cfg)
@@ -114,6 +121,10 @@ def run(worlds: int, poses: int, seed: int, overrides: list[str]) -> dict[str, o
                     s["ms"].append(dt)
                     s["cpu_ms"].append(dc)
                     s["accepted"].append(float(m.accepted))
+                    if not m.accepted:
+                        why = rejections.setdefault(f"{case}/{cond}", {})
+                        kind = REASONS.get(next((k for k in REASONS if k in m.reason), ""), "other")
+                        why[kind] = why.get(kind, 0) + 1
                     if m.accepted:
                         s["pos"].append(math.hypot(m.pose.x - truth.x, m.pose.y - truth.y))
                         s["deg"].append(math.degrees(abs(wrap_angle(m.pose.a - truth.a))))
@@ -141,6 +152,7 @@ def run(worlds: int, poses: int, seed: int, overrides: list[str]) -> dict[str, o
             "heading_deg": [pct(s["deg"], 50), pct(s["deg"], 99), max(s["deg"], default=math.nan)],
             "ms": [pct(s["ms"], 50), pct(s["ms"], 99)],
             "cpu_ms": [pct(s["cpu_ms"], 50), pct(s["cpu_ms"], 99)],
+            "rejected_because": rejections.get(key, {}),
         }
     return out
 
@@ -162,7 +174,7 @@ def print_table(res: dict[str, object]) -> None:
         print(
             f"{key:<18}{v['matches']:>6}{v['accepted']:>10.1%}{v['wrong_accepted']:>7}"
             f"{pos[0]:>8.2f}/{pos[1]:.2f}/{pos[2]:.2f}{deg[0]:>8.2f}/{deg[1]:.2f}/{deg[2]:.2f}"
-            f"{ms[0]:>10.2f}/{ms[1]:.2f}{cpu[0]:>10.2f}/{cpu[1]:.2f}"
+            f"{ms[0]:>10.2f}/{ms[1]:.2f}{cpu[0]:>10.2f}/{cpu[1]:.2f}  {v['rejected_because'] or ''}"
         )
 
 
