@@ -3,11 +3,12 @@
     .venv/bin/python -m benchmarks.matching [--worlds K] [--poses N] [--seed S] [--json FILE]
 
 For each of K generated worlds (``sim.generate.generate(seed, cfg.sim.generator)``)
-a grid is built from the simulator's clean scans at the centre of every cell
-(four headings each, at the true poses), timing ``OccupancyGrid.integrate``
-and then ``distance_field``. N poses per world (a cell centre jittered by up
-to 15 cm, any heading) are scanned with the clean and with the degraded laser
-(2% dropouts, 1% wild readings) and matched from two seeds:
+and each laser, clean and degraded (2% dropouts, 1% wild readings), a grid
+is built from that laser's scans at the centre of every cell (four headings
+each, at the true poses), timing ``OccupancyGrid.integrate`` and then
+``distance_field``. N poses per world (a cell centre jittered by up to 15 cm,
+any heading) are scanned with the same laser and matched to its grid from
+two seeds:
 
 - "recover": the truth offset by up to 0.3 m and 5 degrees (uniform), with
   the shipped ``[matching]`` window (0.3 m, 6 degrees), as after a long
@@ -79,24 +80,25 @@ def run(worlds: int, poses: int, seed: int, overrides: list[str]) -> dict[str, o
     for w in range(1, worlds + 1):
         world = world_of(w, cfg)
         centres = cell_centres(world, cfg)
-        grid = OccupancyGrid(cfg.occupancy)
-        clean = laser(world, cfg.sim.laser, seed=int(rng.integers(1 << 30)))
-        for p in centres:
-            for k in range(4):
-                pose = Pose2D(p.x, p.y, p.a + k * math.pi / 2)
-                scan = clean.scan(pose, 0.0)
-                t0 = time.process_time()
-                grid.integrate(scan, pose)
-                grid_ms.append((time.process_time() - t0) * 1e3)
-        t0 = time.process_time()
-        field = distance_field(grid, cfg.matching)
-        field_ms.append((time.process_time() - t0) * 1e3)
         lasers = {
-            "clean": clean,
+            "clean": laser(world, cfg.sim.laser, seed=int(rng.integers(1 << 30))),
             "degraded": laser(
                 world, cfg.sim.laser, seed=int(rng.integers(1 << 30)), dropout=0.02, outlier=0.01
             ),
         }
+        fields = {}
+        for cond, las in lasers.items():  # each condition maps with its own laser
+            grid = OccupancyGrid(cfg.occupancy)
+            for p in centres:
+                for k in range(4):
+                    pose = Pose2D(p.x, p.y, p.a + k * math.pi / 2)
+                    scan = las.scan(pose, 0.0)
+                    t0 = time.process_time()
+                    grid.integrate(scan, pose)
+                    grid_ms.append((time.process_time() - t0) * 1e3)
+            t0 = time.process_time()
+            fields[cond] = distance_field(grid, cfg.matching)
+            field_ms.append((time.process_time() - t0) * 1e3)
         for _ in range(poses):
             c = centres[int(rng.integers(len(centres)))]
             truth = Pose2D(
@@ -113,7 +115,7 @@ def run(worlds: int, poses: int, seed: int, overrides: list[str]) -> dict[str, o
                         wrap_angle(truth.a + math.radians(rng.uniform(-dang, dang))),
                     )
                     t0, c0 = time.perf_counter(), time.process_time()
-                    m = match(field, scan, guess, mcfg)
+                    m = match(fields[cond], scan, guess, mcfg)
                     dt, dc = (time.perf_counter() - t0) * 1e3, (time.process_time() - c0) * 1e3
                     s = stats.setdefault(
                         f"{case}/{cond}", {"ms": [], "cpu_ms": [], "pos": [], "deg": [], "accepted": []}

@@ -49,6 +49,9 @@ def wall_distance(points: FloatArray) -> FloatArray:
 
 def test_the_grid_of_a_small_world_matches_its_walls() -> None:
     grid = room_grid()
+    # The recorder's view: NaN never seen, a probability elsewhere.
+    p = grid.probabilities
+    assert np.isnan(p[~grid.known()]).all() and ((p[grid.known()] > 0) & (p[grid.known()] < 1)).all()
     walls = centres(grid, grid.occupied())
     # Every wall cell's centre lies within a cell diagonal of a wall's face.
     assert wall_distance(walls).max() <= grid.resolution * math.sqrt(2) / 2 + 0.011
@@ -128,3 +131,15 @@ def test_the_grid_never_grows_past_its_cap_and_keeps_what_it_has() -> None:
     kept = grid.logodds[j0 : j0 + before.shape[0], i0 : i0 + before.shape[1]]
     assert kept.shape == before.shape
     assert np.count_nonzero(kept[before != 0]) >= 0.99 * np.count_nonzero(before)
+
+
+def test_wild_readings_do_not_grow_the_grid_past_the_walls() -> None:
+    grid = OccupancyGrid(CFG.occupancy)
+    las = laser(make_world(ROOM), CFG.sim.laser, seed=3, outlier=0.03)
+    for _ in range(10):
+        for pose in VIEWS:
+            grid.integrate(las.scan(pose, 0.0), pose)
+    # The room spans [-2.1, 2.1] x [-1.6, 1.6]: the grid is the whole 2 m chunks that hold it.
+    ny, nx = grid.shape
+    assert grid.origin == (-4.0, -2.0)
+    assert (nx * grid.resolution, ny * grid.resolution) == (8.0, 4.0)

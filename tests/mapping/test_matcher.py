@@ -97,7 +97,8 @@ def test_a_scan_without_returns_is_rejected_and_keeps_the_guess(
 
 
 def test_a_long_corridor_is_flagged_and_its_length_left_alone() -> None:
-    walls = np.array([[-6.0, -0.55, 6.0, -0.55, 0.05], [-6.0, 0.55, 6.0, 0.55, 0.05]])
+    # Longer than the laser sees either way: nothing along it to match.
+    walls = np.array([[-15.0, -0.55, 15.0, -0.55, 0.05], [-15.0, 0.55, 15.0, 0.55, 0.05]])
     world = make_world(walls)
     grid = OccupancyGrid(CFG.occupancy)
     las = laser(world, CFG.sim.laser, seed=8)
@@ -111,7 +112,11 @@ def test_a_long_corridor_is_flagged_and_its_length_left_alone() -> None:
     m = match(field, las.scan(truth, 0.0), guess, CFG.matching)
     assert not m.accepted and "poorly constrained" in m.reason
     assert abs(m.pose.y - truth.y) < 0.02  # across: pinned by the walls
-    assert abs(m.pose.x - guess.x) < 0.06  # along: stays near the guess, no jump
+    # Along: it stays near the guess, neither the coarse search (near-equal peaks all
+    # along) nor the refinement jumps.
+    assert abs(m.pose.x - guess.x) < 0.06  # a cell
+    coarse = match(field, las.scan(truth, 0.0), guess, dataclasses.replace(CFG.matching, refine_iterations=0))
+    assert abs(coarse.pose.x - guess.x) < 0.06
 
 
 def test_a_corridor_on_a_loaded_map_leaves_its_length_free_without_failing() -> None:

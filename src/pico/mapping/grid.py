@@ -9,6 +9,10 @@ box on a lattice of ``chunk``-sized blocks and grows by whole blocks when a
 scan reaches past it, never beyond ``max_side`` per axis (beam samples past
 the cap are dropped).
 
+Each cell also keeps the mean position of the returns that fell in it, per
+quadrant of the beam's direction, so the matcher sees a wall's face to a
+millimetre rather than to a cell (docs/mapping.md).
+
 A beam that carries no return (0, inf or NaN, or outside [range_min,
 range_max]) updates nothing. Every simulator era reads a dropout as 0 or
 NaN, the same values a miss reads, so a "miss" cannot be told from a
@@ -154,17 +158,20 @@ class OccupancyGrid:
     def integrate(self, scan: LaserScan, pose: Pose2D) -> None:
         """Add one scan taken with the laser at ``pose`` (map frame)."""
         local, ranges = scan_points(scan)
+        near = ranges <= self.cfg.map_range
+        local, ranges = local[near], ranges[near]
         if ranges.size == 0:
             return
         c, s = math.cos(pose.a), math.sin(pose.a)
         ux, uy = local[:, 0] / ranges, local[:, 1] / ranges  # beam directions in the robot frame
         dx, dy = c * ux - s * uy, s * ux + c * uy
         ex, ey = pose.x + ranges * dx, pose.y + ranges * dy
+        bx, by = self._supported(ex, ey)
         self._grow(
-            min(pose.x, float(ex.min())),
-            min(pose.y, float(ey.min())),
-            max(pose.x, float(ex.max())),
-            max(pose.y, float(ey.max())),
+            min(pose.x, float(bx.min(initial=pose.x))),
+            min(pose.y, float(by.min(initial=pose.y))),
+            max(pose.x, float(bx.max(initial=pose.x))),
+            max(pose.y, float(by.max(initial=pose.y))),
         )
         # Free samples one cell apart from the laser up to a cell short of the
         # return, so the cell the beam ends in (the wall's face) is not cleared.
@@ -185,6 +192,26 @@ class OccupancyGrid:
         touched = np.concatenate((free, hit))
         flat[touched] = np.clip(flat[touched], self.cfg.logodds_min, self.cfg.logodds_max)
         self.version += 1
+
+    def _supported(self, x: FloatArray, y: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The returns the grid may grow for: those inside it, and those outside it in a
+        ``grow_block``-sized block that holds at least ``grow_support`` of this scan's returns.
+
+        A wall seen past the grid puts a run of returns 2 cm apart (at 5 m) there; the
+        1-3% of wild readings are strewn along the beams, rarely two in one block, and
+        would otherwise grow the grid to the laser's range all round the maze.
+        """
+        ix, iy = self.cells(x, y)
+        ny, nx = self.shape
+        inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+        if inside.all():
+            return x, y
+        b = self.cfg.grow_block
+        block = (np.floor(x[~inside] / b).astype(np.int64) << 32) + np.floor(y[~inside] / b).astype(np.int64)
+        _, which, counts = np.unique(block, return_inverse=True, return_counts=True)
+        keep = inside.copy()
+        keep[~inside] = counts[which] >= self.cfg.grow_support
+        return x[keep], y[keep]
 
     def _flat(self, x: FloatArray, y: FloatArray) -> tuple[IntArray, BoolArray]:
         """Flat indices of the points that fall inside the grid (the others are dropped), and which."""
@@ -218,7 +245,11 @@ class OccupancyGrid:
         """Extend the box by whole chunks to hold [xmin, xmax] x [ymin, ymax], within max_side."""
         r, cc = self.resolution, self.chunk_cells
         want_lo = (math.floor(xmin / r / cc) * cc, math.floor(ymin / r / cc) * cc)
-        want_hi = (math.ceil((xmax / r + 1) / cc) * cc, math.ceil((ymax / r + 1) / cc) * cc)
+        # One past the cell that holds the maximum, rounded up to whole chunks.
+        want_hi = (
+            math.ceil((math.floor(xmax / r) + 1) / cc) * cc,
+            math.ceil((math.floor(ymax / r) + 1) / cc) * cc,
+        )
         ny, nx = self.shape
         if nx == 0:
             have_lo, have_hi = want_lo, want_lo

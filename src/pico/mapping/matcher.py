@@ -1,23 +1,26 @@
-"""Scan-to-map matching: a correlative search on the grid, then Gauss-Newton on a distance field.
+"""Scan-to-map matching: a correlative search on the grid, then point-to-line Gauss-Newton.
 
 1. ``distance_field`` turns the grid's wall cells into the distance (m) from
-   every cell to the nearest wall cell, exact up to ``field_reach`` and
-   capped beyond (a separable brute-force transform: per row the nearest wall
-   within the reach, then per column the best row; 4 x reach / resolution
-   whole-array numpy operations, no scipy). It also holds the coarse score
-   per cell, exp(-d^2 / 2 sigma^2). Build it again when the grid changed.
+   every cell to the nearest wall cell and which cell that is, exact up to
+   ``field_reach`` and capped beyond (a separable brute-force transform: per
+   row the nearest wall within the reach, then per column the best row;
+   4 x reach / resolution whole-array numpy operations, no scipy). It also
+   holds each wall cell's mean returns per beam quadrant and its normal, and
+   the coarse score per cell, exp(-d^2 / 2 sigma^2). Build it again when the
+   grid changed enough (docs/mapping.md: a stale field only loses constraints).
 2. ``match`` scores every heading and cell offset within the search window
    around the seed with a subset of the beams (the correlative step: a
    table lookup per beam and hypothesis, all in one gather), then refines
-   the best hypothesis on every valid beam by Gauss-Newton on the bilinear
-   distance field with Cauchy weights, so that wild readings and walls the
-   map has not seen yet weigh little.
+   the best hypothesis on every valid beam, point to line against the
+   nearest wall's face as seen from the beam's side, with Cauchy weights so
+   that wild readings and walls the map has not seen yet weigh little.
 3. The result carries its own verdict: how many beam ends fell on mapped
-   cells, which share of them lie on a wall, and how well the translation
-   is pinned down (the information matrix's conditioning: a straight
-   corridor leaves its own direction free). A match that fails any of the
-   ``[matching]`` thresholds is returned with ``accepted=False`` and the
-   reason, so the caller keeps its odometry instead of jumping.
+   cells, which share of them lie on a wall, which share of the rays run
+   through a wall, and how well the translation is pinned down (the
+   information matrix's conditioning: a straight corridor leaves its own
+   direction free). A match that fails any of the ``[matching]`` thresholds
+   is returned with ``accepted=False`` and the reason, so the caller keeps
+   its odometry instead of jumping.
 """
 
 from __future__ import annotations
@@ -200,13 +203,14 @@ def _coarse(field: DistanceField, local: FloatArray, seed: Pose2D, cfg: Matching
     offsets = (shift[:, None] * cols + shift[None, :]).reshape(-1)  # (T,): row-major (dy, dx)
     totals = field.score.reshape(-1)[base[:, None, :] + offsets[None, :, None]].sum(axis=2)  # (A, T)
     dyx = np.stack(np.meshgrid(shift, shift, indexing="ij"), axis=-1).reshape(-1, 2) * r
-    # A flat score (a corridor's length) has many equal peaks: a penalty far below one
-    # beam's worth picks the one nearest the seed instead of an arbitrary one.
+    # A flat score (a corridor's length) has many near-equal peaks: a penalty of 2% of the
+    # beams at the window's edge (0.06% one cell from the seed) picks the one nearest the
+    # seed instead of an arbitrary one; a true peak beats the seed by far more.
     span = max(cfg.search_xy, r) ** 2
     near = (dyx**2).sum(axis=1)[None, :] / span + (
         d_ang[:, None] / max(np.radians(cfg.search_angle), 1e-9)
     ) ** 2
-    a_best, t_best = np.unravel_index(int(np.argmax(totals - 1e-3 * near)), totals.shape)
+    a_best, t_best = np.unravel_index(int(np.argmax(totals - 0.02 * len(pts) * near)), totals.shape)
     return Pose2D(
         seed.x + float(dyx[t_best, 1]), seed.y + float(dyx[t_best, 0]), wrap_angle(float(ang[a_best]))
     )
@@ -285,8 +289,9 @@ def _refine(
             wp = 1.0 / heading_prior[1] ** 2
             h[2, 2] += wp
             g[2] += wp * wrap_angle(a - heading_prior[0])
-        # Levenberg damping: a direction the scan does not pin (a corridor's length) stays where it is.
-        h += np.eye(3) * (1e-6 * np.trace(h) + 1e-12)
+        # Levenberg damping at 0.1% of the information: a direction the scan does not pin
+        # (a corridor's length, 1e-5 of it) stays where it is; the others slow by under 5%.
+        h += np.eye(3) * (1e-3 * np.trace(h) + 1e-12)
         step = np.linalg.solve(h, -g)
         x, y, a = x + float(step[0]), y + float(step[1]), wrap_angle(a + float(step[2]))
         if abs(step[0]) + abs(step[1]) < 1e-4 and abs(step[2]) < 1e-5:

@@ -21,7 +21,10 @@ class OccupancyConfig:
     occupied_probability: float = bounded(0.5, 1.0)
     free_probability: float = bounded(0.0, 0.5)
     hit_memory: int = bounded(1, 60000)
+    map_range: float = bounded(0.1, 100.0)
     chunk: float = bounded(0.1, 20.0)
+    grow_support: int = bounded(1, 10000)
+    grow_block: float = bounded(0.01, 10.0)
     max_side: float = bounded(1.0, 200.0)
 
 
