@@ -178,13 +178,21 @@ def match(
         return _rejected(guess, "no valid beams" if len(local) == 0 else "empty map")
     seed = guess if heading_prior is None else Pose2D(guess.x, guess.y, heading_prior[0])
     coarse = _coarse(field, local, seed, cfg)
-    pose, info = _refine(field, local, coarse, cfg, heading_prior)
+    pose, info = _refine(field, _evenly(local, cfg.refine_beams), coarse, cfg, heading_prior)
     return _verdict(field, local, pose, info, cfg)
+
+
+def _evenly(points: FloatArray, count: int) -> FloatArray:
+    """At most ``count`` of the points, evenly spread over the scan."""
+    if len(points) <= count:
+        return points
+    picked: FloatArray = points[np.linspace(0, len(points) - 1, count).astype(np.intp)]
+    return picked
 
 
 def _coarse(field: DistanceField, local: FloatArray, seed: Pose2D, cfg: MatchingConfig) -> Pose2D:
     """The best (heading, cell offset) in the window, ties going to the one nearest the seed."""
-    pts = local[np.linspace(0, len(local) - 1, min(cfg.coarse_beams, len(local))).astype(np.intp)]
+    pts = _evenly(local, cfg.coarse_beams)
     r, pad = field.resolution, field.pad
     m = min(round(cfg.search_xy / r), pad - 1)  # the field's border was sized for its own config's window
     n_ang = round(cfg.search_angle / cfg.angle_step)
@@ -341,7 +349,7 @@ def _crossing_fraction(field: DistanceField, local: FloatArray, pose: Pose2D, cf
     wall does not count; only a wall met at more than 30 degrees from its
     face counts as crossed.
     """
-    pts = local[np.linspace(0, len(local) - 1, min(cfg.coarse_beams, len(local))).astype(np.intp)]
+    pts = _evenly(local, cfg.coarse_beams)
     r = field.resolution
     reach = np.hypot(pts[:, 0], pts[:, 1])
     counts = np.maximum(np.floor((reach - cfg.inlier_distance - r) / r), 0.0).astype(np.intp)

@@ -37,6 +37,7 @@ class MatchingConfig:
     coarse_beams: int = bounded(10, 10000)
     coarse_sigma: float = bounded(0.01, 1.0)
     refine_iterations: int = bounded(0, 100)
+    refine_beams: int = bounded(10, 10000)
     normal_window: int = bounded(1, 5)
     robust_scale: float = bounded(0.001, 1.0)
     inlier_distance: float = bounded(0.001, 1.0)
