@@ -44,8 +44,8 @@ import numpy as np
 
 from pico.config import Config, load_config
 from pico.mapping.grid import OccupancyGrid
+from pico.mapping.grid_params import MatchingConfig
 from pico.mapping.matcher import distance_field, match
-from pico.mapping.params import MatchingConfig
 from pico.types import Pose2D, wrap_angle
 from tests.mapping.scenes import cell_centres, laser, world_of
 

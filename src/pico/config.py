@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from pico.config_loader import Layers, bounded, build
-from pico.mapping.params import MatchingConfig, OccupancyConfig
+from pico.mapping.grid_params import MatchingConfig, OccupancyConfig
 from pico.perception.params import PerceptionConfig
 from pico.skills.config import SkillsConfig
 from pico.strategy.config import StrategyConfig

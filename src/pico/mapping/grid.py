@@ -29,7 +29,7 @@ import math
 import numpy as np
 import numpy.typing as npt
 
-from pico.mapping.params import OccupancyConfig
+from pico.mapping.grid_params import OccupancyConfig
 from pico.types import FloatArray, LaserScan, Pose2D
 
 IntArray = npt.NDArray[np.intp]

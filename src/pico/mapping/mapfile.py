@@ -29,7 +29,7 @@ import numpy.typing as npt
 
 from pico.errors import MapFileError
 from pico.mapping.grid import OccupancyGrid
-from pico.mapping.params import OccupancyConfig
+from pico.mapping.grid_params import OccupancyConfig
 
 # The trinary pixels and the thresholds that read them back as such: p = (255 - v) / 255,
 # so 0 -> 1.0 (wall), 254 -> 0.004 (free) and 205 -> 0.196 (unknown: not below 0.196).

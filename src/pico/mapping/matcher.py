@@ -32,7 +32,7 @@ import numpy as np
 import numpy.typing as npt
 
 from pico.mapping.grid import QUADRANTS, BoolArray, IntArray, OccupancyGrid, quadrant, scan_points
-from pico.mapping.params import MatchingConfig
+from pico.mapping.grid_params import MatchingConfig
 from pico.types import FloatArray, LaserScan, Pose2D, wrap_angle
 
 IntArray32 = npt.NDArray[np.int32]
