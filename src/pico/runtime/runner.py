@@ -27,21 +27,18 @@ from typing import Any, Generic, TypeVar
 
 from pico.actuation import Actuator
 from pico.config import Config
-from pico.controller import Controller, Inputs, Outcome
+from pico.controller import Controller, Inputs, Localising, Outcome, Replanning
 from pico.intent import Intent
 from pico.robotio.base import RobotIO
 from pico.runtime.channel import Latest
-from pico.runtime.guard import GuardedIO
+from pico.runtime.guard import GuardedIO, Hold
 from pico.runtime.rate import StageStats, StepFn, run_at_rate
-from pico.runtime.watchdog import Standstill, StandstillMonitor, wiggle
+from pico.runtime.watchdog import ProgressMonitor, Standstill, StandstillMonitor, wiggle
 from pico.types import LaserScan, Odometry
 
 log = logging.getLogger("pico.runtime")
 
 P = TypeVar("P")
-
-_STALE_LASER = "laser silent"
-_STALE_ODOM = "odometry silent"
 
 
 class EndReason(enum.Enum):
@@ -64,6 +61,7 @@ class RunResult:
     stats: dict[str, StageStats] = field(default_factory=dict)
     standstill_asks: int = 0
     standstill_forces: int = 0
+    no_progress_asks: int = 0
 
 
 class Runtime(Generic[P]):
@@ -73,12 +71,16 @@ class Runtime(Generic[P]):
         self.cfg = cfg
         self.controller = controller
         self.guard = GuardedIO(io, cfg.limits)
-        self.actuator = Actuator(cfg.actuation)
+        # Rotations are measured in the map frame when the controller keeps one.
+        self.actuator = Actuator(
+            cfg.actuation, controller.to_map if isinstance(controller, Localising) else None
+        )
         self.scans: Latest[LaserScan] = Latest("scan")
         self.odometry: Latest[Odometry] = Latest("odometry")
         self.percepts: Latest[P] = Latest("percept")
         self.intents: Latest[Intent] = Latest("intent")
         self.standstill = StandstillMonitor(cfg.watchdog)
+        self.progress = ProgressMonitor(cfg.watchdog)
         self.stats: dict[str, StageStats] = {}
         self._end: asyncio.Future[tuple[EndReason, str]] | None = None
         self._started_at = 0.0
@@ -86,13 +88,14 @@ class Runtime(Generic[P]):
         self._last_scan_seq = 0
         self._asks = 0
         self._forces = 0
+        self._no_progress = 0
 
     # -- ending ----------------------------------------------------------
 
     def request_stop(self, reason: EndReason, detail: str) -> None:
         """End the run: the base is stopped now, the rest follows on the loop."""
         self.guard.hold(
-            f"ending: {reason.value}", expected=reason is EndReason.DONE or not self.guard.io.ok()
+            Hold.ENDING, reason.value, expected=reason is EndReason.DONE or not self.guard.io.ok()
         )
         if self._end is not None and not self._end.done():
             self._end.set_result((reason, detail))
@@ -125,6 +128,8 @@ class Runtime(Generic[P]):
             self.request_stop(EndReason.FAILED, "the controller gave up")
 
     def _actuate(self, now: float) -> None:
+        if not self._check_inputs(now):
+            return
         if self._wiggle_from is not None:
             forced = wiggle(self.cfg.watchdog, now - self._wiggle_from)
             if forced is not None:
@@ -136,20 +141,30 @@ class Runtime(Generic[P]):
         if cmd.ring_bell and not self.guard.held:
             self.guard.ring_bell()
 
-    def _watch(self, now: float) -> None:
+    def _check_inputs(self, now: float) -> bool:
+        """Hold the base on stale sensors, end the run when the backend is not ok(); False then.
+
+        Run before every command (actuation) as well as by the watchdog, so the base
+        gets zero within one actuation period of data going stale or the link dropping.
+        """
         io = self.guard.io
         if not io.ok():
             ending = EndReason.ENDED_BY_BACKEND if io.ended_on_purpose() else EndReason.LINK_LOST
             self.request_stop(ending, io.status())
-            return
+            return False
         stale_limit = self.cfg.watchdog.stale_after
         in_grace = now - self._started_at < self.cfg.watchdog.startup_grace
-        for channel, reason in ((self.scans, _STALE_LASER), (self.odometry, _STALE_ODOM)):
+        for channel, reason in ((self.scans, Hold.LASER_SILENT), (self.odometry, Hold.ODOMETRY_SILENT)):
             age = channel.age(now) if channel.sample is not None else now - self._started_at
             if age > stale_limit and not in_grace:
                 self.guard.hold(reason)
             else:
                 self.guard.release(reason)
+        return True
+
+    def _watch(self, now: float) -> None:
+        if not self._check_inputs(now):
+            return
         odom = self.odometry.value
         if odom is None or self.guard.held:
             return
@@ -167,6 +182,15 @@ class Runtime(Generic[P]):
                 self.cfg.watchdog.standstill_force_after,
             )
             self._wiggle_from = now
+        if self.progress.update(now, odom):
+            self._no_progress += 1
+            log.warning(
+                "moving for %.0f s without leaving a %.1f m circle: asking for another plan",
+                self.cfg.watchdog.progress_window,
+                self.cfg.watchdog.progress_radius,
+            )
+            if isinstance(self.controller, Replanning):
+                self.controller.on_no_progress(now)
 
     def stages(self) -> list[tuple[str, float, StepFn]]:
         rt = self.cfg.runtime
@@ -198,7 +222,7 @@ class Runtime(Generic[P]):
         try:
             reason, detail = await self._end
         finally:
-            self.guard.hold("run over", expected=True)  # zero first, whatever happens next
+            self.guard.hold(Hold.RUN_OVER, expected=True)  # zero first, whatever happens next
             for remove in removers:
                 remove()
             for task in tasks:
@@ -207,7 +231,7 @@ class Runtime(Generic[P]):
             self.guard.stop()
             await self.guard.io.close()
         log.info("run ended: %s (%s)", reason.value, detail)
-        return RunResult(reason, detail, self.stats, self._asks, self._forces)
+        return RunResult(reason, detail, self.stats, self._asks, self._forces, self._no_progress)
 
     def _stop_base_on_fault(self, step: StepFn) -> StepFn:
         """The step, with the base stopped synchronously if it raises, before any other stage runs."""
@@ -216,14 +240,14 @@ class Runtime(Generic[P]):
             try:
                 await pending
             except Exception:
-                self.guard.hold("stage fault")
+                self.guard.hold(Hold.STAGE_FAULT)
                 raise
 
         def guarded(now: float) -> Awaitable[None] | None:
             try:
                 result = step(now)
             except Exception:
-                self.guard.hold("stage fault")
+                self.guard.hold(Hold.STAGE_FAULT)
                 raise
             return finish(result) if inspect.isawaitable(result) else None
 
@@ -234,14 +258,14 @@ class Runtime(Generic[P]):
             return
         exc = task.exception()
         # The stage loops never return, so a finished stage has raised.
-        self.guard.hold("stage fault")
+        self.guard.hold(Hold.STAGE_FAULT)
         detail = f"stage {task.get_name()} raised {type(exc).__name__}: {exc}"
         log.error("%s", detail)
         log.debug("traceback of the fault", exc_info=exc)
         self.request_stop(EndReason.FAULT, detail)
 
     def _on_signal(self, signame: str) -> None:
-        self.guard.hold(f"{signame} received")
+        self.guard.hold(Hold.SIGNAL, signame)
         self.request_stop(EndReason.SIGNAL, f"{signame} received")
 
 
