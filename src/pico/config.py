@@ -14,6 +14,7 @@ from pathlib import Path
 from pico.config_loader import Layers, bounded, build
 from pico.footprint import Footprint
 from pico.mapping.config import MappingConfig
+from pico.mapping.grid_params import MatchingConfig, OccupancyConfig
 from pico.perception.params import PerceptionConfig
 from pico.skills.config import SkillsConfig
 from pico.strategy.config import StrategyConfig
@@ -74,6 +75,8 @@ class Config:
     tasks: TasksConfig
     mapping: MappingConfig
     telemetry: TelemetryConfig
+    occupancy: OccupancyConfig
+    matching: MatchingConfig
     sim: SimConfig
 
 

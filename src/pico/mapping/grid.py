@@ -1,0 +1,283 @@
+"""A log-odds occupancy grid in the map frame, built from laser scans at given poses.
+
+Cell ``[iy, ix]`` covers ``[ox + ix r, ox + (ix + 1) r) x [oy + iy r, oy + (iy + 1) r)``
+for origin ``(ox, oy)`` and resolution ``r``: rows run along y, as in a ROS
+``OccupancyGrid`` and a foxglove Grid. A log-odds of 0 is "never seen".
+
+Memory follows the explored area, not the time run: the grid is a bounding
+box on a lattice of ``chunk``-sized blocks and grows by whole blocks when a
+scan reaches past it, never beyond ``max_side`` per axis (beam samples past
+the cap are dropped).
+
+Each cell also keeps the mean position of the returns that fell in it, per
+quadrant of the beam's direction, so the matcher sees a wall's face to a
+millimetre rather than to a cell (docs/mapping.md).
+
+A beam that carries no return (0, inf or NaN, or outside [range_min,
+range_max]) updates nothing. Every simulator era reads a dropout as 0 or
+NaN, the same values a miss reads, so a "miss" cannot be told from a
+dropout inside a wall; clearing along it would erase that wall. The open
+space beyond the exit therefore stays unknown, which costs nothing: the
+matcher scores beam ends against walls, and a free cell far from any wall
+tells it nothing.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import numpy.typing as npt
+
+from pico.mapping.grid_params import OccupancyConfig
+from pico.types import FloatArray, LaserScan, Pose2D
+
+IntArray = npt.NDArray[np.intp]
+BoolArray = npt.NDArray[np.bool_]
+
+
+def scan_points(scan: LaserScan) -> tuple[FloatArray, FloatArray]:
+    """The valid beams' end points in the robot frame, (N, 2), and their ranges (N,).
+
+    A local filter until scan preprocessing is shared: valid means finite and
+    within [range_min, range_max], as ``LaserScan.valid`` says.
+    """
+    valid = scan.valid()
+    r = scan.ranges[valid].astype(np.float64)
+    a = scan.angles[valid]
+    return np.column_stack((r * np.cos(a), r * np.sin(a))), r
+
+
+QUADRANTS = 4
+
+
+def quadrant(dx: FloatArray, dy: FloatArray) -> IntArray:
+    """Which quadrant a beam's map-frame direction points into: 2 (dx > 0) + (dy > 0)."""
+    q: IntArray = 2 * (dx > 0).astype(np.intp) + (dy > 0).astype(np.intp)
+    return q
+
+
+def logodds_of(probability: float) -> float:
+    return math.log(probability / (1.0 - probability))
+
+
+class OccupancyGrid:
+    """Clamped log-odds per cell (float32), on a chunk-aligned, growing bounding box."""
+
+    def __init__(self, cfg: OccupancyConfig) -> None:
+        self.cfg = cfg
+        self.resolution = cfg.resolution
+        self.chunk_cells = max(1, round(cfg.chunk / cfg.resolution))
+        self.max_cells = max(1, int(cfg.max_side / cfg.resolution) // self.chunk_cells) * self.chunk_cells
+        # Lower-left cell in lattice units (cells from the map frame's origin).
+        self.cell0 = (0, 0)
+        self.logodds = np.zeros((0, 0), dtype=np.float32)
+        # Where in its cell the returns fell, on average (m from the cell's lower-left
+        # corner), and over how many scans: the wall's face to better than a cell.
+        # Kept per quadrant of the beam's direction (``quadrant``): the two faces
+        # of a 5 cm wall often share a cell but are never hit from the same quadrant.
+        self.hit_offset = np.zeros((0, 0, QUADRANTS, 2), dtype=np.float16)
+        self.hit_scans = np.zeros((0, 0, QUADRANTS), dtype=np.uint16)
+        self.version = 0  # bumped by every change, so a matcher can reuse its distance field until then
+
+    # --- views --------------------------------------------------------------------------------------
+
+    @property
+    def origin(self) -> tuple[float, float]:
+        """Map-frame position of the lower-left corner of cell [0, 0] (m)."""
+        return (self.cell0[0] * self.resolution, self.cell0[1] * self.resolution)
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        ny, nx = self.logodds.shape
+        return (ny, nx)
+
+    @property
+    def probabilities(self) -> FloatArray:
+        """Occupancy probability per cell, NaN where never seen (the recorder's ``/map``)."""
+        lo = self.logodds.astype(np.float64)
+        p: FloatArray = 1.0 / (1.0 + np.exp(-lo))
+        p[lo == 0.0] = np.nan
+        return p
+
+    def occupied(self) -> BoolArray:
+        mask: BoolArray = self.logodds > logodds_of(self.cfg.occupied_probability)
+        return mask
+
+    def free(self) -> BoolArray:
+        mask: BoolArray = self.logodds < logodds_of(self.cfg.free_probability)
+        return mask
+
+    def known(self) -> BoolArray:
+        mask: BoolArray = self.logodds != 0.0
+        return mask
+
+    def cells(self, x: FloatArray, y: FloatArray) -> tuple[IntArray, IntArray]:
+        """Grid indices (ix, iy) of map-frame points; may lie outside the grid."""
+        ox, oy = self.origin
+        ix = np.floor((x - ox) / self.resolution).astype(np.intp)
+        iy = np.floor((y - oy) / self.resolution).astype(np.intp)
+        return ix, iy
+
+    # --- building -----------------------------------------------------------------------------------
+
+    def replace(self, cell0: tuple[int, int], logodds: npt.NDArray[np.float32]) -> None:
+        """Take over a whole grid (a loaded map file); cell0 is its lower-left cell in lattice units.
+
+        A map file keeps no sub-cell hit positions: walls sit at their cells' centres.
+        """
+        self.cell0 = cell0
+        self.logodds = np.clip(logodds.astype(np.float32), self.cfg.logodds_min, self.cfg.logodds_max)
+        self.hit_offset = np.full((*logodds.shape, QUADRANTS, 2), 0.5 * self.resolution, dtype=np.float16)
+        self.hit_scans = np.zeros((*logodds.shape, QUADRANTS), dtype=np.uint16)
+        self.version += 1
+
+    def face_points(self, cells: IntArray) -> FloatArray:
+        """Map-frame mean return per quadrant of the given cells (flat indices), (W, 4, 2);
+        the cell's centre for a quadrant without returns."""
+        r = self.resolution
+        ox, oy = self.origin
+        nx = self.shape[1]
+        seen = self.hit_scans.reshape(-1, QUADRANTS)[cells] > 0
+        pts = np.where(
+            seen[..., None], self.hit_offset.reshape(-1, QUADRANTS, 2)[cells].astype(np.float64), 0.5 * r
+        )
+        pts[..., 0] += (ox + r * (cells % nx))[:, None]
+        pts[..., 1] += (oy + r * (cells // nx))[:, None]
+        return pts
+
+    def wall_points(self, cells: IntArray) -> FloatArray:
+        """Map-frame mean return over all quadrants of the given cells, (W, 2); the centre where none."""
+        w = self.hit_scans.reshape(-1, QUADRANTS)[cells].astype(np.float64)
+        pts = self.face_points(cells)
+        total = w.sum(axis=1)
+        mean = (pts * w[..., None]).sum(axis=1) / np.maximum(total, 1.0)[:, None]
+        out: FloatArray = np.where(total[:, None] > 0, mean, pts[:, 0, :])
+        return out
+
+    def integrate(self, scan: LaserScan, pose: Pose2D) -> None:
+        """Add one scan taken with the laser at ``pose`` (map frame)."""
+        local, ranges = scan_points(scan)
+        near = ranges <= self.cfg.map_range
+        local, ranges = local[near], ranges[near]
+        if ranges.size == 0:
+            return
+        c, s = math.cos(pose.a), math.sin(pose.a)
+        ux, uy = local[:, 0] / ranges, local[:, 1] / ranges  # beam directions in the robot frame
+        dx, dy = c * ux - s * uy, s * ux + c * uy
+        ex, ey = pose.x + ranges * dx, pose.y + ranges * dy
+        bx, by = self._supported(ex, ey)
+        self._grow(
+            min(pose.x, float(bx.min(initial=pose.x))),
+            min(pose.y, float(by.min(initial=pose.y))),
+            max(pose.x, float(bx.max(initial=pose.x))),
+            max(pose.y, float(by.max(initial=pose.y))),
+        )
+        # Free samples one cell apart from the laser up to a cell short of the
+        # return, so the cell the beam ends in (the wall's face) is not cleared.
+        step = self.resolution
+        counts = np.maximum(np.floor((ranges - step) / step), 0.0).astype(np.intp)
+        total = int(counts.sum())
+        beam = np.repeat(np.arange(ranges.size), counts)
+        k = np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
+        t = k * step
+        free, _ = self._flat(pose.x + t * dx[beam], pose.y + t * dy[beam])
+        hit, inside = self._flat(ex, ey)
+        self._add_hit_positions(hit, ex[inside], ey[inside], quadrant(dx[inside], dy[inside]))
+        flat = self.logodds.reshape(-1)
+        # Buffered fancy indexing applies each update once per cell however many
+        # beams share it: one scan is one observation of a cell, not forty.
+        flat[free] += np.float32(self.cfg.miss_logodds)
+        flat[hit] += np.float32(self.cfg.hit_logodds)
+        touched = np.concatenate((free, hit))
+        flat[touched] = np.clip(flat[touched], self.cfg.logodds_min, self.cfg.logodds_max)
+        self.version += 1
+
+    def _supported(self, x: FloatArray, y: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The returns the grid may grow for: those inside it, and those outside it in a
+        ``grow_block``-sized block that holds at least ``grow_support`` of this scan's returns.
+
+        A wall seen past the grid puts a run of returns 2 cm apart (at 5 m) there; the
+        1-3% of wild readings are strewn along the beams, rarely two in one block, and
+        would otherwise grow the grid to the laser's range all round the maze.
+        """
+        ix, iy = self.cells(x, y)
+        ny, nx = self.shape
+        inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+        if inside.all():
+            return x, y
+        b = self.cfg.grow_block
+        block = (np.floor(x[~inside] / b).astype(np.int64) << 32) + np.floor(y[~inside] / b).astype(np.int64)
+        _, which, counts = np.unique(block, return_inverse=True, return_counts=True)
+        keep = inside.copy()
+        keep[~inside] = counts[which] >= self.cfg.grow_support
+        return x[keep], y[keep]
+
+    def _flat(self, x: FloatArray, y: FloatArray) -> tuple[IntArray, BoolArray]:
+        """Flat indices of the points that fall inside the grid (the others are dropped), and which."""
+        ix, iy = self.cells(x, y)
+        ny, nx = self.shape
+        inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+        flat: IntArray = iy[inside] * nx + ix[inside]
+        return flat, inside
+
+    def _add_hit_positions(self, hit: IntArray, x: FloatArray, y: FloatArray, quad: IntArray) -> None:
+        """Blend this scan's mean return per cell and quadrant into the running mean (capped memory)."""
+        if hit.size == 0:
+            return
+        keys, which = np.unique(hit * QUADRANTS + quad, return_inverse=True)
+        n = np.bincount(which).astype(np.float64)
+        nx = self.shape[1]
+        ox, oy = self.origin
+        r = self.resolution
+        mx = np.bincount(which, weights=x - ox - r * (hit % nx)) / n
+        my = np.bincount(which, weights=y - oy - r * (hit // nx)) / n
+        offset = self.hit_offset.reshape(-1, 2)
+        scans = self.hit_scans.reshape(-1)
+        seen = scans[keys].astype(np.float64)
+        gain = 1.0 / (seen + 1.0)
+        old = offset[keys].astype(np.float64)
+        offset[keys, 0] = old[:, 0] + gain * (mx - old[:, 0])
+        offset[keys, 1] = old[:, 1] + gain * (my - old[:, 1])
+        scans[keys] = np.minimum(seen + 1.0, self.cfg.hit_memory).astype(np.uint16)
+
+    def _grow(self, xmin: float, ymin: float, xmax: float, ymax: float) -> None:
+        """Extend the box by whole chunks to hold [xmin, xmax] x [ymin, ymax], within max_side."""
+        r, cc = self.resolution, self.chunk_cells
+        want_lo = (math.floor(xmin / r / cc) * cc, math.floor(ymin / r / cc) * cc)
+        # One past the cell that holds the maximum, rounded up to whole chunks.
+        want_hi = (
+            math.ceil((math.floor(xmax / r) + 1) / cc) * cc,
+            math.ceil((math.floor(ymax / r) + 1) / cc) * cc,
+        )
+        ny, nx = self.shape
+        if nx == 0:
+            have_lo, have_hi = want_lo, want_lo
+        else:
+            have_lo = self.cell0
+            have_hi = (self.cell0[0] + nx, self.cell0[1] + ny)
+        lo, hi = [0, 0], [0, 0]
+        for axis in (0, 1):
+            lo[axis] = min(have_lo[axis], want_lo[axis])
+            hi[axis] = max(have_hi[axis], want_hi[axis])
+            excess = hi[axis] - lo[axis] - self.max_cells
+            if excess > 0:  # keep what exists; give up what overflows of the wanted growth, by whole chunks
+                room_lo, room_hi = have_lo[axis] - lo[axis], hi[axis] - have_hi[axis]
+                cut_lo = min(room_lo, math.ceil(excess / 2 / cc) * cc)
+                cut_hi = min(room_hi, excess - cut_lo)
+                cut_lo = excess - cut_hi  # whatever the high side could not give
+                lo[axis] += cut_lo
+                hi[axis] -= cut_hi
+        if nx and (lo[0], lo[1]) == have_lo and (hi[0], hi[1]) == have_hi:
+            return
+        shape = (hi[1] - lo[1], hi[0] - lo[0])
+        logodds = np.zeros(shape, dtype=np.float32)
+        offset = np.zeros((*shape, QUADRANTS, 2), dtype=np.float16)
+        scans = np.zeros((*shape, QUADRANTS), dtype=np.uint16)
+        if nx:
+            x0, y0 = have_lo[0] - lo[0], have_lo[1] - lo[1]
+            logodds[y0 : y0 + ny, x0 : x0 + nx] = self.logodds
+            offset[y0 : y0 + ny, x0 : x0 + nx] = self.hit_offset
+            scans[y0 : y0 + ny, x0 : x0 + nx] = self.hit_scans
+        self.cell0 = (lo[0], lo[1])
+        self.logodds, self.hit_offset, self.hit_scans = logodds, offset, scans

@@ -1,0 +1,378 @@
+"""Scan-to-map matching: a correlative search on the grid, then point-to-line Gauss-Newton.
+
+1. ``distance_field`` turns the grid's wall cells into the distance (m) from
+   every cell to the nearest wall cell and which cell that is, exact up to
+   ``field_reach`` and capped beyond (a separable brute-force transform: per
+   row the nearest wall within the reach, then per column the best row;
+   4 x reach / resolution whole-array numpy operations, no scipy). It also
+   holds each wall cell's mean returns per beam quadrant and its normal, and
+   the coarse score per cell, exp(-d^2 / 2 sigma^2). Build it again when the
+   grid changed enough (docs/mapping.md: a stale field only loses constraints).
+2. ``match`` scores every heading and cell offset within the search window
+   around the seed with a subset of the beams (the correlative step: a
+   table lookup per beam and hypothesis, all in one gather), then refines
+   the best hypothesis on every valid beam, point to line against the
+   nearest wall's face as seen from the beam's side, with Cauchy weights so
+   that wild readings and walls the map has not seen yet weigh little.
+3. The result carries its own verdict: how many beam ends fell on mapped
+   cells, which share of them lie on a wall, which share of the rays run
+   through a wall, and how well the translation is pinned down (the
+   information matrix's conditioning: a straight corridor leaves its own
+   direction free). A match that fails any of the ``[matching]`` thresholds
+   is returned with ``accepted=False`` and the reason, so the caller keeps
+   its odometry instead of jumping.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from pico.mapping.grid import QUADRANTS, BoolArray, IntArray, OccupancyGrid, quadrant, scan_points
+from pico.mapping.grid_params import MatchingConfig
+from pico.types import FloatArray, LaserScan, Pose2D, wrap_angle
+
+IntArray32 = npt.NDArray[np.int32]
+STEEP = 0.5  # |cos| between a ray and a wall's normal above which the ray crosses the wall (30 degrees off the face)
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class DistanceField:
+    """Per grid cell: the distance to the nearest wall cell, which one it is, and that wall's line."""
+
+    resolution: float
+    origin: tuple[float, float]
+    reach: float
+    distance: FloatArray  # (ny, nx) m between cell centres, capped at reach
+    nearest: (
+        IntArray  # (ny, nx) which wall cell is nearest within reach (its row in the arrays below), -1 beyond
+    )
+    faces: FloatArray  # (W, 4, 2) per wall cell, the mean return per beam quadrant (map frame)
+    face_seen: BoolArray  # (W, 4) which quadrants have returns
+    normals: FloatArray  # (W, 2) unit normal of the wall through each wall cell; 0 where it is no line
+    lined: BoolArray  # (W,) whether the cell has a normal
+    any_seen: BoolArray  # (W,) whether the cell has returns in any quadrant (not a loaded map's)
+    score: FloatArray  # (ny + 2 pad, nx + 2 pad): exp(-d^2 / 2 sigma^2), zero border
+    pad: int
+    known: BoolArray  # (ny, nx) cells the grid has seen
+    version: int  # the grid's version it was built from
+
+
+def distance_field(grid: OccupancyGrid, cfg: MatchingConfig) -> DistanceField:
+    r = grid.resolution
+    k = max(1, math.ceil(cfg.field_reach / r))
+    wall = grid.occupied()
+    ny, nx = wall.shape
+    # Per row: squared cells to the nearest wall cell within k, and which cell (flat index).
+    # int32 throughout: the passes are memory bound and k^2 + k^2 is tiny.
+    far = np.int32(2 * (k + 1) ** 2)
+    base = np.where(wall, np.int32(0), far).astype(np.int32)
+    flat = np.arange(ny * nx, dtype=np.int32).reshape(ny, nx)
+    along, along_at = base.copy(), flat.copy()
+    for d in range(1, min(k, nx - 1) + 1):
+        dd = np.int32(d * d)
+        _relax(along[:, d:], along_at[:, d:], base[:, :-d] + dd, flat[:, :-d])
+        _relax(along[:, :-d], along_at[:, :-d], base[:, d:] + dd, flat[:, d:])
+    # Per column: the best row's squared distance (exact: the nearest cell within k along both axes).
+    best, best_at = along.copy(), along_at.copy()
+    for d in range(1, min(k, ny - 1) + 1):
+        dd = np.int32(d * d)
+        _relax(best[d:], best_at[d:], along[:-d] + dd, along_at[:-d])
+        _relax(best[:-d], best_at[:-d], along[d:] + dd, along_at[d:])
+    cells = np.flatnonzero(wall)
+    ordinal = np.full(ny * nx, -1, dtype=np.intp)
+    ordinal[cells] = np.arange(cells.size)
+    within = best <= k * k
+    nearest = np.where(within, ordinal[best_at], -1)
+    distance = np.minimum(np.sqrt(best.astype(np.float64)) * r, cfg.field_reach)
+    seen = grid.hit_scans.reshape(-1, QUADRANTS)[cells] > 0
+    normals = _normals(wall, ordinal, grid.wall_points(cells), cfg.normal_window)
+    pad = 2 * math.ceil(cfg.search_xy / r) + 1  # the corner's window, +-search, stays in the border
+    score = np.zeros((ny + 2 * pad, nx + 2 * pad))
+    score[pad : pad + ny, pad : pad + nx] = np.exp(-0.5 * (distance / cfg.coarse_sigma) ** 2)
+    return DistanceField(
+        r,
+        grid.origin,
+        cfg.field_reach,
+        distance,
+        nearest,
+        grid.face_points(cells),
+        seen,
+        normals,
+        np.any(normals != 0.0, axis=1),
+        np.any(seen, axis=1),
+        score,
+        pad,
+        grid.known(),
+        grid.version,
+    )
+
+
+def _relax(dist: IntArray32, at: IntArray32, cand: IntArray32, cand_at: IntArray32) -> None:
+    """Where ``cand`` is nearer, take it and the cell it points at (in place, on views)."""
+    better = cand < dist
+    np.copyto(dist, cand, where=better)
+    np.copyto(at, cand_at, where=better)
+
+
+def _normals(wall: BoolArray, ordinal: IntArray, points: FloatArray, window: int) -> FloatArray:
+    """Each wall cell's normal: the least-spread direction of the mean returns of the wall cells around it.
+
+    ``ordinal`` maps a flat cell index to its row in ``points`` (the wall cells' mean returns).
+    """
+    ny, nx = wall.shape
+    normals = np.zeros((points.shape[0], 2))
+    iy, ix = np.nonzero(wall)
+    if iy.size == 0:
+        return normals
+    off = np.arange(-window, window + 1)
+    ny_, nx_ = iy[:, None] + np.repeat(off, off.size)[None, :], ix[:, None] + np.tile(off, off.size)[None, :]
+    inside = (ny_ >= 0) & (ny_ < ny) & (nx_ >= 0) & (nx_ < nx)
+    flat = np.clip(ny_, 0, ny - 1) * nx + np.clip(nx_, 0, nx - 1)
+    use = inside & wall.reshape(-1)[flat]
+    p = points[np.maximum(ordinal[flat], 0)]  # (W, K, 2)
+    n = use.sum(axis=1)
+    mean = (p * use[..., None]).sum(axis=1) / n[:, None]
+    q = (p - mean[:, None, :]) * use[..., None]
+    cxx, cyy, cxy = (q[..., 0] ** 2).sum(1), (q[..., 1] ** 2).sum(1), (q[..., 0] * q[..., 1]).sum(1)
+    along = 0.5 * np.arctan2(2.0 * cxy, cxx - cyy)  # the principal axis: the wall's direction
+    # Fewer than three returns, or a blob as wide as long (a corner, clutter), is no line.
+    spread = np.sqrt((cxx - cyy) ** 2 + 4.0 * cxy**2)
+    line = (n >= 3) & (spread > 0.5 * (cxx + cyy))
+    normals[line, 0] = -np.sin(along[line])
+    normals[line, 1] = np.cos(along[line])
+    return normals
+
+
+@dataclass(frozen=True, slots=True)
+class Match:
+    """A corrected pose and how far to trust it."""
+
+    pose: Pose2D
+    accepted: bool
+    reason: str  # why it was rejected; "" when accepted
+    mapped_beams: int  # valid beams whose end falls on a mapped cell (seen, or near a wall)
+    inlier_fraction: float  # of those, the share within inlier_distance of a wall
+    crossing_fraction: float  # share of beams whose ray runs through a mapped wall
+    conditioning: float  # smallest / largest eigenvalue of the translation information, 0..1
+    information: FloatArray  # (3, 3) Gauss-Newton information of x, y, a at the result
+
+
+def match(
+    field: DistanceField,
+    scan: LaserScan,
+    guess: Pose2D,
+    cfg: MatchingConfig,
+    heading_prior: tuple[float, float] | None = None,
+) -> Match:
+    """Align ``scan`` (laser at ``guess``, map frame) to the field's walls.
+
+    ``heading_prior`` is (heading, sigma) in rad, e.g. from the maze axes: the
+    heading search is centred on it and the refinement is pulled towards it.
+    """
+    local, _ = scan_points(scan)
+    if len(local) == 0 or field.distance.size == 0:
+        return _rejected(guess, "no valid beams" if len(local) == 0 else "empty map")
+    seed = guess if heading_prior is None else Pose2D(guess.x, guess.y, heading_prior[0])
+    coarse = _coarse(field, local, seed, cfg)
+    pose, info = _refine(field, _evenly(local, cfg.refine_beams), coarse, cfg, heading_prior)
+    return _verdict(field, local, pose, info, cfg)
+
+
+def _evenly(points: FloatArray, count: int) -> FloatArray:
+    """At most ``count`` of the points, evenly spread over the scan."""
+    if len(points) <= count:
+        return points
+    picked: FloatArray = points[np.linspace(0, len(points) - 1, count).astype(np.intp)]
+    return picked
+
+
+def _coarse(field: DistanceField, local: FloatArray, seed: Pose2D, cfg: MatchingConfig) -> Pose2D:
+    """The best (heading, cell offset) in the window, ties going to the one nearest the seed."""
+    pts = _evenly(local, cfg.coarse_beams)
+    r, pad = field.resolution, field.pad
+    m = min(round(cfg.search_xy / r), pad - 1)  # the field's border was sized for its own config's window
+    n_ang = round(cfg.search_angle / cfg.angle_step)
+    d_ang = np.radians(cfg.angle_step) * np.arange(-n_ang, n_ang + 1)
+    ang = seed.a + d_ang
+    c, s = np.cos(ang)[:, None], np.sin(ang)[:, None]
+    qx = seed.x + c * pts[:, 0] - s * pts[:, 1]  # (A, N)
+    qy = seed.y + s * pts[:, 0] + c * pts[:, 1]
+    rows, cols = field.score.shape
+    ix = np.floor((qx - field.origin[0]) / r).astype(np.intp) + pad
+    iy = np.floor((qy - field.origin[1]) / r).astype(np.intp) + pad
+    off_grid = (ix < pad) | (ix >= cols - pad) | (iy < pad) | (iy >= rows - pad)
+    # A beam end off the grid looks up the corner, whose whole window lies in the zero border.
+    base = np.where(off_grid, m * cols + m, iy * cols + ix)
+    shift = np.arange(-m, m + 1)
+    offsets = (shift[:, None] * cols + shift[None, :]).reshape(-1)  # (T,): row-major (dy, dx)
+    totals = field.score.reshape(-1)[base[:, None, :] + offsets[None, :, None]].sum(axis=2)  # (A, T)
+    dyx = np.stack(np.meshgrid(shift, shift, indexing="ij"), axis=-1).reshape(-1, 2) * r
+    # A flat score (a corridor's length) has many near-equal peaks: a penalty of 2% of the
+    # beams at the window's edge (0.06% one cell from the seed) picks the one nearest the
+    # seed instead of an arbitrary one; a true peak beats the seed by far more.
+    span = max(cfg.search_xy, r) ** 2
+    near = (dyx**2).sum(axis=1)[None, :] / span + (
+        d_ang[:, None] / max(np.radians(cfg.search_angle), 1e-9)
+    ) ** 2
+    a_best, t_best = np.unravel_index(int(np.argmax(totals - 0.02 * len(pts) * near)), totals.shape)
+    return Pose2D(
+        seed.x + float(dyx[t_best, 1]), seed.y + float(dyx[t_best, 0]), wrap_angle(float(ang[a_best]))
+    )
+
+
+def _sides(dx: FloatArray, dy: FloatArray) -> tuple[IntArray, IntArray]:
+    """Per beam along (dx, dy): its quadrant, and the neighbouring quadrant that shares the
+    sign of its dominant component (the same face, approached from a little further round)."""
+    q = quadrant(dx, dy)
+    side: IntArray = np.where(np.abs(dx) >= np.abs(dy), q ^ 1, q ^ 2)
+    return q, side
+
+
+def _lines(
+    field: DistanceField, x: FloatArray, y: FloatArray, q: IntArray, side: IntArray
+) -> tuple[FloatArray, FloatArray, BoolArray]:
+    """For beam ends (x, y) of beams in quadrants ``q`` (``_sides``): the nearest wall's mean
+    return as seen from the beam's side, its normal, and whether there is one (in reach, a
+    line, that side seen).
+
+    The side: the mean of the beam's own quadrant, else of the neighbouring quadrant; never
+    the opposite quadrant, which is the wall's other face. A cell with no returns at all (a
+    loaded map file) gives its centre.
+    """
+    r = field.resolution
+    ny, nx = field.distance.shape
+    ix = np.floor((x - field.origin[0]) / r).astype(np.intp)
+    iy = np.floor((y - field.origin[1]) / r).astype(np.intp)
+    inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+    w = np.full(x.shape, -1, dtype=np.intp)
+    w[inside] = field.nearest.reshape(-1)[iy[inside] * nx + ix[inside]]
+    found = w >= 0
+    w = np.maximum(w, 0)
+    normal = field.normals[w]
+    seen = field.face_seen.reshape(-1)
+    own, near = seen[w * QUADRANTS + q], seen[w * QUADRANTS + side]
+    pick = np.where(own | ~near, q, side)
+    found &= field.lined[w] & (own | near | ~field.any_seen[w])
+    return field.faces.reshape(-1, 2)[w * QUADRANTS + pick], normal, found
+
+
+def _refine(
+    field: DistanceField,
+    local: FloatArray,
+    start: Pose2D,
+    cfg: MatchingConfig,
+    heading_prior: tuple[float, float] | None,
+) -> tuple[Pose2D, FloatArray]:
+    """Point-to-line Gauss-Newton with Cauchy weights on every valid beam; the pose and its information.
+
+    Each beam end is paired with the nearest wall cell's mean return and the
+    wall's normal there, afresh every step, so the result is not bound to
+    the 5 cm cells.
+    """
+    x, y, a = start.x, start.y, start.a
+    info = np.zeros((3, 3))
+    scale2 = cfg.robust_scale**2
+    c, s = math.cos(a), math.sin(a)
+    # A beam's quadrant, taken once: the refinement turns it by a degree or two at most.
+    q, side = _sides(c * local[:, 0] - s * local[:, 1], s * local[:, 0] + c * local[:, 1])
+    for it in range(cfg.refine_iterations + 1):
+        c, s = math.cos(a), math.sin(a)
+        rx = c * local[:, 0] - s * local[:, 1]
+        ry = s * local[:, 0] + c * local[:, 1]
+        m, n, found = _lines(field, x + rx, y + ry, q, side)
+        m, n, rx, ry = m[found], n[found], rx[found], ry[found]
+        d = n[:, 0] * (x + rx - m[:, 0]) + n[:, 1] * (y + ry - m[:, 1])
+        w = 1.0 / (1.0 + d * d / scale2)
+        jac = np.column_stack((n[:, 0], n[:, 1], -ry * n[:, 0] + rx * n[:, 1]))  # d(residual) / d(x, y, a)
+        info = (jac * w[:, None]).T @ jac
+        if it == cfg.refine_iterations or d.size < 3:
+            break
+        h = info.copy()
+        g = jac.T @ (w * d)
+        if heading_prior is not None:
+            wp = 1.0 / heading_prior[1] ** 2
+            h[2, 2] += wp
+            g[2] += wp * wrap_angle(a - heading_prior[0])
+        # Levenberg damping at 0.1% of the information: a direction the scan does not pin
+        # (a corridor's length, 1e-5 of it) stays where it is; the others slow by under 5%.
+        h += np.eye(3) * (1e-3 * np.trace(h) + 1e-12)
+        step = np.linalg.solve(h, -g)
+        x, y, a = x + float(step[0]), y + float(step[1]), wrap_angle(a + float(step[2]))
+        if abs(step[0]) + abs(step[1]) < 1e-4 and abs(step[2]) < 1e-5:
+            break
+    return Pose2D(x, y, a), info
+
+
+def _verdict(
+    field: DistanceField, local: FloatArray, pose: Pose2D, info: FloatArray, cfg: MatchingConfig
+) -> Match:
+    c, s = math.cos(pose.a), math.sin(pose.a)
+    x = pose.x + c * local[:, 0] - s * local[:, 1]
+    y = pose.y + s * local[:, 0] + c * local[:, 1]
+    r = field.resolution
+    ny, nx = field.distance.shape
+    ix = np.floor((x - field.origin[0]) / r).astype(np.intp)
+    iy = np.floor((y - field.origin[1]) / r).astype(np.intp)
+    inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+    ix, iy = ix[inside], iy[inside]
+    mapped = field.known[iy, ix] | (field.distance[iy, ix] < field.reach)
+    m, _, found = _lines(field, x[inside], y[inside], *_sides((x - pose.x)[inside], (y - pose.y)[inside]))
+    gap = np.hypot(x[inside] - m[:, 0], y[inside] - m[:, 1])
+    fits = mapped & found & (gap < cfg.inlier_distance)
+    n_mapped = int(mapped.sum())
+    fraction = float(fits.sum()) / n_mapped if n_mapped else 0.0
+    eig = np.linalg.eigvalsh(info[:2, :2])
+    conditioning = float(eig[0] / eig[1]) if eig[1] > 0.0 else 0.0
+    crossing = _crossing_fraction(field, local, pose, cfg)
+    reason = ""
+    if n_mapped < cfg.min_known_beams:
+        reason = f"{n_mapped} beams on mapped cells (< {cfg.min_known_beams})"
+    elif fraction < cfg.min_inlier_fraction:
+        reason = f"{fraction:.2f} of the beams fit the map (< {cfg.min_inlier_fraction})"
+    elif crossing > cfg.max_crossing_fraction:
+        reason = f"{crossing:.2f} of the beams pass through mapped walls (> {cfg.max_crossing_fraction})"
+    elif conditioning < cfg.min_conditioning:
+        reason = f"translation poorly constrained (conditioning {conditioning:.3f} < {cfg.min_conditioning})"
+    return Match(pose, not reason, reason, n_mapped, fraction, crossing, conditioning, info)
+
+
+def _crossing_fraction(field: DistanceField, local: FloatArray, pose: Pose2D, cfg: MatchingConfig) -> float:
+    """The share of (a subset of) beams whose ray runs through a mapped wall before its end.
+
+    A beam ending in front of a wall is a new obstacle or a wild reading; one
+    ending behind it says the map (or the pose) is wrong. Sampled one cell
+    apart up to inlier_distance plus a cell short of the end, so the end's own
+    wall does not count; only a wall met at more than 30 degrees from its
+    face counts as crossed.
+    """
+    pts = _evenly(local, cfg.coarse_beams)
+    r = field.resolution
+    reach = np.hypot(pts[:, 0], pts[:, 1])
+    counts = np.maximum(np.floor((reach - cfg.inlier_distance - r) / r), 0.0).astype(np.intp)
+    beam = np.repeat(np.arange(len(pts)), counts)
+    t = (np.arange(int(counts.sum())) - np.repeat(np.cumsum(counts) - counts, counts)) * r
+    ux, uy = pts[beam, 0] / reach[beam], pts[beam, 1] / reach[beam]
+    c, s = math.cos(pose.a), math.sin(pose.a)
+    dx, dy = c * ux - s * uy, s * ux + c * uy
+    x, y = pose.x + t * dx, pose.y + t * dy
+    ny, nx = field.distance.shape
+    ix = np.floor((x - field.origin[0]) / r).astype(np.intp)
+    iy = np.floor((y - field.origin[1]) / r).astype(np.intp)
+    inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+    wall = np.zeros(beam.size, dtype=np.bool_)
+    flat = iy[inside] * nx + ix[inside]
+    normal = field.normals[np.maximum(field.nearest.reshape(-1)[flat], 0)]
+    # Through, not along: a ray grazing a wall's face runs through the cells that hold it.
+    steep = np.abs(normal[:, 0] * dx[inside] + normal[:, 1] * dy[inside]) > STEEP
+    wall[inside] = (field.distance.reshape(-1)[flat] == 0.0) & steep
+    crossed = np.zeros(len(pts), dtype=np.bool_)
+    crossed[beam[wall]] = True
+    return float(crossed.mean()) if len(pts) else 0.0
+
+
+def _rejected(guess: Pose2D, reason: str) -> Match:
+    return Match(guess, False, reason, 0, 0.0, 0.0, 0.0, np.zeros((3, 3)))
