@@ -90,18 +90,43 @@ def encode_values(values: npt.NDArray[np.integer], chars: int) -> bytes:
 
 
 def decode_values(data: bytes, chars: int) -> npt.NDArray[np.int64] | None:
-    """The numbers in joined data characters, or None if the text is not valid.
+    """The numbers in joined data characters, or None if the text is not valid."""
+    return _decode_array(np.frombuffer(data, dtype=np.uint8), chars)
 
-    Vectorised: one reshape and one dot product for the whole scan.
-    """
-    if len(data) % chars:
+
+def _decode_array(data: npt.NDArray[np.uint8], chars: int) -> npt.NDArray[np.int64] | None:
+    # Vectorised: one reshape and one dot product for the whole scan.
+    if data.size % chars:
         return None
-    raw = np.frombuffer(data, dtype=np.uint8).astype(np.int64) - 0x30
+    raw = data.astype(np.int64) - 0x30
     if raw.size and (raw.min() < 0 or raw.max() > 0x3F):
         return None
     weights = np.int64(1) << (6 * np.arange(chars - 1, -1, -1, dtype=np.int64))
     out: npt.NDArray[np.int64] = raw.reshape(-1, chars) @ weights
     return out
+
+
+def _checked_data(lines: list[bytes]) -> npt.NDArray[np.uint8] | None:
+    """The data characters of all lines joined, or None if a line's checksum or length is wrong.
+
+    All checksums at once: one sum per line with ``np.add.reduceat``.
+    """
+    if not lines:
+        return np.zeros(0, dtype=np.uint8)
+    lengths = np.fromiter(map(len, lines), dtype=np.int64, count=len(lines))
+    if lengths.min() < 2 or lengths.max() > BLOCK + 1:
+        return None
+    arr = np.frombuffer(b"".join(lines), dtype=np.uint8)
+    ends = np.cumsum(lengths)
+    starts = ends - lengths
+    sums = np.add.reduceat(arr.astype(np.int64), starts)
+    given = arr[ends - 1].astype(np.int64)
+    if not np.array_equal(((sums - given) & 0x3F) + 0x30, given):
+        return None
+    keep = np.ones(arr.size, dtype=bool)
+    keep[ends - 1] = False
+    data: npt.NDArray[np.uint8] = arr[keep]
+    return data
 
 
 def split_blocks(data: bytes) -> list[bytes]:
@@ -337,17 +362,16 @@ def _decode_scan(md: re.Match[bytes], body: list[bytes]) -> ScipScan | str:
     stamp = decode_values(ts_line[:4], 4)
     if stamp is None:
         return "timestamp characters"
-    for line in data_lines:
-        if not 2 <= len(line) <= BLOCK + 1 or checksum(line[:-1]) != line[-1]:
-            return "data line checksum"
-    # A value may straddle two lines: join the blocks before decoding.
-    joined = b"".join(line[:-1] for line in data_lines)
     if end < start or cluster < 1:
         return "bad step range"
+    data = _checked_data(data_lines)
+    if data is None:
+        return "data line checksum"
+    # A value may straddle two lines: the blocks were joined before decoding.
     expected = -(-(end - start + 1) // cluster)
-    if len(joined) != expected * chars:
+    if data.size != expected * chars:
         return "truncated scan"
-    values = decode_values(joined, chars)
+    values = _decode_array(data, chars)
     if values is None:
         return "data characters"
     return ScipScan(
