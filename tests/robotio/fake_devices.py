@@ -159,7 +159,9 @@ class FakeHokuyo:
         self.ranges = np.full(1081, 2000)
         self.silent = False  # stops streaming (the sensor hangs)
         self.mangle: Callable[[bytes], bytes] | None = None  # applied to the next scan only
-        self.sent: list[tuple[float, int]] = []  # loop time taken, device timestamp (ms)
+        # Loop time each scan was taken, by scan number; the number is written
+        # into beam 0 (1000 + k mm) so that a test can tell which scan it read.
+        self.taken: list[float] = []
         self._t0 = 0.0
         wire.on_receive = self._on_receive
 
@@ -178,11 +180,16 @@ class FakeHokuyo:
             if self.silent or not self.wire.connected() or self.device.stream is None:
                 continue
             taken = loop.time()
+            self.ranges[0] = 1000 + len(self.taken)
+            self.taken.append(taken)
             wire = self.device.scan(self.ranges, int((taken - self._t0) * 1000) + 5_000)
             if self.mangle is not None:
                 wire, self.mangle = self.mangle(wire), None
-            self.sent.append((taken, int((taken - self._t0) * 1000) + 5_000))
             await self.wire.send(wire)
+
+    def taken_at(self, scan_ranges_0: float) -> float:
+        """When the scan whose beam 0 reads this (m) was taken."""
+        return self.taken[round(scan_ranges_0 * 1000) - 1000]
 
 
 class FakeBase:
@@ -206,8 +213,10 @@ class FakeBase:
     async def run(self) -> None:
         while True:
             await asyncio.sleep(ODOMETRY_PERIOD)
+            # The firmware runs (and enforces its timeout) whether or not it is plugged in.
+            report = self.device.step(self._now_ms())
             if self.wire.connected():
-                await self.wire.send(self.device.step(self._now_ms()))
+                await self.wire.send(report)
 
     def velocities(self, since: float = 0.0) -> list[tuple[float, bp.Velocity]]:
         return [(t, m) for t, m in self.received if isinstance(m, bp.Velocity) and t >= since]

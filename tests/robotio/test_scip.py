@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from pico.robotio import scip
@@ -139,8 +139,32 @@ def test_fuzz_no_byte_string_makes_the_decoder_raise(chunks: list[bytes], where:
 
 
 @settings(max_examples=300, deadline=None)
-@given(st.binary(max_size=3000))
-def test_fuzz_random_bytes_never_raise(data: bytes) -> None:
+@given(st.lists(st.tuples(st.integers(0, 3500), st.integers(0, 7)), min_size=1, max_size=4))
+@example(flips=[(3, 7)])  # bit 7 of the II reply's status: the checksum cannot see it
+@example(flips=[(200, 7)])  # ... nor in a scan's data
+def test_fuzz_bit_flips_of_a_valid_stream_never_raise_nor_pass_as_other_data(
+    flips: list[tuple[int, int]],
+) -> None:
+    dev, dec, _ = _streaming_device()
+    ranges = np.full(1081, 1234)
+    wire = bytearray(dev.feed(scip.cmd_ii()) + dev.scan(ranges, 77))
+    for pos, bit in flips:
+        wire[pos % len(wire)] ^= 1 << bit
+    for m in dec.feed(bytes(wire)):
+        # Bit 7 flips keep the 6-bit checksum: the decoder must still refuse them.
+        assert isinstance(m, scip.ScipReply) or (m.timestamp_ms == 77 and np.array_equal(m.ranges_mm, ranges))
+
+
+# Random bytes seldom hold an LF LF; pieces of real replies mixed in make
+# hypothesis reach every branch of the decoder.
+PIECES = st.sampled_from(
+    [b"\n", b"\n\n", b"00P\n", b"99b\n", b"0N90W\n", b"MD0000108001000\n", b"PP\n", b"DMIN:23;7\n"]
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.one_of(st.binary(max_size=12), PIECES), max_size=60))
+def test_fuzz_random_bytes_never_raise(pieces: list[bytes]) -> None:
     dec = scip.ScipStreamDecoder()
-    for m in dec.feed(data):
+    for m in dec.feed(b"".join(pieces)):
         assert isinstance(m, scip.ScipReply | scip.ScipScan)

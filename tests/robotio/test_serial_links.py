@@ -17,7 +17,6 @@ from pathlib import Path
 
 import pytest
 
-from pico.robotio import base_protocol as bp
 from pico.robotio.serial_robot import LinkTimings, SerialRobotIO
 from pico.types import LaserScan
 from tests.robotio.fake_devices import FakeBase, FakeHokuyo, PtyWire, TcpWire, Wire
@@ -126,12 +125,11 @@ PTY = ["pty"]
 async def test_scans_are_stamped_when_taken_and_commands_reach_the_base(kind: str, tmp_path: Path) -> None:
     async with rig_on(kind, tmp_path) as rig:
         await rig.until(lambda: len(rig.reads) >= 6, 1.0, "six scans")
-        taken = {round(t, 3) for t, _ in rig.hokuyo.sent}
         for read_at, scan in rig.reads[-5:]:
             assert scan.ranges.size == 1081 and scan.valid().all()
             assert scan.timestamp <= read_at
             # the stamp is the sensor's time of the scan, mapped to loop time, within 5 ms
-            assert min(abs(scan.timestamp - t) for t in taken) < 0.005
+            assert abs(scan.timestamp - rig.hokuyo.taken_at(float(scan.ranges[0]))) < 0.005
         vx, vy, va = rig.base.device.command
         assert math.isclose(vx, 0.3, rel_tol=1e-6) and vy == va == 0.0
         await rig.until(lambda: rig.robot.read_odometry() is not None, 0.5, "odometry")
@@ -180,11 +178,12 @@ async def test_a_slow_device_still_delivers_whole_scans_stamped_when_taken(kind:
         rig.hokuyo.wire.chunk, rig.hokuyo.wire.chunk_delay = 256, 0.0015  # ~20 ms per scan
         t = rig.now()
         await asyncio.sleep(0.3)
-        late = rig.scans_after(t + 0.05)
+        late = [(tr, s) for tr, s in rig.reads if tr >= t + 0.05]
         assert len(late) >= 6
-        taken = [tt for tt, _ in rig.hokuyo.sent]
-        for scan in late:
-            assert min(abs(scan.timestamp - tt) for tt in taken) < 0.005
+        for read_at, scan in late:
+            taken = rig.hokuyo.taken_at(float(scan.ranges[0]))
+            assert read_at - taken > 0.01  # the transfer was slow ...
+            assert abs(scan.timestamp - taken) < 0.005  # ... and the stamp is still when it was taken
         assert rig.robot.scip.stats.errors == 0
 
 
@@ -205,14 +204,17 @@ async def test_unplug_and_replug_the_laser(kind: str, tmp_path: Path) -> None:
 @pytest.mark.parametrize("kind", PTY)
 async def test_unplug_and_replug_the_base(kind: str, tmp_path: Path) -> None:
     async with rig_on(kind, tmp_path) as rig:
-        await rig.hokuyo.wire.unplug()  # fresh base side
+        t = rig.now()
         await rig.base.wire.unplug()
-        rig.base.device = type(rig.base.device)()
+        # Nothing can reach the base now: its firmware stops it 200 ms after the last command.
+        await rig.until(lambda: rig.base.device.timed_out, 0.3, "the base stopped itself")
+        assert rig.base.device.command == (0.0, 0.0, 0.0)
+        assert rig.now() - t < 0.2 + 0.05
+        assert rig.robot.read_odometry() is None
         await rig.base.wire.plug()
-        await rig.hokuyo.wire.plug()
         t_back = rig.now()
-        # the first frame on a reopened base link is a zero command, then motion resumes
         await rig.until(lambda: rig.moving_after(t_back), 1.5, "resumed")
+        # the first command on a reopened base link is zero, whatever the caller last asked for
         first = rig.base.velocities(t_back)[0][1]
         assert (first.vx, first.vy, first.va) == (0.0, 0.0, 0.0)
-        assert isinstance(first, bp.Velocity)
+        await rig.until(lambda: rig.robot.read_odometry() is not None, 0.5, "odometry again")
