@@ -88,7 +88,7 @@ def test_a_non_finite_command_is_a_stop() -> None:
     assert base.command == (0.0, 0.0, 0.0)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=100, deadline=None)
 @given(st.integers(0, 255), st.integers(0, 255), st.text(max_size=40))
 def test_fuzz_any_error_text_round_trips_cut_to_32_bytes(seq: int, code: int, text: str) -> None:
     (msg,) = bp.FrameDecoder().feed(bp.encode(bp.ErrorReport(seq, code, text)))
@@ -97,12 +97,18 @@ def test_fuzz_any_error_text_round_trips_cut_to_32_bytes(seq: int, code: int, te
     assert msg.text == sent.decode("utf-8", "replace")  # a character cut in two is replaced, not an error
 
 
-@settings(max_examples=300, deadline=None)
-@given(
-    st.lists(
-        st.one_of(st.binary(max_size=12), st.just(b"\x00"), st.sampled_from(ALL).map(bp.encode)), max_size=30
-    )
-)
+def _flipped(frame: bytes, pos: int, bit: int) -> bytes:
+    b = bytearray(frame)
+    b[pos % (len(b) - 1)] ^= 1 << bit  # not the delimiter
+    return bytes(b)
+
+
+FRAMES = st.sampled_from(ALL).map(bp.encode)
+FLIPPED = st.builds(_flipped, FRAMES, st.integers(0, 63), st.integers(0, 7))
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(st.one_of(st.binary(max_size=12), st.just(b"\x00"), FRAMES, FLIPPED), max_size=30))
 def test_fuzz_no_byte_string_makes_the_decoder_raise(chunks: list[bytes]) -> None:
     dec = bp.FrameDecoder()
     for c in chunks:

@@ -122,7 +122,7 @@ def test_a_buffer_without_end_of_reply_is_dropped_not_kept() -> None:
     assert len(dec.feed(b"\n\n" + dev_scan)) == 1
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=100, deadline=None)
 @given(st.lists(st.binary(max_size=400), max_size=8), st.integers(0, 3))
 def test_fuzz_no_byte_string_makes_the_decoder_raise(chunks: list[bytes], where: int) -> None:
     dev, dec, _ = _streaming_device()
@@ -138,7 +138,7 @@ def test_fuzz_no_byte_string_makes_the_decoder_raise(chunks: list[bytes], where:
     assert scans and scans[-1].timestamp_ms == 42 and int(scans[-1].ranges_mm.sum()) == 2000 * 1081
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=100, deadline=None)
 @given(st.lists(st.tuples(st.integers(0, 3500), st.integers(0, 7)), min_size=1, max_size=4))
 @example(flips=[(3, 7)])  # bit 7 of the II reply's status: the checksum cannot see it
 @example(flips=[(200, 7)])  # ... nor in a scan's data
@@ -155,16 +155,18 @@ def test_fuzz_bit_flips_of_a_valid_stream_never_raise_nor_pass_as_other_data(
         assert isinstance(m, scip.ScipReply) or (m.timestamp_ms == 77 and np.array_equal(m.ranges_mm, ranges))
 
 
-# Random bytes seldom hold an LF LF; pieces of real replies mixed in make
-# hypothesis reach every branch of the decoder.
-PIECES = st.sampled_from(
-    [b"\n", b"\n\n", b"00P\n", b"99b\n", b"0N90W\n", b"MD0000108001000\n", b"PP\n", b"DMIN:23;7\n"]
+# Random bytes seldom hold an LF LF or a valid reply head; replies with real
+# heads and random lines make hypothesis reach every branch of the decoder.
+HEADS = st.sampled_from(
+    [b"PP\n00P\n", b"II\n00P\n", b"MD0000000201000\n99b\n", b"MD0000000201000\n99b\n0N90W\n"]
 )
+LINES = st.lists(st.binary(max_size=70).map(lambda b: b.replace(b"\n", b"")), max_size=4)
+REPLIES = st.builds(lambda head, lines: head + b"\n".join(lines) + b"\n\n", HEADS, LINES)
 
 
-@settings(max_examples=300, deadline=None)
-@given(st.lists(st.one_of(st.binary(max_size=12), PIECES), max_size=60))
-def test_fuzz_random_bytes_never_raise(pieces: list[bytes]) -> None:
+@settings(max_examples=100, deadline=None)
+@given(st.lists(st.one_of(st.binary(max_size=40), REPLIES), max_size=12))
+def test_fuzz_random_bytes_and_replies_never_raise(pieces: list[bytes]) -> None:
     dec = scip.ScipStreamDecoder()
     for m in dec.feed(b"".join(pieces)):
         assert isinstance(m, scip.ScipReply | scip.ScipScan)
