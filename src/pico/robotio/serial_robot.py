@@ -87,6 +87,7 @@ class SerialRobotIO(RobotIO):
         self._closed = False
         self._watch: asyncio.Task[None] | None = None
         self.laser_faults = 0
+        self.fault_since = 0.0  # loop time the current (or last) laser fault was seen
         self.zero_overrides = 0
         self.last_base_error: bp.ErrorReport | None = None
         self.last_command: tuple[int, float, float, float, float] | None = None  # seq, t, vx, vy, va
@@ -116,7 +117,11 @@ class SerialRobotIO(RobotIO):
 
     def read_odometry(self) -> Odometry | None:
         odom, self._odom = self._odom, None
-        return odom if self.base.up else None
+        # Judged by when it was measured (the base's clock), not when it was
+        # read: a frame that sat in a buffer during a loss is as stale as it looks.
+        if odom is None or not self.base.up:
+            return None
+        return odom if asyncio.get_running_loop().time() - odom.timestamp <= self._t.base_silence else None
 
     def send_base_reference(self, vx: float, vy: float, va: float) -> None:
         if self._laser_fault is not None and (vx, vy, va) != (0.0, 0.0, 0.0):
@@ -159,6 +164,8 @@ class SerialRobotIO(RobotIO):
         self._scan = None
         if self._laser_fault is None:
             self.laser_faults += 1
+            with contextlib.suppress(RuntimeError):  # no running loop during teardown
+                self.fault_since = asyncio.get_running_loop().time()
             log.warning("laser fault: %s", reason)
         self._laser_fault = reason
         self._send_velocity(0.0, 0.0, 0.0)
