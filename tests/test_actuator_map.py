@@ -4,13 +4,17 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 from pico.actuation import Actuator
+from pico.brain import make_controller
 from pico.config import default_config
 from pico.intent import RotateBy
 from pico.mapping.frame import MapFromOdom
+from pico.runtime.runner import Runtime
 from pico.types import Odometry
+from tests.fakes import FakeRobot
 
 CFG = default_config().actuation
 
@@ -32,3 +36,14 @@ def test_a_correction_during_the_rotation_shortens_it_by_as_much() -> None:
         raise AssertionError("rotation never finished")
     # In odometry 0.2 rad short of 90 degrees; in the map, 90 degrees.
     assert heading == pytest.approx(math.pi / 2 - 0.2, abs=CFG.rotate_tolerance + 0.03)
+
+
+def test_the_runtime_gives_the_actuator_the_brains_correction() -> None:
+    cfg = default_config()
+    brain = make_controller(cfg, "pledge", np.random.default_rng(0))
+    runtime = Runtime(FakeRobot(), brain, cfg)
+    rotate = RotateBy(1.0, token=5)
+    runtime.actuator.command(rotate, Odometry(0.0, 0.0, 0.0, 0.0), 0.0)
+    brain.anchor.correction = MapFromOdom(0.0, 0.0, 0.1)  # a scan corrected the heading by 0.1 rad
+    runtime.actuator.command(rotate, Odometry(0.0, 0.0, 0.0, 0.02), 0.02)
+    assert runtime.actuator.feedback.rotated == pytest.approx(0.1)
