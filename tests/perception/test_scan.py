@@ -56,10 +56,23 @@ def test_only_lone_readings_are_mended() -> None:
     r = np.array(
         [1.0, 1.0, 5.0, 1.0, 1.0, 2.0, 2.0, 2.04, 0.3, 2.0, 10.0, 10.0, 1.0, 10.0, 10.0, 3.0, 7.0, 1.0]
     )
-    want = [1.0, 1.0, 1.0, 1.0, 1.0, 2.0, 2.0, 2.04, 2.02, 2.0, 10.0, 10.0, 10.0, 10.0, 10.0, 3.0, 7.0, 1.0]
-    np.testing.assert_allclose(mend_lone_readings(r, 0.05), want)  # a pair of wild readings is not lone
+    want = [1.0, 1.0, 1.0, 1.0, 1.0, 2.0, 2.0, 2.04, 2.02, 2.0, 10.0, 10.0, 10.0, 10.0, 10.0, 7.0, 7.0, 1.0]
+    # A pair of wild readings is not lone; its inner one (3.0, nearer than both neighbours) is a spike.
+    np.testing.assert_allclose(mend_lone_readings(r, 0.05), want)
     corner = np.array([1.0, 1.01, 1.02, 1.01, 1.0, 2.0, 2.0])  # a corner's peak and a step: not lone
     np.testing.assert_array_equal(mend_lone_readings(corner, 0.05), corner)
+
+
+def test_a_wild_reading_between_disagreeing_neighbours_is_mended_when_it_is_nearer_than_both() -> None:
+    # Down a side corridor the far wall is oblique: neighbours differ by 0.1 m, more than step.
+    far_wall = np.array([3.0, 3.1, 3.2, 3.3, 3.4, 3.5])
+    wild = far_wall.copy()
+    wild[3] = 1.2
+    np.testing.assert_allclose(mend_lone_readings(wild, 0.05), [3.0, 3.1, 3.2, 3.2, 3.4, 3.5])
+    np.testing.assert_array_equal(mend_lone_readings(far_wall, 0.05), far_wall)  # the wall itself stays
+    # A grazing wall's beam beside a dropout (read as range_max) stays where it is.
+    grazing = np.array([2.64, 2.59, 2.54, 10.0, 2.44])
+    np.testing.assert_array_equal(mend_lone_readings(grazing, 0.05), grazing)
 
 
 def test_an_array_one_beam_off_the_header_is_read_as_it_is() -> None:

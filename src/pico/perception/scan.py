@@ -19,8 +19,17 @@ filter and one cache of beam directions:
   wall, a dropout read as far, a phantom return in open space) takes their
   mean. Neighbours that disagree (a corner, a range jump, a grazing wall)
   leave the beam alone, so no real edge moves, and noise below ``step`` is
-  left to the segment fits. After it, a beam is a return exactly when its
-  range is below ``range_max``.
+  left to the segment fits;
+* a lone spike inward is mended too: a beam nearer than both neighbours by
+  more than ``step`` and by more than they differ from each other takes the
+  nearer neighbour's range. Between neighbours that disagree (looking down a
+  side corridor at a far, oblique wall) a wild reading was otherwise kept,
+  and one such beam closed a side lane and moved a junction 0.3 m (gen:42,
+  degraded profile). No wall is that thin: one beam spans 1 cm at 2.5 m, and
+  a wall end seen end-on is 5 cm or more. A beam on a grazing wall beside a
+  dropout is not a spike, since a dropout reads ``range_max``, so its
+  neighbours differ by more than its own step. After both rules, a beam is a
+  return exactly when its range is below ``range_max``.
 """
 
 from __future__ import annotations
@@ -166,7 +175,8 @@ def empty_scan(timestamp: float = 0.0) -> CleanScan:
 
 
 def mend_lone_readings(far: FloatArray, step: float) -> FloatArray:
-    """Each beam that disagrees by more than ``step`` with two neighbours that agree, as their mean.
+    """Each beam that disagrees by more than ``step`` with two neighbours that agree, as their mean;
+    each lone inward spike, as its nearer neighbour (module docstring).
 
     The end beams have one neighbour and stay as they are.
     """
@@ -175,5 +185,8 @@ def mend_lone_readings(far: FloatArray, step: float) -> FloatArray:
     left, mid, right = far[:-2], far[1:-1], far[2:]
     between = 0.5 * (left + right)
     lone = (np.abs(right - left) <= step) & (np.abs(mid - between) > step)
-    result: FloatArray = np.concatenate([far[:1], np.where(lone, between, mid), far[-1:]])
+    nearer = np.minimum(left, right)
+    spike = ~lone & (mid < nearer - np.maximum(step, np.abs(right - left)))
+    mended = np.where(lone, between, np.where(spike, nearer, mid))
+    result: FloatArray = np.concatenate([far[:1], mended, far[-1:]])
     return result
