@@ -61,6 +61,7 @@ from benchmarks.perception_truth import (
 )
 from pico.config import Config, load_config
 from pico.errors import UserError
+from pico.maze import World
 from pico.perception.nodes import NodeType
 from pico.perception.pipeline import Percept, perceive
 from pico.types import FloatArray, Pose2D, wrap_angle
@@ -70,7 +71,6 @@ from sim.generate import generate
 from sim.geometry import point_segment_distance
 from sim.lidar import Laser, RayCaster
 from sim.spatial import RectangleSet
-from sim.world import World
 
 ROOT = Path(__file__).resolve().parents[1]
 LEGACY_MAZE = ROOT / ".." / "shared" / "data" / "emc" / "emc_simulator" / "data" / "heightmap_maze_legacy.pgm"

@@ -26,9 +26,9 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from pico.maze import World, door_rows, rectangle_edges, wall_rectangles
 from pico.types import FloatArray
 from sim.geometry import point_segment_distance
-from sim.world import World, door_rows, rectangle_edges, wall_rectangles
 
 BoolArray = npt.NDArray[np.bool_]
 

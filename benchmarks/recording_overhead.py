@@ -40,10 +40,10 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from pico.config import Config, default_config
+from pico.maze import World
 from pico.telemetry.session import Telemetry
 from sim.formats import load_world
 from sim.session import Attempt, resolve_world
-from sim.world import World
 from tests.telemetry.simrun import run_attempt
 
 

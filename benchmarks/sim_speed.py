@@ -33,12 +33,12 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from pico.config import default_config
+from pico.maze import World
 from pico.types import LaserScan, Twist
 from sim.config import SimConfig
 from sim.formats import load_world
 from sim.generate import generate
 from sim.simulation import Simulation
-from sim.world import World
 
 SHARED = Path(__file__).resolve().parents[1] / ".." / "shared" / "data"
 MICROMOUSE = SHARED / "micromouse" / "classic" / "13ye.txt"

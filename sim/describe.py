@@ -7,10 +7,10 @@ from typing import Any
 
 import numpy as np
 
+from pico.maze import FinishKind, World, door_rows
 from sim.config import SimConfig
 from sim.geometry import point_segment_distance
 from sim.oracle import shortest_path
-from sim.world import FinishKind, World, door_rows
 
 NO_WAY_OUT = "no way out"
 

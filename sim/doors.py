@@ -21,11 +21,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from pico.maze import Door
 from pico.types import FloatArray, Pose2D, Twist
 from sim.config import DoorConfig
 from sim.geometry import point_segment_distance
 from sim.spatial import RectangleSet
-from sim.world import Door
 
 
 class DoorState(enum.Enum):

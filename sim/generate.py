@@ -36,9 +36,9 @@ from pathlib import Path
 
 import numpy as np
 
+from pico.maze import Door, Finish, FinishKind, World
 from pico.types import FloatArray, Pose2D
 from sim.config import GeneratorConfig
-from sim.world import Door, Finish, FinishKind, World
 
 Cell = tuple[int, int]  # (column, row): column grows along the layout's +u, row along +v
 Edge = frozenset[Cell]  # two neighbouring cells, or a cell and an outside cell for the outer wall

@@ -1,7 +1,7 @@
 """Vectorised plane geometry for the simulator: footprints, segments, oriented boxes.
 
 Rectangles arrive as (N, 4, 2) arrays of corners in counter-clockwise order,
-as ``sim.world.wall_rectangles`` makes them; ``Boxes`` adds the centre, axes
+as ``pico.maze.wall_rectangles`` makes them; ``Boxes`` adds the centre, axes
 and half-extents that the distance kernels need. Functions are pure and
 vectorised over all the boxes near the robot at once.
 """

@@ -33,10 +33,10 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from pico.maze import rectangle_edges
 from pico.types import FloatArray, LaserScan, Pose2D
 from sim.config import LaserConfig
 from sim.spatial import RectangleSet
-from sim.world import rectangle_edges
 
 TWO_PI = 2.0 * math.pi
 

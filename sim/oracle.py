@@ -33,9 +33,9 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from pico.maze import FinishKind, World, door_rows, wall_rectangles
 from pico.types import FloatArray
 from sim.config import OracleConfig
-from sim.world import FinishKind, World, door_rows, wall_rectangles
 
 BoolArray = npt.NDArray[np.bool_]
 IntArray = npt.NDArray[np.intp]

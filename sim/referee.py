@@ -25,10 +25,10 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from pico.maze import FinishKind, World
 from pico.types import Pose2D, Twist
 from sim.config import RefereeConfig
 from sim.geometry import Boxes, boxes_overlap, footprint_corners
-from sim.world import FinishKind, World
 
 
 class Result(enum.Enum):

@@ -23,6 +23,7 @@ from pico.brain import make_controller
 from pico.config import Config
 from pico.controller import Controller
 from pico.errors import UserError
+from pico.maze import World
 from pico.runtime.clock import new_event_loop
 from pico.runtime.rate import StepFn
 from pico.runtime.runner import EndReason, RunResult, Runtime
@@ -34,7 +35,6 @@ from sim.io import SimRobotIO
 from sim.oracle import shortest_path
 from sim.referee import AttemptReport, Result, format_report
 from sim.simulation import Simulation
-from sim.world import World
 
 log = logging.getLogger("pico.sim.session")
 

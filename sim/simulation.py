@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from pico.maze import World, door_rows, wall_rectangles
 from pico.types import LaserScan, Odometry, Pose2D, Twist
 from sim.collision import FootprintClearance, Mover
 from sim.config import SimConfig
@@ -26,7 +27,6 @@ from sim.lidar import Laser, RayCaster
 from sim.referee import AttemptReport, Referee, Result
 from sim.robot import Drive, OdometryModel
 from sim.spatial import RectangleSet
-from sim.world import World, door_rows, wall_rectangles
 
 # Steps this close (relative to a physics tick) to a requested time count as
 # reaching it, so that float sums of ticks do not lose or add a tick.

@@ -10,13 +10,13 @@ from __future__ import annotations
 from pathlib import Path
 
 from pico.errors import WorldError
+from pico.maze import World
 from sim.config import SimConfig
 from sim.formats.heightmap import load_heightmap
 from sim.formats.images import is_pgm, is_png
 from sim.formats.micromouse import load_micromouse
 from sim.formats.pico_toml import load_pico_world
 from sim.formats.validate import validate_world
-from sim.world import World
 
 __all__ = ["load_world", "validate_world"]
 

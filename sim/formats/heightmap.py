@@ -24,11 +24,11 @@ from pathlib import Path
 import numpy as np
 
 from pico.errors import WorldError
+from pico.maze import Door, Finish, FinishKind, World, door_rows, wall_rectangles
 from pico.types import FloatArray, Pose2D
 from sim.config import HeightmapConfig
 from sim.formats.images import GreyImage, encode_pgm, read_grey_image
 from sim.formats.raster import IntArray, rectangle_cover, regions
-from sim.world import Door, Finish, FinishKind, World, door_rows, wall_rectangles
 
 WALL_MAX = 50  # grey levels up to this are walls
 FREE_MIN = 205  # grey levels from this up are free; in between is a door

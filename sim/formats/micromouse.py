@@ -30,10 +30,10 @@ import numpy as np
 import numpy.typing as npt
 
 from pico.errors import WorldError
+from pico.maze import Finish, FinishKind, World
 from pico.types import FloatArray, Pose2D
 from sim.config import MicromouseConfig
 from sim.formats.raster import BoolArray, row_runs
-from sim.world import Finish, FinishKind, World
 
 
 @dataclass(frozen=True, slots=True)

@@ -16,8 +16,8 @@ from typing import Any
 import numpy as np
 
 from pico.errors import WorldError
+from pico.maze import Door, Finish, FinishKind, World
 from pico.types import FloatArray, Pose2D
-from sim.world import Door, Finish, FinishKind, World
 
 _TOP_KEYS = {"name", "thickness", "walls", "doors", "start", "finish"}
 _START_KEYS = {"x", "y", "heading_deg"}

@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 
 from pico.errors import WorldError
+from pico.maze import World, door_rows, wall_rectangles
 from sim.config import SimConfig
 from sim.formats.heightmap import world_to_pixel
 from sim.geometry import Boxes, boxes_overlap
 from sim.oracle import shortest_path
-from sim.world import World, door_rows, wall_rectangles
 
 
 def validate_world(world: World, cfg: SimConfig) -> None:

@@ -9,12 +9,12 @@ import numpy as np
 
 from pico.config import Config, default_config
 from pico.mapping.grid import OccupancyGrid
+from pico.maze import World, door_rows, wall_rectangles
 from pico.types import LaserScan, Pose2D
 from sim.config import LaserConfig
 from sim.generate import generate
 from sim.lidar import Laser, RayCaster
 from sim.spatial import RectangleSet
-from sim.world import World, door_rows, wall_rectangles
 
 
 def solid(world: World) -> RectangleSet:

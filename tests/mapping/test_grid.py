@@ -9,9 +9,9 @@ import numpy as np
 
 from pico.config import default_config
 from pico.mapping.grid import BoolArray, OccupancyGrid
+from pico.maze import rectangle_edges, wall_rectangles
 from pico.types import FloatArray, LaserScan, Pose2D
 from sim.geometry import point_segment_distance
-from sim.world import rectangle_edges, wall_rectangles
 from tests.mapping.scenes import laser
 from tests.sim.sim_builders import make_world, room_walls
 

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from benchmarks.perception_truth import Geometry, find_corners, find_dead_ends
+from pico.maze import Door, Finish, FinishKind, World
 from pico.types import Pose2D
-from sim.world import Door, Finish, FinishKind, World
 
 T = 0.05  # wall thickness
 

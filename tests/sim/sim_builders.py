@@ -8,11 +8,11 @@ from typing import Any
 import numpy as np
 
 from pico.config import default_config
+from pico.maze import Door, Finish, FinishKind, World
 from pico.types import FloatArray, Pose2D
 from sim.config import SimConfig
 from sim.referee import AttemptReport
 from sim.simulation import Simulation
-from sim.world import Door, Finish, FinishKind, World
 
 WALL = 0.05  # m: wall thickness of the test worlds, as the scaled micromouse walls
 

@@ -7,11 +7,11 @@ import math
 import numpy as np
 import pytest
 
+from pico.maze import Door
 from pico.types import Pose2D, Twist
 from sim.doors import DoorState, Verdict
 from sim.referee import Result
 from sim.simulation import Simulation
-from sim.world import Door
 from tests.sim.sim_builders import make_world, quiet_config, report_of, room_walls
 
 # A 6 m x 2 m room cut in two by a door across it at x = 2 (faces at 1.975 and 2.025).

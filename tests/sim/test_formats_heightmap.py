@@ -14,12 +14,12 @@ from hypothesis.extra.numpy import arrays
 from PIL import Image
 
 from pico.config import default_config
+from pico.maze import FinishKind, wall_rectangles
 from sim.formats import load_world
 from sim.formats.heightmap import heightmap_world, write_heightmap
 from sim.formats.images import encode_pgm, parse_pgm
 from sim.formats.raster import rectangle_cover, regions
 from sim.oracle import shortest_path
-from sim.world import FinishKind, wall_rectangles
 from tests.sim.data_paths import EMC_DATA, WORLDS, shared
 
 CFG = default_config().sim

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from pico.config import default_config
+from pico.maze import FinishKind
 from sim.formats import load_world, validate_world
 from sim.oracle import shortest_path
-from sim.world import FinishKind
 from tests.sim.data_paths import MICROMOUSE, shared
 
 CFG = default_config().sim

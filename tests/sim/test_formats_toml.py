@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 
 from pico.config import default_config
+from pico.maze import FinishKind, World, door_rows
 from sim.describe import NO_WAY_OUT, describe_world, format_description
 from sim.formats import load_world, validate_world
 from sim.formats.pico_toml import world_to_toml
 from sim.geometry import point_segment_distance
 from sim.oracle import shortest_path
-from sim.world import FinishKind, World, door_rows
 from tests.sim.data_paths import WORLDS
 
 CFG = default_config().sim

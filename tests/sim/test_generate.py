@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 
 from pico.config import default_config
+from pico.maze import World, door_rows
 from sim.formats import load_world, validate_world
 from sim.formats.heightmap import write_heightmap
 from sim.generate import SIDES, Layout, generate, generate_layout, main
 from sim.oracle import shortest_path
-from sim.world import World, door_rows
 from tests.sim.data_paths import WORLDS
 
 CFG = default_config().sim

@@ -7,10 +7,10 @@ import math
 import numpy as np
 import pytest
 
+from pico.maze import wall_rectangles
 from pico.types import FloatArray, Pose2D
 from sim.lidar import BeamFan, Laser, RayCaster
 from sim.spatial import RectangleSet
-from sim.world import wall_rectangles
 from tests.sim.sim_builders import grid_maze, room_walls, sim_config
 
 PICO_FAN = BeamFan(-2.0, 4.0 / 999.0, 1000)

@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 
 from pico.config import default_config
+from pico.maze import Door, Finish, FinishKind, World
 from pico.types import Pose2D
 from sim.formats import load_world
 from sim.geometry import point_segment_distance
 from sim.oracle import shortest_path
-from sim.world import Door, Finish, FinishKind, World
 from tests.sim.data_paths import WORLDS
 
 CFG = default_config().sim

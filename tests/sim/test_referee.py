@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pytest
 
+from pico.maze import Finish, FinishKind
 from pico.types import Pose2D, Twist
 from sim.referee import Result, format_report
 from sim.simulation import Simulation
-from sim.world import Finish, FinishKind
 from tests.sim.sim_builders import make_world, quiet_config, report_of, room_walls
 
 

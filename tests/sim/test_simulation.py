@@ -7,11 +7,11 @@ import math
 import numpy as np
 import pytest
 
+from pico.maze import Door
 from pico.types import Pose2D, Twist
 from sim.config import SimConfig
 from sim.formats import load_world
 from sim.simulation import Simulation
-from sim.world import Door
 from tests.sim.data_paths import MICROMOUSE, shared
 from tests.sim.sim_builders import grid_maze, make_world, quiet_config, sim_config
 

@@ -13,11 +13,11 @@ import numpy as np
 from pico.brain import make_controller
 from pico.config import Config
 from pico.controller import Controller
+from pico.maze import World
 from pico.telemetry.session import Telemetry
 from sim import session
 from sim.session import Attempt
 from sim.simulation import Simulation
-from sim.world import World
 
 
 def run_attempt(

@@ -16,6 +16,7 @@ import pytest
 from pico.config import Config, default_config
 from pico.controller import Inputs, Outcome
 from pico.intent import Drive, Intent
+from pico.maze import World
 from pico.perception.pipeline import Percept, perceive
 from pico.telemetry import encode, readback
 from pico.telemetry import topics as t
@@ -23,7 +24,6 @@ from pico.telemetry.session import Telemetry
 from pico.types import LaserScan, Pose2D, Twist
 from sim.formats import load_world
 from sim.session import Attempt
-from sim.world import World
 from tests.telemetry.simrun import run_attempt
 
 WORLDS = Path(__file__).resolve().parents[2] / "sim" / "worlds"

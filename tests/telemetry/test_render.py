@@ -11,12 +11,12 @@ from PIL import Image, ImageFont
 
 from pico.cli import main
 from pico.config import default_config
+from pico.maze import World
 from pico.telemetry import render as r
 from pico.telemetry.commands import options, reference_path, world_png_paths
 from pico.telemetry.readback import AttemptTrace, RunTrace, Track, read_run
 from pico.telemetry.session import Telemetry
 from sim.formats import load_world
-from sim.world import World
 from tests.telemetry.simrun import run_attempt
 
 WORLDS = Path(__file__).resolve().parents[2] / "sim" / "worlds"

@@ -8,10 +8,10 @@ from pathlib import Path
 
 from pico.config import Config, load_config
 from pico.errors import UserError
+from pico.maze import World
 from pico.telemetry.readback import read_run
 from pico.telemetry.render import RenderOptions, render, render_grid, save_png, world_only
 from pico.types import FloatArray
-from sim.world import World
 
 log = logging.getLogger("pico.telemetry")
 

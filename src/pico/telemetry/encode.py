@@ -39,10 +39,10 @@ from foxglove.messages import (
     Vector3,
 )
 
+from pico.maze import World, door_rows
 from pico.telemetry import probe, wire
 from pico.telemetry import topics as t
 from pico.types import LaserScan, Pose2D
-from sim.world import World, door_rows
 
 WALL_HEIGHT = 0.3  # m: tall enough to read as walls in 3D, low enough to see over
 NODE_SIZE = 0.08  # m: sphere diameter of a node
@@ -217,7 +217,7 @@ def _cubes(rows: np.ndarray, colour: str) -> list[CubePrimitive]:
         cubes.append(
             CubePrimitive(
                 pose=pose(centre, 0.5 * WALL_HEIGHT),
-                # A zero-length wall is a square post of side ``thickness`` (sim.world).
+                # A zero-length wall is a square post of side ``thickness`` (pico.maze).
                 size=Vector3(x=max(length, thickness), y=thickness, z=WALL_HEIGHT),
                 color=COLOURS[colour],
             )

@@ -25,10 +25,10 @@ from mcap.records import Schema
 from mcap_protobuf.decoder import DecoderFactory as ProtobufDecoderFactory
 
 from pico.errors import UserError
+from pico.maze import World
 from pico.telemetry import topics as t
 from pico.telemetry.worldmeta import world_from_json
 from pico.types import FloatArray, Pose2D
-from sim.world import World
 
 NODE_MERGE = 0.05  # m: detections of one node from many scans fall within this; drawn once
 DOOR_MERGE = 0.1  # m: the same for the middle of a door

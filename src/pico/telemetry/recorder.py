@@ -26,6 +26,7 @@ import logging
 import math
 from typing import Any, Protocol, TypeVar
 
+from pico.maze import World
 from pico.runtime.channel import Sample
 from pico.runtime.rate import StepFn
 from pico.runtime.runner import Runtime
@@ -35,7 +36,6 @@ from pico.telemetry.config import TelemetryConfig
 from pico.telemetry.sink import FoxgloveSink
 from pico.telemetry.tap import Tap
 from pico.types import Odometry, Pose2D, Twist
-from sim.world import World
 
 log = logging.getLogger("pico.telemetry")
 

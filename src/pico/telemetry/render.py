@@ -19,9 +19,9 @@ import numpy.typing as npt
 from PIL import Image, ImageDraw, ImageFont
 
 from pico.errors import UserError
+from pico.maze import FinishKind, World, door_rows, wall_rectangles
 from pico.telemetry.readback import EMPTY_TRACK, RunTrace, Track
 from pico.types import FloatArray, Pose2D
-from sim.world import FinishKind, World, door_rows, wall_rectangles
 
 RGB = tuple[int, int, int]
 

@@ -31,10 +31,10 @@ from typing import TYPE_CHECKING, Any
 
 from pico.config import Config
 from pico.errors import UserError
+from pico.maze import World
 from pico.runtime.rate import StepFn
 from pico.runtime.runner import Runtime
 from pico.telemetry import topics as t
-from sim.world import World
 
 if TYPE_CHECKING:  # the modules that import foxglove-sdk load only when telemetry is on
     import foxglove

@@ -12,8 +12,8 @@ from typing import Any
 import numpy as np
 
 from pico.errors import UserError
+from pico.maze import Door, Finish, FinishKind, World
 from pico.types import Pose2D
-from sim.world import Door, Finish, FinishKind, World
 
 
 def world_to_json(world: World) -> str:

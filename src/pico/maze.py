@@ -8,6 +8,10 @@ the ray caster and the collision check work on rectangles' edges only.
 
 World frame: metres, x and y as in the EMC simulator (x "up" in a heightmap
 image, y to the left), headings counter-clockwise from +x.
+
+It lives in the controller package, not in ``sim/``, because the recorder,
+the renders and the world metadata describe a maze on the robot too: the
+simulator builds on this model, and the robot path never imports ``sim``.
 """
 
 from __future__ import annotations
