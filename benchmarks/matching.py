@@ -42,11 +42,11 @@ from pathlib import Path
 
 import numpy as np
 
-from pico.config import Config, load_config
 from pico.mapping.grid import OccupancyGrid
 from pico.mapping.grid_params import MatchingConfig
 from pico.mapping.matcher import distance_field, match
 from pico.types import Pose2D, wrap_angle
+from sim.config import SimRunConfig, load_sim_run_config
 from tests.mapping.scenes import cell_centres, laser, world_of
 
 WRONG_M, WRONG_DEG = 0.05, 2.0  # an accepted match this far off is a wrong answer (issue 13's bounds)
@@ -59,7 +59,7 @@ REASONS = {  # a fragment of Match.reason -> what the bench calls it
 CASES = {"recover": (0.3, 5.0), "track": (0.05, 1.0)}  # max offset (m, degrees) of the seed
 
 
-def windows(cfg: Config) -> dict[str, MatchingConfig]:
+def windows(cfg: SimRunConfig) -> dict[str, MatchingConfig]:
     return {
         "recover": cfg.matching,
         "track": dataclasses.replace(cfg.matching, search_xy=0.1, search_angle=2.0),
@@ -71,7 +71,7 @@ def pct(values: list[float], q: float) -> float:
 
 
 def run(worlds: int, poses: int, seed: int, overrides: list[str]) -> dict[str, object]:
-    cfg = load_config(None, overrides)
+    cfg = load_sim_run_config(None, overrides)
     rng = np.random.default_rng(seed)
     grid_ms: list[float] = []
     field_ms: list[float] = []

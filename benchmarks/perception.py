@@ -59,13 +59,12 @@ from benchmarks.perception_truth import (
     find_dead_ends,
     segment_distance,
 )
-from pico.config import Config, load_config
 from pico.errors import UserError
 from pico.maze import World
 from pico.perception.nodes import NodeType
 from pico.perception.pipeline import Percept, perceive
 from pico.types import FloatArray, Pose2D, wrap_angle
-from sim.config import LaserConfig
+from sim.config import LaserConfig, SimRunConfig, load_sim_run_config
 from sim.formats import load_world
 from sim.generate import generate
 from sim.geometry import point_segment_distance
@@ -217,7 +216,7 @@ def faced(scene: Scene, pose: Pose2D, d: DeadEnd, laser: LaserConfig) -> bool:
     return bool(_seen(scene, pose, pts, laser).all())
 
 
-def in_door_area(pose: Pose2D, d: DeadEnd, cfg: Config) -> bool:
+def in_door_area(pose: Pose2D, d: DeadEnd, cfg: SimRunConfig) -> bool:
     hx, hy = 0.5 * cfg.sim.robot.footprint_x, 0.5 * cfg.sim.robot.footprint_y
     corners = np.array([_to_world(pose, x, y) for x, y in ((hx, hy), (hx, -hy), (-hx, hy), (-hx, -hy))])
     return bool(segment_distance(corners, d.bell_segment).max() <= cfg.sim.door.bell_radius)
@@ -290,7 +289,7 @@ def score(
     *,
     truth: CornerTruth,
     faced_ends: list[int],
-    cfg: Config,
+    cfg: SimRunConfig,
 ) -> None:
     corners = [n for n in result.nodes if n.type is NodeType.CORNER]
     world_xy = np.array([_to_world(pose, n.location.x, n.location.y) for n in corners]).reshape(-1, 2)
@@ -350,7 +349,7 @@ def _pairwise(a: FloatArray, b: FloatArray) -> FloatArray:
 # --- driver ------------------------------------------------------------------------------------------
 
 
-def worlds(cfg: Config, count: int, seed: int) -> list[World]:
+def worlds(cfg: SimRunConfig, count: int, seed: int) -> list[World]:
     out = [generate(seed + k, cfg.sim.generator) for k in range(count)]
     if LEGACY_MAZE.is_file():
         out.append(load_world(LEGACY_MAZE, cfg.sim))
@@ -358,7 +357,7 @@ def worlds(cfg: Config, count: int, seed: int) -> list[World]:
 
 
 def run(poses_total: int, world_count: int, seed: int, overrides: list[str]) -> dict[str, object]:
-    cfg = load_config(overrides=overrides)
+    cfg = load_sim_run_config(overrides=overrides)
     rng = np.random.default_rng(seed)
     degraded = dataclasses.replace(cfg.sim.laser, dropout_probability=DROPOUT, outlier_probability=OUTLIER)
     conditions = {"clean": cfg.sim.laser, "degraded": degraded}

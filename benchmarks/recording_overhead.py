@@ -39,22 +39,22 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from pico.config import Config, default_config
 from pico.maze import World
 from pico.telemetry.session import Telemetry
+from sim.config import SimRunConfig, default_sim_run_config
 from sim.formats import load_world
 from sim.session import Attempt, resolve_world
 from tests.telemetry.simrun import run_attempt
 
 
-def recorded_attempt(world: World, cfg: Config, seconds: float, path: Path) -> tuple[Attempt, int]:
+def recorded_attempt(world: World, cfg: SimRunConfig, seconds: float, path: Path) -> tuple[Attempt, int]:
     telemetry = Telemetry(cfg, record=path, world=world, run_info={"world": world.name})
     attempt = run_attempt(world, cfg, time_budget=seconds, telemetry=telemetry)
     telemetry.close()
     return attempt, path.stat().st_size
 
 
-def measure_time(world: World, cfg: Config, seconds: float, repeats: int) -> dict[str, object]:
+def measure_time(world: World, cfg: SimRunConfig, seconds: float, repeats: int) -> dict[str, object]:
     plain: list[Attempt] = []
     recorded: list[Attempt] = []
     sizes: list[int] = []
@@ -80,7 +80,7 @@ def measure_time(world: World, cfg: Config, seconds: float, repeats: int) -> dic
 
 def child(world_name: str, seconds: float, mode: str) -> None:
     """One run under callgrind: ``setup`` (everything but the run), ``plain`` or ``record``."""
-    cfg = default_config()
+    cfg = default_sim_run_config()
     world = load_world(resolve_world(world_name), cfg.sim)
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "run.mcap"
@@ -171,7 +171,7 @@ def main() -> int:
                 f" on zstd's; same trajectory: {c.same_trajectory}"
             )
         return 0
-    cfg = default_config()
+    cfg = default_sim_run_config()
     seconds = args.seconds or 60.0
     rows = [
         measure_time(load_world(resolve_world(w), cfg.sim), cfg, seconds, args.repeats) for w in args.worlds

@@ -32,10 +32,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from pico.config import default_config
 from pico.maze import World
 from pico.types import LaserScan, Twist
-from sim.config import SimConfig
+from sim.config import SimConfig, default_sim_run_config
 from sim.formats import load_world
 from sim.generate import generate
 from sim.simulation import Simulation
@@ -151,7 +150,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seconds", type=float, default=60.0, help="simulated seconds per world")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
     args = parser.parse_args(argv)
-    cfg = default_config().sim
+    cfg = default_sim_run_config().sim
     base = worlds(cfg)
     todo = list(base)
     if MICROMOUSE.exists():

@@ -12,14 +12,14 @@ import json
 import sys
 from typing import Any
 
-from pico.config import load_config
 from pico.errors import WorldError
+from sim.config import load_sim_run_config
 from sim.describe import describe_world, format_description
 from sim.formats import load_world, validate_world
 
 
 def world_command(args: argparse.Namespace) -> int:
-    cfg = load_config(args.config, args.set)
+    cfg = load_sim_run_config(args.config, args.set)
     descriptions: list[dict[str, Any]] = []
     failed = False
     for path in args.files:

@@ -8,9 +8,11 @@ modelled it.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Literal
 
-from pico.config_loader import bounded
+from pico.config import Config, config_layers
+from pico.config_loader import bounded, build
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -114,3 +116,23 @@ class SimConfig:
     heightmap: HeightmapConfig
     oracle: OracleConfig
     generator: GeneratorConfig
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class SimRunConfig(Config):
+    """A simulated run's configuration: the controller's ``Config`` and the simulator's ``[sim.*]``.
+
+    It is composed where the simulator is chosen (``--sim``, ``bench``,
+    ``serve-sim``, ``world``), so the robot's ``Config`` knows nothing of it.
+    """
+
+    sim: SimConfig
+
+
+def load_sim_run_config(files: list[Path] | None = None, overrides: list[str] | None = None) -> SimRunConfig:
+    """The same layers as ``pico.config.load_config``, every ``[sim.*]`` key checked too."""
+    return build(SimRunConfig, config_layers(files, overrides))
+
+
+def default_sim_run_config() -> SimRunConfig:
+    return load_sim_run_config()

@@ -307,12 +307,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("out", type=Path, help="a .toml world or a .pgm heightmap")
     args = parser.parse_args(argv)
 
-    from pico.config import default_config
     from pico.errors import UserError
+    from sim.config import default_sim_run_config
     from sim.formats.heightmap import write_heightmap
     from sim.formats.pico_toml import world_to_toml
 
-    cfg = default_config().sim
+    cfg = default_sim_run_config().sim
     world = generate(args.seed, cfg.generator)
     if args.name:
         world = dataclasses.replace(world, name=args.name)

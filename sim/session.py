@@ -20,7 +20,6 @@ from typing import Any
 import numpy as np
 
 from pico.brain import make_controller
-from pico.config import Config
 from pico.controller import Controller
 from pico.errors import UserError
 from pico.maze import World
@@ -28,7 +27,7 @@ from pico.runtime.clock import new_event_loop
 from pico.runtime.rate import StepFn
 from pico.runtime.runner import EndReason, RunResult, Runtime
 from pico.telemetry.session import Telemetry
-from sim.config import SimConfig
+from sim.config import SimConfig, SimRunConfig
 from sim.formats import load_world, validate_world
 from sim.generate import generate
 from sim.io import SimRobotIO
@@ -92,7 +91,7 @@ def load_world_spec(spec: str, cfg: SimConfig) -> World:
 def run_attempt(
     sim: Simulation,
     controller: Controller[Any],
-    cfg: Config,
+    cfg: SimRunConfig,
     *,
     strategy: str,
     seed: int,
@@ -135,7 +134,7 @@ def run_attempt(
 
 def simulate(
     world: World,
-    cfg: Config,
+    cfg: SimRunConfig,
     make_controller: ControllerFactory,
     *,
     strategy: str,
@@ -184,7 +183,7 @@ def prepare_world(spec: str, cfg: SimConfig) -> World:
     return world
 
 
-def controller_factory(cfg: Config, strategy: str) -> ControllerFactory:
+def controller_factory(cfg: SimRunConfig, strategy: str) -> ControllerFactory:
     """Fresh controllers of one strategy, one per attempt."""
 
     def factory(attempt: int, rng: np.random.Generator) -> Controller[Any]:
@@ -195,7 +194,7 @@ def controller_factory(cfg: Config, strategy: str) -> ControllerFactory:
 
 def simulate_spec(
     spec: str,
-    cfg: Config,
+    cfg: SimRunConfig,
     *,
     strategy: str,
     seed: int,
@@ -216,7 +215,7 @@ def simulate_spec(
     return [a.report for a in runs]
 
 
-def run_cli_session(args: argparse.Namespace, cfg: Config) -> int:
+def run_cli_session(args: argparse.Namespace, cfg: SimRunConfig) -> int:
     """``./pico --sim [WORLD]``: exit 0 when an attempt exited the maze, else 1."""
     strategy = args.strategy or cfg.strategy.name
     world = prepare_world(args.sim, cfg.sim)

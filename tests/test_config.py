@@ -9,6 +9,7 @@ import pytest
 
 from pico.cli import main
 from pico.config import Config, load_config, shipped_config_path
+from pico.errors import ConfigError
 
 KEY_LINE = re.compile(r"^(?P<key>[a-z_]+)\s*=\s*(?P<value>[^#]+?)\s*(?:#\s*(?P<comment>.*))?$")
 
@@ -119,3 +120,17 @@ def test_usage_errors_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
     assert "unrecognized arguments: --bogus" in capsys.readouterr().err
     assert main([]) == 2  # no backend chosen
     assert "no robot backend" in capsys.readouterr().err
+
+
+def test_the_robot_config_leaves_the_sim_tables_to_the_simulator(tmp_path: Path) -> None:
+    """The robot path loads config.toml with its [sim.*] tables unread; the simulator checks them."""
+    from sim.config import load_sim_run_config
+
+    user = tmp_path / "mine.toml"
+    user.write_text("[sim.laser]\nbeems = 3\n")
+    cfg = load_config([user])
+    assert not hasattr(cfg, "sim")
+    with pytest.raises(ConfigError, match=r"sim\.laser\.beems: unknown key"):
+        load_sim_run_config([user])
+    both = load_sim_run_config()
+    assert both.runtime == cfg.runtime and both.sim.laser.beams > 0  # the same layers, plus the simulator's

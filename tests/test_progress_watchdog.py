@@ -5,13 +5,13 @@ from __future__ import annotations
 import itertools
 import math
 
-from pico.config import Config, default_config, load_config
 from pico.runtime.watchdog import ProgressMonitor
 from pico.types import Odometry
+from sim.config import SimRunConfig, default_sim_run_config, load_sim_run_config
 from sim.referee import Result
 from sim.session import simulate_spec
 
-CFG = default_config()
+CFG = default_sim_run_config()
 W = CFG.watchdog
 
 
@@ -67,5 +67,5 @@ def test_the_pocket_start_livelocks_without_the_watchdog_and_escapes_with_it() -
     assert free.violations == 0
 
 
-def _without_progress_watchdog() -> Config:
-    return load_config(overrides=["watchdog.progress_window=420.0"])  # no window ever fills in 70 s
+def _without_progress_watchdog() -> SimRunConfig:
+    return load_sim_run_config(overrides=["watchdog.progress_window=420.0"])  # no window ever fills in 70 s

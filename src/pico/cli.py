@@ -166,13 +166,14 @@ def _verbosity(args: argparse.Namespace) -> int:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from pico.config import load_config
-
-    cfg = load_config(args.config, args.set)
     if args.sim is not None:
+        from sim.config import load_sim_run_config
         from sim.session import run_cli_session
 
-        return run_cli_session(args, cfg)
+        return run_cli_session(args, load_sim_run_config(args.config, args.set))
+    from pico.config import load_config
+
+    load_config(args.config, args.set)  # a bad config is exit 2 before the backend is looked at
     if args.laser or args.base:
         raise UserError("the serial robot backends are not built yet; use --sim")
     raise UserError(
@@ -185,10 +186,10 @@ def cmd_world(args: argparse.Namespace) -> int:
 
     code = world_command(args)
     if args.render is not None:
-        from pico.config import load_config
         from pico.telemetry.commands import render_worlds
+        from sim.config import load_sim_run_config
 
-        render_worlds(args.files, args.render, load_config(args.config, args.set))
+        render_worlds(args.files, args.render, load_sim_run_config(args.config, args.set))
     return code
 
 

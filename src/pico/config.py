@@ -20,7 +20,6 @@ from pico.skills.config import SkillsConfig
 from pico.strategy.config import StrategyConfig
 from pico.tasks.config import TasksConfig
 from pico.telemetry.config import TelemetryConfig
-from sim.config import SimConfig
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -77,7 +76,6 @@ class Config:
     telemetry: TelemetryConfig
     occupancy: OccupancyConfig
     matching: MatchingConfig
-    sim: SimConfig
 
 
 def shipped_config_path() -> Path:
@@ -99,7 +97,13 @@ def shipped_config_path() -> Path:
     return candidates[-1]
 
 
-def load_config(files: list[Path] | None = None, overrides: list[str] | None = None) -> Config:
+# Top-level tables of config.toml that the robot's Config does not own: the
+# simulator's ``[sim.*]``, which sim/config.py loads (and checks) when a
+# simulation is chosen, so the robot path neither imports ``sim`` nor chokes on them.
+SIM_TABLES = ("sim",)
+
+
+def config_layers(files: list[Path] | None = None, overrides: list[str] | None = None) -> Layers:
     """The shipped defaults, then each file, then each ``key=value`` override."""
     layers = Layers()
     layers.add_file(shipped_config_path())
@@ -107,7 +111,12 @@ def load_config(files: list[Path] | None = None, overrides: list[str] | None = N
         layers.add_file(path)
     for assignment in overrides or []:
         layers.add_override(assignment)
-    return build(Config, layers)
+    return layers
+
+
+def load_config(files: list[Path] | None = None, overrides: list[str] | None = None) -> Config:
+    """The controller's configuration; the ``[sim.*]`` tables are left to the simulator."""
+    return build(Config, config_layers(files, overrides), foreign=SIM_TABLES)
 
 
 def default_config() -> Config:

@@ -97,9 +97,15 @@ def _merge(
             origin[path] = source
 
 
-def build(cls: type[T], layers: Layers) -> T:
-    """Build the dataclass tree ``cls`` from the merged layers, checking every leaf."""
-    return _build(cls, layers.data, layers, "")
+def build(cls: type[T], layers: Layers, foreign: tuple[str, ...] = ()) -> T:
+    """Build the dataclass tree ``cls`` from the merged layers, checking every leaf.
+
+    ``foreign`` names top-level tables that another part of the program owns
+    and checks when it loads them (the robot's ``Config`` leaves ``[sim.*]``
+    to the simulator): they are skipped here, not rejected as unknown.
+    """
+    table = {key: value for key, value in layers.data.items() if key not in foreign}
+    return _build(cls, table, layers, "")
 
 
 def _shared(tp: Any, f: dataclasses.Field[Any], table: Mapping[str, Any], layers: Layers, prefix: str) -> Any:

@@ -7,11 +7,10 @@ import math
 
 import numpy as np
 
-from pico.config import Config, default_config
 from pico.mapping.grid import OccupancyGrid
 from pico.maze import World, door_rows, wall_rectangles
 from pico.types import LaserScan, Pose2D
-from sim.config import LaserConfig
+from sim.config import LaserConfig, SimRunConfig, default_sim_run_config
 from sim.generate import generate
 from sim.lidar import Laser, RayCaster
 from sim.spatial import RectangleSet
@@ -30,12 +29,12 @@ def laser(world: World, cfg: LaserConfig, seed: int, dropout: float = 0.0, outli
     return Laser(RayCaster(solid(world)), lc, np.random.default_rng(seed))
 
 
-def world_of(seed: int, cfg: Config | None = None) -> World:
-    cfg = cfg or default_config()
+def world_of(seed: int, cfg: SimRunConfig | None = None) -> World:
+    cfg = cfg or default_sim_run_config()
     return generate(seed, cfg.sim.generator)
 
 
-def cell_centres(world: World, cfg: Config) -> list[Pose2D]:
+def cell_centres(world: World, cfg: SimRunConfig) -> list[Pose2D]:
     """Poses at the centres of the generated maze's cells (row-major), heading along +x."""
     x0, y0, x1, y1 = world.bbox()
     gc = cfg.sim.generator
@@ -47,7 +46,7 @@ def cell_centres(world: World, cfg: Config) -> list[Pose2D]:
     ]
 
 
-def mapped(world: World, cfg: Config, poses: list[Pose2D], seed: int = 0) -> OccupancyGrid:
+def mapped(world: World, cfg: SimRunConfig, poses: list[Pose2D], seed: int = 0) -> OccupancyGrid:
     """A grid built from clean scans at the true poses, four headings each (a full look around)."""
     grid = OccupancyGrid(cfg.occupancy)
     las = laser(world, cfg.sim.laser, seed)

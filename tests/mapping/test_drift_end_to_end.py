@@ -8,10 +8,10 @@ from typing import Any
 import numpy as np
 
 from pico.brain import Brain, make_controller
-from pico.config import load_config
 from pico.runtime.clock import new_event_loop
 from pico.runtime.runner import Runtime
 from pico.types import wrap_angle
+from sim.config import load_sim_run_config
 from sim.io import SimRobotIO
 from sim.session import prepare_world
 from sim.simulation import Simulation
@@ -26,7 +26,7 @@ SLIPPING = [
 
 def worst_heading_errors(world: str, seconds: float, overrides: list[str]) -> tuple[float, float]:
     """Worst |odometry heading - truth| and |anchored heading - truth| (deg) over a run."""
-    cfg = load_config(overrides=overrides)
+    cfg = load_sim_run_config(overrides=overrides)
     sim = Simulation(prepare_world(world, cfg.sim), cfg.sim, np.random.default_rng(7), time_budget=seconds)
     brain: Brain = make_controller(cfg, "pledge", np.random.default_rng(8))
     runtime: Runtime[Any] = Runtime(SimRobotIO(sim), brain, cfg)

@@ -7,15 +7,15 @@ import math
 
 import numpy as np
 
-from pico.config import default_config
 from pico.mapping.grid import BoolArray, OccupancyGrid
 from pico.maze import rectangle_edges, wall_rectangles
 from pico.types import FloatArray, LaserScan, Pose2D
+from sim.config import default_sim_run_config
 from sim.geometry import point_segment_distance
 from tests.mapping.scenes import laser
 from tests.sim.sim_builders import make_world, room_walls
 
-CFG = default_config()
+CFG = default_sim_run_config()
 # A 4 x 3 m room with a free-standing 5 cm wall across its middle, seen from both sides.
 ROOM = np.concatenate([room_walls(2.0, 1.5), np.array([[0.0, -0.8, 0.0, 0.8, 0.05]])])
 VIEWS = [

@@ -10,13 +10,13 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from pico.config import default_config
 from pico.errors import MapFileError
 from pico.mapping.grid import OccupancyGrid
 from pico.mapping.mapfile import load_map, save_map
+from sim.config import default_sim_run_config
 from tests.mapping.scenes import cell_centres, mapped, world_of
 
-CFG = default_config()
+CFG = default_sim_run_config()
 OCC = CFG.occupancy
 HEADER = b"P5\n4 3\n255\n"
 

@@ -8,14 +8,14 @@ import math
 import numpy as np
 import pytest
 
-from pico.config import default_config
 from pico.mapping.grid import OccupancyGrid
 from pico.mapping.matcher import DistanceField, distance_field, match
 from pico.types import LaserScan, Pose2D, wrap_angle
+from sim.config import default_sim_run_config
 from tests.mapping.scenes import cell_centres, laser, mapped, world_of
 from tests.sim.sim_builders import make_world
 
-CFG = default_config()
+CFG = default_sim_run_config()
 OFFSETS = [(0.3, 0.0, 0.0), (0.0, -0.3, 0.0), (0.0, 0.0, 5.0), (-0.2, 0.2, -5.0), (0.21, 0.21, 4.0)]
 
 

@@ -7,10 +7,9 @@ from typing import Any
 
 import numpy as np
 
-from pico.config import default_config
 from pico.maze import Door, Finish, FinishKind, World
 from pico.types import FloatArray, Pose2D
-from sim.config import SimConfig
+from sim.config import SimConfig, default_sim_run_config
 from sim.referee import AttemptReport
 from sim.simulation import Simulation
 
@@ -91,7 +90,7 @@ def grid_maze(n: int, seed: int, pitch: float = 1.0, thickness: float = WALL) ->
 
 def sim_config(**tables: dict[str, Any]) -> SimConfig:
     """The shipped simulator config with some keys replaced, e.g. ``laser={"noise": 0.0}``."""
-    cfg = default_config().sim
+    cfg = default_sim_run_config().sim
     changes = {name: dataclasses.replace(getattr(cfg, name), **values) for name, values in tables.items()}
     return dataclasses.replace(cfg, **changes)
 

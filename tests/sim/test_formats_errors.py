@@ -7,12 +7,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pico.config import default_config
 from pico.errors import UserError, WorldError
+from sim.config import default_sim_run_config
 from sim.formats import load_world, validate_world
 from sim.formats.images import encode_pgm
 
-CFG = default_config().sim
+CFG = default_sim_run_config().sim
 
 MAZE = "o---o---o\n|   |   |\no   o   o\n| S     |\no---o---o\n"
 ROOM = "walls = [[-1, -1, 1, -1], [1, -1, 1, 1], [1, 1, -1, 1], [-1, 1, -1, -1]]\n"

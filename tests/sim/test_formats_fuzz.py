@@ -20,12 +20,12 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from pico.config import load_config
 from pico.errors import UserError
+from sim.config import load_sim_run_config
 from sim.formats import load_world, validate_world
 from sim.formats.images import encode_pgm
 
-CFG = load_config().sim
+CFG = load_sim_run_config().sim
 ROOT = Path(__file__).resolve().parents[2]
 MAZE = b"""\
 o---o---o---o---o
@@ -152,7 +152,7 @@ def test_any_bytes_in_a_config_file_give_a_config_error(scratch: Path, content: 
     path = scratch / "extra.toml"
     path.write_bytes(content)
     try:
-        load_config(files=[path])
+        load_sim_run_config(files=[path])
     except UserError as exc:
         assert "\n" not in str(exc)
 
@@ -164,7 +164,7 @@ KEYS = ["limits.max_speed", "runtime.perception_hz", "perception.node_method", "
 @given(key=st.sampled_from(KEYS) | st.text(max_size=20), value=st.text(max_size=30) | config_text)
 def test_any_set_override_gives_a_config_error_or_a_config(key: str, value: str) -> None:
     try:
-        load_config(overrides=[f"{key}={value}"])
+        load_sim_run_config(overrides=[f"{key}={value}"])
     except UserError as exc:
         assert "\n" not in str(exc)
 
@@ -174,7 +174,7 @@ def test_deeply_nested_toml_is_an_error_not_a_crash(scratch: Path) -> None:
     path.write_bytes(b"walls = " + b"[" * 100_000)
     load_or_refuse(path, path.read_bytes())
     with pytest.raises(UserError):
-        load_config(files=[path])
+        load_sim_run_config(files=[path])
 
 
 def test_the_cli_refuses_broken_worlds_with_exit_2_and_no_traceback(scratch: Path) -> None:

@@ -13,8 +13,8 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from PIL import Image
 
-from pico.config import default_config
 from pico.maze import FinishKind, wall_rectangles
+from sim.config import default_sim_run_config
 from sim.formats import load_world
 from sim.formats.heightmap import heightmap_world, write_heightmap
 from sim.formats.images import encode_pgm, parse_pgm
@@ -22,7 +22,7 @@ from sim.formats.raster import rectangle_cover, regions
 from sim.oracle import shortest_path
 from tests.sim.data_paths import EMC_DATA, WORLDS, shared
 
-CFG = default_config().sim
+CFG = default_sim_run_config().sim
 RES = CFG.heightmap.resolution
 
 

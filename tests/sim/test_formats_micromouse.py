@@ -7,13 +7,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pico.config import default_config
 from pico.maze import FinishKind
+from sim.config import default_sim_run_config
 from sim.formats import load_world, validate_world
 from sim.oracle import shortest_path
 from tests.sim.data_paths import MICROMOUSE, shared
 
-CFG = default_config().sim
+CFG = default_sim_run_config().sim
 PITCH = CFG.micromouse.pitch
 T = CFG.micromouse.wall_thickness
 

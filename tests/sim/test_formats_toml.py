@@ -8,8 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pico.config import default_config
 from pico.maze import FinishKind, World, door_rows
+from sim.config import default_sim_run_config
 from sim.describe import NO_WAY_OUT, describe_world, format_description
 from sim.formats import load_world, validate_world
 from sim.formats.pico_toml import world_to_toml
@@ -17,7 +17,7 @@ from sim.geometry import point_segment_distance
 from sim.oracle import shortest_path
 from tests.sim.data_paths import WORLDS
 
-CFG = default_config().sim
+CFG = default_sim_run_config().sim
 SHIPPED = sorted(WORLDS.glob("*.toml"))
 
 

@@ -9,15 +9,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pico.config import default_config
 from pico.maze import World, door_rows
+from sim.config import default_sim_run_config
 from sim.formats import load_world, validate_world
 from sim.formats.heightmap import write_heightmap
 from sim.generate import SIDES, Layout, generate, generate_layout, main
 from sim.oracle import shortest_path
 from tests.sim.data_paths import WORLDS
 
-CFG = default_config().sim
+CFG = default_sim_run_config().sim
 GEN = CFG.generator
 SEEDS = range(8)
 

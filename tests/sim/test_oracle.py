@@ -8,15 +8,15 @@ import math
 import numpy as np
 import pytest
 
-from pico.config import default_config
 from pico.maze import Door, Finish, FinishKind, World
 from pico.types import Pose2D
+from sim.config import default_sim_run_config
 from sim.formats import load_world
 from sim.geometry import point_segment_distance
 from sim.oracle import shortest_path
 from tests.sim.data_paths import WORLDS
 
-CFG = default_config().sim
+CFG = default_sim_run_config().sim
 R = CFG.oracle.robot_radius
 CELL = CFG.oracle.grid
 T = 0.05

@@ -7,14 +7,14 @@ from pathlib import Path
 
 import pytest
 
-from pico.config import Config, load_config
+from sim.config import SimRunConfig, load_sim_run_config
 
 PROFILES = Path(__file__).resolve().parents[2] / "sim" / "profiles"
 KEY_LINE = re.compile(r"^(?P<key>[a-z_]+)\s*=\s*(?P<value>[^#]+?)\s*(?:#\s*(?P<comment>.*))?$")
 
 
-def profile(name: str) -> Config:
-    return load_config([PROFILES / f"{name}.toml"])
+def profile(name: str) -> SimRunConfig:
+    return load_sim_run_config([PROFILES / f"{name}.toml"])
 
 
 @pytest.mark.parametrize("name", ["clean", "degraded", "harsh"])
@@ -30,7 +30,7 @@ def test_each_profile_loads_and_every_value_has_a_unit_and_a_reason(name: str) -
 
 
 def test_clean_is_the_shipped_model() -> None:
-    assert profile("clean").sim == load_config().sim
+    assert profile("clean").sim == load_sim_run_config().sim
 
 
 def test_degraded_is_the_reference_profile() -> None:

@@ -9,12 +9,12 @@ from typing import Any
 import numpy as np
 import pytest
 
-from pico.config import Config, default_config
 from pico.controller import Controller
 from pico.errors import UserError
 from pico.intent import HALT, Drive, Intent
 from pico.runtime.runner import EndReason
 from pico.types import Twist
+from sim.config import SimRunConfig, default_sim_run_config
 from sim.formats import load_world
 from sim.referee import Result
 from sim.session import Attempt, resolve_world, simulate
@@ -24,12 +24,12 @@ WORLDS = Path(__file__).resolve().parents[2] / "sim" / "worlds"
 
 
 @pytest.fixture(scope="module")
-def cfg() -> Config:
-    return default_config()
+def cfg() -> SimRunConfig:
+    return default_sim_run_config()
 
 
 def run(
-    cfg: Config,
+    cfg: SimRunConfig,
     world: str,
     script: Callable[[float], Intent],
     *,
@@ -49,7 +49,7 @@ def forward(now: float) -> Intent:
     return Drive(Twist(0.4, 0.0, 0.0))
 
 
-def test_driving_down_a_corridor_crosses_the_finish_line(cfg: Config) -> None:
+def test_driving_down_a_corridor_crosses_the_finish_line(cfg: SimRunConfig) -> None:
     (attempt,) = run(cfg, "tiny_corridor", forward)
     r = attempt.report
     assert r.result is Result.EXITED
@@ -59,19 +59,19 @@ def test_driving_down_a_corridor_crosses_the_finish_line(cfg: Config) -> None:
     assert r.oracle_time_s is not None and r.oracle_time_s < r.sim_time_s
 
 
-def test_driving_into_a_wall_is_a_collision(cfg: Config) -> None:
+def test_driving_into_a_wall_is_a_collision(cfg: SimRunConfig) -> None:
     (attempt,) = run(cfg, "tiny_room", lambda now: Drive(Twist(0.0, 0.4, 0.0)))
     assert attempt.report.result is Result.COLLISION
     assert attempt.report.collision_point is not None
 
 
-def test_the_watchdog_keeps_a_halting_controller_from_a_standstill_failure(cfg: Config) -> None:
+def test_the_watchdog_keeps_a_halting_controller_from_a_standstill_failure(cfg: SimRunConfig) -> None:
     (attempt,) = run(cfg, "tiny_room", lambda now: HALT, time_budget=75.0)
     assert attempt.report.result is Result.TIMEOUT  # not STANDSTILL: the watchdog moved the base
     assert attempt.run.standstill_forces >= 3
 
 
-def test_a_mission_replays_exactly(cfg: Config) -> None:
+def test_a_mission_replays_exactly(cfg: SimRunConfig) -> None:
     def weave(now: float) -> Intent:
         return Drive(Twist(0.3, 0.2 * float(np.sin(now)), 0.3 * float(np.cos(0.7 * now))))
 
@@ -83,7 +83,7 @@ def test_a_mission_replays_exactly(cfg: Config) -> None:
     assert da == db
 
 
-def test_attempts_share_the_time_budget(cfg: Config) -> None:
+def test_attempts_share_the_time_budget(cfg: SimRunConfig) -> None:
     attempts = run(cfg, "tiny_corridor", forward, attempts=2, time_budget=60.0)
     assert [a.report.attempt for a in attempts] == [1, 2]
     assert all(a.report.result is Result.EXITED for a in attempts)
@@ -102,7 +102,7 @@ def test_an_unknown_world_name_lists_the_shipped_worlds_not_their_folder() -> No
     assert str(WORLDS) not in message
 
 
-def test_an_attempt_the_referee_ends_is_not_a_lost_link(cfg: Config) -> None:
+def test_an_attempt_the_referee_ends_is_not_a_lost_link(cfg: SimRunConfig) -> None:
     (out,) = run(cfg, "tiny_corridor", forward)
     assert out.run.reason is EndReason.ENDED_BY_BACKEND
     assert "out of the maze" in out.run.detail and "link" not in out.run.detail

@@ -17,11 +17,11 @@ import numpy as np
 
 from pico.actuation import Actuator
 from pico.brain import Brain, make_controller
-from pico.config import Config, default_config
 from pico.intent import Intent
 from pico.runtime.guard import limit_twist
 from pico.tasks.states import State
 from pico.types import Odometry, Pose2D, wrap_angle
+from sim.config import SimRunConfig, default_sim_run_config
 from tests.perception.scenes import Wall
 from tests.synthetic import scan_from
 
@@ -30,7 +30,7 @@ from tests.synthetic import scan_from
 class Kinematic:
     walls: list[Wall]
     pose: Pose2D
-    cfg: Config = field(default_factory=default_config)
+    cfg: SimRunConfig = field(default_factory=default_sim_run_config)
     strategy: str = "pledge"
     dt: float = 0.05
     stuck: bool = False  # the wheels spin: commands move nothing

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import pytest
 
-from pico.config import default_config
+from sim.config import default_sim_run_config
 from sim.referee import Result
 from sim.session import simulate_spec
 
-CFG = default_config()
+CFG = default_sim_run_config()
 
 
 @pytest.mark.parametrize(

@@ -7,11 +7,11 @@ from dataclasses import replace
 
 import pytest
 
-from pico.config import default_config
 from pico.intent import Drive, RotateBy
 from pico.strategy import PledgeState
 from pico.tasks.states import State
 from pico.types import Pose2D
+from sim.config import default_sim_run_config
 from tests.synthetic import ascii_walls, in_cell
 from tests.tasks.harness import Kinematic
 
@@ -157,7 +157,7 @@ def wrap(a: float) -> float:
 def test_a_turn_on_the_spot_or_on_the_move(travel: float) -> None:
     """turn_travel 0 is the seed's stop, rotate (RotateBy), go; above 0 PICO drives on along
     the new axis while it rotates, and the counter still changes only once it has."""
-    cfg = default_config()
+    cfg = default_sim_run_config()
     cfg = replace(cfg, tasks=replace(cfg.tasks, turn_travel=travel))
     run = Kinematic(LEFT_CORNER, in_cell(0, 2, 0.0), cfg=cfg)
     run.run(10.0, until=lambda r: r.state is State.TURN_LEFT)

@@ -11,18 +11,18 @@ from typing import Any
 import numpy as np
 
 from pico.brain import make_controller
-from pico.config import Config
 from pico.controller import Controller
 from pico.maze import World
 from pico.telemetry.session import Telemetry
 from sim import session
+from sim.config import SimRunConfig
 from sim.session import Attempt
 from sim.simulation import Simulation
 
 
 def run_attempt(
     world: World,
-    cfg: Config,
+    cfg: SimRunConfig,
     *,
     seed: int = 0,
     time_budget: float = 10.0,

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from pico.config import default_config
 from pico.telemetry.session import Telemetry
+from sim.config import default_sim_run_config
 from sim.formats import load_world
 from tests.telemetry.simrun import run_attempt
 
@@ -13,7 +13,7 @@ WORLDS = Path(__file__).resolve().parents[2] / "sim" / "worlds"
 
 
 def test_recording_changes_nothing(tmp_path: Path) -> None:
-    cfg = default_config()
+    cfg = default_sim_run_config()
     world = load_world(WORLDS / "default.toml", cfg.sim)
     plain = run_attempt(world, cfg, seed=3, time_budget=8.0)
     telemetry = Telemetry(cfg, record=tmp_path / "run.mcap", world=world)

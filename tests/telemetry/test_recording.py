@@ -13,7 +13,6 @@ from typing import Any
 import numpy as np
 import pytest
 
-from pico.config import Config, default_config
 from pico.controller import Inputs, Outcome
 from pico.intent import Drive, Intent
 from pico.maze import World
@@ -22,6 +21,7 @@ from pico.telemetry import encode, readback
 from pico.telemetry import topics as t
 from pico.telemetry.session import Telemetry
 from pico.types import LaserScan, Pose2D, Twist
+from sim.config import SimRunConfig, default_sim_run_config
 from sim.formats import load_world
 from sim.session import Attempt
 from tests.telemetry.simrun import run_attempt
@@ -44,7 +44,7 @@ class Watcher:
     estimate (odometry shifted 5 cm), a planned path and an occupancy grid.
     """
 
-    def __init__(self, cfg: Config) -> None:
+    def __init__(self, cfg: SimRunConfig) -> None:
         self.cfg = cfg
         self.planned_path = [(0.0, 0.0), (1.0, 0.0), (2.4, 0.0)]
         cells = np.full((24, 50), 0.5)
@@ -75,11 +75,11 @@ class Recorded:
     path: Path
     attempt: Attempt
     world: World
-    cfg: Config
+    cfg: SimRunConfig
 
 
 def record(tmp: Path, controller: Any = None) -> Recorded:
-    cfg = default_config()
+    cfg = default_sim_run_config()
     world = load_world(WORLDS / "tiny_door.toml", cfg.sim)
     path = tmp / "run.mcap"
     root = logging.getLogger()
@@ -96,7 +96,7 @@ def record(tmp: Path, controller: Any = None) -> Recorded:
 
 @pytest.fixture(scope="module")
 def watched(tmp_path_factory: pytest.TempPathFactory) -> Recorded:
-    cfg = default_config()
+    cfg = default_sim_run_config()
     return record(tmp_path_factory.mktemp("watched"), Watcher(cfg))
 
 
@@ -223,7 +223,7 @@ def test_a_percept_of_unknown_shape_records_empty_entities() -> None:
 
 
 def test_attempts_follow_one_another_on_one_timeline(tmp_path: Path) -> None:
-    cfg = default_config()
+    cfg = default_sim_run_config()
     world = load_world(WORLDS / "tiny_corridor.toml", cfg.sim)
     path = tmp_path / "two.mcap"
     telemetry = Telemetry(cfg, record=path, world=world)

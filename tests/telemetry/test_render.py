@@ -10,12 +10,12 @@ import pytest
 from PIL import Image, ImageFont
 
 from pico.cli import main
-from pico.config import default_config
 from pico.maze import World
 from pico.telemetry import render as r
 from pico.telemetry.commands import options, reference_path, world_png_paths
 from pico.telemetry.readback import AttemptTrace, RunTrace, Track, read_run
 from pico.telemetry.session import Telemetry
+from sim.config import default_sim_run_config
 from sim.formats import load_world
 from tests.telemetry.simrun import run_attempt
 
@@ -24,7 +24,7 @@ OPTIONS = r.RenderOptions(scale=50.0, margin=0.5, max_size=2000)
 
 
 def corridor() -> World:
-    return load_world(WORLDS / "tiny_corridor.toml", default_config().sim)
+    return load_world(WORLDS / "tiny_corridor.toml", default_sim_run_config().sim)
 
 
 def trace(world: World | None, report: dict[str, object] | None = None) -> RunTrace:
@@ -126,7 +126,7 @@ def test_world_command_renders_each_world(tmp_path: Path, capsys: pytest.Capture
 
 
 def test_render_command_draws_a_recording(tmp_path: Path) -> None:
-    cfg = default_config()
+    cfg = default_sim_run_config()
     world = corridor()
     recording = tmp_path / "run.mcap"
     telemetry = Telemetry(cfg, record=recording, world=world, run_info={"world": world.name})
@@ -166,7 +166,7 @@ def test_render_command_draws_a_saved_map(tmp_path: Path) -> None:
     from pico.mapping.grid import OccupancyGrid
     from pico.mapping.mapfile import save_map
 
-    cfg = default_config()
+    cfg = default_sim_run_config()
     grid = OccupancyGrid(cfg.occupancy)
     logodds = np.zeros((40, 60), dtype=np.float32)  # 3 m along x, 2 m along y
     logodds[:, :30] = cfg.occupancy.logodds_min

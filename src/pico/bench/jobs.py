@@ -16,10 +16,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from pico.config import Config, load_config
 from pico.errors import UserError, WorldError
 from pico.strategy import check_strategy
 from sim import session
+from sim.config import SimRunConfig, load_sim_run_config
 from sim.session import GENERATED, load_world_spec
 
 WORLD_SUFFIXES = (".toml", ".pgm", ".png", ".txt", ".maz")
@@ -57,7 +57,7 @@ def expand_worlds(arg: str) -> list[str]:
     return [str(f) for f in files]
 
 
-def unique_worlds(specs: list[str], cfg: Config) -> list[str]:
+def unique_worlds(specs: list[str], cfg: SimRunConfig) -> list[str]:
     """Drop every world whose walls repeat an earlier one's exactly (the corpus has duplicates)."""
     seen: set[bytes] = set()
     kept = []
@@ -75,7 +75,7 @@ def make_jobs(args: argparse.Namespace) -> list[Job]:
         raise UserError("--strategy names no strategy")
     if args.seeds < 1:
         raise UserError("--seeds must be at least 1")
-    cfg = load_config(args.config, args.set)
+    cfg = load_sim_run_config(args.config, args.set)
     jobs = []
     for world_set in args.worlds:
         specs = expand_worlds(world_set)
@@ -117,7 +117,7 @@ def run_job(job: Job) -> list[dict[str, Any]]:
     """One simulated run in a worker process; any failure becomes an error row."""
     logging.getLogger().setLevel(logging.ERROR)
     try:
-        cfg = load_config([Path(p) for p in job.config_files], list(job.overrides))
+        cfg = load_sim_run_config([Path(p) for p in job.config_files], list(job.overrides))
         reports = session.simulate_spec(
             job.world,
             cfg,

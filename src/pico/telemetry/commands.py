@@ -5,13 +5,18 @@ from __future__ import annotations
 import argparse
 import logging
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from pico.config import Config, load_config
+from pico.config import Config
 from pico.errors import UserError
 from pico.maze import World
 from pico.telemetry.readback import read_run
 from pico.telemetry.render import RenderOptions, render, render_grid, save_png, world_only
 from pico.types import FloatArray
+
+if TYPE_CHECKING:
+    # Drawing a recording or a world adds the oracle's path: simulation tooling, never on the robot path.
+    from sim.config import SimRunConfig
 
 log = logging.getLogger("pico.telemetry")
 
@@ -22,9 +27,15 @@ def options(cfg: Config) -> RenderOptions:
 
 
 def reference_path(world: World, cfg: Config) -> FloatArray | None:
-    """The oracle's shortest way out, drawn faintly for comparison (None when there is none)."""
+    """The oracle's shortest way out, drawn faintly for comparison (None when there is none).
+
+    Only a recording with a world (a simulated run) asks, so only then is ``sim`` imported.
+    """
+    from sim.config import SimRunConfig
     from sim.oracle import shortest_path
 
+    if not isinstance(cfg, SimRunConfig):
+        return None
     path = shortest_path(world, cfg.sim.oracle)
     return None if path is None else path.polyline
 
@@ -47,7 +58,9 @@ def render_map(map_yaml: Path, png: Path, cfg: Config) -> None:
 
 def render_command(args: argparse.Namespace) -> int:
     """``pico render``: exit 0 when the picture was written, 2 for a bad recording or path."""
-    cfg = load_config(args.config, args.set)
+    from sim.config import load_sim_run_config
+
+    cfg = load_sim_run_config(args.config, args.set)
     out = args.output if args.output is not None else args.recording.with_suffix(".png")
     if args.recording.suffix in MAP_SUFFIXES:
         render_map(args.recording, out, cfg)
@@ -67,7 +80,7 @@ def world_png_paths(files: list[Path], png: Path) -> list[Path]:
     return [png.with_name(f"{png.stem}-{f.stem}{png.suffix or '.png'}") for f in files]
 
 
-def render_worlds(files: list[Path], png: Path, cfg: Config) -> list[Path]:
+def render_worlds(files: list[Path], png: Path, cfg: SimRunConfig) -> list[Path]:
     """Draw every world that loads (those that do not were reported by ``pico world`` itself)."""
     from pico.errors import WorldError
     from sim.formats import load_world

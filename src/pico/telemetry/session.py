@@ -143,7 +143,7 @@ class Telemetry:
         # On the robot the timeline is the wall clock (the recording then shows
         # the date and time of the run); a simulated mission starts at 0.
         base = time.time() if sim is None and self._timeline == 0.0 else self._timeline
-        robot = runtime.cfg.sim.robot
+        robot = runtime.cfg.robot  # the [robot] footprint, the same on the robot and in the simulator
         self._recorder = Recorder(
             runtime,
             self.sink,
@@ -151,7 +151,7 @@ class Telemetry:
             self.cfg.telemetry,
             truth=sim,
             base=base,
-            footprint=(robot.footprint_x, robot.footprint_y),
+            footprint=(robot.length, robot.width),
         )
         self._attempt_number = attempt
         self._attempt_start = base
