@@ -118,8 +118,8 @@ def test_a_missing_config_file_is_named(tmp_path: Path, capsys: pytest.CaptureFi
 def test_usage_errors_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["--bogus"]) == 2
     assert "unrecognized arguments: --bogus" in capsys.readouterr().err
-    assert main([]) == 2  # no backend chosen
-    assert "no robot backend" in capsys.readouterr().err
+    assert main(["--laser", "/dev/pico-test-no-such-laser"]) == 2  # the robot backend, its laser absent
+    assert "laser /dev/pico-test-no-such-laser: cannot open" in capsys.readouterr().err
 
 
 def test_the_robot_config_leaves_the_sim_tables_to_the_simulator(tmp_path: Path) -> None:

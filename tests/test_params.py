@@ -9,6 +9,7 @@ from typing import Any
 import pytest
 
 from pico.config import Config, default_config, load_config
+from pico.footprint import Footprint
 from pico.perception.pipeline import perceive
 from pico.skills.params import view_params
 from pico.tasks.params import manager_params
@@ -46,7 +47,9 @@ def test_every_key_of_the_controllers_sections_reaches_a_parameter_object(sectio
     table = getattr(BASE, section)
     before = built(BASE)
     dead = []
-    for f in dataclasses.fields(table):
+    # [robot] also names the devices and their answer timeout: the link's, not the controller's.
+    keys = dataclasses.fields(Footprint) if section == "robot" else dataclasses.fields(table)
+    for f in keys:
         changed = dataclasses.replace(table, **{f.name: _nudged(getattr(table, f.name))})
         cfg = dataclasses.replace(BASE, **{section: changed})
         if built(cfg) == before:

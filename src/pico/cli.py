@@ -54,7 +54,8 @@ def _common(parser: argparse.ArgumentParser) -> None:
 def build_run_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="pico",
-        description="Drive PICO out of an unknown maze: on the robot, or in the built-in simulator.",
+        description="Drive PICO out of an unknown maze: on the robot (the default: the devices of "
+        "[robot] in config.toml), or in the built-in simulator (--sim).",
         epilog=(
             "subcommands: 'pico world FILE...' describes and checks worlds; "
             "'pico bench WORLD...' runs many simulated attempts; 'pico render RUN.mcap' draws a recording, 'pico render MAP.yaml' a saved map. Exit codes: 0 done, 1 mission failed, 2 bad input."
@@ -96,8 +97,12 @@ def build_run_parser() -> argparse.ArgumentParser:
         metavar="PNG",
         help="draw the simulated run into a PNG when it ends",
     )
-    parser.add_argument("--laser", metavar="URL", help="laser serial port or URL (robot backend)")
-    parser.add_argument("--base", metavar="URL", help="base serial port or URL (robot backend)")
+    parser.add_argument(
+        "--laser", metavar="URL", help="the laser's device path or pyserial URL (default: robot.laser)"
+    )
+    parser.add_argument(
+        "--base", metavar="URL", help="the base's device path or pyserial URL (default: robot.base)"
+    )
     _common(parser)
     return parser
 
@@ -172,13 +177,9 @@ def cmd_run(args: argparse.Namespace) -> int:
 
         return run_cli_session(args, load_sim_run_config(args.config, args.set))
     from pico.config import load_config
+    from pico.robot_session import run_robot_session
 
-    load_config(args.config, args.set)  # a bad config is exit 2 before the backend is looked at
-    if args.laser or args.base:
-        raise UserError("the serial robot backends are not built yet; use --sim")
-    raise UserError(
-        "no robot backend given: use --sim [WORLD] for the simulator, or --laser URL --base URL on the robot"
-    )
+    return run_robot_session(args, load_config(args.config, args.set))
 
 
 def cmd_world(args: argparse.Namespace) -> int:

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from pico.config_loader import Layers, bounded, build
-from pico.footprint import Footprint
+from pico.footprint import RobotConfig
 from pico.mapping.config import MappingConfig
 from pico.mapping.grid_params import MatchingConfig, OccupancyConfig
 from pico.perception.params import PerceptionConfig
@@ -63,7 +63,7 @@ class ActuationConfig:
 
 @dataclass(frozen=True, slots=True, kw_only=True)
 class Config:
-    robot: Footprint
+    robot: RobotConfig
     runtime: RuntimeConfig
     limits: LimitsConfig
     watchdog: WatchdogConfig

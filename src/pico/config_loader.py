@@ -119,7 +119,10 @@ def _shared(tp: Any, f: dataclasses.Field[Any], table: Mapping[str, Any], layers
         raise ConfigError(
             f"expected a table, found {_describe(sub)}", source=_source_of(layers, home), where=home
         )
-    return _build(tp, sub, layers, f"{home}.")
+    # The home table may hold more than this field needs (``[robot]`` also
+    # names the devices): take the field's own keys; the table's owner checks it whole.
+    own = {g.name for g in dataclasses.fields(tp)}
+    return _build(tp, {k: v for k, v in sub.items() if k in own}, layers, f"{home}.")
 
 
 def _build(cls: type[T], table: Mapping[str, Any], layers: Layers, prefix: str) -> T:

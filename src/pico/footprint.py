@@ -30,3 +30,16 @@ class Footprint:
     def half_diagonal(self) -> float:
         """The radius PICO sweeps turning on the spot about the laser."""
         return math.hypot(self.half_length, self.half_width)
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class RobotConfig(Footprint):
+    """The ``[robot]`` table: the footprint every layer shares, and the devices ``./pico`` drives.
+
+    A device is a path (``/dev/hokuyo``, a udev name) or a pyserial URL
+    (``socket://127.0.0.1:P``); ``--laser`` and ``--base`` override them.
+    """
+
+    laser: str
+    base: str
+    answer_timeout: float = bounded(0.1, 60.0)  # s for each device to answer before any motion
