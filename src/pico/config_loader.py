@@ -97,9 +97,15 @@ def _merge(
             origin[path] = source
 
 
-def build(cls: type[T], layers: Layers) -> T:
-    """Build the dataclass tree ``cls`` from the merged layers, checking every leaf."""
-    return _build(cls, layers.data, layers, "")
+def build(cls: type[T], layers: Layers, foreign: tuple[str, ...] = ()) -> T:
+    """Build the dataclass tree ``cls`` from the merged layers, checking every leaf.
+
+    ``foreign`` names top-level tables that another part of the program owns
+    and checks when it loads them (the robot's ``Config`` leaves ``[sim.*]``
+    to the simulator): they are skipped here, not rejected as unknown.
+    """
+    table = {key: value for key, value in layers.data.items() if key not in foreign}
+    return _build(cls, table, layers, "")
 
 
 def _shared(tp: Any, f: dataclasses.Field[Any], table: Mapping[str, Any], layers: Layers, prefix: str) -> Any:
@@ -113,7 +119,10 @@ def _shared(tp: Any, f: dataclasses.Field[Any], table: Mapping[str, Any], layers
         raise ConfigError(
             f"expected a table, found {_describe(sub)}", source=_source_of(layers, home), where=home
         )
-    return _build(tp, sub, layers, f"{home}.")
+    # The home table may hold more than this field needs (``[robot]`` also
+    # names the devices): take the field's own keys; the table's owner checks it whole.
+    own = {g.name for g in dataclasses.fields(tp)}
+    return _build(tp, {k: v for k, v in sub.items() if k in own}, layers, f"{home}.")
 
 
 def _build(cls: type[T], table: Mapping[str, Any], layers: Layers, prefix: str) -> T:
