@@ -55,17 +55,32 @@ def test_circling_a_room_wider_than_the_radius_is_progress() -> None:
 
 
 def test_the_pocket_start_livelocks_without_the_watchdog_and_escapes_with_it() -> None:
-    """sim/worlds/pocket.toml: a 0.7 m pocket, its end wall 0.5 m ahead, the layout turned 3 degrees."""
+    """sim/worlds/pocket.toml: a 0.7 m pocket, its end wall 0.5 m ahead, the layout turned 3 degrees.
+
+    Making room before turns and rings (tasks/clearing.py) now centres PICO in
+    this pocket and it gets out unaided, so both runs keep the margins from
+    before that (the livelock as it was found): the watchdog alone must escape.
+    """
     budget = 70.0
     (stuck,) = simulate_spec(
         "pocket", _without_progress_watchdog(), strategy="pledge", seed=0, attempts=1, time_budget=budget
     )
     assert stuck.result is Result.TIMEOUT
     assert stuck.path_length_m > 10.0  # moving all the time, never standing still
-    (free,) = simulate_spec("pocket", CFG, strategy="pledge", seed=0, attempts=1, time_budget=budget)
+    (free,) = simulate_spec(
+        "pocket", _old_margins(), strategy="pledge", seed=0, attempts=1, time_budget=budget
+    )
     assert free.result is Result.EXITED
     assert free.violations == 0
 
 
+OLD_MARGINS = ["tasks.rotate_margin=0.05", "tasks.outline_margin=0.0"]
+
+
+def _old_margins() -> SimRunConfig:
+    return load_sim_run_config(overrides=OLD_MARGINS)
+
+
 def _without_progress_watchdog() -> SimRunConfig:
-    return load_sim_run_config(overrides=["watchdog.progress_window=420.0"])  # no window ever fills in 70 s
+    # no window ever fills in 70 s
+    return load_sim_run_config(overrides=["watchdog.progress_window=420.0", *OLD_MARGINS])

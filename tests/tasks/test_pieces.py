@@ -10,10 +10,11 @@ import pytest
 from pico.config import default_config
 from pico.skills.params import view_params
 from pico.skills.view import corridor_view
+from pico.tasks.clearing import Outline, clearing_move
 from pico.tasks.finish import ExitWatch, RunOut, is_out
 from pico.tasks.odometry import OdometryTrack
 from pico.tasks.params import manager_params
-from pico.tasks.turning import back_off, on_the_move, rotation_rate
+from pico.tasks.turning import on_the_move, rotation_rate
 from pico.types import Odometry, Pose2D, wrap_angle
 from tests.perception.scenes import cleaned
 from tests.synthetic import scan_from
@@ -81,12 +82,28 @@ def test_on_the_move_drives_along_the_axis_it_turns_to() -> None:
     assert done_driving is not None and done_driving.speed == 0.0
 
 
+SWEEP = Outline(0.0, 0.0, MP.turn.sweep_radius)
+
+
 def test_backing_off_a_wall_too_close_to_turn() -> None:
     near = corridor_view(cleaned(scan_from([(-5.0, -0.26, 5.0, -0.26)], Pose2D())), 0.0, VIEW)
-    away = back_off(near, MP.turn, MP.drive)
+    away = clearing_move(near, SWEEP, MP.turn.margin, MP.clear, MP.drive)
     assert away is not None and away.vy > 0.0 and abs(away.vx) < 0.02
     clear = corridor_view(cleaned(scan_from(CORRIDOR, Pose2D())), 0.0, VIEW)
-    assert back_off(clear, MP.turn, MP.drive) is None
+    assert clearing_move(clear, SWEEP, MP.turn.margin, MP.clear, MP.drive) is None
+
+
+def test_between_two_walls_both_too_near_the_move_centres_then_stops() -> None:
+    """A 0.6 m corridor is too narrow for the margin on both sides: PICO goes to its middle, not to a wall."""
+    off = corridor_view(
+        cleaned(scan_from([(-5.0, -0.22, 5.0, -0.22), (-5.0, 0.38, 5.0, 0.38)], Pose2D())), 0.0, VIEW
+    )
+    away = clearing_move(off, SWEEP, MP.turn.margin, MP.clear, MP.drive)
+    assert away is not None and away.vy > 0.0
+    middle = corridor_view(
+        cleaned(scan_from([(-5.0, -0.3, 5.0, -0.3), (-5.0, 0.3, 5.0, 0.3)], Pose2D())), 0.0, VIEW
+    )
+    assert clearing_move(middle, SWEEP, MP.turn.margin, MP.clear, MP.drive) is None
 
 
 def test_the_exit_watch_needs_open_space_for_a_while() -> None:
@@ -127,3 +144,14 @@ def test_the_run_out_goes_the_open_way_until_done() -> None:
     assert twist is not None and twist.vy > 0.0
     assert run.step(view, Odometry(0.0, MP.finish.run_out, 0.0, 9.0), MP.finish, MP.drive) is None
     assert np.isclose(run.travelled, MP.finish.run_out)
+
+
+def test_a_turn_on_the_move_keeps_its_move_off_a_wall_its_grown_outline_overlaps() -> None:
+    """Turning right towards a wall 0.1 m from the outline: the travel stops, the move off the wall does not."""
+    near = corridor_view(cleaned(scan_from([(-5.0, -0.3, 5.0, -0.3)], Pose2D())), 0.0, VIEW)
+    half = -0.5 * math.pi
+    twist = on_the_move(
+        near, angle=half, remaining=half, travelled=0.0, p=MP.turn, d=MP.drive, off_walls=(0.0, 0.1)
+    )
+    assert twist is not None
+    assert twist.vy == pytest.approx(0.1, abs=0.01)

@@ -28,6 +28,8 @@ class TasksConfig:
     # turning on the spot
     align_tolerance: float = bounded(0.0, 0.5)
     rotate_margin: float = bounded(0.0, 1.0)
+    outline_margin: float = bounded(0.0, 1.0)
+    clear_gain: float = bounded(0.0, 19.0)
     turn_travel: float = bounded(0.0, 2.0)
     turn_gain: float = bounded(0.0, 19.0)
     back_off_speed: float = bounded(0.0, 0.5)

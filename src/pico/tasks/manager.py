@@ -28,6 +28,7 @@ from pico.skills.stall import Motion, StallParams, motion_verdict
 from pico.skills.view import CorridorView
 from pico.skills.wall_follow import LEFT, RIGHT
 from pico.strategy.base import Move, Strategy
+from pico.tasks.clearing import ClearParams, Outline, clearing_move, clearing_push
 from pico.tasks.finish import ExitWatch, FinishParams, RunOut, is_out
 from pico.tasks.junctions import (
     SIDES,
@@ -48,7 +49,7 @@ from pico.tasks.junctions import (
 from pico.tasks.motion import DriveParams, drive
 from pico.tasks.odometry import OdometryTrack
 from pico.tasks.states import TURN_EVENTS, TURN_MOVES, Event, State, next_state
-from pico.tasks.turning import TurnParams, back_off, on_the_move
+from pico.tasks.turning import TurnParams, on_the_move
 from pico.types import Odometry
 
 log = logging.getLogger("pico.tasks")
@@ -74,6 +75,7 @@ class DoorParams:
     width_min: float  # m: a closed end this wide (beside PICO) could be the door
     width_max: float
     revisit_radius: float  # m: no second ring this close to where PICO rang
+    margin: float  # m PICO's outline is moved off the walls before it rings and stands there
 
 
 @dataclass(frozen=True, slots=True)
@@ -83,6 +85,7 @@ class ManagerParams:
     stall: StallParams
     turn: TurnParams
     door: DoorParams
+    clear: ClearParams
     finish: FinishParams
     commit_distance: float  # m before a junction the strategy decides
     max_reverse: float  # m PICO backs up at most to a stop point it has passed
@@ -113,7 +116,7 @@ class Tick:
 class Phase(enum.Enum):
     """Where a state's timed action stands."""
 
-    CLEARING = "clearing"  # backing off until PICO can turn on the spot
+    CLEARING = "clearing"  # moving off the walls until PICO can turn on the spot or stand at the door
     ACTING = "acting"  # the rotation or the ring is in progress
     WAITING = "waiting"  # the bell has rung; waiting for the door
 
@@ -362,9 +365,10 @@ class TaskManager(Generic[S]):
         if self._action is None:
             self._action = Action(Phase.CLEARING, t.now)
         a = self._action
+        sweep = Outline(0.0, 0.0, p.sweep_radius)
         if a.phase is Phase.CLEARING:
-            away = back_off(t.view, p, self.p.drive)
-            if away is not None and t.now - a.since < p.back_off_time:
+            away = clearing_move(t.view, sweep, p.margin, self.p.clear, self.p.drive)
+            if away is not None and t.now - a.since < self.p.clear.time:
                 return Drive(away), None
             angle = move.quarter_turns * QUARTER - t.view.heading_error
             spot = p.travel == 0.0 or t.now < self._spot_turns_until
@@ -380,8 +384,15 @@ class TaskManager(Generic[S]):
         if not a.on_the_spot:
             remaining = a.angle - (self._odometry.heading - a.heading)
             travelled = math.dist(a.origin, (t.odom.x, t.odom.y))
+            push = clearing_push(t.view, sweep, p.margin, self.p.clear) or (0.0, 0.0)
             twist = on_the_move(
-                t.view, angle=a.angle, remaining=remaining, travelled=travelled, p=p, d=self.p.drive
+                t.view,
+                angle=a.angle,
+                remaining=remaining,
+                travelled=travelled,
+                p=p,
+                d=self.p.drive,
+                off_walls=push,
             )
             if twist is not None:
                 return Drive(twist), None
@@ -398,11 +409,18 @@ class TaskManager(Generic[S]):
     # -- DOOR: ring, wait, go on or decide again ---------------------------
 
     def _door(self, t: Tick) -> Step:
-        d = self.p.door
+        d, dp = self.p.door, self.p.drive
         if self._action is None:
-            self._action = Action(Phase.ACTING, t.now, self._next_token())
-            self._rung_at.append((t.odom.x, t.odom.y))
+            self._action = Action(Phase.CLEARING, t.now)
         a = self._action
+        if a.phase is Phase.CLEARING:
+            # PICO stands here for the whole wait, and may turn on the spot next.
+            footprint = Outline(dp.half_length, dp.half_width, 0.0)
+            away = clearing_move(t.view, footprint, d.margin, self.p.clear, dp)
+            if away is not None and t.now - a.since < self.p.clear.time:
+                return Drive(away), None
+            self._action = a = Action(Phase.ACTING, t.now, self._next_token())
+            self._rung_at.append((t.odom.x, t.odom.y))
         if a.phase is Phase.ACTING:
             if t.feedback.completed_token != a.token:
                 return RingBell(a.token), None

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from pico.config import Config
 from pico.skills.params import lane_width, stall_params
+from pico.tasks.clearing import ClearParams
 from pico.tasks.finish import FinishParams
 from pico.tasks.junctions import JunctionParams
 from pico.tasks.manager import DoorParams, ManagerParams
@@ -62,8 +63,17 @@ def turn_params(cfg: Config) -> TurnParams:
         min_rate=cfg.actuation.rotate_min_rate,
         sweep_radius=cfg.robot.half_diagonal,
         margin=t.rotate_margin,
-        back_off_speed=t.back_off_speed,
-        back_off_time=t.back_off_time,
+        travel_margin=t.outline_margin,
+    )
+
+
+def clear_params(cfg: Config) -> ClearParams:
+    t = cfg.tasks
+    return ClearParams(
+        gain=t.clear_gain,
+        max_speed=t.back_off_speed,
+        time=t.back_off_time,
+        tolerance=t.stop_tolerance,  # the same slack as a stop point's
     )
 
 
@@ -75,6 +85,7 @@ def door_params(cfg: Config) -> DoorParams:
         width_min=t.door_width_min,
         width_max=t.door_width_max,
         revisit_radius=t.door_revisit_radius,
+        margin=t.outline_margin,
     )
 
 
@@ -97,6 +108,7 @@ def manager_params(cfg: Config) -> ManagerParams:
         stall=stall_params(cfg),
         turn=turn_params(cfg),
         door=door_params(cfg),
+        clear=clear_params(cfg),
         finish=finish_params(cfg),
         commit_distance=t.commit_distance,
         max_reverse=t.max_reverse,

@@ -1,4 +1,4 @@
-"""Turning at a junction: backing off a wall too close to turn, and rotating on the move.
+"""Turning at a junction: rotating on the move (making room to turn on the spot is ``clearing``'s).
 
 The seed stopped, rotated 90 degrees on odometry and drove on (RotateBy does
 that). Its second option, which a holonomic base makes easy, is rotating
@@ -10,9 +10,7 @@ to, which in PICO's own frame is the direction of the angle still to rotate.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-
-import numpy as np
+from dataclasses import dataclass, replace
 
 from pico.skills.view import CorridorView
 from pico.tasks.motion import DriveParams, capped
@@ -26,9 +24,8 @@ class TurnParams:
     tolerance: float  # rad: done this close
     min_rate: float  # rad/s: floor so a rotation ends instead of creeping
     sweep_radius: float  # m, half PICO's diagonal: the circle it sweeps turning on the spot
-    margin: float  # m the nearest return must lie beyond that circle
-    back_off_speed: float  # m/s
-    back_off_time: float  # s the back-off may take before PICO turns anyway
+    margin: float  # m every return must lie beyond that circle before PICO turns on the spot
+    travel_margin: float  # m the outline is grown by for the speed cap of the travel on the move
 
 
 def rotation_rate(remaining: float, p: TurnParams, max_rate: float) -> float:
@@ -37,29 +34,35 @@ def rotation_rate(remaining: float, p: TurnParams, max_rate: float) -> float:
 
 
 def on_the_move(
-    view: CorridorView, *, angle: float, remaining: float, travelled: float, p: TurnParams, d: DriveParams
+    view: CorridorView,
+    *,
+    angle: float,
+    remaining: float,
+    travelled: float,
+    p: TurnParams,
+    d: DriveParams,
+    off_walls: tuple[float, float] = (0.0, 0.0),
 ) -> Twist | None:
     """One tick of rotating by ``angle`` while driving ``p.travel`` along the new axis; None once done.
 
     ``remaining`` is the angle still to rotate, ``travelled`` the distance
     covered since the turn began. The speed spreads the travel over the
-    rotation at full rate, and the swept outline caps it.
+    rotation at full rate, and the swept outline caps it, grown by
+    ``travel_margin`` rather than the leg's margin: the turn ends where
+    PICO may stop and turn again (a dead end right past the corner).
+    ``off_walls`` (robot frame, m/s) is added: the move off walls
+    that the circle PICO sweeps comes too near, so that the turn closes on
+    the walls where odometry and the wheels let its path drift.
     """
     if abs(remaining) <= p.tolerance:
         return None
     speed = 0.0
     if travelled < p.travel:
         speed = min(d.max_speed, p.travel * d.max_turn_rate / max(abs(angle), 1e-9))
-    vx, vy = capped(view, speed * math.cos(remaining), speed * math.sin(remaining), d)
+    roomy = replace(d, safety_margin=max(d.safety_margin, p.travel_margin))
+    vx, vy = capped(view, speed * math.cos(remaining), speed * math.sin(remaining), roomy)
+    # Capped on its own: the grown outline of a PICO that is too near a wall
+    # overlaps it, and that would stop the very move away from it.
+    px, py = capped(view, *off_walls, d)
+    vx, vy = vx + px, vy + py
     return Twist(vx, vy, rotation_rate(remaining, p, d.max_turn_rate))
-
-
-def back_off(view: CorridorView, p: TurnParams, d: DriveParams) -> Twist | None:
-    """A slow move straight away from the nearest return while it is inside the circle a turn sweeps."""
-    if view.nearest_range >= p.sweep_radius + p.margin or view.x.size == 0:
-        return None
-    i = int(np.argmin(np.hypot(view.x, view.y)))
-    nx, ny = float(view.x[i]), float(view.y[i])
-    r = math.hypot(nx, ny)
-    vx, vy = capped(view, -nx / r * p.back_off_speed, -ny / r * p.back_off_speed, d)
-    return Twist(vx, vy, 0.0)
