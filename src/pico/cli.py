@@ -58,7 +58,7 @@ def build_run_parser() -> argparse.ArgumentParser:
         "[robot] in config.toml), or in the built-in simulator (--sim).",
         epilog=(
             "subcommands: 'pico world FILE...' describes and checks worlds; "
-            "'pico bench WORLD...' runs many simulated attempts; 'pico render RUN.mcap' draws a recording, 'pico render MAP.yaml' a saved map. Exit codes: 0 done, 1 mission failed, 2 bad input."
+            "'pico bench WORLD...' runs many simulated attempts; 'pico serve-sim WORLD' serves the simulator as the robot's devices; 'pico render RUN.mcap' draws a recording, 'pico render MAP.yaml' a saved map. Exit codes: 0 done, 1 mission failed, 2 bad input."
         ),
     )
     parser.add_argument("--version", action="version", version=f"pico {__version__}")
@@ -166,6 +166,35 @@ def build_bench_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def build_serve_sim_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="pico serve-sim",
+        description="Serve the simulated PICO in real time as its two devices (SCIP 2.0 laser, base "
+        "protocol), for ./pico --laser URL --base URL. The referee judges; the report is printed at the end.",
+        epilog="ENDPOINT: pty (prints /dev/pts/N), pty:LINK (also a symlink LINK to it), tcp:PORT on "
+        "127.0.0.1 (tcp:0 a free port; prints socket://127.0.0.1:P). FAULT: DEVICE-KIND@T[:D], DEVICE "
+        "laser|base, KIND garbage|silent|unplug, T and D in seconds of the attempt (e.g. "
+        "laser-garbage@20, base-unplug@30:2). Exit codes: 0 PICO got out, 1 not, 2 bad input.",
+    )
+    parser.add_argument("world", nargs="?", default=DEFAULT_WORLD, metavar="WORLD", help="as for --sim")
+    parser.add_argument("--laser", default="pty", metavar="ENDPOINT", help="the laser's end (default pty)")
+    parser.add_argument("--base", default="pty", metavar="ENDPOINT", help="the base's end (default pty)")
+    parser.add_argument(
+        "--fault", action="append", default=[], metavar="FAULT", help="inject a link fault (repeatable)"
+    )
+    parser.add_argument("--seed", type=int, default=0, help="the simulator's seed (default 0)")
+    parser.add_argument("--time-budget", type=float, default=None, metavar="S", help="the attempt's seconds")
+    parser.add_argument(
+        "--linger",
+        type=float,
+        default=30.0,
+        metavar="S",
+        help="after the verdict, serve at most this long while pico runs out (default 30)",
+    )
+    _common(parser)
+    return parser
+
+
 def _verbosity(args: argparse.Namespace) -> int:
     return -1 if args.quiet else int(args.verbose)
 
@@ -200,6 +229,12 @@ def cmd_render(args: argparse.Namespace) -> int:
     return render_command(args)
 
 
+def cmd_serve_sim(args: argparse.Namespace) -> int:
+    from sim.serve import serve_sim_command
+
+    return serve_sim_command(args)
+
+
 def cmd_bench(args: argparse.Namespace) -> int:
     from pico.bench.command import bench_command
 
@@ -210,6 +245,7 @@ SUBCOMMANDS: dict[str, tuple[Callable[[], argparse.ArgumentParser], Callable[[ar
     "world": (build_world_parser, cmd_world),
     "bench": (build_bench_parser, cmd_bench),
     "render": (build_render_parser, cmd_render),
+    "serve-sim": (build_serve_sim_parser, cmd_serve_sim),
 }
 
 

@@ -51,14 +51,22 @@ class BaseDevice:
             return bp.encode(bp.ErrorReport(self._next_seq(), bp.E_BAD_FRAME, self.decoder.last_error))
         return b""
 
-    def step(self, now_ms: int) -> bytes:
-        """Advance to ``now_ms``: enforce the timeout, integrate, report odometry."""
-        out = b""
+    def enforce_timeout(self, now_ms: int) -> bytes:
+        """Stop when no velocity command came for 200 ms; the error report out (once)."""
         silent = self.last_command_ms is None or now_ms - self.last_command_ms >= COMMAND_TIMEOUT_MS
         if silent and self.command != (0.0, 0.0, 0.0):
             self.command = (0.0, 0.0, 0.0)
             self.timed_out = True
-            out += bp.encode(bp.ErrorReport(self._next_seq(), bp.E_COMMAND_TIMEOUT, "no command for 200 ms"))
+            return bp.encode(bp.ErrorReport(self._next_seq(), bp.E_COMMAND_TIMEOUT, "no command for 200 ms"))
+        return b""
+
+    def odometry_frame(self, x: float, y: float, a: float, now_ms: int) -> bytes:
+        """An odometry report of a pose measured elsewhere (``serve-sim``'s wheel model)."""
+        return bp.encode(bp.OdometryReport(self._next_seq(), x, y, a, now_ms, self.ack_seq))
+
+    def step(self, now_ms: int) -> bytes:
+        """Advance to ``now_ms``: enforce the timeout, integrate, report odometry."""
+        out = self.enforce_timeout(now_ms)
         if self._last_step_ms is not None:
             dt = max(now_ms - self._last_step_ms, 0) / 1000.0
             vx, vy, va = self.command
@@ -67,5 +75,4 @@ class BaseDevice:
             self.y += (s * vx + c * vy) * dt
             self.a = math.remainder(self.a + va * dt, 2.0 * math.pi)
         self._last_step_ms = now_ms
-        report = bp.OdometryReport(self._next_seq(), self.x, self.y, self.a, now_ms, self.ack_seq)
-        return out + bp.encode(report)
+        return out + self.odometry_frame(self.x, self.y, self.a, now_ms)
