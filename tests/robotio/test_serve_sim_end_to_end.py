@@ -15,6 +15,8 @@ import threading
 import time
 from pathlib import Path
 
+from pico.telemetry.readback import read_run
+
 SHORT_CORRIDOR = """
 name = "short corridor"
 thickness = 0.05
@@ -100,8 +102,11 @@ class Pair:
         if self.base.startswith("pty:"):
             link = self.base.removeprefix("pty:")
             assert ends["base"] == link and Path(link).resolve().as_posix().startswith("/dev/pts/")
+        self.record = self.server_log.with_suffix(".mcap") if self.base.startswith("pty:") else None
+        record = ["--record", str(self.record)] if self.record is not None else []
+        self.started = time.time()
         self.robot = subprocess.Popen(
-            [*PICO, "--laser", ends["laser"], "--base", ends["base"], *RUN_OUT],
+            [*PICO, "--laser", ends["laser"], "--base", ends["base"], *RUN_OUT, *record],
             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV,
         )  # fmt: skip
 
@@ -117,6 +122,12 @@ class Pair:
         if self.faults:
             assert "laser fault: damaged reply" in err  # the garbage was seen, and the run went on
             assert "base link lost" in err
+        if self.record is not None:
+            # A robot run's recording: no world, the estimate over time, stamped with the wall clock.
+            trace = read_run(self.record)
+            assert trace.world is None and trace.run["backend"] == "robot"
+            assert self.started <= trace.attempts[0].start <= time.time()
+            assert trace.estimate.t.size > 10 and float(trace.estimate.x.max()) > 1.0  # out past x = 1 m
 
     def kill(self) -> None:
         for proc in (self.server, self.robot):

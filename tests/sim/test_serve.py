@@ -16,7 +16,9 @@ from sim.serve import ranges_mm, scip_geometry
 def test_the_scip_geometry_casts_the_beams_on_whole_sensor_steps() -> None:
     laser = default_sim_run_config().sim.laser
     device, cast = scip_geometry(laser)
-    params = scip.SensorParams(device.dmin, device.dmax, device.ares, device.amin, device.amax, device.afrt, 0)
+    params = scip.SensorParams(
+        device.dmin, device.dmax, device.ares, device.amin, device.amax, device.afrt, 0
+    )
     assert params.amax - params.amin + 1 == cast.beams == laser.beams
     # pico reads the angles back from PP: they must be exactly the angles the simulator cast.
     assert math.isclose(params.step_angle(params.amin), cast.angle_min, abs_tol=1e-12)
