@@ -10,6 +10,7 @@ from collections.abc import Iterator
 import pytest
 
 from pico.cli import main
+from pico.robotio.answer import DeviceError, check_base
 
 
 @pytest.fixture
@@ -59,3 +60,10 @@ def test_a_missing_bad_or_silent_laser_is_named(
     assert code == 2
     assert re.search(expect, err), err
     assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+def test_a_silent_base_is_named(silent_device: str) -> None:
+    with pytest.raises(
+        DeviceError, match=r"^base socket://127\.0\.0\.1:\d+: no odometry report within 0\.3 s$"
+    ):
+        check_base(silent_device, 0.3)
