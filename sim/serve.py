@@ -27,10 +27,11 @@ import signal
 import time
 
 import numpy as np
+import numpy.typing as npt
 
 from pico.robotio.base_device import BaseDevice
 from pico.robotio.scip_device import DeviceParams, ScipDevice
-from pico.types import Odometry, Pose2D, Twist
+from pico.types import FloatArray, Odometry, Pose2D, Twist
 from sim.config import LaserConfig
 from sim.oracle import shortest_path
 from sim.referee import Result, format_report
@@ -69,7 +70,7 @@ def scip_geometry(laser: LaserConfig) -> tuple[DeviceParams, LaserConfig]:
     return params, cast
 
 
-def ranges_mm(ranges: np.ndarray, laser: LaserConfig) -> np.ndarray:
+def ranges_mm(ranges: FloatArray, laser: LaserConfig) -> npt.NDArray[np.int64]:
     """Metres to the sensor's millimetres; no return (0, inf, NaN, out of range) is 0, a Hokuyo error code."""
     valid = np.isfinite(ranges) & (ranges >= laser.range_min) & (ranges <= laser.range_max)
     return np.where(valid, np.round(np.where(valid, ranges, 0.0) * 1000.0), 0).astype(np.int64)
@@ -184,7 +185,7 @@ class ServedSim:
         dt = t - since
         self._after = (_moved(pose, twist, dt), _moved(odom, twist, dt), t)
 
-    def _scan(self, t: float) -> np.ndarray:
+    def _scan(self, t: float) -> FloatArray:
         pose = self._after[0] if self._after is not None else self.sim.true_pose
         return np.asarray(self.sim.laser.scan(pose, t).ranges, dtype=np.float64)
 
