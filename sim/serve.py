@@ -51,7 +51,9 @@ def scip_geometry(laser: LaserConfig) -> tuple[DeviceParams, LaserConfig]:
 
     SCIP counts angles in whole steps of 2*pi/ARES; the simulated fan's
     increment rarely divides a turn, so ARES is rounded and the fan is cast at
-    the steps' own angles (a 0.01 % change for PICO's 1000 beams over 4 rad).
+    the steps' own angles: for PICO's 1000 beams over 4 rad the increment
+    changes by 0.01 % and, straight ahead being a whole step, the ends move
+    by 1.7 and 2.3 mrad.
     """
     increment = (laser.angle_max - laser.angle_min) / max(laser.beams - 1, 1)
     ares = max(round(2.0 * math.pi / increment), 1)
