@@ -193,10 +193,13 @@ async def test_a_slow_device_still_delivers_whole_scans_stamped_when_taken(kind:
         await asyncio.sleep(0.2)  # learn the clock offset from fast transfers first
         rig.hokuyo.wire.chunk, rig.hokuyo.wire.chunk_delay = 256, 0.0015  # ~20 ms per scan
         t = rig.now()
-        await asyncio.sleep(0.3)
-        late = [(tr, s) for tr, s in rig.reads if tr >= t + 0.05]
-        assert len(late) >= 6
-        for read_at, scan in late:
+
+        def late() -> list[tuple[float, LaserScan]]:
+            return [(tr, s) for tr, s in rig.reads if tr >= t + 0.05]
+
+        # Waited for by count, not for a fixed time: a loaded machine delivers them later, not wrong.
+        await rig.until(lambda: len(late()) >= 6, 2.0, "six scans over the slow link")
+        for read_at, scan in late():
             taken = rig.hokuyo.taken_at(float(scan.ranges[0]))
             assert read_at - taken > 0.01  # the transfer was slow ...
             assert abs(scan.timestamp - taken) < 0.005  # ... and the stamp is still when it was taken
