@@ -5,7 +5,21 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
+from pico.config_loader import bounded
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class GraphConfig:
+    """``[strategy.graph]``: how the junction graph reads the occupancy grid (docs/strategy.md)."""
+
+    clearance: float = bounded(0.05, 1.0)
+    open_space_clearance: float = bounded(0.1, 5.0)
+    frontier_reach: float = bounded(0.0, 2.0)
+    exit_margin: float = bounded(0.0, 5.0)
+    door_radius: float = bounded(0.0, 5.0)
+
 
 @dataclass(frozen=True, slots=True, kw_only=True)
 class StrategyConfig:
     name: Literal["pledge", "random"]
+    graph: GraphConfig

@@ -1,0 +1,293 @@
+"""The junction graph: the maze's topology read off the occupancy grid.
+
+The free cells that PICO's centre may occupy (free, and at least
+``clearance`` from every wall face or unseen cell) are thinned to a skeleton
+(``skeleton.thin``). Skeleton cells where three or more lines meet are
+junctions, line ends are dead ends or frontiers, and the lines between them
+are the corridors (edges, with their length along the skeleton).
+
+Thinning the band PICO's centre may use, rather than the free space, is what
+keeps the skeleton clean: a recess narrower than twice the clearance never
+reaches the band, and a wide end thins to one line (tests: 0.8, 1.5 and
+2.5 m wide dead ends; a 0.7 m x 0.4 m recess, deep enough to hold a door,
+does come out as a dead end). No fork pruning is needed for that reason.
+
+An end is a *frontier* when free cells that border unseen cells lie within
+its clearance plus ``frontier_reach`` of it (the corridor goes on into the
+unknown), a *dead end* otherwise (the laser shows it closed). A frontier within ``exit_margin`` of
+the walls' bounding box, or outside it, is an *exit candidate*: the exit must
+lie on the maze's outer boundary. Nodes with more than ``open_space_clearance``
+to the nearest wall stand in open space. Door candidates are the dead ends
+near a door that perception recognised (``mark_doors``).
+
+Built from cells, so it has to be rebuilt when the grid changes; the per-cell
+work (clearance, thinning, classification) is numpy, the walk along the
+skeleton's few hundred line cells is plain Python.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from collections import deque
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from pico.mapping.clearance import cell_distance, face_clearance
+from pico.mapping.grid import BoolArray, OccupancyGrid
+from pico.strategy.config import GraphConfig
+from pico.strategy.skeleton import RING, neighbourhood, thin
+from pico.types import FloatArray
+
+Cell = tuple[int, int]  # (row, column)
+
+
+class NodeKind(enum.Enum):
+    JUNCTION = "junction"
+    DEAD_END = "dead end"
+    FRONTIER = "frontier"
+
+
+@dataclass(frozen=True, slots=True)
+class GraphNode:
+    kind: NodeKind
+    x: float  # map frame (m)
+    y: float
+    clearance: float  # m from the node to the nearest wall face or unseen cell
+    open_space: bool
+    exit_candidate: bool
+    boundary_distance: float  # m inside the walls' bounding box (negative outside it)
+    door_candidate: bool = False
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class GraphEdge:
+    a: int  # node indices
+    b: int
+    length: float  # m along the skeleton
+    points: FloatArray  # (K, 2) the skeleton cells' centres from a to b (map frame)
+
+    def other(self, node: int) -> int:
+        return self.b if node == self.a else self.a
+
+    @property
+    def midpoint(self) -> tuple[float, float]:
+        x, y = self.points[len(self.points) // 2]
+        return (float(x), float(y))
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class JunctionGraph:
+    nodes: tuple[GraphNode, ...]
+    edges: tuple[GraphEdge, ...]
+
+    def incident(self, node: int) -> tuple[int, ...]:
+        """The edges at ``node`` (a loop edge appears once)."""
+        return tuple(i for i, e in enumerate(self.edges) if node in (e.a, e.b))
+
+    def of_kind(self, kind: NodeKind) -> tuple[int, ...]:
+        return tuple(i for i, n in enumerate(self.nodes) if n.kind is kind)
+
+    @property
+    def loops(self) -> int:
+        """Independent cycles: edges - nodes + connected parts."""
+        return len(self.edges) - len(self.nodes) + _parts(len(self.nodes), self.edges)
+
+    def nearest_node(self, x: float, y: float) -> int:
+        d = [math.hypot(n.x - x, n.y - y) for n in self.nodes]
+        return int(np.argmin(d))
+
+
+def build_graph(grid: OccupancyGrid, cfg: GraphConfig) -> JunctionGraph:
+    """The junction graph of the grid's free space, for a centre kept ``cfg.clearance`` from walls."""
+    if grid.shape[0] < 3 or grid.shape[1] < 3:
+        return JunctionGraph((), ())
+    free, known = grid.free(), grid.known()
+    # Clearance from the walls alone: at an opening into the unseen the free cells
+    # end, and the corridor's line runs on to their edge, where it is a frontier.
+    reach = max(cfg.clearance, cfg.open_space_clearance) + grid.resolution
+    clearance = face_clearance(grid.occupied(), grid.resolution, reach)
+    skeleton = thin(free & (clearance >= cfg.clearance))
+    count, crossings = neighbourhood(skeleton)
+    ends = skeleton & (count == 1)
+    meets = skeleton & (count >= 3) & (crossings >= 3)
+    node_of = _cluster(ends | meets)
+    raw_edges = _trace(skeleton, node_of)
+    # Thinning ends a line about its corridor's half-width short of the free space's
+    # end, so an end's reach into the unknown grows with its clearance.
+    frontier = cell_distance(free & _borders(~known), grid.resolution, reach + cfg.frontier_reach)
+    box = _bbox(grid.occupied(), grid)
+    return _assemble(
+        _placed(node_of, clearance), raw_edges, grid, clearance=clearance, frontier=frontier, box=box, cfg=cfg
+    )
+
+
+def mark_doors(graph: JunctionGraph, doors: FloatArray, radius: float) -> JunctionGraph:
+    """The graph with ``door_candidate`` set on dead ends within ``radius`` of a recognised door's
+    centre ((N, 2), map frame): a door sits at a dead end's end wall."""
+    nodes = list(graph.nodes)
+    for i, n in enumerate(nodes):
+        if n.kind is NodeKind.DEAD_END and doors.size:
+            d = np.hypot(doors[:, 0] - n.x, doors[:, 1] - n.y)
+            if float(d.min()) <= radius:
+                nodes[i] = replace(n, door_candidate=True)
+    return JunctionGraph(tuple(nodes), graph.edges)
+
+
+# --- cells to nodes and lines -----------------------------------------------------------------------
+
+
+def _cluster(mask: BoolArray) -> dict[Cell, int]:
+    """Node cells grouped into nodes: 8-connected node cells are one node."""
+    cells = {(int(r), int(c)) for r, c in zip(*np.nonzero(mask), strict=True)}
+    node_of: dict[Cell, int] = {}
+    for start in sorted(cells):
+        if start in node_of:
+            continue
+        label = len(set(node_of.values()))
+        queue = deque([start])
+        node_of[start] = label
+        while queue:
+            r, c = queue.popleft()
+            for dr, dc in RING:
+                q = (r + dr, c + dc)
+                if q in cells and q not in node_of:
+                    node_of[q] = label
+                    queue.append(q)
+    return node_of
+
+
+def _trace(skeleton: BoolArray, node_of: dict[Cell, int]) -> list[tuple[int, int, list[Cell]]]:
+    """Every line of skeleton cells between two nodes, as (node, node, cells from the first to the last)."""
+    ny, nx = skeleton.shape
+    # Steps along an axis first, so a staircase line visits its corner cells.
+    order = sorted(RING, key=lambda d: abs(d[0]) + abs(d[1]))
+
+    def steps(cell: Cell) -> list[Cell]:
+        r, c = cell
+        return [
+            (r + dr, c + dc)
+            for dr, dc in order
+            if 0 <= r + dr < ny and 0 <= c + dc < nx and skeleton[r + dr, c + dc]
+        ]
+
+    walked: set[Cell] = set()
+    lines: list[tuple[int, int, list[Cell]]] = []
+    seen_links: set[tuple[Cell, Cell]] = set()
+    for cell, node in sorted(node_of.items()):
+        for first in steps(cell):
+            if first in walked or node_of.get(first) == node:
+                continue
+            if first in node_of:  # two nodes side by side: a line of no length
+                link = (min(cell, first), max(cell, first))
+                if link not in seen_links and node_of[first] != node:
+                    seen_links.add(link)
+                    lines.append((node, node_of[first], [cell, first]))
+                continue
+            path = [cell, first]
+            walked.add(first)
+            while True:
+                here = path[-1]
+                ahead = [q for q in steps(here) if q not in walked and q != path[-2]]
+                nodes_ahead = [q for q in ahead if q in node_of]
+                if nodes_ahead and (len(path) > 2 or node_of[nodes_ahead[0]] != node):
+                    path.append(nodes_ahead[0])
+                    lines.append((node, node_of[nodes_ahead[0]], path))
+                    break
+                line_ahead = [q for q in ahead if q not in node_of]
+                if not line_ahead:
+                    break  # a ring with no node, or a line already walked from its other end
+                walked.add(line_ahead[0])
+                path.append(line_ahead[0])
+    return lines
+
+
+def _placed(node_of: dict[Cell, int], clearance: FloatArray) -> dict[int, Cell]:
+    """Where each node stands: at its cell of most clearance."""
+    where: dict[int, Cell] = {}
+    for cell, node in node_of.items():
+        if node not in where or clearance[cell] > clearance[where[node]]:
+            where[node] = cell
+    return where
+
+
+def _assemble(
+    where: dict[int, Cell],
+    lines: list[tuple[int, int, list[Cell]]],
+    grid: OccupancyGrid,
+    *,
+    clearance: FloatArray,
+    frontier: FloatArray,
+    box: tuple[float, float, float, float],
+    cfg: GraphConfig,
+) -> JunctionGraph:
+    r = grid.resolution
+    ox, oy = grid.origin
+    used = sorted({a for a, _, _ in lines} | {b for _, b, _ in lines})
+    index = {node: k for k, node in enumerate(used)}
+    nodes: list[GraphNode] = []
+    for node in used:
+        row, col = where[node]
+        x, y = ox + (col + 0.5) * r, oy + (row + 0.5) * r
+        degree = sum((a == node) + (b == node) for a, b, _ in lines)
+        inside = min(x - box[0], box[2] - x, y - box[1], box[3] - y)
+        if degree != 1:
+            kind = NodeKind.JUNCTION
+        elif frontier[row, col] <= clearance[row, col] + cfg.frontier_reach:
+            kind = NodeKind.FRONTIER
+        else:
+            kind = NodeKind.DEAD_END
+        nodes.append(
+            GraphNode(
+                kind=kind,
+                x=x,
+                y=y,
+                clearance=float(clearance[row, col]),
+                open_space=bool(clearance[row, col] >= cfg.open_space_clearance),
+                exit_candidate=kind is NodeKind.FRONTIER and inside <= cfg.exit_margin,
+                boundary_distance=inside,
+            )
+        )
+    edges = []
+    for a, b, cells in lines:
+        rc = np.array(cells, dtype=np.float64)
+        points = np.column_stack((ox + (rc[:, 1] + 0.5) * r, oy + (rc[:, 0] + 0.5) * r))
+        steps = np.diff(points, axis=0)
+        edges.append(GraphEdge(index[a], index[b], float(np.hypot(steps[:, 0], steps[:, 1]).sum()), points))
+    return JunctionGraph(tuple(nodes), tuple(edges))
+
+
+# --- masks --------------------------------------------------------------------------------------------
+
+
+def _borders(mask: BoolArray) -> BoolArray:
+    """Cells with a 4-neighbour in ``mask`` (cells past the grid's edge count as in it: never seen)."""
+    p = np.pad(mask, 1, constant_values=True)
+    out: BoolArray = p[:-2, 1:-1] | p[2:, 1:-1] | p[1:-1, :-2] | p[1:-1, 2:]
+    return out
+
+
+def _bbox(wall: BoolArray, grid: OccupancyGrid) -> tuple[float, float, float, float]:
+    """The wall cells' bounding box (x0, y0, x1, y1) in the map frame; the grid's own when it has none."""
+    r = grid.resolution
+    ox, oy = grid.origin
+    rows, cols = np.nonzero(wall)
+    if rows.size == 0:
+        ny, nx = grid.shape
+        return (ox, oy, ox + nx * r, oy + ny * r)
+    return (ox + cols.min() * r, oy + rows.min() * r, ox + (cols.max() + 1) * r, oy + (rows.max() + 1) * r)
+
+
+def _parts(count: int, edges: tuple[GraphEdge, ...]) -> int:
+    parent = list(range(count))
+
+    def root(i: int) -> int:
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for e in edges:
+        parent[root(e.a)] = root(e.b)
+    return len({root(i) for i in range(count)})

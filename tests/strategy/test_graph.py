@@ -1,0 +1,117 @@
+"""The junction graph of a small maze's grid has the maze's junctions, dead ends, loop and exit."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import pytest
+
+from pico.config import default_config
+from pico.mapping.grid import OccupancyGrid
+from pico.strategy.graph import JunctionGraph, NodeKind, build_graph, mark_doors
+from sim.geometry import point_segment_distance
+from tests.synthetic import ascii_walls
+
+CFG = default_config()
+# A loop round the top, the left and the bottom of a closed pocket; the pocket is
+# a dead end entered from below; the exit is the bottom row's open right side.
+MAZE = """
++--+--+--+--+
+|           |
++  +--+--+  +
+|  |     |  |
++  +--+  +  +
+|
++--+--+--+--+
+"""
+PITCH = 1.0
+EXIT = (4.0, -2.5)
+POCKET_END = (1.5, -1.5)
+
+
+def rotated(x: Any, y: Any, angle: float) -> tuple[Any, Any]:
+    """Points (floats or arrays) turned by ``angle`` about the origin."""
+    c, s = math.cos(angle), math.sin(angle)
+    return (c * x - s * y, s * x + c * y)
+
+
+def maze_grid(angle: float = 0.0, resolution: float = 0.05) -> OccupancyGrid:
+    """The maze's walls rasterised: walls occupied, the inside free, outside never seen."""
+    walls = np.array(ascii_walls(MAZE, PITCH), dtype=np.float64)
+    for k in (0, 2):
+        walls[:, k], walls[:, k + 1] = rotated(walls[:, k], walls[:, k + 1], angle)
+    cell0 = (-20, -80)
+    ny, nx = 100, 120
+    iy, ix = np.mgrid[0:ny, 0:nx]
+    x = (cell0[0] + ix + 0.5) * resolution
+    y = (cell0[1] + iy + 0.5) * resolution
+    pts = np.column_stack((x.ravel(), y.ravel()))
+    dist = point_segment_distance(pts, walls[:, 0:2], walls[:, 2:4]).min(axis=1).reshape(ny, nx)
+    # inside the maze's rotated outline
+    u, v = rotated(x, y, -angle)
+    inside = (u > 0) & (u < 4 * PITCH) & (v < 0) & (v > -3 * PITCH)
+    logodds = np.zeros((ny, nx), dtype=np.float32)
+    logodds[inside] = CFG.occupancy.logodds_min
+    logodds[dist <= 0.5 * resolution + 0.025] = CFG.occupancy.logodds_max  # 5 cm walls
+    grid = OccupancyGrid(CFG.occupancy)
+    grid.replace(cell0, logodds)
+    return grid
+
+
+def near(graph: JunctionGraph, kind: NodeKind, point: tuple[float, float], within: float) -> list[int]:
+    return [
+        i for i in graph.of_kind(kind) if math.dist((graph.nodes[i].x, graph.nodes[i].y), point) <= within
+    ]
+
+
+@pytest.mark.parametrize("angle_deg", [0.0, 4.0])
+def test_the_graph_of_a_small_maze_has_its_junctions_dead_end_loop_and_exit(angle_deg: float) -> None:
+    angle = math.radians(angle_deg)
+    graph = build_graph(maze_grid(angle), CFG.strategy.graph)
+    kinds = [n.kind for n in graph.nodes]
+    assert kinds.count(NodeKind.JUNCTION) == 2, graph.nodes
+    assert kinds.count(NodeKind.DEAD_END) == 1, graph.nodes
+    assert kinds.count(NodeKind.FRONTIER) == 1, graph.nodes
+    assert graph.loops == 1 and len(graph.edges) == 4
+    for cell in ((2.5, -2.5), (3.5, -2.5)):  # the junctions: below the pocket, and at the exit
+        assert near(graph, NodeKind.JUNCTION, rotated(*cell, angle), 0.35)
+    assert near(graph, NodeKind.DEAD_END, rotated(*POCKET_END, angle), 0.5)
+    (exit_node,) = near(graph, NodeKind.FRONTIER, rotated(*EXIT, angle), 0.6)
+    assert graph.nodes[exit_node].exit_candidate
+    # The loop round the pocket is 2 + 2 + 3 + 2 pitches long (less its cut corners) from junction to junction;
+    # the direct corridor between the two junctions one pitch.
+    lengths = sorted(e.length for e in graph.edges if graph.nodes[e.a].kind is graph.nodes[e.b].kind)
+    assert lengths[0] == pytest.approx(1.0, abs=0.2)
+    assert lengths[1] == pytest.approx(9.0, abs=0.5)
+    assert all(n.clearance >= CFG.strategy.graph.clearance for n in graph.nodes)
+    assert not any(n.open_space for n in graph.nodes)  # 1 m corridors
+
+
+def test_a_dead_end_near_a_recognised_door_is_a_door_candidate() -> None:
+    graph = build_graph(maze_grid(), CFG.strategy.graph)
+    marked = mark_doors(graph, np.array([[1.5, -1.05], [9.0, 9.0]]), CFG.strategy.graph.door_radius)
+    assert [n.door_candidate for n in marked.nodes] == [n.kind is NodeKind.DEAD_END for n in graph.nodes]
+    far = mark_doors(graph, np.array([[9.0, 9.0]]), CFG.strategy.graph.door_radius)
+    assert not any(n.door_candidate for n in far.nodes)
+
+
+def corridor_grid(width: float, resolution: float = 0.05) -> OccupancyGrid:
+    """A 3 m corridor ``width`` wide, closed at its left end, open at its right end to the unseen."""
+    n_y = round(width / resolution) + 2
+    logodds = np.full((n_y + 20, 100), 0.0, dtype=np.float32)
+    logodds[10 : 10 + n_y, 10:70] = CFG.occupancy.logodds_min
+    logodds[10, 10:70] = logodds[9 + n_y, 10:70] = CFG.occupancy.logodds_max  # side walls
+    logodds[10 : 10 + n_y, 10] = CFG.occupancy.logodds_max  # the closed end
+    grid = OccupancyGrid(CFG.occupancy)
+    grid.replace((0, 0), logodds)
+    return grid
+
+
+@pytest.mark.parametrize("width", [0.8, 1.5, 2.5])
+def test_a_wide_dead_end_is_one_end_and_one_frontier_whatever_its_width(width: float) -> None:
+    graph = build_graph(corridor_grid(width), CFG.strategy.graph)
+    assert sorted(n.kind.value for n in graph.nodes) == ["dead end", "frontier"], graph.nodes
+    assert len(graph.edges) == 1
+    assert graph.nodes[graph.of_kind(NodeKind.DEAD_END)[0]].open_space == (width / 2 > 1.0)
