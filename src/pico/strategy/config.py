@@ -20,6 +20,14 @@ class GraphConfig:
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
+class TremauxConfig:
+    """``[strategy.tremaux]``: the choice among the passages Trémaux's marks allow."""
+
+    boundary_weight: float = bounded(0.0, 10.0)
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
 class StrategyConfig:
     name: Literal["pledge", "random"]
     graph: GraphConfig
+    tremaux: TremauxConfig

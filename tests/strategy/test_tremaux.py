@@ -1,0 +1,201 @@
+"""Trémaux's marks on junction graphs with loops, open spaces, dead ends and door candidates."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+import numpy as np
+import pytest
+
+from pico.config import default_config
+from pico.strategy.graph import GraphEdge, GraphNode, JunctionGraph, NodeKind
+from pico.strategy.tremaux import Marks, choose, rang, walked
+
+CFG = default_config().strategy.tremaux
+J, D, F = NodeKind.JUNCTION, NodeKind.DEAD_END, NodeKind.FRONTIER
+
+
+def node(kind: NodeKind, x: float, y: float, **flags: object) -> GraphNode:
+    defaults: dict[str, object] = {"open_space": False, "exit_candidate": False, "boundary_distance": 1.0}
+    defaults.update(flags)
+    return GraphNode(kind=kind, x=x, y=y, clearance=0.5, **defaults)  # type: ignore[arg-type]
+
+
+def graph_of(nodes: dict[str, GraphNode], edges: list[tuple[str, str]]) -> tuple[JunctionGraph, list[str]]:
+    names = list(nodes)
+    out = []
+    for a, b in edges:
+        pa, pb = nodes[a], nodes[b]
+        points = np.array([[pa.x, pa.y], [pb.x, pb.y]])
+        length = max(float(np.hypot(*(points[1] - points[0]))), 0.5)  # a loop edge has a length too
+        out.append(GraphEdge(names.index(a), names.index(b), length, points))
+    return JunctionGraph(tuple(nodes.values()), tuple(out)), names
+
+
+@dataclass
+class Run:
+    path: list[int]
+    marks: Marks
+    exited: bool = False
+    door: int | None = None
+    rings: list[tuple[int, bool]] = field(default_factory=list)  # node, whether another way was left
+    explored: Marks | None = None  # the marks once no other way was left: the end of Trémaux's walk proper
+
+
+def explore(graph: JunctionGraph, start: int, doors: frozenset[int] = frozenset(), cfg: object = CFG) -> Run:
+    """Walk by the rules until an exit candidate is reached, the door opens, or no way is left."""
+    run = Run([start], Marks.none(graph))
+    at, came = start, None
+    for _ in range(10 * len(graph.edges) + 10):
+        if graph.nodes[at].exit_candidate:
+            run.exited = True
+            return run
+        step = choose(graph, run.marks, at, came, cfg)  # type: ignore[arg-type]
+        left = any(
+            run.marks.walked[i] == 0 and D not in (graph.nodes[e.a].kind, graph.nodes[e.b].kind)
+            for i, e in enumerate(graph.edges)
+        )
+        if not left and run.explored is None:
+            run.explored = run.marks
+        if step.ring:
+            run.rings.append((at, left))
+            run.marks = rang(run.marks, at, at in doors)
+            if at in doors:
+                run.door = at
+                return run
+            continue
+        if step.edge is None:
+            return run
+        run.marks = walked(run.marks, step.edge)
+        came, at = step.edge, graph.edges[step.edge].other(at)
+        run.path.append(at)
+    raise AssertionError("the walk did not end")
+
+
+def lattice(
+    extra: dict[str, GraphNode], extra_edges: list[tuple[str, str]]
+) -> tuple[JunctionGraph, list[str]]:
+    """Nine junctions on a 1 m lattice, all twelve corridors between them (four loops)."""
+    nodes = {f"j{i}{k}": node(J, float(i), float(k)) for i in range(3) for k in range(3)}
+    edges = [(f"j{i}{k}", f"j{i + 1}{k}") for i in range(2) for k in range(3)]
+    edges += [(f"j{i}{k}", f"j{i}{k + 1}") for i in range(3) for k in range(2)]
+    nodes.update(extra)
+    return graph_of(nodes, edges + extra_edges)
+
+
+def test_in_a_maze_of_loops_every_passage_is_walked_at_most_twice_and_the_exit_is_found() -> None:
+    graph, names = lattice(
+        {
+            "d1": node(D, 1.0, 3.0),
+            "d2": node(D, -1.0, 1.0),
+            "exit": node(F, 3.0, 0.0, exit_candidate=True, boundary_distance=-0.1),
+        },
+        [("j12", "d1"), ("j01", "d2"), ("j20", "exit")],
+    )
+    assert graph.loops == 4
+    run = explore(graph, names.index("j02"))
+    assert run.exited and names[run.path[-1]] == "exit"
+    assert max(run.marks.walked) <= 2
+    assert names.index("d1") not in run.path and names.index("d2") not in run.path  # closed: never entered
+
+
+def test_the_frontier_nearer_the_outer_boundary_is_tried_first() -> None:
+    graph, names = lattice(
+        {
+            "inner": node(F, 1.5, 1.5, boundary_distance=2.5),  # an opening into an unseen room
+            "exit": node(F, 3.0, 0.0, exit_candidate=True, boundary_distance=-0.1),
+        },
+        [("j11", "inner"), ("j20", "exit")],
+    )
+    run = explore(graph, names.index("j11"))
+    # The inner opening is 0.7 m away, the exit 3 m; 2.5 m inside the boundary costs 2.5 m more.
+    assert run.exited and names.index("inner") not in run.path
+    unbiased = explore(graph, names.index("j11"), cfg=dataclasses.replace(CFG, boundary_weight=0.0))
+    assert unbiased.path[1] == names.index("inner")
+
+
+def test_open_space_and_loop_edges_keep_the_rules() -> None:
+    # A room: four open-space nodes all joined to each other, one with a loop edge round a pillar.
+    room = {f"r{i}": node(J, float(i % 2), float(i // 2), open_space=True) for i in range(4)}
+    room["dead"] = node(D, -1.0, 0.0)
+    room["exit"] = node(F, 2.0, 1.0, exit_candidate=True, boundary_distance=0.0)
+    edges = [(f"r{i}", f"r{k}") for i in range(4) for k in range(i + 1, 4)]
+    edges += [("r0", "r0"), ("r0", "dead"), ("r3", "exit")]
+    graph, _ = graph_of(room, edges)
+    for start in range(4):
+        run = explore(graph, start)
+        assert run.exited and max(run.marks.walked) <= 2
+
+
+def test_door_candidates_are_rung_once_each_and_only_when_no_other_way_is_left() -> None:
+    graph, names = lattice(
+        {
+            "shut": node(D, 1.0, 3.0),
+            "bell1": node(D, -1.0, 1.0, door_candidate=True),
+            "bell2": node(D, 3.0, 2.0, door_candidate=True),
+            "bell3": node(D, 1.0, -1.0, door_candidate=True),
+        },
+        [("j12", "shut"), ("j01", "bell1"), ("j22", "bell2"), ("j10", "bell3")],
+    )
+    door = names.index("bell2")
+    run = explore(graph, names.index("j00"), doors=frozenset({door}))
+    assert run.door == door
+    rung = [n for n, _ in run.rings]
+    assert len(rung) == len(set(rung)) and set(rung) <= {names.index(b) for b in ("bell1", "bell2", "bell3")}
+    assert not any(left for _, left in run.rings)  # never while another way was left
+    assert names.index("shut") not in run.path
+    assert run.explored is not None and max(run.explored.walked) <= 2
+
+
+def test_without_a_door_every_candidate_is_rung_once_then_no_way_is_left() -> None:
+    graph, names = lattice(
+        {"bell1": node(D, -1.0, 1.0, door_candidate=True), "bell2": node(D, 3.0, 2.0, door_candidate=True)},
+        [("j01", "bell1"), ("j22", "bell2")],
+    )
+    run = explore(graph, names.index("j11"))
+    assert sorted(n for n, _ in run.rings) == sorted(names.index(b) for b in ("bell1", "bell2"))
+    assert not run.exited and run.explored is not None and max(run.explored.walked) <= 2
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_on_random_mazes_the_walk_finds_the_exit_walking_no_passage_thrice(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(3, 25))
+    pos = rng.uniform(0.0, 10.0, size=(n + 1, 2))
+    nodes = {f"n{i}": node(J, *pos[i]) for i in range(n)}
+    edges = [(f"n{i}", f"n{int(rng.integers(0, i))}") for i in range(1, n)]  # a spanning tree
+    edges += [(f"n{int(a)}", f"n{int(b)}") for a, b in rng.integers(0, n, size=(int(rng.integers(0, n)), 2))]
+    for k in range(int(rng.integers(0, 5))):  # closed dead ends and inner frontiers hang off junctions
+        nodes[f"leaf{k}"] = node(D if rng.random() < 0.5 else F, *rng.uniform(0, 10, 2))
+        edges.append((f"leaf{k}", f"n{int(rng.integers(0, n))}"))
+    nodes["exit"] = node(F, *pos[n], exit_candidate=True, boundary_distance=0.0)
+    edges.append(("exit", f"n{int(rng.integers(0, n))}"))
+    graph, _ = graph_of(nodes, edges)
+    run = explore(graph, int(rng.integers(0, n)))
+    assert run.exited, (seed, run.path)
+    assert max(run.marks.walked) <= 2
+    assert not any(graph.nodes[i].kind is D for i in run.path)
+
+
+def test_once_the_door_is_found_no_other_dead_end_is_rung_nor_entered() -> None:
+    graph, names = lattice({"bell": node(D, 1.0, -1.0, door_candidate=True)}, [("j10", "bell")])
+    explored = Marks(walked=tuple(0 if e.b == names.index("bell") else 2 for e in graph.edges))
+    bell, junction = names.index("bell"), names.index("j10")
+    assert choose(graph, explored, bell, None, CFG).ring
+    assert choose(graph, explored, junction, None, CFG).edge == graph.incident(bell)[0]
+    found = dataclasses.replace(explored, door_found=True)
+    assert not choose(graph, found, bell, None, CFG).ring
+    assert choose(graph, found, junction, None, CFG).edge is None
+
+
+def test_a_junction_seen_before_reached_by_a_new_passage_sends_pico_back_along_it() -> None:
+    graph, names = lattice({}, [])
+    j00, j01, j11, j10 = (names.index(n) for n in ("j00", "j01", "j11", "j10"))
+    edge = {frozenset((graph.edges[i].a, graph.edges[i].b)): i for i in range(len(graph.edges))}
+    marks = Marks.none(graph)
+    for a, b in ((j01, j11), (j11, j10), (j10, j00), (j00, j01)):  # round the first loop
+        marks = walked(marks, edge[frozenset((a, b))])
+    # j01's passage to j02 is still unmarked, but the loop must not be closed twice.
+    back = edge[frozenset((j00, j01))]
+    assert choose(graph, marks, j01, back, CFG).edge == back
