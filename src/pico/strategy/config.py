@@ -27,7 +27,17 @@ class TremauxConfig:
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
+class PlannerConfig:
+    """``[strategy.planner]``: paths with clearance on the grid."""
+
+    hard_clearance: float = bounded(0.05, 1.0)
+    soft_clearance: float = bounded(0.05, 2.0)
+    clearance_weight: float = bounded(0.0, 100.0)
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
 class StrategyConfig:
     name: Literal["pledge", "random"]
     graph: GraphConfig
     tremaux: TremauxConfig
+    planner: PlannerConfig
