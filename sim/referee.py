@@ -37,6 +37,7 @@ class Result(enum.Enum):
     STANDSTILL = "standstill"
     TIMEOUT = "timeout"
     ERROR = "error"  # the run broke off: the controller failed, or the caller aborted it
+    RESTARTED = "restarted"  # the controller called a restart (strategy.restart = "when_known")
 
 
 class Finish:
@@ -139,6 +140,11 @@ class Referee:
         if not self.finished:
             self._end(t, Result.ERROR)
 
+    def restart(self, t: float) -> None:
+        """End the attempt because the team called a restart."""
+        if not self.finished:
+            self._end(t, Result.RESTARTED)
+
     def _end(self, t: float, result: Result) -> None:
         self.result = result
         self.end_time = t
@@ -164,10 +170,26 @@ class AttemptReport:
     wall_time_s: float
     violations: int
     collision_point: tuple[float, float] | None = None
+    ended_because: str = ""  # why the attempt ended, in words (docs/report.md)
+    mission_time_s: float = 0.0  # the budget used by this and the earlier attempts (s)
 
     def to_dict(self) -> dict[str, object]:
         """JSON-ready: the result as its name, non-finite numbers as null, the point as [x, y]."""
         return {key: _json_value(value) for key, value in asdict(self).items()}
+
+
+def may_start_another(restart: str, previous: AttemptReport, *, attempts_left: int, time_left: float) -> bool:
+    """Whether the rules and the team's ``strategy.restart`` policy give another attempt after ``previous``.
+
+    The rules: attempts (two in the maze challenge) share one time budget, and there is no second
+    attempt after a successful first. The policy: ``never`` makes one attempt; ``on_failure`` another
+    after a failed one; ``when_known`` also honours the controller's restart call.
+    """
+    if attempts_left <= 0 or time_left <= 0.0 or previous.result is Result.EXITED or restart == "never":
+        return False
+    if previous.result is Result.RESTARTED:
+        return restart == "when_known"
+    return True
 
 
 def _json_value(value: object) -> object:

@@ -9,6 +9,7 @@ replays the same mission exactly.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import logging
 import time
@@ -32,7 +33,7 @@ from sim.formats import load_world, validate_world
 from sim.generate import generate
 from sim.io import SimRobotIO
 from sim.oracle import shortest_path
-from sim.referee import AttemptReport, Result, format_report
+from sim.referee import AttemptReport, Result, format_report, may_start_another
 from sim.simulation import Simulation
 from sim.world import World
 
@@ -100,8 +101,10 @@ def run_attempt(
     oracle_time_s: float | None = None,
     telemetry: Telemetry | None = None,
     realtime: bool = False,
+    time_used: float = 0.0,
 ) -> Attempt:
-    """One attempt: the runtime drives ``controller`` against ``sim`` until either ends."""
+    """One attempt: the runtime drives ``controller`` against ``sim`` until either ends;
+    ``time_used`` is what earlier attempts took of the budget."""
     runtime: Runtime[Any] = Runtime(SimRobotIO(sim), controller, cfg)
     trajectory: list[TracePoint] = []
 
@@ -119,11 +122,16 @@ def run_attempt(
     finally:
         loop.close()
     wall, cpu = time.perf_counter() - wall, time.thread_time() - cpu
+    if run.reason is EndReason.RESTART:
+        sim.referee.restart(sim.time)
     if not sim.finished:
         log.warning("attempt %d ended before the referee's verdict: %s", attempt, run.detail)
         sim.abort()
     report = sim.report(
         strategy=strategy, seed=seed, attempt=attempt, oracle_time_s=oracle_time_s, wall_time_s=wall
+    )
+    report = dataclasses.replace(
+        report, ended_because=ended_because(report.result, run), mission_time_s=time_used + report.sim_time_s
     )
     if telemetry is not None:
         telemetry.end_attempt(report.to_dict())
@@ -131,6 +139,19 @@ def run_attempt(
         "attempt %d: %s after %.1f s (%.1f s wall)", attempt, report.result.value, report.sim_time_s, wall
     )
     return Attempt(report, run, trajectory, wall, cpu, runtime)
+
+
+def ended_because(result: Result, run: RunResult) -> str:
+    """Why an attempt ended, for its report: the referee's verdict, or why the run broke off."""
+    if result is Result.ERROR:
+        return f"{run.reason.value}: {run.detail}"
+    return {
+        Result.EXITED: "exited: the whole robot past the finish",
+        Result.COLLISION: "collision: the footprint touched a wall or a closed door",
+        Result.STANDSTILL: "standstill: no motion for the referee's limit",
+        Result.TIMEOUT: "timeout: the time budget for all attempts ran out",
+        Result.RESTARTED: "restart: the controller knows the way out and called a restart",
+    }[result]
 
 
 def simulate(
@@ -145,7 +166,11 @@ def simulate(
     realtime: bool = False,
     telemetry: Telemetry | None = None,
 ) -> list[Attempt]:
-    """Run up to ``attempts`` attempts within ``time_budget`` seconds of simulated time."""
+    """Run up to ``attempts`` attempts within ``time_budget`` seconds of simulated time.
+
+    Whether a next attempt starts is the rules' and ``strategy.restart``'s call
+    (``referee.may_start_another``); each attempt's clock starts at zero, the budget is shared.
+    """
     attempts = cfg.sim.referee.attempts if attempts is None else attempts
     budget = cfg.sim.referee.time_budget if time_budget is None else time_budget
     oracle = shortest_path(world, cfg.sim.oracle)
@@ -169,11 +194,16 @@ def simulate(
             oracle_time_s=oracle_time,
             telemetry=telemetry,
             realtime=realtime,
+            time_used=used,
         )
         used += result.report.sim_time_s
         results.append(result)
         if result.run.reason is EndReason.SIGNAL:
             break  # Ctrl-C or SIGTERM ends the mission, not just this attempt
+        if not may_start_another(
+            cfg.strategy.restart, result.report, attempts_left=attempts - number, time_left=budget - used
+        ):
+            break
     return results
 
 

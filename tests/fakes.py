@@ -116,6 +116,7 @@ class ScriptedController:
         self.perceived_stamps: list[float] = []  # the stamp of every scan handed to perceive
         self.finish_at = math.inf
         self.fail_at = math.inf
+        self.restart_at = math.inf
         self.raise_at = math.inf
         self.raised_at: float | None = None
         self._outcome: Outcome | None = None
@@ -144,6 +145,9 @@ class ScriptedController:
         elif inputs.now >= self.fail_at and self._outcome is None:
             self._outcome = Outcome.FAILED
             self._mark("failed")
+        elif inputs.now >= self.restart_at and self._outcome is None:
+            self._outcome = Outcome.RESTART
+            self._mark("restart")
         return self.script(inputs.now)
 
     def _mark(self, kind: str) -> None:

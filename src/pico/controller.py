@@ -23,6 +23,8 @@ class Outcome(enum.Enum):
 
     DONE = "done"  # the exit was reached
     FAILED = "failed"  # the controller gave up
+    # The controller knows the way out: end this attempt, start the next (strategy.restart).
+    RESTART = "restart"
 
 
 @dataclass(frozen=True, slots=True)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -35,9 +37,12 @@ def run(
     *,
     attempts: int | None = None,
     time_budget: float | None = None,
+    restart_at: float = math.inf,
 ) -> list[Attempt]:
     def factory(attempt: int, rng: np.random.Generator) -> Controller[Any]:
-        return ScriptedController(script)
+        controller = ScriptedController(script)
+        controller.restart_at = restart_at if attempt == 1 else math.inf
+        return controller
 
     world_model = load_world(WORLDS / f"{world}.toml", cfg.sim)
     return simulate(
@@ -83,10 +88,55 @@ def test_a_mission_replays_exactly(cfg: Config) -> None:
     assert da == db
 
 
-def test_attempts_share_the_time_budget(cfg: Config) -> None:
-    attempts = run(cfg, "tiny_corridor", forward, attempts=2, time_budget=60.0)
-    assert [a.report.attempt for a in attempts] == [1, 2]
-    assert all(a.report.result is Result.EXITED for a in attempts)
+def with_restart(cfg: Config, restart: str) -> Config:
+    return dataclasses.replace(cfg, strategy=dataclasses.replace(cfg.strategy, restart=restart))  # type: ignore[arg-type]
+
+
+def test_attempts_share_the_time_budget_and_each_starts_its_clock_at_zero(cfg: Config) -> None:
+    into_wall = run(cfg, "tiny_room", lambda now: Drive(Twist(0.0, 0.4, 0.0)), attempts=2, time_budget=60.0)
+    assert [a.report.result for a in into_wall] == [Result.COLLISION, Result.COLLISION]
+    first, second = (a.report for a in into_wall)
+    assert second.sim_time_s == pytest.approx(first.sim_time_s, abs=0.1)  # the attempt's time reset
+    assert first.mission_time_s == first.sim_time_s
+    assert second.mission_time_s == pytest.approx(first.sim_time_s + second.sim_time_s)  # the total ran on
+
+
+def test_no_second_attempt_after_a_successful_first(cfg: Config) -> None:
+    for restart in ("on_failure", "when_known"):
+        attempts = run(with_restart(cfg, restart), "tiny_corridor", forward, attempts=2, time_budget=60.0)
+        assert [a.report.result for a in attempts] == [Result.EXITED]
+        assert attempts[0].report.ended_because.startswith("exited")
+
+
+def test_a_failed_first_attempt_is_followed_by_a_second_unless_the_team_never_restarts(cfg: Config) -> None:
+    def into_wall(restart: str) -> list[Attempt]:
+        return run(
+            with_restart(cfg, restart), "tiny_room", lambda now: Drive(Twist(0.0, 0.4, 0.0)), attempts=2
+        )
+
+    assert len(into_wall("on_failure")) == len(into_wall("when_known")) == 2
+    (only,) = into_wall("never")
+    assert only.report.result is Result.COLLISION and only.report.ended_because.startswith("collision")
+
+
+def test_a_restart_call_ends_the_attempt_and_the_second_gets_the_rest_of_the_budget(cfg: Config) -> None:
+    known = with_restart(cfg, "when_known")
+    first, second = run(
+        known, "tiny_corridor", lambda now: HALT, attempts=2, time_budget=30.0, restart_at=4.0
+    )
+    assert first.run.reason is EndReason.RESTART
+    assert first.report.result is Result.RESTARTED and first.report.ended_because.startswith("restart")
+    assert first.report.sim_time_s == pytest.approx(4.0, abs=0.1)
+    assert second.report.result is Result.TIMEOUT
+    assert second.report.sim_time_s == pytest.approx(26.0, abs=0.1)
+    assert second.report.mission_time_s == pytest.approx(30.0, abs=0.01)
+    # Only "when_known" honours the call; the attempt still ends.
+    (alone,) = run(
+        with_restart(cfg, "on_failure"), "tiny_corridor", lambda now: HALT, attempts=2, restart_at=4.0
+    )
+    assert alone.report.result is Result.RESTARTED
+    (single,) = run(known, "tiny_corridor", lambda now: HALT, attempts=1, time_budget=30.0, restart_at=4.0)
+    assert single.report.result is Result.RESTARTED
 
 
 def test_shipped_worlds_resolve_by_name() -> None:

@@ -44,6 +44,7 @@ P = TypeVar("P")
 class EndReason(enum.Enum):
     DONE = "done"  # mission accomplished -> exit 0
     FAILED = "failed"  # the controller gave up -> exit 1
+    RESTART = "restart"  # the controller called a restart (Outcome.RESTART) -> exit 1: no exit yet
     LINK_LOST = "link lost"  # the backend is no longer ok() -> exit 1
     ENDED_BY_BACKEND = "the backend ended it"  # by design: the simulator's referee gave its verdict
     FAULT = "fault"  # a stage raised -> exit 1
@@ -128,6 +129,8 @@ class Runtime(Generic[P]):
             self.request_stop(EndReason.DONE, "the controller reached the exit")
         elif outcome is Outcome.FAILED:
             self.request_stop(EndReason.FAILED, "the controller gave up")
+        elif outcome is Outcome.RESTART:
+            self.request_stop(EndReason.RESTART, "the controller called a restart: it knows the way out")
 
     def _actuate(self, now: float) -> None:
         if not self._check_inputs(now):

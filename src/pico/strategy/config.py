@@ -38,6 +38,7 @@ class PlannerConfig:
 @dataclass(frozen=True, slots=True, kw_only=True)
 class StrategyConfig:
     name: Literal["pledge", "random"]
+    restart: Literal["never", "on_failure", "when_known"]
     graph: GraphConfig
     tremaux: TremauxConfig
     planner: PlannerConfig
