@@ -36,9 +36,9 @@ from pathlib import Path
 
 import numpy as np
 
+from pico.maze import Door, Finish, FinishKind, World
 from pico.types import FloatArray, Pose2D
 from sim.config import GeneratorConfig
-from sim.world import Door, Finish, FinishKind, World
 
 Cell = tuple[int, int]  # (column, row): column grows along the layout's +u, row along +v
 Edge = frozenset[Cell]  # two neighbouring cells, or a cell and an outside cell for the outer wall
@@ -307,12 +307,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("out", type=Path, help="a .toml world or a .pgm heightmap")
     args = parser.parse_args(argv)
 
-    from pico.config import default_config
     from pico.errors import UserError
+    from sim.config import default_sim_run_config
     from sim.formats.heightmap import write_heightmap
     from sim.formats.pico_toml import world_to_toml
 
-    cfg = default_config().sim
+    cfg = default_sim_run_config().sim
     world = generate(args.seed, cfg.generator)
     if args.name:
         world = dataclasses.replace(world, name=args.name)

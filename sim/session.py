@@ -21,21 +21,20 @@ from typing import Any
 import numpy as np
 
 from pico.brain import make_controller
-from pico.config import Config
 from pico.controller import Controller
 from pico.errors import UserError
+from pico.maze import World
 from pico.runtime.clock import new_event_loop
 from pico.runtime.rate import StepFn
 from pico.runtime.runner import EndReason, RunResult, Runtime
 from pico.telemetry.session import Telemetry
-from sim.config import SimConfig
+from sim.config import SimConfig, SimRunConfig
 from sim.formats import load_world, validate_world
 from sim.generate import generate
 from sim.io import SimRobotIO
 from sim.oracle import shortest_path
 from sim.referee import AttemptReport, Result, format_report, may_start_another
 from sim.simulation import Simulation
-from sim.world import World
 
 log = logging.getLogger("pico.sim.session")
 
@@ -93,7 +92,7 @@ def load_world_spec(spec: str, cfg: SimConfig) -> World:
 def run_attempt(
     sim: Simulation,
     controller: Controller[Any],
-    cfg: Config,
+    cfg: SimRunConfig,
     *,
     strategy: str,
     seed: int,
@@ -156,7 +155,7 @@ def ended_because(result: Result, run: RunResult) -> str:
 
 def simulate(
     world: World,
-    cfg: Config,
+    cfg: SimRunConfig,
     make_controller: ControllerFactory,
     *,
     strategy: str,
@@ -214,7 +213,7 @@ def prepare_world(spec: str, cfg: SimConfig) -> World:
     return world
 
 
-def controller_factory(cfg: Config, strategy: str) -> ControllerFactory:
+def controller_factory(cfg: SimRunConfig, strategy: str) -> ControllerFactory:
     """Fresh controllers of one strategy, one per attempt."""
 
     def factory(attempt: int, rng: np.random.Generator) -> Controller[Any]:
@@ -225,7 +224,7 @@ def controller_factory(cfg: Config, strategy: str) -> ControllerFactory:
 
 def simulate_spec(
     spec: str,
-    cfg: Config,
+    cfg: SimRunConfig,
     *,
     strategy: str,
     seed: int,
@@ -246,7 +245,7 @@ def simulate_spec(
     return [a.report for a in runs]
 
 
-def run_cli_session(args: argparse.Namespace, cfg: Config) -> int:
+def run_cli_session(args: argparse.Namespace, cfg: SimRunConfig) -> int:
     """``./pico --sim [WORLD]``: exit 0 when an attempt exited the maze, else 1."""
     strategy = args.strategy or cfg.strategy.name
     world = prepare_world(args.sim, cfg.sim)

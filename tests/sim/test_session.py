@@ -11,12 +11,12 @@ from typing import Any
 import numpy as np
 import pytest
 
-from pico.config import Config, default_config
 from pico.controller import Controller
 from pico.errors import UserError
 from pico.intent import HALT, Drive, Intent
 from pico.runtime.runner import EndReason
 from pico.types import Twist
+from sim.config import SimRunConfig, default_sim_run_config
 from sim.formats import load_world
 from sim.referee import Result
 from sim.session import Attempt, resolve_world, simulate
@@ -26,12 +26,12 @@ WORLDS = Path(__file__).resolve().parents[2] / "sim" / "worlds"
 
 
 @pytest.fixture(scope="module")
-def cfg() -> Config:
-    return default_config()
+def cfg() -> SimRunConfig:
+    return default_sim_run_config()
 
 
 def run(
-    cfg: Config,
+    cfg: SimRunConfig,
     world: str,
     script: Callable[[float], Intent],
     *,
@@ -54,7 +54,7 @@ def forward(now: float) -> Intent:
     return Drive(Twist(0.4, 0.0, 0.0))
 
 
-def test_driving_down_a_corridor_crosses_the_finish_line(cfg: Config) -> None:
+def test_driving_down_a_corridor_crosses_the_finish_line(cfg: SimRunConfig) -> None:
     (attempt,) = run(cfg, "tiny_corridor", forward)
     r = attempt.report
     assert r.result is Result.EXITED
@@ -64,19 +64,19 @@ def test_driving_down_a_corridor_crosses_the_finish_line(cfg: Config) -> None:
     assert r.oracle_time_s is not None and r.oracle_time_s < r.sim_time_s
 
 
-def test_driving_into_a_wall_is_a_collision(cfg: Config) -> None:
+def test_driving_into_a_wall_is_a_collision(cfg: SimRunConfig) -> None:
     (attempt,) = run(cfg, "tiny_room", lambda now: Drive(Twist(0.0, 0.4, 0.0)))
     assert attempt.report.result is Result.COLLISION
     assert attempt.report.collision_point is not None
 
 
-def test_the_watchdog_keeps_a_halting_controller_from_a_standstill_failure(cfg: Config) -> None:
+def test_the_watchdog_keeps_a_halting_controller_from_a_standstill_failure(cfg: SimRunConfig) -> None:
     (attempt,) = run(cfg, "tiny_room", lambda now: HALT, time_budget=75.0)
     assert attempt.report.result is Result.TIMEOUT  # not STANDSTILL: the watchdog moved the base
     assert attempt.run.standstill_forces >= 3
 
 
-def test_a_mission_replays_exactly(cfg: Config) -> None:
+def test_a_mission_replays_exactly(cfg: SimRunConfig) -> None:
     def weave(now: float) -> Intent:
         return Drive(Twist(0.3, 0.2 * float(np.sin(now)), 0.3 * float(np.cos(0.7 * now))))
 
@@ -88,11 +88,11 @@ def test_a_mission_replays_exactly(cfg: Config) -> None:
     assert da == db
 
 
-def with_restart(cfg: Config, restart: str) -> Config:
+def with_restart(cfg: SimRunConfig, restart: str) -> SimRunConfig:
     return dataclasses.replace(cfg, strategy=dataclasses.replace(cfg.strategy, restart=restart))  # type: ignore[arg-type]
 
 
-def test_attempts_share_the_time_budget_and_each_starts_its_clock_at_zero(cfg: Config) -> None:
+def test_attempts_share_the_time_budget_and_each_starts_its_clock_at_zero(cfg: SimRunConfig) -> None:
     into_wall = run(cfg, "tiny_room", lambda now: Drive(Twist(0.0, 0.4, 0.0)), attempts=2, time_budget=60.0)
     assert [a.report.result for a in into_wall] == [Result.COLLISION, Result.COLLISION]
     first, second = (a.report for a in into_wall)
@@ -101,14 +101,16 @@ def test_attempts_share_the_time_budget_and_each_starts_its_clock_at_zero(cfg: C
     assert second.mission_time_s == pytest.approx(first.sim_time_s + second.sim_time_s)  # the total ran on
 
 
-def test_no_second_attempt_after_a_successful_first(cfg: Config) -> None:
+def test_no_second_attempt_after_a_successful_first(cfg: SimRunConfig) -> None:
     for restart in ("on_failure", "when_known"):
         attempts = run(with_restart(cfg, restart), "tiny_corridor", forward, attempts=2, time_budget=60.0)
         assert [a.report.result for a in attempts] == [Result.EXITED]
         assert attempts[0].report.ended_because.startswith("exited")
 
 
-def test_a_failed_first_attempt_is_followed_by_a_second_unless_the_team_never_restarts(cfg: Config) -> None:
+def test_a_failed_first_attempt_is_followed_by_a_second_unless_the_team_never_restarts(
+    cfg: SimRunConfig,
+) -> None:
     def into_wall(restart: str) -> list[Attempt]:
         return run(
             with_restart(cfg, restart), "tiny_room", lambda now: Drive(Twist(0.0, 0.4, 0.0)), attempts=2
@@ -119,7 +121,9 @@ def test_a_failed_first_attempt_is_followed_by_a_second_unless_the_team_never_re
     assert only.report.result is Result.COLLISION and only.report.ended_because.startswith("collision")
 
 
-def test_a_restart_call_ends_the_attempt_and_the_second_gets_the_rest_of_the_budget(cfg: Config) -> None:
+def test_a_restart_call_ends_the_attempt_and_the_second_gets_the_rest_of_the_budget(
+    cfg: SimRunConfig,
+) -> None:
     known = with_restart(cfg, "when_known")
     first, second = run(
         known, "tiny_corridor", lambda now: HALT, attempts=2, time_budget=30.0, restart_at=4.0
@@ -152,7 +156,7 @@ def test_an_unknown_world_name_lists_the_shipped_worlds_not_their_folder() -> No
     assert str(WORLDS) not in message
 
 
-def test_an_attempt_the_referee_ends_is_not_a_lost_link(cfg: Config) -> None:
+def test_an_attempt_the_referee_ends_is_not_a_lost_link(cfg: SimRunConfig) -> None:
     (out,) = run(cfg, "tiny_corridor", forward)
     assert out.run.reason is EndReason.ENDED_BY_BACKEND
     assert "out of the maze" in out.run.detail and "link" not in out.run.detail
