@@ -115,3 +115,38 @@ def test_a_wide_dead_end_is_one_end_and_one_frontier_whatever_its_width(width: f
     assert sorted(n.kind.value for n in graph.nodes) == ["dead end", "frontier"], graph.nodes
     assert len(graph.edges) == 1
     assert graph.nodes[graph.of_kind(NodeKind.DEAD_END)[0]].open_space == (width / 2 > 1.0)
+
+
+def test_unseen_space_behind_a_dead_ends_wall_does_not_make_it_a_frontier() -> None:
+    grid = corridor_grid(0.8)
+    logodds = grid.logodds.copy()
+    logodds[10:28, 4:10] = CFG.occupancy.logodds_min  # seen free behind the closed end, then unseen
+    grid.replace(grid.cell0, logodds)
+    graph = build_graph(grid, CFG.strategy.graph)
+    assert sorted(n.kind.value for n in graph.nodes) == ["dead end", "frontier"], graph.nodes
+
+
+def test_a_generated_maze_has_one_frontier_its_exit_on_the_outer_boundary() -> None:
+    from sim.config import default_sim_run_config
+    from sim.generate import generate
+
+    world = generate(3, default_sim_run_config().sim.generator)  # rotated a few degrees, 5 x 5 cells
+    x0, y0, x1, y1 = world.bbox()
+    r = 0.05
+    cell0 = (math.floor(x0 / r) - 10, math.floor(y0 / r) - 10)
+    ny, nx = math.ceil((y1 - y0) / r) + 20, math.ceil((x1 - x0) / r) + 20
+    iy, ix = np.mgrid[0:ny, 0:nx]
+    x, y = (cell0[0] + ix + 0.5) * r, (cell0[1] + iy + 0.5) * r
+    points = np.column_stack((x.ravel(), y.ravel()))
+    dist = (
+        point_segment_distance(points, world.walls[:, 0:2], world.walls[:, 2:4]).min(axis=1).reshape(ny, nx)
+    )
+    logodds = np.zeros((ny, nx), dtype=np.float32)
+    logodds[(x > x0) & (x < x1) & (y > y0) & (y < y1)] = CFG.occupancy.logodds_min  # the box's corners too
+    logodds[dist <= 0.5 * r + 0.5 * float(world.walls[:, 4].max())] = CFG.occupancy.logodds_max
+    grid = OccupancyGrid(CFG.occupancy)
+    grid.replace(cell0, logodds)
+    graph = build_graph(grid, CFG.strategy.graph)
+    (exit_node,) = graph.of_kind(NodeKind.FRONTIER)  # none behind the outer walls, in the box's corners
+    assert graph.nodes[exit_node].exit_candidate and graph.nodes[exit_node].boundary_distance <= 0.5
+    assert graph.loops >= 1 and len(graph.of_kind(NodeKind.JUNCTION)) >= 3

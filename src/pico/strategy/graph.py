@@ -13,7 +13,7 @@ reaches the band, and a wide end thins to one line (tests: 0.8, 1.5 and
 does come out as a dead end). No fork pruning is needed for that reason.
 
 An end is a *frontier* when free cells that border unseen cells lie within
-its clearance plus ``frontier_reach`` of it (the corridor goes on into the
+its clearance plus ``frontier_reach`` of it, through free cells (the corridor goes on into the
 unknown), a *dead end* otherwise (the laser shows it closed). A frontier within ``exit_margin`` of
 the walls' bounding box, or outside it, is an *exit candidate*: the exit must
 lie on the maze's outer boundary. Nodes with more than ``open_space_clearance``
@@ -34,7 +34,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from pico.mapping.clearance import cell_distance, face_clearance
+from pico.mapping.clearance import face_clearance
 from pico.mapping.grid import BoolArray, OccupancyGrid
 from pico.strategy.config import GraphConfig
 from pico.strategy.skeleton import RING, neighbourhood, thin
@@ -115,8 +115,9 @@ def build_graph(grid: OccupancyGrid, cfg: GraphConfig) -> JunctionGraph:
     node_of = _cluster(ends | meets)
     raw_edges = _trace(skeleton, node_of)
     # Thinning ends a line about its corridor's half-width short of the free space's
-    # end, so an end's reach into the unknown grows with its clearance.
-    frontier = cell_distance(free & _borders(~known), grid.resolution, reach + cfg.frontier_reach)
+    # end, so an end's reach into the unknown grows with its clearance. The reach runs
+    # through free cells: unseen space behind a dead end's wall is no way on.
+    frontier = _through_free(free & _borders(~known), free, reach + cfg.frontier_reach, grid.resolution)
     box = _bbox(grid.occupied(), grid)
     return _assemble(
         _placed(node_of, clearance), raw_edges, grid, clearance=clearance, frontier=frontier, box=box, cfg=cfg
@@ -266,6 +267,26 @@ def _borders(mask: BoolArray) -> BoolArray:
     p = np.pad(mask, 1, constant_values=True)
     out: BoolArray = p[:-2, 1:-1] | p[2:, 1:-1] | p[1:-1, :-2] | p[1:-1, 2:]
     return out
+
+
+def _through_free(seed: BoolArray, free: BoolArray, reach: float, resolution: float) -> FloatArray:
+    """Distance (m) from each cell to the nearest ``seed`` cell by 8-connected steps through free
+    cells, each step counted a cell's length (diagonals: at most 29 % short), inf beyond ``reach``."""
+    dist = np.where(seed, 0.0, np.inf)
+    reached = seed.copy()
+    for k in range(1, math.ceil(reach / resolution) + 1):
+        rows = reached.copy()  # one step in any of the eight directions: a 3 x 3 dilation, row then column
+        rows[1:] |= reached[:-1]
+        rows[:-1] |= reached[1:]
+        grown = rows.copy()
+        grown[:, 1:] |= rows[:, :-1]
+        grown[:, :-1] |= rows[:, 1:]
+        new = grown & free & ~reached
+        if not new.any():
+            break
+        dist[new] = k * resolution
+        reached |= new
+    return dist
 
 
 def _bbox(wall: BoolArray, grid: OccupancyGrid) -> tuple[float, float, float, float]:
