@@ -53,12 +53,18 @@ class SimRobotIO(RobotIO):
     def _publish_scan(self, now: float) -> None:
         self._sync()
         if not self.sim.finished:
-            self._scan = self.sim.scan(now)
+            self._scan = self.sim.scan(self._stamp())
 
     def _publish_odometry(self, now: float) -> None:
         self._sync()
         if not self.sim.finished:
-            self._odom = self.sim.odometry(now)
+            self._odom = self.sim.odometry(self._stamp())
+
+    def _stamp(self) -> float:
+        """The loop time of the physics step the reading was taken at: a 30 Hz scan falls between
+        the 100 Hz steps, and stamped with the loop's now it would claim a pose up to 10 ms later
+        than its own (0.7 degrees of heading at 1.2 rad/s, which localisation would take for drift)."""
+        return self.sim.time - self._offset
 
     def read_laser(self) -> LaserScan | None:
         scan, self._scan = self._scan, None

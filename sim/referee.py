@@ -164,6 +164,11 @@ class AttemptReport:
     wall_time_s: float
     violations: int
     collision_point: tuple[float, float] | None = None
+    # The controller's map-frame estimate against the truth, sampled over the whole attempt
+    # (None for a controller without one); see docs/report.md.
+    pose_error_max_m: float | None = None
+    pose_error_median_m: float | None = None
+    heading_error_max_deg: float | None = None
 
     def to_dict(self) -> dict[str, object]:
         """JSON-ready: the result as its name, non-finite numbers as null, the point as [x, y]."""

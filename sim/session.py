@@ -21,13 +21,14 @@ import numpy as np
 
 from pico.brain import make_controller
 from pico.config import Config
-from pico.controller import Controller
+from pico.controller import Controller, Localising
 from pico.errors import UserError
 from pico.runtime.clock import new_event_loop
 from pico.runtime.rate import StepFn
 from pico.runtime.runner import EndReason, RunResult, Runtime
 from pico.telemetry.session import Telemetry
 from sim.config import SimConfig
+from sim.estimate import EstimateErrors
 from sim.formats import load_world, validate_world
 from sim.generate import generate
 from sim.io import SimRobotIO
@@ -104,10 +105,14 @@ def run_attempt(
     """One attempt: the runtime drives ``controller`` against ``sim`` until either ends."""
     runtime: Runtime[Any] = Runtime(SimRobotIO(sim), controller, cfg)
     trajectory: list[TracePoint] = []
+    errors = EstimateErrors(sim.true_pose)
 
     def trace(now: float) -> None:
         p = sim.true_pose
         trajectory.append((sim.time, p.x, p.y, p.a))
+        if isinstance(controller, Localising):
+            # The estimate of the simulator's own odometry reading now: truth and estimate of one instant.
+            errors.add(controller.to_map(sim.odometry()), p)
 
     stages: list[tuple[str, float, StepFn]] = [("sim.trace", TRACE_HZ, trace)]
     if telemetry is not None:
@@ -122,8 +127,10 @@ def run_attempt(
     if not sim.finished:
         log.warning("attempt %d ended before the referee's verdict: %s", attempt, run.detail)
         sim.abort()
-    report = sim.report(
-        strategy=strategy, seed=seed, attempt=attempt, oracle_time_s=oracle_time_s, wall_time_s=wall
+    report = errors.into(
+        sim.report(
+            strategy=strategy, seed=seed, attempt=attempt, oracle_time_s=oracle_time_s, wall_time_s=wall
+        )
     )
     if telemetry is not None:
         telemetry.end_attempt(report.to_dict())

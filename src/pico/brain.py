@@ -15,8 +15,10 @@ from pico.config import Config
 from pico.controller import Inputs, Outcome
 from pico.intent import Intent
 from pico.mapping.anchor import AxisSighting, HeadingAnchor, axis_support
+from pico.mapping.grid import OccupancyGrid
 from pico.mapping.history import OdometryHistory
-from pico.mapping.params import anchor_params
+from pico.mapping.localiser import Localiser, scan_points
+from pico.mapping.params import anchor_params, localiser_params
 from pico.perception.pipeline import Percept, perceive_clean
 from pico.perception.scan import CleanScan, Rejected, clean_scan
 from pico.scan_rejects import RejectLog
@@ -30,21 +32,24 @@ from pico.types import LaserScan, Odometry, Pose2D
 
 
 class Brain:
-    """The 2017 design's controller: pure perception per scan, the task manager per tick.
+    """The 2017 design's controller: pure perception per scan, localisation once per scan, the task
+    manager per tick.
 
-    The task manager sees odometry through the heading anchor's map -> odom
+    The task manager sees odometry through the localiser's map -> odom
     correction (``to_map``), so its legs, junctions and turns, and Pledge's
-    counter with them, are measured in the maze's frame.
+    counter with them, are measured in the maze's frame. ``grid`` is a map
+    loaded from a file (a later attempt); without it the map starts empty.
     """
 
-    def __init__(self, cfg: Config, tasks: TaskManager[Any]) -> None:
+    def __init__(self, cfg: Config, tasks: TaskManager[Any], grid: OccupancyGrid | None = None) -> None:
         self.cfg = cfg
         self.tasks = tasks
         self._view = view_params(cfg)
-        self.anchor = HeadingAnchor(anchor_params(cfg))
+        self.localiser = Localiser(
+            localiser_params(cfg), cfg.occupancy, cfg.matching, HeadingAnchor(anchor_params(cfg)), grid
+        )
         self._history = OdometryHistory(cfg.mapping.odometry_kept)
         self._odom: Odometry | None = None
-        self._fused_seq = 0
         self._rejects = RejectLog(cfg.perception.reject_log_every)
 
     def perceive(self, scan: LaserScan) -> Sight | None:
@@ -56,26 +61,34 @@ class Brain:
         self._rejects.accepted()
         percept = perceive_clean(cleaned, self.cfg.perception)
         view = corridor_view(cleaned, heading_error(cleaned, percept.dominant_direction), self._view)
-        return Sight(view, any(d.robot_in_area for d in percept.doors), axes_seen(percept, self.cfg))
+        return Sight(
+            view,
+            any(d.robot_in_area for d in percept.doors),
+            axes_seen(percept, self.cfg),
+            scan_points(cleaned),
+        )
+
+    def localise(self, sight: Sight, odometry: Odometry | None) -> None:
+        """Match one scan, once, right after its perception (the runtime calls it per scan, at 30 Hz,
+        with the newest odometry: the control stage's 20 Hz would skip every third scan)."""
+        if odometry is not None:
+            self._history.add(odometry)
+        then = self._history.pose_at(sight.points.stamp)
+        if then is not None:
+            self.localiser.update(sight.points, sight.axes, then)
 
     def decide(self, inputs: Inputs[Sight]) -> Intent:
         if inputs.odometry is not None:
             self._odom = inputs.odometry.value
             self._history.add(self._odom)
         sample = inputs.percept
-        if sample is not None and sample.seq != self._fused_seq:
-            self._fused_seq = sample.seq
-            axes = sample.value.axes
-            then = self._history.pose_at(axes.stamp)
-            if then is not None:
-                self.anchor.observe(axes, then)
         sight = None if sample is None else sample.value
         odom = None if self._odom is None else self.to_map(self._odom)
         return self.tasks.tick(inputs.now, sight, odom, inputs.feedback)
 
     def to_map(self, odom: Odometry) -> Odometry:
         """``odom`` in the map frame, by the newest correction (the actuator's rotations use it too)."""
-        return self.anchor.correction.apply(odom)
+        return self.localiser.correction.apply(odom)
 
     @property
     def pose_estimate(self) -> Pose2D | None:
@@ -84,6 +97,11 @@ class Brain:
             return None
         p = self.to_map(self._odom)
         return Pose2D(p.x, p.y, p.a)
+
+    @property
+    def occupancy(self) -> OccupancyGrid:
+        """The map being built, for recordings (``/map``) and the map file."""
+        return self.localiser.grid
 
     def on_standstill(self, now: float) -> None:
         self.tasks.request_nudge()
@@ -122,7 +140,10 @@ def axes_seen(percept: Percept, cfg: Config) -> AxisSighting:
     return AxisSighting(d, support, percept.timestamp)
 
 
-def make_controller(cfg: Config, strategy_name: str, rng: np.random.Generator) -> Brain:
-    """The controller for one attempt; ``strategy_name`` "" means the configured default."""
+def make_controller(
+    cfg: Config, strategy_name: str, rng: np.random.Generator, grid: OccupancyGrid | None = None
+) -> Brain:
+    """The controller for one attempt; ``strategy_name`` "" means the configured default; ``grid`` a
+    loaded map."""
     strategy = make_strategy(strategy_name or cfg.strategy.name, rng)
-    return Brain(cfg, TaskManager(strategy, manager_params(cfg)))
+    return Brain(cfg, TaskManager(strategy, manager_params(cfg)), grid)

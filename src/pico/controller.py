@@ -16,6 +16,7 @@ from pico.runtime.channel import Sample
 from pico.types import LaserScan, Odometry
 
 P = TypeVar("P")
+P_contra = TypeVar("P_contra", contravariant=True)
 
 
 class Outcome(enum.Enum):
@@ -61,6 +62,17 @@ class Localising(Protocol):
     def to_map(self, odom: Odometry) -> Odometry:
         """``odom`` in the map frame, by the newest correction."""
         ...
+
+
+@runtime_checkable
+class Mapping(Protocol[P_contra]):
+    """A controller with a stateful step per scan after perception (optional): localisation.
+
+    The runtime calls it once per percept, in the perception stage, with the
+    newest odometry, so no scan is skipped by the slower control stage.
+    """
+
+    def localise(self, percept: P_contra, odometry: Odometry | None) -> None: ...
 
 
 @runtime_checkable

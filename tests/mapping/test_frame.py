@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import math
 
+import pytest
+
 from pico.mapping.frame import MapFromOdom
-from pico.mapping.history import OdometryHistory
+from pico.mapping.history import EXTRAPOLATE, OdometryHistory
 from pico.types import Odometry
 
 
@@ -37,10 +39,12 @@ def test_the_pose_at_a_scan_time_is_interpolated_across_the_seam() -> None:
     assert math.isclose(abs(p.a), math.pi, abs_tol=1e-9)  # half way through the seam, not through 0
 
 
-def test_a_scan_older_than_the_history_has_no_pose_and_a_newer_one_the_newest() -> None:
+def test_a_scan_older_than_the_history_has_no_pose_and_a_newer_one_is_extrapolated_a_little() -> None:
     h = OdometryHistory(2)
     for k in range(4):
         h.add(Odometry(float(k), 0.0, 0.0, float(k)))
     assert h.pose_at(1.5) is None  # only t = 2 and 3 are kept
-    newest = h.pose_at(9.0)
-    assert newest is not None and newest.x == 3.0
+    ahead = h.pose_at(3.01)
+    assert ahead is not None and ahead.x == pytest.approx(3.01)  # 1 m/s from the newest two
+    far = h.pose_at(9.0)
+    assert far is not None and far.x == pytest.approx(3.0 + EXTRAPOLATE)  # no further than that

@@ -158,6 +158,10 @@ class OccupancyGrid:
     def integrate(self, scan: LaserScan, pose: Pose2D) -> None:
         """Add one scan taken with the laser at ``pose`` (map frame)."""
         local, ranges = scan_points(scan)
+        self.integrate_points(local, ranges, pose)
+
+    def integrate_points(self, local: FloatArray, ranges: FloatArray, pose: Pose2D) -> None:
+        """``integrate`` on a scan's return points, (N, 2) in the robot frame, and their ranges (N,)."""
         near = ranges <= self.cfg.map_range
         local, ranges = local[near], ranges[near]
         if ranges.size == 0:

@@ -6,6 +6,10 @@ import collections
 
 from pico.types import Odometry, wrap_angle
 
+EXTRAPOLATE = (
+    0.05  # s: a scan's lead over the newest odometry beyond this (a silent wheel link) is not guessed at
+)
+
 
 class OdometryHistory:
     """The last ``kept`` odometry samples; ``pose_at`` interpolates between them."""
@@ -26,15 +30,22 @@ class OdometryHistory:
     def pose_at(self, stamp: float) -> Odometry | None:
         """The odometry pose at ``stamp``, interpolated; None when no sample is that old or none is kept.
 
-        A stamp newer than the newest sample gets the newest (odometry
-        arrives at 50 Hz, a scan is never ahead of it by more than a tick).
+        A stamp newer than the newest sample is extrapolated from the newest
+        two, by at most ``EXTRAPOLATE`` (odometry arrives at 50 Hz, a scan is
+        ahead of it by up to a tick: turning at 1.2 rad/s, 20 ms are 1.4
+        degrees, too much to ignore); beyond that the newest is held.
         """
         samples = self._samples
         if not samples:
             return None
         newer = samples[-1]
         if stamp >= newer[0]:
-            return Odometry(newer[1], newer[2], wrap_angle(newer[3]), stamp)
+            if len(samples) < 2 or samples[-2][0] >= newer[0]:
+                return Odometry(newer[1], newer[2], wrap_angle(newer[3]), stamp)
+            older = samples[-2]
+            k = min(stamp - newer[0], EXTRAPOLATE) / (newer[0] - older[0])
+            x, y, a = (newer[i] + k * (newer[i] - older[i]) for i in (1, 2, 3))
+            return Odometry(x, y, wrap_angle(a), stamp)
         for older in reversed(samples):
             if older[0] <= stamp:
                 k = (stamp - older[0]) / (newer[0] - older[0])

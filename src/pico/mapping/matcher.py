@@ -174,6 +174,17 @@ def match(
     heading search is centred on it and the refinement is pulled towards it.
     """
     local, _ = scan_points(scan)
+    return match_points(field, local, guess, cfg, heading_prior)
+
+
+def match_points(
+    field: DistanceField,
+    local: FloatArray,
+    guess: Pose2D,
+    cfg: MatchingConfig,
+    heading_prior: tuple[float, float] | None = None,
+) -> Match:
+    """``match`` on a scan's return points, (N, 2) in the robot frame (a cleaned scan's, in the controller)."""
     if len(local) == 0 or field.distance.size == 0:
         return _rejected(guess, "no valid beams" if len(local) == 0 else "empty map")
     seed = guess if heading_prior is None else Pose2D(guess.x, guess.y, heading_prior[0])

@@ -1,9 +1,10 @@
-"""The heading anchor's parameter object, built from the ``[mapping]`` table of the run's configuration."""
+"""The heading anchor's and the localiser's parameter objects, built from the ``[mapping]`` table of the run's configuration."""
 
 from __future__ import annotations
 
 from pico.config import Config
 from pico.mapping.anchor import AnchorParams
+from pico.mapping.localiser import LocaliserParams
 
 
 def anchor_params(cfg: Config) -> AnchorParams:
@@ -13,4 +14,16 @@ def anchor_params(cfg: Config) -> AnchorParams:
         gate=m.heading_gate,
         min_support=m.heading_min_support,
         learn_scans=m.axis_learn_scans,
+    )
+
+
+def localiser_params(cfg: Config) -> LocaliserParams:
+    m = cfg.mapping
+    return LocaliserParams(
+        track_xy=m.track_search_xy,
+        track_angle=m.track_search_angle,
+        heading_sigma=m.match_heading_sigma,
+        grid_every=m.grid_every,
+        field_every=m.field_every,
+        lost_after=m.lost_after,
     )

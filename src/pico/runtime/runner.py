@@ -27,7 +27,7 @@ from typing import Any, Generic, TypeVar
 
 from pico.actuation import Actuator
 from pico.config import Config
-from pico.controller import Controller, Inputs, Localising, Outcome, Replanning
+from pico.controller import Controller, Inputs, Localising, Mapping, Outcome, Replanning
 from pico.intent import Intent
 from pico.robotio.base import RobotIO
 from pico.runtime.channel import Latest
@@ -119,6 +119,8 @@ class Runtime(Generic[P]):
         percept = self.controller.perceive(sample.value)
         if percept is not None:
             self.percepts.publish(percept, now)
+            if isinstance(self.controller, Mapping):
+                self.controller.localise(percept, self.odometry.value)
 
     def _control(self, now: float) -> None:
         inputs = Inputs(now, self.percepts.sample, self.odometry.sample, self.actuator.feedback)

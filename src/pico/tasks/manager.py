@@ -24,6 +24,7 @@ from typing import Generic, TypeVar
 
 from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell, RotateBy
 from pico.mapping.anchor import AxisSighting
+from pico.mapping.localiser import ScanPoints
 from pico.skills.stall import Motion, StallParams, motion_verdict
 from pico.skills.view import CorridorView
 from pico.skills.wall_follow import LEFT, RIGHT
@@ -65,6 +66,7 @@ class Sight:
     view: CorridorView
     door_in_reach: bool  # perception sees a door and PICO stands in its area
     axes: AxisSighting  # the maze's axes in this scan, for the heading anchor
+    points: ScanPoints  # the cleaned scan's returns, for localisation
 
 
 @dataclass(frozen=True, slots=True)

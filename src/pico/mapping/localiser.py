@@ -1,0 +1,183 @@
+"""Localisation: each scan matched against the map built so far, and the map built at the corrected poses.
+
+One ``Localiser`` owns the occupancy grid, its distance field, the heading
+anchor and the schedule that keeps the cost per scan within budget
+(docs/mapping.md, "Localisation in the controller"). Per scan, with the
+odometry pose at the scan's time:
+
+1. the heading anchor fuses the scan's maze axes into the map -> odom
+   correction (heading only);
+2. the scan is matched against the field, seeded by the corrected odometry
+   pose, with the anchored heading as the heading prior; the tracking window
+   is narrow, the full ``[matching]`` window is used after a poor match;
+3. the verdict decides what the correction takes:
+   - accepted: the whole pose (position and heading);
+   - a corridor (only the conditioning failed): the heading and the position
+     along the well-constrained direction, the corridor's length stays
+     odometry's;
+   - too few beams on mapped cells (a new area, the open space past the
+     exit): nothing, odometry carries the pose;
+   - a poor fit (beams off the walls or through them): nothing, and it
+     counts towards ``lost``;
+4. every ``grid_every`` scans the grid takes the scan at the corrected pose,
+   except after a poor fit (the pose is in doubt: it would smear the map);
+   the field is rebuilt every ``field_every`` scans when the grid changed.
+
+Pure: no IO, no clock; the scan's time comes with its points.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from pico.mapping.anchor import AxisSighting, HeadingAnchor
+from pico.mapping.frame import MapFromOdom
+from pico.mapping.grid import OccupancyGrid
+from pico.mapping.grid_params import MatchingConfig, OccupancyConfig
+from pico.mapping.matcher import DistanceField, Match, distance_field, match_points
+from pico.perception.scan import CleanScan
+from pico.types import FloatArray, Odometry, Pose2D, wrap_angle
+
+
+@dataclass(frozen=True, slots=True)
+class LocaliserParams:
+    track_xy: float  # m: half-width of the coarse translation window while tracking
+    track_angle: float  # deg: half-width of the coarse heading window while tracking
+    heading_sigma: float  # rad: the anchored heading's weight in the refinement
+    grid_every: int  # scans between grid updates
+    field_every: int  # scans between distance-field rebuilds (when the grid changed)
+    lost_after: int  # poor matches in a row that make the estimate lost
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class ScanPoints:
+    """What localisation needs of one cleaned scan: its time and its returns in the robot frame."""
+
+    stamp: float  # s
+    local: FloatArray  # (N, 2) m, the returns' end points
+    ranges: FloatArray  # (N,) m
+
+
+def scan_points(scan: CleanScan) -> ScanPoints:
+    v = scan.valid
+    return ScanPoints(scan.timestamp, np.column_stack((scan.x[v], scan.y[v])), scan.ranges[v])
+
+
+class Verdict(enum.Enum):
+    ACCEPTED = "accepted"  # the whole pose taken
+    PARTIAL = "partial"  # a corridor: heading and the constrained direction taken
+    UNMAPPED = "unmapped"  # too little of the scan on the map: odometry carries the pose
+    POOR = "poor"  # the scan does not fit where the estimate puts it
+    NO_MAP = "no map"  # before the first field
+
+
+class Localiser:
+    """The map -> odom correction, kept by scan matching against the grid built along the way."""
+
+    def __init__(
+        self,
+        p: LocaliserParams,
+        occupancy: OccupancyConfig,
+        matching: MatchingConfig,
+        anchor: HeadingAnchor,
+        grid: OccupancyGrid | None = None,
+    ) -> None:
+        self.p = p
+        self.anchor = anchor
+        self.grid = OccupancyGrid(occupancy) if grid is None else grid
+        self._recover = matching
+        self._track = dataclasses.replace(
+            matching,
+            search_xy=min(p.track_xy, matching.search_xy),
+            search_angle=min(p.track_angle, matching.search_angle),
+        )
+        self.field: DistanceField | None = None
+        self.poor_streak = 0
+        self.last: Match | None = None
+        self.verdict = Verdict.NO_MAP
+        self.counts = {v: 0 for v in Verdict}
+        self._since_grid = p.grid_every  # the first scan builds the map
+        self._since_field = 0
+
+    @property
+    def correction(self) -> MapFromOdom:
+        return self.anchor.correction
+
+    @property
+    def lost(self) -> bool:
+        """Too many poor matches in a row: the estimate is odometry's and may be far off."""
+        return self.poor_streak >= self.p.lost_after
+
+    @property
+    def confidence(self) -> float:
+        """1 while matches fit, falling with each poor match in a row to 0 when lost."""
+        return max(0.0, 1.0 - self.poor_streak / self.p.lost_after)
+
+    def update(self, points: ScanPoints, axes: AxisSighting, odom: Odometry) -> Verdict:
+        """Take one scan, with ``odom`` the odometry pose at its time; what its match said."""
+        self.anchor.observe(axes, odom)
+        seed = self.correction.apply(odom)
+        pose = Pose2D(seed.x, seed.y, seed.a)
+        field = self._field_now()
+        verdict = Verdict.NO_MAP
+        if field is not None and len(points.local):
+            window = self._recover if self.poor_streak else self._track
+            m = match_points(field, points.local, pose, window, (pose.a, self.p.heading_sigma))
+            self.last = m
+            verdict = self._judge(m)
+            if verdict is Verdict.ACCEPTED:
+                pose = m.pose
+            elif verdict is Verdict.PARTIAL:
+                pose = _along_constrained(pose, m)
+            if verdict in (Verdict.ACCEPTED, Verdict.PARTIAL):
+                self.anchor.correction = correction_for(pose, odom)
+        self.verdict = verdict
+        self.counts[verdict] += 1
+        self._since_grid += 1
+        self._since_field += 1
+        if verdict is not Verdict.POOR and self._since_grid >= self.p.grid_every and len(points.local):
+            self.grid.integrate_points(points.local, points.ranges, pose)
+            self._since_grid = 0
+        return verdict
+
+    def _field_now(self) -> DistanceField | None:
+        """The field to match against, rebuilt on the schedule (at once while there is none)."""
+        f = self.field
+        stale = f is not None and f.version != self.grid.version and self._since_field >= self.p.field_every
+        if (f is None and self.grid.occupied().any()) or stale:
+            self.field = distance_field(self.grid, self._recover)
+            self._since_field = 0
+        return self.field
+
+    def _judge(self, m: Match) -> Verdict:
+        cfg = self._recover
+        if m.accepted:
+            self.poor_streak = 0
+            return Verdict.ACCEPTED
+        if m.mapped_beams < cfg.min_known_beams:
+            return Verdict.UNMAPPED
+        if m.inlier_fraction < cfg.min_inlier_fraction or m.crossing_fraction > cfg.max_crossing_fraction:
+            self.poor_streak += 1
+            return Verdict.POOR
+        self.poor_streak = 0
+        return Verdict.PARTIAL
+
+
+def _along_constrained(seed: Pose2D, m: Match) -> Pose2D:
+    """The match's heading, and its position moved from the seed only along the best-pinned direction."""
+    _, vectors = np.linalg.eigh(m.information[:2, :2])
+    v = vectors[:, 1]  # the largest eigenvalue's: across the corridor
+    shift = v * float(v @ np.array([m.pose.x - seed.x, m.pose.y - seed.y]))
+    return Pose2D(seed.x + float(shift[0]), seed.y + float(shift[1]), m.pose.a)
+
+
+def correction_for(pose: Pose2D, odom: Odometry) -> MapFromOdom:
+    """The map -> odom correction that puts ``odom`` at ``pose`` in the map."""
+    a = wrap_angle(pose.a - odom.a)
+    c, s = math.cos(a), math.sin(a)
+    return MapFromOdom(pose.x - (c * odom.x - s * odom.y), pose.y - (s * odom.x + c * odom.y), a)
