@@ -164,7 +164,8 @@ def test_the_report_has_exactly_the_documented_fields_and_serialises() -> None:
     assert list(d) == [
         "world", "strategy", "seed", "attempt", "result", "sim_time_s", "oracle_time_s", "path_length_m",
         "min_clearance_m", "max_speed_mps", "max_turn_rate_radps", "door_requests", "door_opened",
-        "wall_time_s", "violations", "collision_point",
+        "wall_time_s", "violations", "collision_point", "pose_error_max_m", "pose_error_median_m",
+        "heading_error_max_deg",
     ]  # fmt: skip
     assert d["result"] == "error" and d["seed"] == 3 and d["attempt"] == 2 and d["oracle_time_s"] == 12.5
     assert d["sim_time_s"] == pytest.approx(1.0) and d["path_length_m"] == pytest.approx(0.2)
