@@ -23,6 +23,8 @@ from pico.brain import make_controller
 from pico.config import Config
 from pico.controller import Controller, Localising
 from pico.errors import UserError
+from pico.mapping.grid import OccupancyGrid
+from pico.mapping.store import MapStore
 from pico.runtime.clock import new_event_loop
 from pico.runtime.rate import StepFn
 from pico.runtime.runner import EndReason, RunResult, Runtime
@@ -151,8 +153,12 @@ def simulate(
     time_budget: float | None = None,
     realtime: bool = False,
     telemetry: Telemetry | None = None,
+    map_store: MapStore | None = None,
 ) -> list[Attempt]:
-    """Run up to ``attempts`` attempts within ``time_budget`` seconds of simulated time."""
+    """Run up to ``attempts`` attempts within ``time_budget`` seconds of simulated time.
+
+    With ``map_store``, each attempt's map is saved when it ends (a later attempt's controller,
+    made by a factory that loads the store, starts from it)."""
     attempts = cfg.sim.referee.attempts if attempts is None else attempts
     budget = cfg.sim.referee.time_budget if time_budget is None else time_budget
     oracle = shortest_path(world, cfg.sim.oracle)
@@ -179,6 +185,9 @@ def simulate(
         )
         used += result.report.sim_time_s
         results.append(result)
+        grid = getattr(result.runtime.controller, "occupancy", None)
+        if map_store is not None and isinstance(grid, OccupancyGrid):
+            map_store.save(grid)
         if result.run.reason is EndReason.SIGNAL:
             break  # Ctrl-C or SIGTERM ends the mission, not just this attempt
     return results
@@ -191,11 +200,11 @@ def prepare_world(spec: str, cfg: SimConfig) -> World:
     return world
 
 
-def controller_factory(cfg: Config, strategy: str) -> ControllerFactory:
-    """Fresh controllers of one strategy, one per attempt."""
+def controller_factory(cfg: Config, strategy: str, map_store: MapStore | None = None) -> ControllerFactory:
+    """Fresh controllers of one strategy, one per attempt; each starts from the stored map, if any."""
 
     def factory(attempt: int, rng: np.random.Generator) -> Controller[Any]:
-        return make_controller(cfg, strategy, rng)
+        return make_controller(cfg, strategy, rng, None if map_store is None else map_store.load())
 
     return factory
 
@@ -229,17 +238,19 @@ def run_cli_session(args: argparse.Namespace, cfg: Config) -> int:
     world = prepare_world(args.sim, cfg.sim)
     run_info = {"world": world.name, "strategy": strategy, "seed": args.seed}
     telemetry = Telemetry.from_args(args, cfg, world=world, run_info=run_info)
+    store = None if args.map is None else MapStore(args.map, cfg.occupancy)
     try:
         runs = simulate(
             world,
             cfg,
-            controller_factory(cfg, strategy),
+            controller_factory(cfg, strategy, store),
             strategy=strategy,
             seed=args.seed,
             attempts=args.attempts,
             time_budget=args.time_budget,
             realtime=args.realtime,
             telemetry=telemetry,
+            map_store=store,
         )
     finally:
         written = telemetry.close()

@@ -96,6 +96,13 @@ def build_run_parser() -> argparse.ArgumentParser:
         metavar="PNG",
         help="draw the simulated run into a PNG when it ends",
     )
+    parser.add_argument(
+        "--map",
+        type=Path,
+        default=None,
+        metavar="FILE.yaml",
+        help="load the map from FILE at the start if it exists, save it there when an attempt ends (map_server format)",
+    )
     parser.add_argument("--laser", metavar="URL", help="laser serial port or URL (robot backend)")
     parser.add_argument("--base", metavar="URL", help="base serial port or URL (robot backend)")
     _common(parser)
