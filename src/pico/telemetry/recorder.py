@@ -287,8 +287,9 @@ class Recorder:
             self._plan_id = id(plan[0])
             if sink.plan.has_sinks():
                 sink.plan.log(encode.poses_in_frame(t.MAP, plan[1], stamp), log_time=ns)
-        grid = probe.occupancy(controller)
-        if grid is not None and self._map_due.due(stamp):
+        # Looked at only when due: reading a grid's probabilities costs a pass over every cell.
+        grid = probe.occupancy(controller) if self._map_due.due(stamp) else None
+        if grid is not None:
             self._last_grid = grid
             if sink.map.has_sinks():
                 sink.map.log(encode.occupancy_grid(grid, stamp), log_time=ns)

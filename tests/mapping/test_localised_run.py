@@ -1,0 +1,98 @@
+"""Localisation in whole simulated runs, in virtual time: the estimate against the simulator's truth,
+and a second attempt that starts from the first one's saved map."""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pico.brain import Brain
+from pico.config import load_config
+from pico.mapping.localiser import Verdict
+from pico.mapping.store import MapStore
+from sim.session import controller_factory, prepare_world, simulate
+
+# The degraded profile's odometry (sim/profiles/degraded.toml) and laser, with the wheel factors
+# spread 3x as far: odometry alone is decimetres and degrees off within the run.
+DEGRADED = [
+    "sim.odometry.wheel_factor_spread=0.03",
+    "sim.odometry.drift_per_metre=0.01",
+    "sim.odometry.drift_per_radian=0.01",
+    "sim.laser.dropout_probability=0.02",
+    "sim.laser.outlier_probability=0.01",
+]
+
+
+def test_the_localised_estimate_stays_within_5_cm_and_2_degrees_of_the_truth_while_odometry_drifts() -> None:
+    """Measured: pocket, 40 s: the estimate 2.2 cm / 0.8 degrees off at worst."""
+    cfg = load_config(overrides=DEGRADED)
+    (run,) = simulate(
+        prepare_world("pocket", cfg.sim),
+        cfg,
+        controller_factory(cfg, "pledge"),
+        strategy="pledge",
+        seed=3,
+        attempts=1,
+        time_budget=20.0,
+    )
+    r = run.report
+    assert r.pose_error_max_m is not None and r.heading_error_max_deg is not None
+    assert r.pose_error_max_m < 0.05
+    assert r.heading_error_max_deg < 2.0
+    brain = run.runtime.controller
+    assert isinstance(brain, Brain)
+    counts = brain.localiser.counts
+    assert counts[Verdict.ACCEPTED] > 0.9 * sum(counts.values())  # matched, not carried by odometry
+
+
+def test_attempt_2_localises_against_attempt_1s_saved_map_from_its_first_scan(
+    tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    cfg = load_config()
+    store = MapStore(tmp_path / "maze.yaml", cfg.occupancy)
+    with caplog.at_level(logging.INFO, logger="pico.mapping"):
+        _, second = simulate(
+            prepare_world("tiny_corridor", cfg.sim),
+            cfg,
+            controller_factory(cfg, "pledge", store),
+            strategy="pledge",
+            seed=0,
+            attempts=2,
+            map_store=store,
+        )
+    assert (tmp_path / "maze.pgm").exists()
+    assert any("loaded the map" in m for m in caplog.messages)
+    brain = second.runtime.controller
+    assert isinstance(brain, Brain)
+    # No scan of attempt 2 waited for a map of its own: every one matched against the loaded map.
+    counts = brain.localiser.counts
+    assert counts[Verdict.ACCEPTED] + counts[Verdict.PARTIAL] == sum(counts.values())  # a corridor: partial
+    assert second.report.result.value == "exited"
+
+
+def test_a_corrupt_saved_map_is_logged_with_its_file_and_the_attempt_goes_on_without_it(
+    tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    cfg = load_config()
+    yaml = tmp_path / "maze.yaml"
+    yaml.write_text("image: maze.pgm\nresolution: 0.05\n", encoding="utf-8")  # keys missing
+    (tmp_path / "maze.pgm").write_bytes(b"P5\n4 4\n255\n" + bytes(3))  # truncated
+    store = MapStore(yaml, cfg.occupancy)
+    with caplog.at_level(logging.WARNING, logger="pico.mapping"):
+        assert store.load() is None
+    (warning,) = [r for r in caplog.records if r.levelno == logging.WARNING]
+    assert str(yaml) in warning.getMessage() and "\n" not in warning.getMessage()
+    (run,) = simulate(
+        prepare_world("tiny_corridor", cfg.sim),
+        cfg,
+        controller_factory(cfg, "pledge", store),
+        strategy="pledge",
+        seed=0,
+        attempts=1,
+    )
+    assert run.report.result.value == "exited"
+    assert isinstance(run.runtime.controller, Brain)
+    assert np.any(run.runtime.controller.occupancy.occupied())  # it mapped on its own
