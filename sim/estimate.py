@@ -22,11 +22,13 @@ class EstimateErrors:
         self._from_world = start.inverse()
         self.position: list[float] = []  # m
         self.heading: list[float] = []  # rad, absolute
+        self.odometry: list[float] = []  # m: odometry's own position error, what the estimate corrects
 
-    def add(self, estimate: Odometry, truth_in_world: Pose2D) -> None:
+    def add(self, estimate: Odometry, odometry: Odometry, truth_in_world: Pose2D) -> None:
         truth = self._from_world.compose(truth_in_world)
         self.position.append(math.hypot(estimate.x - truth.x, estimate.y - truth.y))
         self.heading.append(abs(wrap_angle(estimate.a - truth.a)))
+        self.odometry.append(math.hypot(odometry.x - truth.x, odometry.y - truth.y))
 
     def into(self, report: AttemptReport) -> AttemptReport:
         """The report with the errors filled in (unchanged when nothing was sampled)."""

@@ -15,11 +15,11 @@ from pico.mapping.localiser import Verdict
 from pico.mapping.store import MapStore
 from sim.session import controller_factory, prepare_world, simulate
 
-# The degraded profile's odometry (sim/profiles/degraded.toml) and laser, with the wheel factors
-# spread 3x as far: odometry alone is decimetres and degrees off within the run.
+# The degraded profile's laser (sim/profiles/degraded.toml), its odometry with the wheel factors
+# spread 3x and the drift 10x as far: odometry alone is decimetres off within the run.
 DEGRADED = [
     "sim.odometry.wheel_factor_spread=0.03",
-    "sim.odometry.drift_per_metre=0.01",
+    "sim.odometry.drift_per_metre=0.1",
     "sim.odometry.drift_per_radian=0.01",
     "sim.laser.dropout_probability=0.02",
     "sim.laser.outlier_probability=0.01",
@@ -27,7 +27,7 @@ DEGRADED = [
 
 
 def test_the_localised_estimate_stays_within_5_cm_and_2_degrees_of_the_truth_while_odometry_drifts() -> None:
-    """Measured: pocket, 40 s: the estimate 2.2 cm / 0.8 degrees off at worst."""
+    """Measured: pocket, 20 s: odometry alone 20 cm off, the estimate 2.4 cm / 0.8 degrees at worst."""
     cfg = load_config(overrides=DEGRADED)
     (run,) = simulate(
         prepare_world("pocket", cfg.sim),
@@ -39,6 +39,7 @@ def test_the_localised_estimate_stays_within_5_cm_and_2_degrees_of_the_truth_whi
         time_budget=20.0,
     )
     r = run.report
+    assert max(run.errors.odometry) > 0.15
     assert r.pose_error_max_m is not None and r.heading_error_max_deg is not None
     assert r.pose_error_max_m < 0.05
     assert r.heading_error_max_deg < 2.0
