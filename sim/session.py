@@ -60,6 +60,7 @@ class Attempt:
     wall_s: float
     loop_cpu_s: float  # CPU time of the thread that ran the loop
     runtime: Runtime[Any]
+    errors: EstimateErrors  # the estimate and odometry against the truth, at TRACE_HZ
 
 
 def shipped_worlds() -> list[str]:
@@ -114,7 +115,8 @@ def run_attempt(
         trajectory.append((sim.time, p.x, p.y, p.a))
         if isinstance(controller, Localising):
             # The estimate of the simulator's own odometry reading now: truth and estimate of one instant.
-            errors.add(controller.to_map(sim.odometry()), p)
+            odom = sim.odometry()
+            errors.add(controller.to_map(odom), odom, p)
 
     stages: list[tuple[str, float, StepFn]] = [("sim.trace", TRACE_HZ, trace)]
     if telemetry is not None:
@@ -139,7 +141,7 @@ def run_attempt(
     log.info(
         "attempt %d: %s after %.1f s (%.1f s wall)", attempt, report.result.value, report.sim_time_s, wall
     )
-    return Attempt(report, run, trajectory, wall, cpu, runtime)
+    return Attempt(report, run, trajectory, wall, cpu, runtime, errors)
 
 
 def simulate(
