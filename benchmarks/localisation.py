@@ -27,6 +27,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from pico.brain import Brain
 from pico.config import load_config
 from pico.mapping.anchor import AxisSighting
 from pico.mapping.localiser import Localiser, ScanPoints, Verdict
@@ -69,7 +70,9 @@ def main() -> None:
             time_budget=args.seconds,
         )
         c = np.array(costs)
-        counts = run.runtime.controller.localiser.counts
+        brain = run.runtime.controller
+        assert isinstance(brain, Brain)
+        counts = brain.localiser.counts
         share = counts[Verdict.ACCEPTED] / max(1, sum(counts.values()))
         factor = run.report.sim_time_s / run.loop_cpu_s
         print(

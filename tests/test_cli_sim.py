@@ -24,6 +24,7 @@ import sim.session
 from pico.cli import main
 from pico.config import Config
 from pico.intent import Drive, Intent
+from pico.mapping.grid import OccupancyGrid
 from pico.types import Twist
 from sim.io import SimRobotIO
 from sim.simulation import Simulation
@@ -111,7 +112,9 @@ def forward(now: float) -> Intent:
 
 
 def use_controller(monkeypatch: pytest.MonkeyPatch, controller: ScriptedController) -> None:
-    def make(cfg: Config, strategy: str, rng: np.random.Generator) -> ScriptedController:
+    def make(
+        cfg: Config, strategy: str, rng: np.random.Generator, grid: OccupancyGrid | None = None
+    ) -> ScriptedController:
         return controller
 
     monkeypatch.setattr(sim.session, "make_controller", make)
