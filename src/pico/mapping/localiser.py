@@ -20,8 +20,7 @@ odometry pose at the scan's time:
    - a poor fit (beams off the walls or through them): nothing, and it
      counts towards ``lost``;
 4. every ``grid_every`` scans the grid takes the scan at the corrected pose,
-   except after a poor fit (the pose is in doubt: it would smear the map)
-   unless only the rays through mapped walls failed it (a door opened);
+   except after a poor fit (the pose is in doubt: it would smear the map);
    the field is rebuilt every ``field_every`` scans when the grid changed.
 
 Pure: no IO, no clock; the scan's time comes with its points.
@@ -141,24 +140,10 @@ class Localiser:
         self.counts[verdict] += 1
         self._since_grid += 1
         self._since_field += 1
-        if self._may_map(verdict) and self._since_grid >= self.p.grid_every and len(points.local):
+        if verdict is not Verdict.POOR and self._since_grid >= self.p.grid_every and len(points.local):
             self.grid.integrate_points(points.local, points.ranges, pose)
             self._since_grid = 0
         return verdict
-
-    def _may_map(self, verdict: Verdict) -> bool:
-        """Whether this scan may update the grid (at the pose the correction now gives).
-
-        Not after a poor fit, where the pose is in doubt, except when the beams that hit walls
-        fit them and only rays through mapped walls failed it, while not lost: then the map is
-        what is out of date (a door that opened), and only mapping the scan clears the door's
-        cells. Without that a door opened in view left the estimate on odometry for the rest
-        of the run (generated world 4, degraded: 132 poor scans, 5.5 cm; with it 60, 4.1 cm).
-        """
-        if verdict is not Verdict.POOR:
-            return True
-        m = self.last
-        return m is not None and m.inlier_fraction >= self._recover.min_inlier_fraction and not self.lost
 
     def _field_now(self) -> DistanceField | None:
         """The field to match against, rebuilt on the schedule (at once while there is none)."""
