@@ -21,14 +21,17 @@ from typing import Any
 import numpy as np
 
 from pico.brain import make_controller
-from pico.controller import Controller
+from pico.controller import Controller, Localising
 from pico.errors import UserError
+from pico.mapping.grid import OccupancyGrid
+from pico.mapping.store import MapStore
 from pico.maze import World
 from pico.runtime.clock import new_event_loop
 from pico.runtime.rate import StepFn
 from pico.runtime.runner import EndReason, RunResult, Runtime
 from pico.telemetry.session import Telemetry
 from sim.config import SimConfig, SimRunConfig
+from sim.estimate import EstimateErrors
 from sim.formats import load_world, validate_world
 from sim.generate import generate
 from sim.io import SimRobotIO
@@ -57,6 +60,7 @@ class Attempt:
     wall_s: float
     loop_cpu_s: float  # CPU time of the thread that ran the loop
     runtime: Runtime[Any]
+    errors: EstimateErrors  # the estimate and odometry against the truth, at TRACE_HZ
 
 
 def shipped_worlds() -> list[str]:
@@ -106,10 +110,15 @@ def run_attempt(
     ``time_used`` is what earlier attempts took of the budget."""
     runtime: Runtime[Any] = Runtime(SimRobotIO(sim), controller, cfg)
     trajectory: list[TracePoint] = []
+    errors = EstimateErrors(sim.true_pose)
 
     def trace(now: float) -> None:
         p = sim.true_pose
         trajectory.append((sim.time, p.x, p.y, p.a))
+        if isinstance(controller, Localising):
+            # The estimate of the simulator's own odometry reading now: truth and estimate of one instant.
+            odom = sim.odometry()
+            errors.add(controller.to_map(odom), odom, p)
 
     stages: list[tuple[str, float, StepFn]] = [("sim.trace", TRACE_HZ, trace)]
     if telemetry is not None:
@@ -126,8 +135,10 @@ def run_attempt(
     if not sim.finished:
         log.warning("attempt %d ended before the referee's verdict: %s", attempt, run.detail)
         sim.abort()
-    report = sim.report(
-        strategy=strategy, seed=seed, attempt=attempt, oracle_time_s=oracle_time_s, wall_time_s=wall
+    report = errors.into(
+        sim.report(
+            strategy=strategy, seed=seed, attempt=attempt, oracle_time_s=oracle_time_s, wall_time_s=wall
+        )
     )
     report = dataclasses.replace(
         report, ended_because=ended_because(report.result, run), mission_time_s=time_used + report.sim_time_s
@@ -137,7 +148,7 @@ def run_attempt(
     log.info(
         "attempt %d: %s after %.1f s (%.1f s wall)", attempt, report.result.value, report.sim_time_s, wall
     )
-    return Attempt(report, run, trajectory, wall, cpu, runtime)
+    return Attempt(report, run, trajectory, wall, cpu, runtime, errors)
 
 
 def ended_because(result: Result, run: RunResult) -> str:
@@ -164,11 +175,14 @@ def simulate(
     time_budget: float | None = None,
     realtime: bool = False,
     telemetry: Telemetry | None = None,
+    map_store: MapStore | None = None,
 ) -> list[Attempt]:
     """Run up to ``attempts`` attempts within ``time_budget`` seconds of simulated time.
 
     Whether a next attempt starts is the rules' and ``strategy.restart``'s call
     (``referee.may_start_another``); each attempt's clock starts at zero, the budget is shared.
+    With ``map_store``, each attempt's map is saved when it ends (a later attempt's controller,
+    made by a factory that loads the store, starts from it).
     """
     attempts = cfg.sim.referee.attempts if attempts is None else attempts
     budget = cfg.sim.referee.time_budget if time_budget is None else time_budget
@@ -197,6 +211,9 @@ def simulate(
         )
         used += result.report.sim_time_s
         results.append(result)
+        grid = getattr(result.runtime.controller, "occupancy", None)
+        if map_store is not None and isinstance(grid, OccupancyGrid):
+            map_store.save(grid)
         if result.run.reason is EndReason.SIGNAL:
             break  # Ctrl-C or SIGTERM ends the mission, not just this attempt
         if not may_start_another(
@@ -213,11 +230,13 @@ def prepare_world(spec: str, cfg: SimConfig) -> World:
     return world
 
 
-def controller_factory(cfg: SimRunConfig, strategy: str) -> ControllerFactory:
-    """Fresh controllers of one strategy, one per attempt."""
+def controller_factory(
+    cfg: SimRunConfig, strategy: str, map_store: MapStore | None = None
+) -> ControllerFactory:
+    """Fresh controllers of one strategy, one per attempt; each starts from the stored map, if any."""
 
     def factory(attempt: int, rng: np.random.Generator) -> Controller[Any]:
-        return make_controller(cfg, strategy, rng)
+        return make_controller(cfg, strategy, rng, None if map_store is None else map_store.load())
 
     return factory
 
@@ -251,17 +270,24 @@ def run_cli_session(args: argparse.Namespace, cfg: SimRunConfig) -> int:
     world = prepare_world(args.sim, cfg.sim)
     run_info = {"world": world.name, "strategy": strategy, "seed": args.seed}
     telemetry = Telemetry.from_args(args, cfg, world=world, run_info=run_info)
+    if args.map is not None and not cfg.mapping.scan_matching:
+        raise UserError(
+            f"--map {args.map}: no map is built without scan matching "
+            "(set mapping.scan_matching = true, e.g. --set mapping.scan_matching=true)"
+        )
+    store = None if args.map is None else MapStore(args.map, cfg.occupancy)
     try:
         runs = simulate(
             world,
             cfg,
-            controller_factory(cfg, strategy),
+            controller_factory(cfg, strategy, store),
             strategy=strategy,
             seed=args.seed,
             attempts=args.attempts,
             time_budget=args.time_budget,
             realtime=args.realtime,
             telemetry=telemetry,
+            map_store=store,
         )
     finally:
         written = telemetry.close()

@@ -44,6 +44,6 @@ def test_the_runtime_gives_the_actuator_the_brains_correction() -> None:
     runtime = Runtime(FakeRobot(), brain, cfg)
     rotate = RotateBy(1.0, token=5)
     runtime.actuator.command(rotate, Odometry(0.0, 0.0, 0.0, 0.0), 0.0)
-    brain.anchor.correction = MapFromOdom(0.0, 0.0, 0.1)  # a scan corrected the heading by 0.1 rad
+    brain.localiser.anchor.correction = MapFromOdom(0.0, 0.0, 0.1)  # a scan corrected the heading by 0.1 rad
     runtime.actuator.command(rotate, Odometry(0.0, 0.0, 0.0, 0.02), 0.02)
     assert runtime.actuator.feedback.rotated == pytest.approx(0.1)

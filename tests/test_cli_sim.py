@@ -24,6 +24,7 @@ import sim.session
 from pico.cli import main
 from pico.config import Config
 from pico.intent import Drive, Intent
+from pico.mapping.grid import OccupancyGrid
 from pico.types import Twist
 from sim.io import SimRobotIO
 from sim.simulation import Simulation
@@ -111,7 +112,9 @@ def forward(now: float) -> Intent:
 
 
 def use_controller(monkeypatch: pytest.MonkeyPatch, controller: ScriptedController) -> None:
-    def make(cfg: Config, strategy: str, rng: np.random.Generator) -> ScriptedController:
+    def make(
+        cfg: Config, strategy: str, rng: np.random.Generator, grid: OccupancyGrid | None = None
+    ) -> ScriptedController:
         return controller
 
     monkeypatch.setattr(sim.session, "make_controller", make)
@@ -195,3 +198,14 @@ def test_ctrl_c_on_a_realtime_run_exits_1_with_the_base_held_first() -> None:
     held = log.index("base held: signal received (SIGINT)")
     assert held < log.index("base held: run over")
     assert "Traceback" not in log
+
+
+def test_a_map_file_needs_scan_matching_and_is_written_with_it(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    map_file = tmp_path / "maze.yaml"
+    assert main(["--sim", "tiny_corridor", "--map", str(map_file), "-q"]) == 2
+    assert "mapping.scan_matching" in capsys.readouterr().err and not map_file.exists()
+    on = ["--set", "mapping.scan_matching=true"]
+    assert main(["--sim", "tiny_corridor", "--map", str(map_file), *on, "-q"]) == 0
+    assert map_file.exists() and map_file.with_suffix(".pgm").exists()

@@ -98,6 +98,13 @@ def build_run_parser() -> argparse.ArgumentParser:
         help="draw the simulated run into a PNG when it ends",
     )
     parser.add_argument(
+        "--map",
+        type=Path,
+        default=None,
+        metavar="FILE.yaml",
+        help="load the map from FILE at the start if it exists, save it there when an attempt ends (map_server format)",
+    )
+    parser.add_argument(
         "--laser", metavar="URL", help="the laser's device path or pyserial URL (default: robot.laser)"
     )
     parser.add_argument(
