@@ -197,6 +197,19 @@ class OccupancyGrid:
         flat[touched] = np.clip(flat[touched], self.cfg.logodds_min, self.cfg.logodds_max)
         self.version += 1
 
+    def pass_through(self, x: FloatArray, y: FloatArray) -> None:
+        """One miss for each cell holding one of the map-frame points (once per cell): beams
+        seen to run through them, e.g. an opened door's cells, which no return of that scan
+        hit and ``integrate_points`` would not be asked to clear (the scan's pose is in doubt)."""
+        flat, _ = self._flat(x, y)
+        if flat.size == 0:
+            return
+        cells = self.logodds.reshape(-1)
+        cells[flat] = np.clip(
+            cells[flat] + np.float32(self.cfg.miss_logodds), self.cfg.logodds_min, self.cfg.logodds_max
+        )
+        self.version += 1
+
     def _supported(self, x: FloatArray, y: FloatArray) -> tuple[FloatArray, FloatArray]:
         """The returns the grid may grow for: those inside it, and those outside it in a
         ``grow_block``-sized block that holds at least ``grow_support`` of this scan's returns.

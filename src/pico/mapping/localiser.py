@@ -39,7 +39,7 @@ from pico.mapping.anchor import AxisSighting, HeadingAnchor
 from pico.mapping.frame import MapFromOdom
 from pico.mapping.grid import OccupancyGrid
 from pico.mapping.grid_params import MatchingConfig, OccupancyConfig
-from pico.mapping.matcher import DistanceField, Match, distance_field, match_points
+from pico.mapping.matcher import DistanceField, Match, crossed_walls, distance_field, match_points
 from pico.perception.scan import CleanScan
 from pico.types import FloatArray, Odometry, Pose2D, wrap_angle
 
@@ -50,7 +50,8 @@ class LocaliserParams:
     track_xy: float  # m: half-width of the coarse translation window while tracking
     track_angle: float  # deg: half-width of the coarse heading window while tracking
     heading_sigma: float  # rad: the anchored heading's weight in the refinement
-    grid_every: int  # scans between grid updates
+    match_every: int  # scans between matches: odometry carries the pose in between
+    grid_every: int  # scans between grid updates (taken on matched scans only)
     field_every: int  # scans between distance-field rebuilds (when the grid changed)
     lost_after: int  # poor matches in a row that make the estimate lost
 
@@ -104,6 +105,7 @@ class Localiser:
         self.counts = {v: 0 for v in Verdict}
         self._since_grid = p.grid_every  # the first scan builds the map
         self._since_field = 0
+        self._since_match = p.match_every  # the first scan with a field is matched
 
     @property
     def correction(self) -> MapFromOdom:
@@ -124,6 +126,12 @@ class Localiser:
         self.anchor.observe(axes, odom)
         if not self.p.scan_matching:
             return self.verdict  # NO_MAP: the heading is anchored, the position is odometry's
+        self._since_grid += 1
+        self._since_field += 1
+        self._since_match += 1
+        if self._since_match < self.p.match_every and self.field is not None:
+            return self.verdict  # odometry carries the last match's correction until the next one
+        self._since_match = 0
         seed = self.correction.apply(odom)
         pose = Pose2D(seed.x, seed.y, seed.a)
         field = self._field_now()
@@ -139,10 +147,13 @@ class Localiser:
                 pose = _along_constrained(pose, m)
             if verdict in (Verdict.ACCEPTED, Verdict.PARTIAL):
                 self.anchor.correction = correction_for(pose, odom)
+            elif verdict is Verdict.POOR and m.inlier_fraction >= self._recover.min_inlier_fraction:
+                # The beam ends fit the walls, but rays run through mapped walls: an opened door.
+                # Only the cells those rays pass lose a miss; the rest of the scan stays out of
+                # the map, as its pose is not vouched for.
+                self.grid.pass_through(*crossed_walls(field, points.local, m.pose, self._recover))
         self.verdict = verdict
         self.counts[verdict] += 1
-        self._since_grid += 1
-        self._since_field += 1
         if verdict is not Verdict.POOR and self._since_grid >= self.p.grid_every and len(points.local):
             self.grid.integrate_points(points.local, points.ranges, pose)
             self._since_grid = 0
@@ -151,7 +162,8 @@ class Localiser:
     def _field_now(self) -> DistanceField | None:
         """The field to match against, rebuilt on the schedule (at once while there is none)."""
         f = self.field
-        stale = f is not None and f.version != self.grid.version and self._since_field >= self.p.field_every
+        due = self._since_field >= self.p.field_every or self.poor_streak > 0  # a cleared door shows at once
+        stale = f is not None and f.version != self.grid.version and due
         if (f is None and self.grid.occupied().any()) or stale:
             self.field = distance_field(self.grid, self._recover)
             self._since_field = 0

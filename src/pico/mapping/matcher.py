@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 import numpy.typing as npt
@@ -36,6 +37,7 @@ from pico.mapping.grid_params import MatchingConfig
 from pico.types import FloatArray, LaserScan, Pose2D, wrap_angle
 
 IntArray32 = npt.NDArray[np.int32]
+_T = TypeVar("_T", bound=np.generic)
 STEEP = 0.5  # |cos| between a ray and a wall's normal above which the ray crosses the wall (30 degrees off the face)
 
 
@@ -193,11 +195,11 @@ def match_points(
     return _verdict(field, local, pose, info, cfg)
 
 
-def _evenly(points: FloatArray, count: int) -> FloatArray:
+def _evenly(points: npt.NDArray[_T], count: int) -> npt.NDArray[_T]:
     """At most ``count`` of the points, evenly spread over the scan."""
     if len(points) <= count:
         return points
-    picked: FloatArray = points[np.linspace(0, len(points) - 1, count).astype(np.intp)]
+    picked: npt.NDArray[_T] = points[np.linspace(0, len(points) - 1, count).astype(np.intp)]
     return picked
 
 
@@ -321,6 +323,9 @@ def _refine(
 def _verdict(
     field: DistanceField, local: FloatArray, pose: Pose2D, info: FloatArray, cfg: MatchingConfig
 ) -> Match:
+    """The match's figures: beams on mapped cells counted over the whole scan (two lookups a
+    beam), the fit judged on the refinement's evenly picked beams (the wall lookup is the
+    matcher's dearest step: 500 beams judge a share to +-2%, as 1000 do to +-1.5%)."""
     c, s = math.cos(pose.a), math.sin(pose.a)
     x = pose.x + c * local[:, 0] - s * local[:, 1]
     y = pose.y + s * local[:, 0] + c * local[:, 1]
@@ -329,13 +334,16 @@ def _verdict(
     ix = np.floor((x - field.origin[0]) / r).astype(np.intp)
     iy = np.floor((y - field.origin[1]) / r).astype(np.intp)
     inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
-    ix, iy = ix[inside], iy[inside]
-    mapped = field.known[iy, ix] | (field.distance[iy, ix] < field.reach)
-    m, _, found = _lines(field, x[inside], y[inside], *_sides((x - pose.x)[inside], (y - pose.y)[inside]))
-    gap = np.hypot(x[inside] - m[:, 0], y[inside] - m[:, 1])
-    fits = mapped & found & (gap < cfg.inlier_distance)
+    mapped = np.zeros(len(local), dtype=np.bool_)
+    mapped[inside] = field.known[iy[inside], ix[inside]] | (
+        field.distance[iy[inside], ix[inside]] < field.reach
+    )
     n_mapped = int(mapped.sum())
-    fraction = float(fits.sum()) / n_mapped if n_mapped else 0.0
+    judged = _evenly(np.flatnonzero(mapped), cfg.refine_beams)
+    xj, yj = x[judged], y[judged]
+    m, _, found = _lines(field, xj, yj, *_sides(xj - pose.x, yj - pose.y))
+    fits = found & (np.hypot(xj - m[:, 0], yj - m[:, 1]) < cfg.inlier_distance)
+    fraction = float(fits.sum()) / judged.size if judged.size else 0.0
     eig = np.linalg.eigvalsh(info[:2, :2])
     conditioning = float(eig[0] / eig[1]) if eig[1] > 0.0 else 0.0
     crossing = _crossing_fraction(field, local, pose, cfg)
@@ -355,34 +363,61 @@ def _crossing_fraction(field: DistanceField, local: FloatArray, pose: Pose2D, cf
     """The share of (a subset of) beams whose ray runs through a mapped wall before its end.
 
     A beam ending in front of a wall is a new obstacle or a wild reading; one
-    ending behind it says the map (or the pose) is wrong. Sampled one cell
-    apart up to inlier_distance plus a cell short of the end, so the end's own
-    wall does not count; only a wall met at more than 30 degrees from its
-    face counts as crossed.
+    ending behind it says the map (or the pose) is wrong.
     """
     pts = _evenly(local, cfg.coarse_beams)
+    beam, _ = _crossings(field, pts, pose, cfg)
+    crossed = np.zeros(len(pts), dtype=np.bool_)
+    crossed[beam] = True
+    return float(crossed.mean()) if len(pts) else 0.0
+
+
+def crossed_walls(
+    field: DistanceField, local: FloatArray, pose: Pose2D, cfg: MatchingConfig
+) -> tuple[FloatArray, FloatArray]:
+    """Map-frame centres of the wall cells that the rays of all of a scan's beams (at ``pose``)
+    run through before their ends: where a door has opened, the cells the localiser clears."""
+    _, flat = _crossings(field, local, pose, cfg)
+    flat = np.unique(flat)
+    nx = field.distance.shape[1]
+    r = field.resolution
+    return field.origin[0] + r * (flat % nx + 0.5), field.origin[1] + r * (flat // nx + 0.5)
+
+
+def _crossings(
+    field: DistanceField, pts: FloatArray, pose: Pose2D, cfg: MatchingConfig
+) -> tuple[IntArray, IntArray]:
+    """Which beam and which wall cell (flat index in the field) each crossing of a mapped wall is.
+
+    Sampled one cell apart up to inlier_distance plus a cell short of the end,
+    so the end's own wall does not count; only a wall met at more than 30
+    degrees from its face counts as crossed (a ray grazing a wall's face runs
+    through the cells that hold it).
+    """
     r = field.resolution
     reach = np.hypot(pts[:, 0], pts[:, 1])
     counts = np.maximum(np.floor((reach - cfg.inlier_distance - r) / r), 0.0).astype(np.intp)
     beam = np.repeat(np.arange(len(pts)), counts)
-    t = (np.arange(int(counts.sum())) - np.repeat(np.cumsum(counts) - counts, counts)) * r
-    ux, uy = pts[beam, 0] / reach[beam], pts[beam, 1] / reach[beam]
+    k = np.arange(int(counts.sum())) - np.repeat(
+        np.cumsum(counts) - counts, counts
+    )  # samples 0, 1, .. a cell apart
     c, s = math.cos(pose.a), math.sin(pose.a)
-    dx, dy = c * ux - s * uy, s * ux + c * uy
-    x, y = pose.x + t * dx, pose.y + t * dy
+    ux, uy = pts[:, 0] / reach, pts[:, 1] / reach
+    dx, dy = np.repeat(c * ux - s * uy, counts), np.repeat(s * ux + c * uy, counts)
     ny, nx = field.distance.shape
-    ix = np.floor((x - field.origin[0]) / r).astype(np.intp)
-    iy = np.floor((y - field.origin[1]) / r).astype(np.intp)
+    # In cell units from the grid's corner: a sample k cells along the beam is k (dx, dy) from the laser.
+    ix = np.floor((pose.x - field.origin[0]) / r + k * dx).astype(np.intp)
+    iy = np.floor((pose.y - field.origin[1]) / r + k * dy).astype(np.intp)
     inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
-    wall = np.zeros(beam.size, dtype=np.bool_)
     flat = iy[inside] * nx + ix[inside]
-    normal = field.normals[np.maximum(field.nearest.reshape(-1)[flat], 0)]
-    # Through, not along: a ray grazing a wall's face runs through the cells that hold it.
-    steep = np.abs(normal[:, 0] * dx[inside] + normal[:, 1] * dy[inside]) > STEEP
-    wall[inside] = (field.distance.reshape(-1)[flat] == 0.0) & steep
-    crossed = np.zeros(len(pts), dtype=np.bool_)
-    crossed[beam[wall]] = True
-    return float(crossed.mean()) if len(pts) else 0.0
+    on_wall = field.distance.reshape(-1)[flat] == 0.0
+    at = np.flatnonzero(inside)[on_wall]  # the samples in wall cells: the only ones whose normal matters
+    walls = flat[on_wall]
+    normal = field.normals[field.nearest.reshape(-1)[walls]]
+    steep = np.abs(normal[:, 0] * dx[at] + normal[:, 1] * dy[at]) > STEEP
+    crossed_beam: IntArray = beam[at[steep]]
+    crossed_cell: IntArray = walls[steep]
+    return crossed_beam, crossed_cell
 
 
 def _rejected(guess: Pose2D, reason: str) -> Match:

@@ -24,6 +24,7 @@ def localiser_params(cfg: Config) -> LocaliserParams:
         track_xy=m.track_search_xy,
         track_angle=m.track_search_angle,
         heading_sigma=m.match_heading_sigma,
+        match_every=m.match_every,
         grid_every=m.grid_every,
         field_every=m.field_every,
         lost_after=m.lost_after,
