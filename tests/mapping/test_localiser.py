@@ -2,18 +2,23 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
+
+import numpy as np
 
 from pico.mapping.anchor import AxisSighting, HeadingAnchor
 from pico.mapping.frame import MapFromOdom
 from pico.mapping.localiser import Localiser, Verdict, scan_points
 from pico.mapping.params import anchor_params, localiser_params
 from pico.perception.scan import CleanScan, clean_scan
-from pico.types import Odometry
+from pico.types import Odometry, Pose2D
 from sim.config import load_sim_run_config
 from tests.mapping.scenes import cell_centres, laser, mapped, world_of
 
-CFG = load_sim_run_config(overrides=["mapping.scan_matching=true"])  # the localiser as it runs when on
+# The localiser as it runs when on, but matching every scan: these tests judge each scan's verdict.
+CFG = load_sim_run_config(overrides=["mapping.scan_matching=true", "mapping.match_every=1"])
+SHIPPED = load_sim_run_config(overrides=["mapping.scan_matching=true"])
 NO_AXES = AxisSighting(None, 0.0, 0.0)  # the anchor stays out of it: only the matcher speaks
 
 
@@ -37,15 +42,65 @@ def test_poor_matches_leave_the_estimate_alone_lower_the_confidence_and_end_lost
     odom = Odometry(here.x + 0.05, here.y - 0.04, here.a + math.radians(0.3), 0.0)  # 6 cm off
     other = laser(world_of(11, CFG), CFG.sim.laser, seed=2)  # another maze: a view that fits nowhere here
     n = CFG.mapping.lost_after
+    version = loc.grid.version
     for k in range(n):
         verdict = loc.update(scan_points(cleaned(other.scan(here, 0.0))), NO_AXES, odom)
         assert verdict is Verdict.POOR
         assert loc.correction == MapFromOdom()  # no jump on a poor match
         assert loc.confidence == 1.0 - (k + 1) / n
     assert loc.lost
+    assert loc.grid.version == version  # nor clear walls: its other beams fit nowhere either
     own = laser(world, CFG.sim.laser, seed=3)
     assert loc.update(scan_points(cleaned(own.scan(here, 0.0))), NO_AXES, odom) is Verdict.ACCEPTED
     assert not loc.lost and loc.confidence == 1.0
     fixed = loc.correction.apply(odom)
     assert math.hypot(fixed.x - here.x, fixed.y - here.y) < 0.015  # the full window found the truth
     assert abs(fixed.a - here.a) < math.radians(0.5)
+
+
+def test_only_every_match_every_th_scan_is_matched_and_the_others_keep_the_last_verdict() -> None:
+    world = world_of(3, SHIPPED)
+    poses = cell_centres(world, SHIPPED)
+    every = SHIPPED.mapping.match_every
+    assert every > 1
+    loc = Localiser(
+        localiser_params(SHIPPED),
+        SHIPPED.occupancy,
+        SHIPPED.matching,
+        HeadingAnchor(anchor_params(SHIPPED)),
+        mapped(world, SHIPPED, poses),
+    )
+    here = poses[len(poses) // 2]
+    odom = Odometry(here.x, here.y, here.a, 0.0)
+    own = laser(world, SHIPPED.sim.laser, seed=3)
+    matched = []
+    for _ in range(2 * every + 1):
+        before = sum(loc.counts.values())
+        assert loc.update(scan_points(cleaned(own.scan(here, 0.0))), NO_AXES, odom) is Verdict.ACCEPTED
+        matched.append(sum(loc.counts.values()) - before)
+    assert matched == ([1] + [0] * (every - 1)) * 2 + [1]
+
+
+def test_an_opened_door_is_cleared_from_the_map_without_moving_the_estimate() -> None:
+    world = world_of(3, CFG)
+    poses = cell_centres(world, CFG)
+    grid = mapped(world, CFG, poses)  # mapped with the door closed
+    door = world.doors[0]
+    mx, my = 0.5 * (door.x0 + door.x1), 0.5 * (door.y0 + door.y1)
+    near = min(poses, key=lambda p: math.hypot(p.x - mx, p.y - my))
+    here = Pose2D(near.x, near.y, math.atan2(my - near.y, mx - near.x))  # facing the door
+    door_cell = grid.cells(np.array([mx]), np.array([my]))
+    assert grid.occupied()[door_cell[1][0], door_cell[0][0]]
+    loc = Localiser(
+        localiser_params(CFG), CFG.occupancy, CFG.matching, HeadingAnchor(anchor_params(CFG)), grid
+    )
+    opened = laser(dataclasses.replace(world, doors=()), CFG.sim.laser, seed=4)
+    odom = Odometry(here.x, here.y, here.a, 0.0)
+    scan = scan_points(cleaned(opened.scan(here, 0.0)))
+    assert loc.update(scan, NO_AXES, odom) is Verdict.POOR  # the rays through the mapped door fail the match
+    assert loc.last is not None and loc.last.crossing_fraction > CFG.matching.max_crossing_fraction
+    for _ in range(12):  # 3.5 -> under 0.62 log-odds at -0.4 a scan: 8 scans
+        loc.update(scan, NO_AXES, odom)
+    assert not loc.grid.occupied()[door_cell[1][0], door_cell[0][0]]  # the door's cells were cleared
+    assert loc.correction == MapFromOdom()  # and no poor match moved the estimate
+    assert loc.last.crossing_fraction <= CFG.matching.max_crossing_fraction  # the field shows the door open

@@ -39,7 +39,7 @@ from pico.mapping.anchor import AxisSighting, HeadingAnchor
 from pico.mapping.frame import MapFromOdom
 from pico.mapping.grid import OccupancyGrid
 from pico.mapping.grid_params import MatchingConfig, OccupancyConfig
-from pico.mapping.matcher import DistanceField, Match, crossed_walls, distance_field, match_points
+from pico.mapping.matcher import DistanceField, Match, distance_field, match_points, opened_walls
 from pico.perception.scan import CleanScan
 from pico.types import FloatArray, Odometry, Pose2D, wrap_angle
 
@@ -133,7 +133,7 @@ class Localiser:
             return self.verdict  # odometry carries the last match's correction until the next one
         self._since_match = 0
         seed = self.correction.apply(odom)
-        pose = Pose2D(seed.x, seed.y, seed.a)
+        pose = seed_pose = Pose2D(seed.x, seed.y, seed.a)
         field = self._field_now()
         verdict = Verdict.NO_MAP
         if field is not None and len(points.local):
@@ -147,11 +147,12 @@ class Localiser:
                 pose = _along_constrained(pose, m)
             if verdict in (Verdict.ACCEPTED, Verdict.PARTIAL):
                 self.anchor.correction = correction_for(pose, odom)
-            elif verdict is Verdict.POOR and m.inlier_fraction >= self._recover.min_inlier_fraction:
-                # The beam ends fit the walls, but rays run through mapped walls: an opened door.
-                # Only the cells those rays pass lose a miss; the rest of the scan stays out of
-                # the map, as its pose is not vouched for.
-                self.grid.pass_through(*crossed_walls(field, points.local, m.pose, self._recover))
+            elif verdict is Verdict.POOR and m.crossing_fraction > self._recover.max_crossing_fraction:
+                # Rays run through mapped walls. If the other beams fit at the estimate (odometry
+                # carried from the last good match, not the rejected match's pose), the walls are
+                # gone (an opened door): only the cells those rays pass lose a miss; the rest of
+                # the scan stays out of the map, as its pose is not vouched for.
+                self.grid.pass_through(*opened_walls(field, points.local, seed_pose, self._recover))
         self.verdict = verdict
         self.counts[verdict] += 1
         if verdict is not Verdict.POOR and self._since_grid >= self.p.grid_every and len(points.local):

@@ -372,12 +372,25 @@ def _crossing_fraction(field: DistanceField, local: FloatArray, pose: Pose2D, cf
     return float(crossed.mean()) if len(pts) else 0.0
 
 
-def crossed_walls(
+def opened_walls(
     field: DistanceField, local: FloatArray, pose: Pose2D, cfg: MatchingConfig
 ) -> tuple[FloatArray, FloatArray]:
-    """Map-frame centres of the wall cells that the rays of all of a scan's beams (at ``pose``)
-    run through before their ends: where a door has opened, the cells the localiser clears."""
-    _, flat = _crossings(field, local, pose, cfg)
+    """Map-frame centres of the wall cells that the rays of a scan (at ``pose``) run through,
+    when the beams that cross no wall fit the map (at least ``min_inlier_fraction`` of those
+    that end by a wall's line, and at least ``min_known_beams`` of them):
+    then the pose is right and those walls are gone (an opened door). Empty otherwise."""
+    beam, flat = _crossings(field, local, pose, cfg)
+    through = np.zeros(len(local), dtype=np.bool_)
+    through[beam] = True
+    c, s = math.cos(pose.a), math.sin(pose.a)
+    rest = _evenly(local[~through], cfg.refine_beams)
+    x = pose.x + c * rest[:, 0] - s * rest[:, 1]
+    y = pose.y + s * rest[:, 0] + c * rest[:, 1]
+    m, _, found = _lines(field, x, y, *_sides(x - pose.x, y - pose.y))
+    # Judged on the beams that end by a mapped wall's line (the door's posts are corners: no line).
+    fits = np.hypot(x - m[:, 0], y - m[:, 1])[found] < cfg.inlier_distance
+    if flat.size == 0 or fits.size < cfg.min_known_beams or fits.mean() < cfg.min_inlier_fraction:
+        return np.zeros(0), np.zeros(0)
     flat = np.unique(flat)
     nx = field.distance.shape[1]
     r = field.resolution
