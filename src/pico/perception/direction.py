@@ -36,14 +36,14 @@ def dominant_direction(angles: Sequence[float], lengths: Sequence[float], window
     # Circular mean in the four-fold domain, where all four axes coincide.
     s = float(w[near] @ np.sin(4.0 * a[near]))
     c = float(w[near] @ np.cos(4.0 * a[near]))
-    return float(_fold(np.array(math.atan2(s, c) / 4.0)))
+    return _fold_float(math.atan2(s, c) / 4.0)
 
 
 def snap(angle: float, dominant: float | None, tolerance_deg: float) -> float | None:
     """``angle`` moved onto the nearest dominant axis, or None when farther than the tolerance."""
     if dominant is None:
         return None
-    off = float(_fold(np.array(angle - dominant)))
+    off = _fold_float(angle - dominant)
     if abs(off) > math.radians(tolerance_deg):
         return None
     return angle - off
@@ -51,4 +51,10 @@ def snap(angle: float, dominant: float | None, tolerance_deg: float) -> float | 
 
 def _fold(a: FloatArray) -> FloatArray:
     """Angles modulo 90 degrees, into [-pi/4, pi/4)."""
+    return (a + 0.5 * QUARTER) % QUARTER - 0.5 * QUARTER
+
+
+def _fold_float(a: float) -> float:
+    """``_fold`` of one float: Python's ``%`` on floats is numpy's remainder (fmod, then the
+    divisor's sign), so the result is the same to the bit, without a 0-d array's cost."""
     return (a + 0.5 * QUARTER) % QUARTER - 0.5 * QUARTER

@@ -313,8 +313,13 @@ def _suppress_overlaps(found: list[_Candidate], radius: float) -> list[_Candidat
     if len(found) < 2 or radius <= 0.0:
         return found
     kept: list[_Candidate] = []
+    hypot = math.hypot
     for c in sorted(found, key=lambda c: (PRIORITY.get(c.cause, 2), c.order)):
-        if all(math.hypot(c.x - k.x, c.y - k.y) >= radius for k in kept):
+        x, y = c.x, c.y
+        for k in kept:
+            if hypot(x - k.x, y - k.y) < radius:
+                break
+        else:
             kept.append(c)
     return kept
 

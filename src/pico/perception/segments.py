@@ -63,7 +63,6 @@ def split_pieces(x: FloatArray, y: FloatArray, start: IntArray, tolerance: float
     which measured faster than splitting all pieces of a level together.
     """
     m = x.size
-    xl, yl = x.tolist(), y.tolist()
     bounds = [*start.tolist(), m]
     stack = [(bounds[i], bounds[i + 1] - 1) for i in range(len(bounds) - 2, -1, -1)]
     out: list[int] = []
@@ -72,8 +71,9 @@ def split_pieces(x: FloatArray, y: FloatArray, start: IntArray, tolerance: float
         if e - s < 2:
             out.append(s)
             continue
-        x0, y0 = xl[s], yl[s]
-        dx, dy = xl[e] - x0, yl[e] - y0
+        # Only the ends are read as Python floats: converting every point (tolist) cost more.
+        x0, y0 = float(x[s]), float(y[s])
+        dx, dy = float(x[e]) - x0, float(y[e]) - y0
         chord = math.hypot(dx, dy)
         if chord < 1e-9:  # the run returns to where it began: split at its farthest point
             k = int(np.hypot(x[s : e + 1] - x0, y[s : e + 1] - y0).argmax())
@@ -220,36 +220,51 @@ def _build(
 ) -> tuple[Segment, ...]:
     x, y, m = runs.x, runs.y, runs.x.size
     ends = np.append(starts[1:] - 1, m - 1)
-    # Direct each line from its first point to its last, and project both onto it.
-    ux, uy = np.cos(fits.angle), np.sin(fits.angle)
-    flip = (x[ends] - x[starts]) * ux + (y[ends] - y[starts]) * uy < 0
-    ux, uy = np.where(flip, -ux, ux), np.where(flip, -uy, uy)
-    t0 = (x[starts] - fits.cx) * ux + (y[starts] - fits.cy) * uy
-    t1 = (x[ends] - fits.cx) * ux + (y[ends] - fits.cy) * uy
-    accepted = (ends - starts + 1 >= params.segment_min_points) & (t1 - t0 >= params.segment_min_length)
-    keep = np.flatnonzero(accepted)
-    if keep.size == 0:
+    # A scan has a handful of pieces: the arithmetic per piece runs on Python floats (the same
+    # IEEE operations as numpy's, so the same bits), the trigonometry stays in numpy.
+    s_l, e_l, run_l = starts.tolist(), ends.tolist(), run_of.tolist()
+    xs, ys, xe, ye = x[starts].tolist(), y[starts].tolist(), x[ends].tolist(), y[ends].tolist()
+    ux_l, uy_l = np.cos(fits.angle).tolist(), np.sin(fits.angle).tolist()
+    cx_l, cy_l = fits.cx.tolist(), fits.cy.tolist()
+    keep: list[int] = []
+    lines: list[tuple[float, float, float, float]] = []  # ux, uy, t0, t1 of each kept piece
+    for k in range(len(s_l)):
+        ux, uy, cx, cy = ux_l[k], uy_l[k], cx_l[k], cy_l[k]
+        # Direct each line from its first point to its last, and project both onto it.
+        if (xe[k] - xs[k]) * ux + (ye[k] - ys[k]) * uy < 0:
+            ux, uy = -ux, -uy
+        t0 = (xs[k] - cx) * ux + (ys[k] - cy) * uy
+        t1 = (xe[k] - cx) * ux + (ye[k] - cy) * uy
+        if e_l[k] - s_l[k] + 1 >= params.segment_min_points and t1 - t0 >= params.segment_min_length:
+            keep.append(k)
+            lines.append((ux, uy, t0, t1))
+    if not keep:
         return ()
-    cx, cy, ux, uy, t0, t1 = (v[keep] for v in (fits.cx, fits.cy, ux, uy, t0, t1))
-    columns = (
-        runs.beam[starts[keep]],
-        runs.beam[ends[keep]],
-        cx + t0 * ux,
-        cy + t0 * uy,
-        cx + t1 * ux,
-        cy + t1 * uy,
-        cx,
-        cy,
-        np.arctan2(uy, ux),
-        fits.rms[keep],
-        ends[keep] - starts[keep] + 1,
-        run_of[keep],
-    )
-    kinds = _segment_end_kinds(
-        runs, starts.tolist(), ends.tolist(), keep.tolist(), run_of.tolist(), join_gap=params.join_max_gap
-    )
-    rows = zip(*(c.tolist() for c in columns), kinds, strict=True)
-    return tuple(Segment(*row[:12], *row[12]) for row in rows)
+    angles = np.arctan2(np.array([u[1] for u in lines]), np.array([u[0] for u in lines])).tolist()
+    first_beam, last_beam, rms = runs.beam[starts].tolist(), runs.beam[ends].tolist(), fits.rms.tolist()
+    kinds = _segment_end_kinds(runs, s_l, e_l, keep, run_l, join_gap=params.join_max_gap)
+    out = []
+    for k, (ux, uy, t0, t1), angle, (first, last) in zip(keep, lines, angles, kinds, strict=True):
+        cx, cy = cx_l[k], cy_l[k]
+        out.append(
+            Segment(
+                first_beam[k],
+                last_beam[k],
+                cx + t0 * ux,
+                cy + t0 * uy,
+                cx + t1 * ux,
+                cy + t1 * uy,
+                cx,
+                cy,
+                angle,
+                rms[k],
+                e_l[k] - s_l[k] + 1,
+                run_l[k],
+                first,
+                last,
+            )
+        )
+    return tuple(out)
 
 
 def _segment_end_kinds(

@@ -9,13 +9,14 @@ wall following smoother). A beam with no return counts as far away.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from pico.perception.params import PerceptionConfig
-from pico.perception.scan import CleanScan
+from pico.perception.scan import Beams, CleanScan
 
 
 @dataclass(frozen=True, slots=True)
@@ -48,7 +49,14 @@ def _nearest(points: CleanScan, centre: float, half_width: float) -> float:
 
     A direction the laser does not cover is not known to be free.
     """
-    lo, hi = np.searchsorted(points.angles, (centre - half_width, centre + half_width), side="left")
+    lo, hi = _window(points.beams, centre, half_width)
     if hi <= lo:
         return 0.0
     return float(points.ranges[lo:hi].min())
+
+
+@functools.lru_cache(maxsize=16)
+def _window(beams: Beams, centre: float, half_width: float) -> tuple[int, int]:
+    """The beams [lo, hi) within ``half_width`` of ``centre``: the same for every scan of one header."""
+    lo, hi = np.searchsorted(beams.angles, (centre - half_width, centre + half_width), side="left")
+    return int(lo), int(hi)

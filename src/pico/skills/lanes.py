@@ -76,6 +76,8 @@ class _Grid:
     angle: FloatArray
     distance: FloatArray
     roomy_rows: int  # the rows a roomy lane must be free in (depths up to roomy_depth)
+    reach_needed: FloatArray  # (2, K, C) distance + free_margin: how far a beam must reach
+    last_rows: tuple[int, int]  # the far row of an open lane and of a roomy one
 
 
 @functools.lru_cache(maxsize=4)
@@ -90,10 +92,12 @@ def _grid(p: LaneParams) -> _Grid:
     ax = np.broadcast_to(cell_x[None, None, :], (2, k, cell_x.size))
     ay = np.array([-1.0, 1.0])[:, None, None] * depths[None, :, None]
     angle, distance = np.arctan2(ay, ax), np.hypot(ax, ay)
-    for a in (columns, cell_x, depths, angle, distance):
+    reach_needed = distance + p.free_margin
+    for a in (columns, cell_x, depths, angle, distance, reach_needed):
         a.flags.writeable = False
     roomy_rows = max(1, int(np.count_nonzero(depths <= p.roomy_depth + 1e-9)))
-    return _Grid(columns, cell_x, depths, half, angle, distance, roomy_rows)
+    last_rows = (k - 1, roomy_rows - 1)
+    return _Grid(columns, cell_x, depths, half, angle, distance, roomy_rows, reach_needed, last_rows)
 
 
 def lane_columns(p: LaneParams) -> FloatArray:
@@ -110,11 +114,22 @@ def seen_free(
     limit). A point is seen free when both beams either side of it reach
     ``margin`` beyond it.
     """
+    return _seen_free(reach, beams, angle, distance + margin)
+
+
+def _seen_free(
+    reach: FloatArray, beams: Beams, angle: FloatArray, needed: FloatArray
+) -> tuple[BoolArray, BoolArray]:
+    """``seen_free`` with ``needed`` = distance + margin: the side lanes precompute it."""
+    last = beams.n - 1
     f = (angle - beams.angle_min) / beams.increment
-    visible = (f >= 0.0) & (f <= beams.n - 1)
-    i0 = np.clip(f, 0, beams.n - 1).astype(np.intp)
-    i1 = np.minimum(i0 + 1, beams.n - 1)
-    free = visible & (np.minimum(reach[i0], reach[i1]) >= distance + margin)
+    visible = (f >= 0.0) & (f <= last)
+    np.clip(f, 0, last, out=f)
+    # The nearer of each beam and the next, once per beam: one gather per sample instead of two.
+    pair = np.empty_like(reach)
+    np.minimum(reach[:-1], reach[1:], out=pair[:-1])
+    pair[-1:] = reach[-1:]
+    free = visible & (pair[f.astype(np.intp)] >= needed)
     return free, visible
 
 
@@ -154,21 +169,19 @@ def side_lanes(reach: FloatArray, beams: Beams, heading_error: float, p: LanePar
     """Which side lanes are open and roomy on the right and on the left, one scan."""
     g = _grid(p)
     # aligned -> robot frame: a direction in the aligned frame is heading_error less in PICO's
-    free, visible = seen_free(reach, beams, g.angle - heading_error, g.distance, p.free_margin)
+    free, visible = _seen_free(reach, beams, g.angle - heading_error, g.reach_needed)
     # An unseen sample (outside the field of view, beside PICO's back) counts
     # as free: PICO has just been there. The lane's far row must be seen,
     # though, and a beam to it passes the rest of the lane.
     seen_bad = visible & ~free
-    width = 2 * g.half + 1
-
-    def lane_free(rows: int) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.int64]]:
-        bad_in_lane = _window_sum(np.sum(seen_bad[:, :rows, :], axis=1), width)
-        unseen_in_lane = _window_sum((~visible[:, rows - 1, :]).astype(np.int64), width)
-        return (bad_in_lane == 0) & (unseen_in_lane == 0), bad_in_lane
-
-    is_open, bad_deep = lane_free(g.depths.size)
-    is_roomy, _ = lane_free(g.roomy_rows)
-    return SideLanes(g.columns, is_open, is_roomy, bad_deep > 0)
+    # Per column, the bad samples down to the open and the roomy depth, and whether each far
+    # row is unseen: (2 counts, 2 depths, 2 sides, C) summed over each lane's width at once.
+    rows = list(g.last_rows)
+    counts = np.stack((np.cumsum(seen_bad, axis=1)[:, rows, :], ~visible[:, rows, :]), axis=0)
+    in_lane = _window_sum(counts.transpose(0, 2, 1, 3).astype(np.int64), 2 * g.half + 1)
+    bad, unseen = in_lane
+    free_lane = (bad == 0) & (unseen == 0)
+    return SideLanes(g.columns, free_lane[0], free_lane[1], bad[0] > 0)
 
 
 def _window_sum(a: npt.NDArray[np.int64], width: int) -> npt.NDArray[np.int64]:
@@ -240,3 +253,15 @@ def side_distance(ax: FloatArray, ay: FloatArray, side: int, band: float) -> flo
     depth = side * ay
     beside = (np.abs(ax) <= band) & (depth > 0.0)
     return float(np.min(depth[beside])) if np.any(beside) else math.inf
+
+
+def side_distances(ax: FloatArray, ay: FloatArray, band: float) -> tuple[float, float]:
+    """``side_distance`` on the right and on the left, sharing the band test."""
+    beside = np.abs(ax) <= band
+    right = beside & (ay < 0.0)
+    left = beside & (ay > 0.0)
+    # -ay is RIGHT * ay to the bit: a sign flip is exact
+    return (
+        float(np.min(-ay[right])) if np.any(right) else math.inf,
+        float(np.min(ay[left])) if np.any(left) else math.inf,
+    )

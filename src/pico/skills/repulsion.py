@@ -16,11 +16,12 @@ influence = inf).
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
 
-from pico.perception.scan import Beams
+from pico.perception.scan import Beams, BoolArray
 from pico.skills.beams import footprint_extent
 from pico.types import FloatArray
 
@@ -49,7 +50,15 @@ def repulsion(far: FloatArray, beams: Beams, p: RepulsionParams) -> Force:
     extent = footprint_extent(beams, p.half_length, p.half_width)
     gap = np.maximum(far - p.width_correction * extent, p.min_gap)
     push = np.where(gap < p.influence, p.gain / (beams.n * gap * gap), 0.0)
-    front = np.abs(beams.angles) <= p.front_half_angle
+    front = _front(beams, p.front_half_angle)
     fx = -float(np.sum(np.where(front, push * beams.cos, 0.0)))
     fy = -float(np.sum(np.where(front, 0.0, push * beams.sin)))
     return Force(fx, fy)
+
+
+@functools.lru_cache(maxsize=8)
+def _front(beams: Beams, half_angle: float) -> BoolArray:
+    """The beams that make the forward force: the same for every scan of one header (read-only)."""
+    front = np.abs(beams.angles) <= half_angle
+    front.flags.writeable = False
+    return front

@@ -25,7 +25,7 @@ from pico.skills.lanes import (
     front_free,
     openings,
     refine_edges,
-    side_distance,
+    side_distances,
     side_lanes,
 )
 from pico.skills.repulsion import Force, RepulsionParams, repulsion
@@ -94,19 +94,22 @@ def corridor_view(scan: CleanScan, heading_error: float, p: ViewParams) -> Corri
     }
     extent = footprint_extent(beams, p.repulsion.half_length, p.repulsion.half_width)
     returned = np.where(has_return, far, np.inf)
+    right, left = side_distances(ax, ay, p.side_band)
+    n = far.size
     return CorridorView(
         stamp=scan.timestamp,
         heading_error=e,
         front=front_free(ax, ay, p.lanes.lane_width, scan.range_max),
-        right=side_distance(ax, ay, RIGHT, p.side_band),
-        left=side_distance(ax, ay, LEFT, p.side_band),
+        right=right,
+        left=left,
         right_openings=found[RIGHT],
         left_openings=found[LEFT],
         repulsion=repulsion(far, beams, p.repulsion),
-        open_fraction=float(np.mean(~has_return | (far > p.open_range))) if far.size else 1.0,
-        void_fraction=1.0 - x.size / far.size if far.size else 1.0,
-        nearest_gap=float(np.min(returned - extent)) if far.size else math.inf,
-        nearest_range=float(np.min(returned)) if far.size else math.inf,
+        # a share as count / n: the same float np.mean gives, without its dispatch
+        open_fraction=np.count_nonzero(~has_return | (far > p.open_range)) / n if n else 1.0,
+        void_fraction=1.0 - x.size / n if n else 1.0,
+        nearest_gap=float(np.min(returned - extent)) if n else math.inf,
+        nearest_range=float(np.min(returned)) if n else math.inf,
         x=x,
         y=y,
         lanes=lanes,
