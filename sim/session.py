@@ -111,14 +111,15 @@ def run_attempt(
     runtime: Runtime[Any] = Runtime(SimRobotIO(sim), controller, cfg)
     trajectory: list[TracePoint] = []
     errors = EstimateErrors(sim.true_pose)
+    localising = controller if isinstance(controller, Localising) else None  # checked once: it is slow
 
     def trace(now: float) -> None:
         p = sim.true_pose
         trajectory.append((sim.time, p.x, p.y, p.a))
-        if isinstance(controller, Localising):
+        if localising is not None:
             # The estimate of the simulator's own odometry reading now: truth and estimate of one instant.
             odom = sim.odometry()
-            errors.add(controller.to_map(odom), odom, p)
+            errors.add(localising.to_map(odom), odom, p)
 
     stages: list[tuple[str, float, StepFn]] = [("sim.trace", TRACE_HZ, trace)]
     if telemetry is not None:

@@ -80,6 +80,9 @@ class Runtime(Generic[P]):
         self.odometry: Latest[Odometry] = Latest("odometry")
         self.percepts: Latest[P] = Latest("percept")
         self.intents: Latest[Intent] = Latest("intent")
+        # Checked once: isinstance against a runtime-checkable protocol costs tens of
+        # microseconds, and the perception stage would pay it for every scan.
+        self._mapping: Mapping[P] | None = controller if isinstance(controller, Mapping) else None
         self.standstill = StandstillMonitor(cfg.watchdog)
         self.progress = ProgressMonitor(cfg.watchdog)
         self.stats: dict[str, StageStats] = {}
@@ -120,8 +123,8 @@ class Runtime(Generic[P]):
         percept = self.controller.perceive(sample.value)
         if percept is not None:
             self.percepts.publish(percept, now)
-            if isinstance(self.controller, Mapping):
-                self.controller.localise(percept, self.odometry.value)
+            if self._mapping is not None:
+                self._mapping.localise(percept, self.odometry.value)
 
     def _control(self, now: float) -> None:
         inputs = Inputs(now, self.percepts.sample, self.odometry.sample, self.actuator.feedback)

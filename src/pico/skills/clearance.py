@@ -39,10 +39,19 @@ def free_travel(
     x: FloatArray, y: FloatArray, ux: float, uy: float, *, half_length: float, half_width: float
 ) -> float:
     """Distance (m) the outline [-hl, hl] x [-hw, hw] can move along (ux, uy) before touching a return."""
-    if ux == 0.0 and uy == 0.0:
+    if (ux == 0.0 and uy == 0.0) or x.size == 0:
         return math.inf
+    # ``free_travels`` for one direction, element for element the same arithmetic (so the same
+    # bits) without the broadcasting: the task manager asks this every control tick.
     angle = np.array([math.atan2(uy, ux)])
-    return float(free_travels(x, y, angle, half_length=half_length, half_width=half_width)[0])
+    cx, cy = float(np.cos(angle)[0]), float(np.sin(angle)[0])
+    lo_x, hi_x = _slab_along(x, cx, half_length)
+    lo_y, hi_y = _slab_along(y, cy, half_width)
+    lo, hi = np.maximum(lo_x, lo_y), np.minimum(hi_x, hi_y)
+    inside = (lo <= 0.0) & (hi >= 0.0)
+    towards = x * cx + y * cy > 0.0
+    hit = np.where(inside, np.where(towards, 0.0, np.inf), np.where((lo <= hi) & (lo > 0.0), lo, np.inf))
+    return float(hit.min())
 
 
 def _slab(p: FloatArray, u: FloatArray, half: float) -> tuple[FloatArray, FloatArray]:
@@ -54,6 +63,16 @@ def _slab(p: FloatArray, u: FloatArray, half: float) -> tuple[FloatArray, FloatA
     lo = np.where(flat, np.where(inside, -np.inf, np.inf), np.minimum(a, b))
     hi = np.where(flat, np.where(inside, np.inf, -np.inf), np.maximum(a, b))
     return lo, hi
+
+
+def _slab_along(p: FloatArray, u: float, half: float) -> tuple[FloatArray, FloatArray]:
+    """``_slab`` for one direction component ``u``: the flat case is one branch, not a mask."""
+    inside = np.abs(p) <= half
+    if abs(u) < 1e-12:
+        return np.where(inside, -np.inf, np.inf), np.where(inside, np.inf, -np.inf)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a, b = (p - half) / u, (p + half) / u
+    return np.minimum(a, b), np.maximum(a, b)
 
 
 def freest_direction(
