@@ -56,7 +56,7 @@ LEGACY = ROOT.parent / "shared/data/emc/emc_simulator/data/heightmap_maze_legacy
 # (a module global or a class attribute), so patching it there times every call.
 PARTS: tuple[tuple[int, str, str, str], ...] = (
     (2, "pico.brain", "clean_scan", "perception: clean the scan"),
-    (2, "pico.brain", "perceive_clean", "perception: features"),
+    (2, "pico.brain", "perceive_walls", "perception: features"),
     (2, "pico.brain", "corridor_view", "skills: corridor view"),
     (2, "pico.brain", "axes_seen", "mapping: axes seen"),
     (2, "pico.brain", "scan_points", "mapping: scan points"),

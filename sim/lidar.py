@@ -27,6 +27,7 @@ beam that enters it: it touches the wall.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -102,7 +103,7 @@ class RayCaster:
         nx, ny = self.nx[edges], self.ny[edges]
         dist = nx * px + ny * py - self.offset[edges]  # signed, positive in front of the edge
         theta0 = pose.a + fan.angle_min
-        beam_angle = theta0 + fan.increment * np.arange(n, dtype=np.float64)
+        beam_angle = theta0 + _beam_offsets(fan.increment, n)
         cos_b, sin_b = np.cos(beam_angle), np.sin(beam_angle)
         # The laser on or inside a rectangle touches it: rays into it read 0.
         for r in np.flatnonzero((dist.reshape(-1, 4) <= ON_LINE).all(axis=1)):
@@ -143,6 +144,14 @@ class RayCaster:
         t = dist[pair_edge] / approach
         np.minimum.at(out, pair_beam, t)
         return out
+
+
+@functools.lru_cache(maxsize=4)
+def _beam_offsets(increment: float, count: int) -> FloatArray:
+    """Each beam's angle from beam 0 (read-only): the same for every scan of one fan."""
+    offsets = increment * np.arange(count, dtype=np.float64)
+    offsets.flags.writeable = False
+    return offsets
 
 
 def _entering(

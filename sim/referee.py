@@ -57,6 +57,8 @@ class Finish:
             self._a = np.array(world.finish.a, dtype=np.float64)
             self._d = np.array(world.finish.b, dtype=np.float64) - self._a
             self._length = float(np.hypot(*self._d))
+            # The same values as Python floats for the per-step test: numpy scalars are slower.
+            self._line = (*self._a.tolist(), *self._d.tolist())
 
     def passed(self, pose: Pose2D) -> bool:
         # Cheap rejections first: this runs on every physics step, and the
@@ -67,7 +69,7 @@ class Finish:
             if x0 + r < pose.x < x1 - r and y0 + r < pose.y < y1 - r:
                 return False
             return not bool(boxes_overlap(pose, self.hx, self.hy, self._boxes)[0])
-        (ax, ay), (dx, dy) = self._a, self._d
+        ax, ay, dx, dy = self._line
         if (dx * (pose.y - ay) - dy * (pose.x - ax)) / self._length <= 0.0:
             return False  # the centre is not on the left: a corner is not either
         rel = footprint_corners(pose, 2.0 * self.hx, 2.0 * self.hy) - self._a

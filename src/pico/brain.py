@@ -19,7 +19,7 @@ from pico.mapping.grid import OccupancyGrid
 from pico.mapping.history import OdometryHistory
 from pico.mapping.localiser import Localiser, scan_points
 from pico.mapping.params import anchor_params, localiser_params
-from pico.perception.pipeline import Percept, perceive_clean
+from pico.perception.pipeline import Percept, Walls, perceive_walls
 from pico.perception.scan import CleanScan, Rejected, clean_scan
 from pico.scan_rejects import RejectLog
 from pico.skills.alignment import nearest_right_wall_error
@@ -59,7 +59,7 @@ class Brain:
             self._rejects.rejected(cleaned.reason)
             return None
         self._rejects.accepted()
-        percept = perceive_clean(cleaned, self.cfg.perception)
+        percept = perceive_walls(cleaned, self.cfg.perception)  # no space beams: nothing reads them
         view = corridor_view(cleaned, heading_error(cleaned, percept.dominant_direction), self._view)
         return Sight(
             view,
@@ -127,7 +127,7 @@ def heading_error(scan: CleanScan, dominant_direction: float | None) -> float:
     return 0.0 if correction is None else -correction
 
 
-def axes_seen(percept: Percept, cfg: Config) -> AxisSighting:
+def axes_seen(percept: Percept | Walls, cfg: Config) -> AxisSighting:
     """The maze's axes in this scan, with the wall length that supports them."""
     d = percept.dominant_direction
     segments = percept.segments

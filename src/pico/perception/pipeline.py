@@ -43,7 +43,24 @@ def perceive(scan: LaserScan, params: PerceptionConfig) -> Percept:
     return perceive_clean(empty_scan(scan.timestamp) if isinstance(cleaned, Rejected) else cleaned, params)
 
 
-def perceive_clean(scan: CleanScan, params: PerceptionConfig) -> Percept:
+@dataclass(frozen=True, slots=True)
+class Walls:
+    """The walls of one scan and what rests on them: all of a percept the controller reads.
+
+    ``perceive_walls`` stops here; the controller calls it per scan and skips the
+    space beams and the wall list, which it does not read (a twentieth of perception's cost).
+    """
+
+    timestamp: float
+    points: CleanScan  # the scan the walls were fitted to (smoothed if configured)
+    segments: tuple[Segment, ...]
+    nodes: tuple[Node, ...]
+    doors: tuple[Door, ...]
+    dominant_direction: float | None
+
+
+def perceive_walls(scan: CleanScan, params: PerceptionConfig) -> Walls:
+    """Segments, nodes, doors and the dominant direction of a cleaned scan."""
     points = preprocess(scan, params)
     runs = find_runs(points, params)
     segments = extract_segments(runs, params)
@@ -54,12 +71,17 @@ def perceive_clean(scan: CleanScan, params: PerceptionConfig) -> Percept:
         nodes = nodes_from_beams(points, runs, params)
     else:
         nodes = nodes_from_segments(segments, dominant, points.increment, params)
+    return Walls(scan.timestamp, points, segments, nodes, find_doors(nodes, points, params), dominant)
+
+
+def perceive_clean(scan: CleanScan, params: PerceptionConfig) -> Percept:
+    w = perceive_walls(scan, params)
     return Percept(
-        timestamp=scan.timestamp,
-        segments=segments,
-        nodes=nodes,
-        walls=walls_of(nodes),
-        doors=find_doors(nodes, points, params),
-        space=recognise_space(points, params),
-        dominant_direction=dominant,
+        timestamp=w.timestamp,
+        segments=w.segments,
+        nodes=w.nodes,
+        walls=walls_of(w.nodes),
+        doors=w.doors,
+        space=recognise_space(w.points, params),
+        dominant_direction=w.dominant_direction,
     )

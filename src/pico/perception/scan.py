@@ -184,9 +184,10 @@ def mend_lone_readings(far: FloatArray, step: float) -> FloatArray:
         return far
     left, mid, right = far[:-2], far[1:-1], far[2:]
     between = 0.5 * (left + right)
-    lone = (np.abs(right - left) <= step) & (np.abs(mid - between) > step)
+    spread = np.abs(right - left)
+    lone = (spread <= step) & (np.abs(mid - between) > step)
     nearer = np.minimum(left, right)
-    spike = ~lone & (mid < nearer - np.maximum(step, np.abs(right - left)))
-    mended = np.where(lone, between, np.where(spike, nearer, mid))
-    result: FloatArray = np.concatenate([far[:1], mended, far[-1:]])
+    spike = ~lone & (mid < nearer - np.maximum(spread, step))
+    result: FloatArray = far.copy()
+    result[1:-1] = np.where(lone, between, np.where(spike, nearer, mid))
     return result
