@@ -120,7 +120,7 @@ def extract_segments(runs: Runs, params: PerceptionConfig) -> tuple[Segment, ...
         return ()
     x, y = runs.x, runs.y
     starts = split_pieces(x, y, runs.start, params.split_tolerance)
-    table = np.stack((np.ones_like(x), x, y, x * x, y * y, x * y))
+    table = _moment_table(x, y)
     moments = np.add.reduceat(table, starts, axis=1)
     run_of = np.searchsorted(runs.start, starts, side="right") - 1
     fits = fit_lines(moments)
@@ -134,6 +134,17 @@ def extract_segments(runs: Runs, params: PerceptionConfig) -> tuple[Segment, ...
         run_of = np.searchsorted(runs.start, starts, side="right") - 1
         fits = fit_lines(moments)
     return _build(runs, starts, fits, run_of, params)
+
+
+def _moment_table(x: FloatArray, y: FloatArray) -> FloatArray:
+    """The rows 1, x, y, x^2, y^2, xy of every point, written in place (np.stack cost more)."""
+    table = np.empty((6, x.size))
+    table[0] = 1.0
+    table[1], table[2] = x, y
+    np.multiply(x, x, out=table[3])
+    np.multiply(y, y, out=table[4])
+    np.multiply(x, y, out=table[5])
+    return table
 
 
 def _dissolve_chamfers(

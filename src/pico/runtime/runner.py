@@ -263,6 +263,8 @@ class Runtime(Generic[P]):
             except Exception:
                 self.guard.hold(Hold.STAGE_FAULT)
                 raise
+            if result is None:  # the usual, synchronous step: no isawaitable on every tick
+                return None
             return finish(result) if inspect.isawaitable(result) else None
 
         return guarded
