@@ -57,6 +57,7 @@ LEGACY = ROOT.parent / "shared/data/emc/emc_simulator/data/heightmap_maze_legacy
 PARTS: tuple[tuple[int, str, str, str], ...] = (
     (2, "pico.brain", "clean_scan", "perception: clean the scan"),
     (2, "pico.brain", "perceive_walls", "perception: features"),
+    (2, "pico.brain", "perceive_clean", "perception: features"),  # before perceive_walls
     (2, "pico.brain", "corridor_view", "skills: corridor view"),
     (2, "pico.brain", "axes_seen", "mapping: axes seen"),
     (2, "pico.brain", "scan_points", "mapping: scan points"),
@@ -153,7 +154,8 @@ def instrumented(timers: Timers, depth: int) -> Iterator[None]:
         owner: Any = importlib.import_module(module_name)
         if cls:
             owner = getattr(owner, cls)
-        patch(owner, attr, timers.wrap(name, getattr(owner, attr)))
+        if hasattr(owner, attr):  # older checkouts lack some parts: compare them all the same
+            patch(owner, attr, timers.wrap(name, getattr(owner, attr)))
     try:
         yield
     finally:

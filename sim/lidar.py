@@ -125,13 +125,14 @@ class RayCaster:
         inv = 1.0 / fan.increment if fan.increment > 0.0 else 1.0
         first = np.concatenate([np.ceil((start + k - INTERVAL_SLACK) * inv) for k in turns])
         last = np.concatenate([np.floor((start + span + k + INTERVAL_SLACK) * inv) for k in turns])
-        np.clip(first, 0, n, out=first)
-        np.clip(last, -1, n - 1, out=last)
+        # np.clip's wrapper costs more than the two ufuncs it amounts to (no NaN here)
+        np.minimum(np.maximum(first, 0, out=first), n, out=first)
+        np.minimum(np.maximum(last, -1, out=last), n - 1, out=last)
         counts = np.maximum(last - first + 1.0, 0.0).astype(np.intp)
         total = int(counts.sum())
         if total == 0:
             return out
-        interval_edge = np.tile(np.arange(edges.size), len(turns))
+        interval_edge = np.arange(edges.size * len(turns)) % edges.size  # np.tile, cheaper
         pair_edge = np.repeat(interval_edge, counts)
         run_start = np.cumsum(counts) - counts
         pair_beam = np.arange(total) + np.repeat(first.astype(np.intp) - run_start, counts)

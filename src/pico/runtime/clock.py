@@ -79,8 +79,10 @@ class _SequencedTimer(asyncio.TimerHandle):
         # (built once) hundreds of times per simulated second.
         self._key = (when, sequence)
 
-    def __lt__(self, other: object) -> bool:
-        return self._key < other._key if isinstance(other, _SequencedTimer) else NotImplemented
+    def __lt__(self, other: _SequencedTimer) -> bool:  # type: ignore[override]
+        # The heap's comparison, thousands of times per simulated second: every timer in it is
+        # a _SequencedTimer (call_at is the only way in), so no isinstance test.
+        return self._key < other._key
 
     def __le__(self, other: object) -> bool:
         return self._key <= other._key if isinstance(other, _SequencedTimer) else NotImplemented

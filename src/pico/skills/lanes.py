@@ -124,7 +124,7 @@ def _seen_free(
     last = beams.n - 1
     f = (angle - beams.angle_min) / beams.increment
     visible = (f >= 0.0) & (f <= last)
-    np.clip(f, 0, last, out=f)
+    np.minimum(np.maximum(f, 0, out=f), last, out=f)  # np.clip, without its wrapper's cost
     # The nearer of each beam and the next, once per beam: one gather per sample instead of two.
     pair = np.empty_like(reach)
     np.minimum(reach[:-1], reach[1:], out=pair[:-1])
