@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from pico.brain import make_controller
+from pico.brain import make_controller, require_map
 from pico.controller import Controller, Localising
 from pico.errors import UserError
 from pico.mapping.grid import OccupancyGrid
@@ -29,6 +29,7 @@ from pico.maze import World
 from pico.runtime.clock import new_event_loop
 from pico.runtime.rate import StepFn
 from pico.runtime.runner import EndReason, RunResult, Runtime
+from pico.strategy import MAP_STRATEGY
 from pico.telemetry.session import Telemetry
 from sim.config import SimConfig, SimRunConfig
 from sim.estimate import EstimateErrors
@@ -270,11 +271,10 @@ def run_cli_session(args: argparse.Namespace, cfg: SimRunConfig) -> int:
     world = prepare_world(args.sim, cfg.sim)
     run_info = {"world": world.name, "strategy": strategy, "seed": args.seed}
     telemetry = Telemetry.from_args(args, cfg, world=world, run_info=run_info)
-    if args.map is not None and not cfg.mapping.scan_matching:
-        raise UserError(
-            f"--map {args.map}: no map is built without scan matching "
-            "(set mapping.scan_matching = true, e.g. --set mapping.scan_matching=true)"
-        )
+    if args.map is not None:
+        require_map(cfg, f"--map {args.map}")
+    if strategy == MAP_STRATEGY:
+        require_map(cfg, f"--strategy {strategy}")
     store = None if args.map is None else MapStore(args.map, cfg.occupancy)
     try:
         runs = simulate(

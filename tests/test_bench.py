@@ -72,10 +72,19 @@ def test_generated_world_ranges_and_bad_arguments(capsys: pytest.CaptureFixture[
 
 
 def test_an_unknown_strategy_stops_the_bench_before_any_run(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["bench", str(WORLDS / "tiny_room.toml"), "--strategy", "pledge,dfs"]) == 2
+    captured = capsys.readouterr()
+    assert "unknown strategy 'dfs'" in captured.err
+    assert "tiny_room" not in captured.out  # no table: nothing ran
+
+
+def test_tremaux_without_scan_matching_stops_the_bench_before_any_run(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
     assert main(["bench", str(WORLDS / "tiny_room.toml"), "--strategy", "pledge,tremaux"]) == 2
     captured = capsys.readouterr()
-    assert "unknown strategy 'tremaux'" in captured.err
-    assert "tiny_room" not in captured.out  # no table: nothing ran
+    assert captured.err.count("\n") == 1 and "no map is built without scan matching" in captured.err
+    assert "tiny_room" not in captured.out
 
 
 def test_a_journal_lets_a_bench_stop_and_go_on(

@@ -7,13 +7,15 @@ configuration; the only randomness is ``rng`` (random mouse's choices).
 from __future__ import annotations
 
 import math
-from typing import Any
+from collections.abc import Callable
+from typing import Any, Generic, Protocol, TypeVar
 
 import numpy as np
 
 from pico.config import Config
 from pico.controller import Inputs, Outcome
-from pico.intent import Intent
+from pico.errors import UserError
+from pico.intent import ActuationFeedback, Intent
 from pico.mapping.anchor import AxisSighting, HeadingAnchor, axis_support
 from pico.mapping.grid import OccupancyGrid
 from pico.mapping.history import OdometryHistory
@@ -25,13 +27,31 @@ from pico.scan_rejects import RejectLog
 from pico.skills.alignment import nearest_right_wall_error
 from pico.skills.params import view_params
 from pico.skills.view import corridor_view
-from pico.strategy import make_strategy
+from pico.strategy import MAP_STRATEGY, Pledge, make_strategy
+from pico.tasks.explore import Explorer
 from pico.tasks.manager import Sight, TaskManager
-from pico.tasks.params import manager_params
-from pico.types import LaserScan, Odometry, Pose2D
+from pico.tasks.params import explore_params, manager_params
+from pico.types import FloatArray, LaserScan, Odometry, Pose2D
 
 
-class Brain:
+class Tasks(Protocol):
+    """What the brain drives per tick: the 2017 task manager, or the map-based explorer."""
+
+    outcome_done: bool
+
+    def tick(
+        self, now: float, sight: Sight | None, odom: Odometry | None, feedback: ActuationFeedback
+    ) -> Intent: ...
+
+    def request_nudge(self) -> None: ...
+
+    def request_replan(self, until: float) -> None: ...
+
+
+T = TypeVar("T", bound=Tasks)
+
+
+class Brain(Generic[T]):
     """The 2017 design's controller: pure perception per scan, localisation once per scan, the task
     manager per tick.
 
@@ -39,15 +59,19 @@ class Brain:
     correction (``to_map``), so its legs, junctions and turns, and Pledge's
     counter with them, are measured in the maze's frame. ``grid`` is a map
     loaded from a file (a later attempt); without it the map starts empty.
+    ``tasks`` makes what runs per tick from the brain's localiser: the task manager, or the
+    map-based explorer (``--strategy tremaux``), which reads the localiser's map.
     """
 
-    def __init__(self, cfg: Config, tasks: TaskManager[Any], grid: OccupancyGrid | None = None) -> None:
+    def __init__(
+        self, cfg: Config, tasks: Callable[[Localiser], T], grid: OccupancyGrid | None = None
+    ) -> None:
         self.cfg = cfg
-        self.tasks = tasks
         self._view = view_params(cfg)
         self.localiser = Localiser(
             localiser_params(cfg), cfg.occupancy, cfg.matching, HeadingAnchor(anchor_params(cfg)), grid
         )
+        self.tasks = tasks(self.localiser)
         self._history = OdometryHistory(cfg.mapping.odometry_kept)
         self._odom: Odometry | None = None
         self._rejects = RejectLog(cfg.perception.reject_log_every)
@@ -66,6 +90,7 @@ class Brain:
             any(d.robot_in_area for d in percept.doors),
             axes_seen(percept, self.cfg),
             scan_points(cleaned),
+            door_walls(percept),
         )
 
     def localise(self, sight: Sight, odometry: Odometry | None) -> None:
@@ -140,10 +165,40 @@ def axes_seen(percept: Percept, cfg: Config) -> AxisSighting:
     return AxisSighting(d, support, percept.timestamp)
 
 
+def door_walls(percept: Percept) -> FloatArray:
+    """The midpoints of the recognised doors' end walls, (N, 2) in the robot frame."""
+    walls = [d.end_wall for d in percept.doors]
+    mid = [((x0 + x1) / 2.0, (y0 + y1) / 2.0) for x0, y0, x1, y1 in walls]
+    return np.array(mid, dtype=np.float64).reshape(-1, 2)
+
+
 def make_controller(
     cfg: Config, strategy_name: str, rng: np.random.Generator, grid: OccupancyGrid | None = None
-) -> Brain:
+) -> Brain[Any]:
     """The controller for one attempt; ``strategy_name`` "" means the configured default; ``grid`` a
     loaded map."""
-    strategy = make_strategy(strategy_name or cfg.strategy.name, rng)
-    return Brain(cfg, TaskManager(strategy, manager_params(cfg)), grid)
+    name = strategy_name or cfg.strategy.name
+    if name == MAP_STRATEGY:
+        require_map(cfg, f"--strategy {name}")
+        return Brain(cfg, lambda localiser: explorer(cfg, localiser), grid)
+    strategy = make_strategy(name, rng)
+    return Brain(cfg, lambda _: TaskManager(strategy, manager_params(cfg)), grid)
+
+
+def explorer(cfg: Config, localiser: Localiser) -> Explorer:
+    """The tremaux task on the localiser's map, with Pledge's task manager for when it is lost."""
+    return Explorer(
+        explore_params(cfg),
+        lambda: localiser.grid,
+        lambda: localiser.lost,
+        lambda: TaskManager(Pledge(), manager_params(cfg)),
+    )
+
+
+def require_map(cfg: Config, what: str) -> None:
+    """The user's error when ``what`` needs the map and scan matching, which builds it, is off."""
+    if not cfg.mapping.scan_matching:
+        raise UserError(
+            f"{what}: no map is built without scan matching "
+            "(set mapping.scan_matching = true, e.g. --set mapping.scan_matching=true)"
+        )

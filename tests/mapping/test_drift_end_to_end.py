@@ -28,7 +28,7 @@ def worst_heading_errors(world: str, seconds: float, overrides: list[str]) -> tu
     """Worst |odometry heading - truth| and |anchored heading - truth| (deg) over a run."""
     cfg = load_sim_run_config(overrides=overrides)
     sim = Simulation(prepare_world(world, cfg.sim), cfg.sim, np.random.default_rng(7), time_budget=seconds)
-    brain: Brain = make_controller(cfg, "pledge", np.random.default_rng(8))
+    brain: Brain[Any] = make_controller(cfg, "pledge", np.random.default_rng(8))
     runtime: Runtime[Any] = Runtime(SimRobotIO(sim), brain, cfg)
     start = sim.true_pose.a
     worst = [0.0, 0.0]

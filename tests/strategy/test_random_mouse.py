@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from pico.errors import UserError
-from pico.strategy import STRATEGIES, Move, RandomMouse, Spaces, make_strategy, open_moves
+from pico.strategy import MAP_STRATEGY, STRATEGIES, Move, RandomMouse, Spaces, make_strategy, open_moves
 
 ALL_SPACES = [Spaces(left, front, right) for left, front, right in itertools.product((False, True), repeat=3)]
 
@@ -51,6 +51,9 @@ def test_the_open_ways_are_equally_likely() -> None:
 
 def test_strategies_by_name() -> None:
     rng = np.random.default_rng(0)
-    assert [make_strategy(name, rng).name for name in STRATEGIES] == list(STRATEGIES)
-    with pytest.raises(UserError, match="unknown strategy 'tremaux'"):
-        make_strategy("tremaux", rng)
+    junctions = [name for name in STRATEGIES if name != MAP_STRATEGY]
+    assert [make_strategy(name, rng).name for name in junctions] == junctions
+    with pytest.raises(UserError, match="'tremaux' is no junction choice"):
+        make_strategy("tremaux", rng)  # the brain runs the explorer for it
+    with pytest.raises(UserError, match="unknown strategy 'dfs'"):
+        make_strategy("dfs", rng)

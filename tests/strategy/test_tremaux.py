@@ -10,7 +10,7 @@ import pytest
 
 from pico.config import default_config
 from pico.strategy.graph import GraphEdge, GraphNode, JunctionGraph, NodeKind
-from pico.strategy.tremaux import Marks, choose, rang, walked
+from pico.strategy.tremaux import Marks, choose, goals, rang, walked
 
 CFG = default_config().strategy.tremaux
 J, D, F = NodeKind.JUNCTION, NodeKind.DEAD_END, NodeKind.FRONTIER
@@ -199,3 +199,48 @@ def test_a_junction_seen_before_reached_by_a_new_passage_sends_pico_back_along_i
     # j01's passage to j02 is still unmarked, but the loop must not be closed twice.
     back = edge[frozenset((j00, j01))]
     assert choose(graph, marks, j01, back, CFG).edge == back
+
+
+def test_goals_take_the_frontier_cheapest_with_the_boundary_and_never_a_closed_dead_end() -> None:
+    g, names = graph_of(
+        {"a": node(J, 0, 0), "dead": node(D, -1, 0), "inner": node(F, 0, 1, boundary_distance=3.0),
+         "outer": node(F, 0, -2, boundary_distance=0.0)},
+        [("a", "dead"), ("a", "inner"), ("a", "outer")],
+    )  # fmt: skip
+    found = goals(g, Marks.none(g), {names.index("a"): 0.0}, CFG)
+    assert [names[x.node] for x in found] == ["outer", "inner"]  # 2 m on the boundary beats 1 m + 3 m inside
+    assert not any(x.ring for x in found)
+
+
+def test_door_candidates_only_once_no_frontier_is_left_and_none_after_the_door() -> None:
+    g, names = graph_of(
+        {"a": node(J, 0, 0), "door": node(D, -1, 0, door_candidate=True), "f": node(F, 0, 1)},
+        [("a", "door"), ("a", "f")],
+    )
+    at = {names.index("a"): 0.0}
+    assert [names[x.node] for x in goals(g, Marks.none(g), at, CFG)] == ["f"]
+    closed_f = dataclasses.replace(
+        g, nodes=tuple(dataclasses.replace(n, kind=D) if n.kind is F else n for n in g.nodes)
+    )
+    found = goals(closed_f, Marks.none(closed_f), at, CFG)
+    assert [(names[x.node], x.ring) for x in found] == [("door", True)]
+    assert goals(closed_f, rang(Marks.none(closed_f), names.index("door"), opened=False), at, CFG) == []
+    door_open = dataclasses.replace(Marks.none(closed_f), door_found=True)
+    assert goals(closed_f, door_open, at, CFG) == []
+
+
+def test_goals_keep_off_passages_walked_twice_while_another_way_leads_to_a_frontier() -> None:
+    """A loop a-b-c: the short way a-b to the frontier beyond b was walked twice, the long way round
+    a-c-b not: the way goes round. With the long way walked twice too, any way will do."""
+    g, names = graph_of(
+        {"a": node(J, 0, 0), "b": node(J, 1, 0), "c": node(J, 0.5, 3), "f": node(F, 2, 0)},
+        [("a", "b"), ("a", "c"), ("c", "b"), ("b", "f")],
+    )
+    at = {names.index("a"): 0.0}
+    twice = walked(walked(Marks.none(g), 0), 0)
+    (direct,) = goals(g, Marks.none(g), at, CFG)
+    (round_,) = goals(g, twice, at, CFG)
+    assert round_.cost > direct.cost + 4.0
+    all_twice = walked(walked(walked(walked(twice, 1), 1), 2), 2)
+    (any_way,) = goals(g, all_twice, at, CFG)
+    assert any_way.cost == direct.cost

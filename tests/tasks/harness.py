@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -19,6 +20,7 @@ from pico.actuation import Actuator
 from pico.brain import Brain, make_controller
 from pico.intent import Intent
 from pico.runtime.guard import limit_twist
+from pico.tasks.manager import TaskManager
 from pico.tasks.states import State
 from pico.types import Odometry, Pose2D, wrap_angle
 from sim.config import SimRunConfig, default_sim_run_config
@@ -42,7 +44,9 @@ class Kinematic:
     poses: list[Pose2D] = field(default_factory=list)
 
     def __post_init__(self) -> None:
-        self.brain: Brain = make_controller(self.cfg, self.strategy, np.random.default_rng(0))
+        self.brain: Brain[TaskManager[Any]] = make_controller(
+            self.cfg, self.strategy, np.random.default_rng(0)
+        )
         self.actuator = Actuator(self.cfg.actuation)
 
     @property

@@ -16,8 +16,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from pico.brain import require_map
 from pico.errors import UserError, WorldError
-from pico.strategy import check_strategy
+from pico.strategy import MAP_STRATEGY, check_strategy
 from sim import session
 from sim.config import SimRunConfig, load_sim_run_config
 from sim.session import GENERATED, load_world_spec
@@ -76,6 +77,8 @@ def make_jobs(args: argparse.Namespace) -> list[Job]:
     if args.seeds < 1:
         raise UserError("--seeds must be at least 1")
     cfg = load_sim_run_config(args.config, args.set)
+    if MAP_STRATEGY in strategies:
+        require_map(cfg, f"--strategy {MAP_STRATEGY}")
     jobs = []
     for world_set in args.worlds:
         specs = expand_worlds(world_set)

@@ -1,4 +1,5 @@
-"""Maze-solving strategies behind one interface: Pledge (the seed's choice) and random mouse."""
+"""Maze-solving strategies: Pledge (the seed's choice) and random mouse behind one interface for the
+task manager's junctions; ``tremaux`` explores on the map instead (``pico.tasks.explore``)."""
 
 from __future__ import annotations
 
@@ -17,7 +18,8 @@ _MAKERS: dict[str, Callable[[np.random.Generator], Strategy[Any]]] = {
     "pledge": lambda rng: Pledge(),
     "random": RandomMouse,
 }
-STRATEGIES = tuple(_MAKERS)
+MAP_STRATEGY = "tremaux"  # not a junction choice: the brain runs the explorer for it
+STRATEGIES = (*_MAKERS, MAP_STRATEGY)
 
 
 def check_strategy(name: str) -> str:
@@ -28,11 +30,14 @@ def check_strategy(name: str) -> str:
 
 
 def make_strategy(name: str, rng: np.random.Generator) -> Strategy[Any]:
-    """The strategy called ``name``; ``rng`` is the run's generator (used by random mouse)."""
-    return _MAKERS[check_strategy(name)](rng)
+    """The junction strategy called ``name``; ``rng`` is the run's generator (used by random mouse)."""
+    if check_strategy(name) not in _MAKERS:
+        raise UserError(f"strategy {name!r} is no junction choice for the task manager")
+    return _MAKERS[name](rng)
 
 
 __all__ = [
+    "MAP_STRATEGY",
     "STRATEGIES",
     "Move",
     "OpenSides",

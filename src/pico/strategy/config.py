@@ -36,9 +36,37 @@ class PlannerConfig:
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
+class FollowConfig:
+    """``[strategy.follow]``: the holonomic path follower (``skills.follow``)."""
+
+    lookahead: float = bounded(0.05, 3.0)
+    corner_speed: float = bounded(0.05, 0.5)
+    goal_tolerance: float = bounded(0.01, 1.0)
+    turn_gain: float = bounded(0.1, 19.0)
+    see_angle: float = bounded(0.3, 2.0)
+    safety_margin: float = bounded(0.0, 0.5)
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class ExploreConfig:
+    """``[strategy.explore]``: the map-based controller that ``--strategy tremaux`` runs."""
+
+    rebuild_period: float = bounded(0.1, 10.0)
+    arrive_radius: float = bounded(0.05, 2.0)
+    push_distance: float = bounded(0.1, 5.0)
+    blocked_time: float = bounded(1.0, 420.0)
+    mark_radius: float = bounded(0.05, 1.0)
+    keep_bonus: float = bounded(0.0, 10.0)
+    keep_radius: float = bounded(0.0, 5.0)
+    lost_hold: float = bounded(0.0, 60.0)
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
 class StrategyConfig:
-    name: Literal["pledge", "random"]
+    name: Literal["pledge", "random", "tremaux"]
     restart: Literal["never", "on_failure", "when_known"]
     graph: GraphConfig
     tremaux: TremauxConfig
     planner: PlannerConfig
+    follow: FollowConfig
+    explore: ExploreConfig

@@ -178,3 +178,66 @@ def _nearest_frontier(
                 dist[m] = nd
                 heapq.heappush(queue, (nd, m))
     return best
+
+
+@dataclass(frozen=True, slots=True)
+class Goal:
+    """A node to drive to, with what it costs by the frontier heuristic; ``ring``: ring the bell there."""
+
+    node: int
+    cost: float
+    ring: bool
+
+
+def goals(graph: JunctionGraph, marks: Marks, at: dict[int, float], cfg: TremauxConfig) -> list[Goal]:
+    """Where to go with a map, cheapest first, from where PICO is: ``at`` gives the way (m) to the
+    nodes it may start from (the two ends of the edge it is on). The choice of ``choose`` made for
+    a planner that can drive to any node rather than one passage at a time.
+
+    - The frontiers, each costing its way along the graph plus ``boundary_weight`` times how far
+      inside the walls' bounding box it lies. The ways run through passages walked less than twice,
+      as Trémaux's rule wants; only if that leaves no frontier in reach, through any passage.
+    - Only when no frontier is left: the door candidates not rung yet, by the same cost (none once
+      the door is found).
+    - Closed dead ends are never a goal, nor a way through.
+    """
+    for limit in (2, math.inf):
+        found = _reachable(graph, marks, at, limit)
+        ends = [
+            Goal(n, d + cfg.boundary_weight * max(graph.nodes[n].boundary_distance, 0.0), ring=False)
+            for n, d in found.items()
+            if graph.nodes[n].kind is NodeKind.FRONTIER
+        ]
+        if ends:
+            return sorted(ends, key=lambda g: g.cost)
+    found = _reachable(graph, marks, at, math.inf)
+    doors = [
+        Goal(n, d + cfg.boundary_weight * max(graph.nodes[n].boundary_distance, 0.0), ring=True)
+        for n, d in found.items()
+        if ringable(graph, marks, n)
+    ]
+    return sorted(doors, key=lambda g: g.cost)
+
+
+def _reachable(graph: JunctionGraph, marks: Marks, start: dict[int, float], limit: float) -> dict[int, float]:
+    """Graph distance from the ``start`` nodes (with their initial distances) to every node
+    reachable through passages walked fewer than ``limit`` times, never through a closed dead end
+    (one may end there: it is dropped later)."""
+    dist = dict(start)
+    queue = [(d, n) for n, d in start.items()]
+    heapq.heapify(queue)
+    while queue:
+        d, n = heapq.heappop(queue)
+        if d > dist[n]:
+            continue
+        if n not in start and graph.nodes[n].kind is not NodeKind.JUNCTION:
+            continue  # an end leads nowhere further
+        for e in graph.incident(n):
+            m = graph.edges[e].other(n)
+            if marks.walked[e] >= limit or closed(graph, marks, m):
+                continue
+            nd = d + graph.edges[e].length
+            if nd < dist.get(m, math.inf):
+                dist[m] = nd
+                heapq.heappush(queue, (nd, m))
+    return dist

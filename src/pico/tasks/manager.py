@@ -51,7 +51,7 @@ from pico.tasks.motion import DriveParams, drive
 from pico.tasks.odometry import OdometryTrack
 from pico.tasks.states import TURN_EVENTS, TURN_MOVES, Event, State, next_state
 from pico.tasks.turning import TurnParams, on_the_move
-from pico.types import Odometry
+from pico.types import FloatArray, Odometry
 
 log = logging.getLogger("pico.tasks")
 
@@ -68,6 +68,7 @@ class Sight:
     door_in_reach: bool  # perception sees a door and PICO stands in its area
     axes: AxisSighting  # the maze's axes in this scan, for the heading anchor
     points: ScanPoints  # the cleaned scan's returns, for localisation
+    doors: FloatArray  # (N, 2) m: the end walls' midpoints of the doors perception recognised, robot frame
 
 
 @dataclass(frozen=True, slots=True)

@@ -9,8 +9,10 @@ lane width from the skills, the rest from ``[skills]`` and ``[tasks]``.
 from __future__ import annotations
 
 from pico.config import Config
+from pico.skills.follow import FollowParams
 from pico.skills.params import lane_width, stall_params
 from pico.tasks.clearing import ClearParams
+from pico.tasks.explore import ExploreParams
 from pico.tasks.finish import FinishParams
 from pico.tasks.junctions import JunctionParams
 from pico.tasks.manager import DoorParams, ManagerParams
@@ -114,4 +116,41 @@ def manager_params(cfg: Config) -> ManagerParams:
         max_reverse=t.max_reverse,
         align_tolerance=t.align_tolerance,
         nudge_angle=t.nudge_angle,
+    )
+
+
+def follow_params(cfg: Config) -> FollowParams:
+    """The path follower: the limits, the task manager's braking and safety, ``[strategy.follow]``."""
+    t, f = cfg.tasks, cfg.strategy.follow
+    return FollowParams(
+        max_speed=cfg.limits.max_speed,
+        max_turn_rate=cfg.limits.max_turn_rate,
+        lookahead=f.lookahead,
+        braking=t.braking,
+        corner_speed=f.corner_speed,
+        goal_tolerance=f.goal_tolerance,
+        turn_gain=f.turn_gain,
+        see_angle=f.see_angle,
+        repulsion_scale=t.repulsion_scale,
+        half_length=cfg.robot.half_length,
+        half_width=cfg.robot.half_width,
+        safety_margin=f.safety_margin,
+        safety_deceleration=t.safety_deceleration,
+    )
+
+
+def explore_params(cfg: Config) -> ExploreParams:
+    s = cfg.strategy
+    return ExploreParams(
+        explore=s.explore,
+        graph=s.graph,
+        tremaux=s.tremaux,
+        planner=s.planner,
+        follow=follow_params(cfg),
+        drive=drive_params(cfg),
+        door=door_params(cfg),
+        clear=clear_params(cfg),
+        finish=finish_params(cfg),
+        nudge_angle=cfg.tasks.nudge_angle,
+        resolution=cfg.occupancy.resolution,
     )

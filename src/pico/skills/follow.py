@@ -1,0 +1,195 @@
+"""Following a planned path with the holonomic base: translating and turning at once.
+
+The planner's waypoints (map frame) are a polyline whose legs keep the
+planner's clearance. Each tick PICO heads for a carrot ``lookahead`` along
+the polyline past the point nearest to it, so a corner is cut by at most
+what the lookahead allows and PICO never stops in a turn. The speed is the
+limit where the way is straight; it falls only for the goal (the braking
+curve) and for a sharp corner ahead (its corner speed plus the braking
+curve to it). PICO turns to face the way it moves while it moves (the
+laser sees +-114 degrees: it must look where it goes), at most at the
+rotational limit, and it translates only within ``see_angle`` of its
+heading: it turns before it moves towards what the laser cannot see.
+
+The map may be off, so the live scan has the last word: the seed's
+repulsive field adds its push, and the swept outline caps the speed so
+that PICO can stop before its grown outline touches any return. Pure
+numpy per waypoint and per return; no IO, no clock.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from pico.skills.clearance import free_travel, stopping_speed
+from pico.skills.repulsion import Force
+from pico.types import FloatArray, Twist, wrap_angle
+
+
+@dataclass(frozen=True, slots=True)
+class FollowParams:
+    max_speed: float  # m/s, the translational limit
+    max_turn_rate: float  # rad/s, the rotational limit
+    lookahead: float  # m along the path the carrot runs ahead of PICO's nearest point
+    braking: float  # m/s^2 planned for the goal and for corners
+    corner_speed: float  # m/s through a right-angle corner (straighter ones faster, up to max_speed)
+    goal_tolerance: float  # m: the goal counts as reached this close
+    turn_gain: float  # 1/s: rotation rate per rad of heading still to turn
+    see_angle: float  # rad: PICO translates only this near its heading, where the laser sees
+    repulsion_scale: float  # m/s per unit of the seed's force
+    half_length: float  # m, PICO's outline
+    half_width: float
+    safety_margin: float  # m the outline is grown by for the swept-outline cap
+    safety_deceleration: float  # m/s^2 the cap assumes
+
+
+@dataclass(frozen=True, slots=True)
+class Progress:
+    """Where PICO stands along the path."""
+
+    along: float  # m from the path's start to PICO's nearest point on it
+    off: float  # m from PICO to that point
+    to_go: float  # m from that point to the goal
+
+
+def progress(path: FloatArray, x: float, y: float) -> Progress:
+    """PICO's nearest point on the polyline ``path`` (K, 2), K >= 1."""
+    if len(path) == 1:
+        d = math.hypot(path[0, 0] - x, path[0, 1] - y)
+        return Progress(0.0, d, 0.0)
+    a, b = path[:-1], path[1:]
+    leg = b - a
+    length = np.hypot(leg[:, 0], leg[:, 1])
+    safe = np.maximum(length, 1e-12)
+    t = np.clip(((x - a[:, 0]) * leg[:, 0] + (y - a[:, 1]) * leg[:, 1]) / (safe * safe), 0.0, 1.0)
+    px, py = a[:, 0] + t * leg[:, 0], a[:, 1] + t * leg[:, 1]
+    off = np.hypot(px - x, py - y)
+    k = int(np.argmin(off))
+    start = np.concatenate(([0.0], np.cumsum(length)))
+    along = float(start[k] + t[k] * length[k])
+    return Progress(along, float(off[k]), float(start[-1] - along))
+
+
+def point_at(path: FloatArray, s: float) -> tuple[float, float]:
+    """The point ``s`` m along the polyline (clamped to its ends)."""
+    if len(path) == 1:
+        return (float(path[0, 0]), float(path[0, 1]))
+    leg = np.diff(path, axis=0)
+    length = np.hypot(leg[:, 0], leg[:, 1])
+    start = np.concatenate(([0.0], np.cumsum(length)))
+    s = min(max(s, 0.0), float(start[-1]))
+    k = min(int(np.searchsorted(start, s, side="right")) - 1, len(leg) - 1)
+    t = 0.0 if length[k] == 0.0 else (s - start[k]) / length[k]
+    return (float(path[k, 0] + t * leg[k, 0]), float(path[k, 1] + t * leg[k, 1]))
+
+
+def path_speed(path: FloatArray, along: float, to_go: float, p: FollowParams) -> float:
+    """The speed PICO may have here: the limit, less for the goal and for the corners ahead."""
+    v = min(p.max_speed, stopping_speed(to_go, p.braking))
+    if len(path) < 3:
+        return v
+    leg = np.diff(path, axis=0)
+    length = np.hypot(leg[:, 0], leg[:, 1])
+    corner_at = np.cumsum(length)[:-1]  # m along the path to each inner waypoint
+    unit = leg / np.maximum(length, 1e-12)[:, None]
+    cos_turn = np.clip((unit[:-1] * unit[1:]).sum(axis=1), -1.0, 1.0)
+    turn = np.arccos(cos_turn)  # rad the direction changes at each inner waypoint
+    # A right angle at corner_speed, straight on at the limit, a reversal at a crawl.
+    allowed = np.clip(
+        p.max_speed - (p.max_speed - p.corner_speed) * turn / (0.5 * math.pi), 0.05, p.max_speed
+    )
+    ahead = corner_at - along
+    reach = ahead > -p.lookahead  # corners behind PICO's carrot no longer bind
+    if reach.any():
+        room = np.maximum(ahead[reach], 0.0)
+        v = min(v, float(np.min(np.sqrt(allowed[reach] ** 2 + 2.0 * p.braking * room))))
+    return v
+
+
+def follow(
+    path: FloatArray,
+    pose: tuple[float, float, float],
+    scan_x: FloatArray,
+    scan_y: FloatArray,
+    *,
+    push: Force,
+    p: FollowParams,
+) -> Twist | None:
+    """The robot-frame command that carries PICO along ``path`` (map frame) from ``pose`` (x, y, heading
+    in the map frame), safe against the returns (``scan_x``, ``scan_y``, robot frame) and pushed off
+    them by ``push`` (the seed's field, robot frame); None once the goal is reached."""
+    x, y, heading = pose
+    where = progress(path, x, y)
+    gx, gy = float(path[-1, 0]), float(path[-1, 1])
+    if math.hypot(gx - x, gy - y) <= p.goal_tolerance:
+        return None
+    cx, cy = point_at(path, where.along + p.lookahead)
+    dx, dy = cx - x, cy - y
+    dist = math.hypot(dx, dy)
+    if dist < 1e-9:
+        return None
+    speed = path_speed(path, where.along, where.to_go + where.off, p)
+    speed = min(speed, stopping_speed(math.hypot(gx - x, gy - y), p.braking))
+    # Map frame -> robot frame, then the field's push from the live scan.
+    c, s = math.cos(heading), math.sin(heading)
+    mx, my = speed * dx / dist, speed * dy / dist
+    vx = c * mx + s * my + p.repulsion_scale * push.fx
+    vy = -s * mx + c * my + p.repulsion_scale * push.fy
+    vx, vy = _seen(vx, vy, p.see_angle)
+    vx, vy = _capped(scan_x, scan_y, vx, vy, p)
+    # Face the way to the carrot: the laser must see where PICO goes. Its corners sweep a circle
+    # as it turns, so it turns only as far as that circle is clear of the returns.
+    rate = max(-p.max_turn_rate, min(p.max_turn_rate, p.turn_gain * wrap_angle(math.atan2(dy, dx) - heading)))
+    factor, ex, ey = turn_room(scan_x, scan_y, p)
+    rate *= factor
+    vx, vy = vx + ex, vy + ey
+    norm = math.hypot(vx, vy)
+    if norm > p.max_speed:
+        vx, vy = vx * p.max_speed / norm, vy * p.max_speed / norm
+    return Twist(vx, vy, rate)
+
+
+def turn_room(x: FloatArray, y: FloatArray, p: FollowParams) -> tuple[float, float, float]:
+    """How freely PICO may turn, and which way to get room: (factor, vx, vy) in the robot frame.
+
+    The factor is 1 while the circle PICO's corners sweep keeps ``safety_margin`` from every return,
+    0 when it comes within the rules' 0.1 m less a centimetre (between: in proportion). Inside the
+    margin (vx, vy) moves PICO straight away from the nearest return, at most 0.1 m/s.
+    """
+    if x.size == 0:
+        return 1.0, 0.0, 0.0
+    sweep = math.hypot(p.half_length, p.half_width)
+    d = np.hypot(x, y)
+    k = int(np.argmin(d))
+    room = float(d[k]) - sweep
+    floor = min(0.09, 0.5 * p.safety_margin)
+    factor = min(max((room - floor) / max(p.safety_margin - floor, 1e-3), 0.0), 1.0)
+    if room >= p.safety_margin or d[k] < 1e-6:
+        return factor, 0.0, 0.0
+    speed = min(0.1, p.safety_margin - room)
+    return factor, -speed * float(x[k] / d[k]), -speed * float(y[k] / d[k])
+
+
+def _seen(vx: float, vy: float, see_angle: float) -> tuple[float, float]:
+    """(vx, vy) faded out over the last 0.3 rad before ``see_angle`` from the heading: behind PICO
+    the laser sees nothing, so the swept outline could not stop it there; it turns first."""
+    off = abs(math.atan2(vy, vx))
+    k = min(max((see_angle - off) / 0.3, 0.0), 1.0)
+    return vx * k, vy * k
+
+
+def _capped(x: FloatArray, y: FloatArray, vx: float, vy: float, p: FollowParams) -> tuple[float, float]:
+    """(vx, vy) slowed, direction kept, so that PICO can stop before its grown outline touches a return."""
+    speed = math.hypot(vx, vy)
+    if speed == 0.0:
+        return vx, vy
+    travel = free_travel(
+        x, y, vx, vy, half_length=p.half_length + p.safety_margin, half_width=p.half_width + p.safety_margin
+    )
+    cap = stopping_speed(travel, p.safety_deceleration)
+    if speed <= cap:
+        return vx, vy
+    return vx * cap / speed, vy * cap / speed

@@ -1,0 +1,468 @@
+"""The map-based task: explore by Trémaux's marks and the frontier heuristic, follow planned paths.
+
+What ``--strategy tremaux`` runs in place of the 2017 task manager, one
+decision per control tick, in the map frame:
+
+- every ``rebuild_period`` (and whenever it has no path) it builds the
+  junction graph from the localiser's grid, marks the door candidates near
+  the doors perception saw, reads Trémaux's marks off the map
+  (``strategy.passes``), takes the cheapest goal (``strategy.tremaux.goals``)
+  and plans to it with clearance (``strategy.planner``);
+- between rebuilds it follows the plan with the holonomic follower
+  (``skills.follow``), safe against the live scan;
+- at a frontier it drives on ``push_distance`` towards the unseen, so the
+  laser shows what is there (at the exit: out);
+- at a door candidate it faces the end wall, makes room, rings and waits
+  for the door as the task manager does; once the door opens no other
+  candidate is rung;
+- the finish is the task manager's (the exit watch, the run-out, the check
+  for a big room);
+- while the localiser says it is lost, Pledge drives (the 2017 task manager,
+  fresh each time), and the map is trusted again ``lost_hold`` after the
+  estimate is good.
+
+A goal that cannot be planned to, or on whose way the progress watchdog saw
+no progress, is left aside for ``blocked_time``; with no goal at all Pledge
+drives until the next rebuild. State, no IO, no clock: ``now`` comes with
+each tick.
+"""
+
+from __future__ import annotations
+
+import enum
+import logging
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell, RotateBy
+from pico.mapping.grid import OccupancyGrid
+from pico.skills.follow import FollowParams, follow
+from pico.strategy.config import ExploreConfig, GraphConfig, PlannerConfig, TremauxConfig
+from pico.strategy.graph import GraphNode, JunctionGraph, NodeKind, build_graph, mark_doors
+from pico.strategy.passes import PassMarks, marks_for
+from pico.strategy.planner import CostMap, cost_map, plan
+from pico.strategy.tremaux import Goal, goals
+from pico.tasks.clearing import ClearParams, Outline, clearing_move
+from pico.tasks.finish import ExitWatch, FinishParams, RunOut, is_out
+from pico.tasks.manager import DoorParams, Sight, TaskManager
+from pico.tasks.motion import DriveParams
+from pico.tasks.states import State
+from pico.types import FloatArray, Odometry, Twist, wrap_angle
+
+log = logging.getLogger("pico.tasks.explore")
+
+_FACE_TOLERANCE = 0.05  # rad: facing the end wall this well is facing it (the door lies square across it)
+
+
+@dataclass(frozen=True, slots=True)
+class ExploreParams:
+    explore: ExploreConfig
+    graph: GraphConfig
+    tremaux: TremauxConfig
+    planner: PlannerConfig
+    follow: FollowParams
+    drive: DriveParams
+    door: DoorParams
+    clear: ClearParams
+    finish: FinishParams
+    nudge_angle: float  # rad turned when the watchdog calls
+    resolution: float  # m, the grid's cell: Trémaux's marks are kept on the same lattice
+
+
+class Mode(enum.Enum):
+    FOLLOW = "follow"  # along the plan to the goal
+    PUSH = "push"  # from a frontier towards the unseen
+    RING = "ring"  # at a door candidate: face, make room, ring, wait
+    FINISH = "finish"  # out: the run-out
+    PLEDGE = "pledge"  # lost, or no goal: the 2017 task manager drives
+
+
+@dataclass(slots=True)
+class Ring:
+    """A ring in progress at a door candidate."""
+
+    facing: float  # map-frame heading that faces the end wall
+    since: float
+    phase: str = "facing"  # facing -> clearing -> ringing -> waiting
+    token: int = -1
+
+
+class Explorer:
+    """The tremaux controller's task: explore on the map, fall back on Pledge when lost."""
+
+    def __init__(
+        self,
+        p: ExploreParams,
+        grid: Callable[[], OccupancyGrid],
+        lost: Callable[[], bool],
+        fallback: Callable[[], TaskManager[Any]],
+    ) -> None:
+        self.p = p
+        self._grid = grid
+        self._lost = lost
+        self._make_fallback = fallback
+        self._fallback: TaskManager[Any] | None = None
+        self.mode = Mode.FOLLOW
+        self.outcome_done = False
+        self.passes = PassMarks(p.resolution, p.explore.mark_radius)
+        self.doors: list[tuple[float, float]] = []  # door end walls perception recognised (map frame)
+        self.rung_at: list[tuple[float, float]] = []
+        self.door_found = False
+        self.rebuilds = 0
+        self.graph: JunctionGraph | None = None
+        self.goal: Goal | None = None
+        self.goal_at: tuple[float, float] | None = None
+        self.path: FloatArray | None = None
+        self._costs: CostMap | None = None
+        self._next_build = -math.inf
+        self._blocked: list[tuple[float, float, float]] = []  # x, y, until
+        self.visited: list[tuple[float, float]] = []  # frontiers PICO drove on from: seen as far as they go
+        self._push_until = -math.inf
+        self._push: FloatArray | None = None
+        self._ring: Ring | None = None
+        self._token = 0
+        self._exit = ExitWatch(p.finish)
+        self._run_out: RunOut | None = None
+        self._trust_after = -math.inf
+        self._was_lost = False
+        self._nudge_wanted = False
+        self._nudge: tuple[int, float] | None = None
+        self._nudge_sign = 1.0
+
+    # -- the task manager's interface, as the brain drives it -------------------------------------------
+
+    def tick(
+        self, now: float, sight: Sight | None, odom: Odometry | None, feedback: ActuationFeedback
+    ) -> Intent:
+        if sight is None or odom is None:
+            return HALT
+        self.passes.visit(odom.x, odom.y)
+        self._note_doors(sight, odom)
+        if self.mode is Mode.FINISH:
+            return self._finish(now, sight, odom)
+        if self._lost():
+            if not self._was_lost:
+                log.warning("%.2f s: the localiser is lost: Pledge drives until the estimate is good", now)
+                self._was_lost = True
+            self._trust_after = now + self.p.explore.lost_hold
+            return self._pledge(now, sight, odom, feedback)
+        if self._was_lost:
+            log.info(
+                "%.2f s: the estimate is good again; the map is trusted from %.1f s", now, self._trust_after
+            )
+            self._was_lost = False
+        if now < self._trust_after or not self._pledge_may_stop():
+            return self._pledge(now, sight, odom, feedback)
+        if self._exit.update(now, sight.view):
+            log.info("%.2f s: out of the maze: running out", now)
+            self.mode = Mode.FINISH
+            self._run_out = RunOut.begin(sight.view, odom, self.p.finish, self.p.drive)
+            return self._finish(now, sight, odom)
+        nudge = self._nudging(feedback)
+        if nudge is not None:
+            return nudge
+        if self.mode is Mode.RING and self._ring is not None:
+            return self._ringing(now, sight, odom, feedback)
+        if now >= self._next_build or (self.path is None and self._push is None):
+            self._rebuild(now, odom)
+        if self.mode is Mode.PLEDGE:
+            return self._pledge(now, sight, odom, feedback)
+        return self._drive(now, sight, odom)
+
+    def request_nudge(self) -> None:
+        self._nudge_wanted = True
+
+    def request_replan(self, until: float) -> None:
+        """No progress on the way to the goal: leave it aside and choose again at the next tick."""
+        if self._fallback is not None and self.mode is Mode.PLEDGE:
+            self._fallback.request_replan(until)
+        if self.goal_at is not None:
+            log.info("no progress towards (%.2f, %.2f): left aside", *self.goal_at)
+            self._block(self.goal_at, until)
+        self._next_build = -math.inf
+
+    # -- goals and plans ----------------------------------------------------------------------------------
+
+    def _rebuild(self, now: float, odom: Odometry) -> None:
+        self._next_build = now + self.p.explore.rebuild_period
+        self._blocked = [b for b in self._blocked if b[2] > now]
+        grid = self._grid()
+        graph = build_graph(grid, self.p.graph)
+        doors = np.array(self.doors, dtype=np.float64).reshape(-1, 2)
+        graph = mark_doors(graph, doors, self.p.graph.door_radius)
+        self.graph, self.rebuilds = graph, self.rebuilds + 1
+        if not graph.nodes:
+            self._no_goal(now, "no graph yet")
+            return
+        marks = marks_for(graph, self.passes, self.rung_at, self.p.door.revisit_radius, self.door_found)
+        at = located(graph, odom.x, odom.y)
+        # A frontier PICO drove on from is seen as far as it goes: closed, as a dead end is.
+        seen = self._seen_through(graph)
+        found = goals(seen, marks, at, self.p.tremaux)
+        if not found and not self.door_found:
+            # No frontier and no candidate perception saw: every dead end not rung may hold the door.
+            every = JunctionGraph(
+                tuple(
+                    _candidate(n) if o.kind is NodeKind.DEAD_END else n
+                    for n, o in zip(seen.nodes, graph.nodes, strict=True)
+                ),
+                graph.edges,
+            )
+            found = goals(every, marks, at, self.p.tremaux)
+        graph = seen
+        self.graph = graph
+        costs = cost_map(grid, self.p.planner)
+        self._costs = costs
+        for g in self._ranked(graph, found):
+            node = graph.nodes[g.node]
+            here = math.hypot(node.x - odom.x, node.y - odom.y)
+            if node.kind is NodeKind.FRONTIER and here <= self.p.explore.arrive_radius:
+                self._start_push(now, graph, g, odom)
+                return
+            way = plan(costs, (odom.x, odom.y), _reachable_point(costs, (node.x, node.y)))
+            if way is None:
+                self._block((node.x, node.y), now + self.p.explore.blocked_time)
+                continue
+            log.debug(
+                "%.2f s: goal %s at (%.2f, %.2f), %.1f m", now, node.kind.value, node.x, node.y, way.length
+            )
+            self.goal, self.goal_at, self.path = g, (node.x, node.y), way.waypoints
+            self.mode, self._push = Mode.FOLLOW, None
+            return
+        kinds = [n.kind for n in graph.nodes]
+        self._no_goal(
+            now,
+            f"no goal in reach ({kinds.count(NodeKind.FRONTIER)} frontiers, {kinds.count(NodeKind.DEAD_END)} dead "
+            f"ends, {len(found)} goals, {len(self._blocked)} left aside, {len(self.visited)} visited, "
+            f"{len(self.doors)} doors seen)",
+        )
+
+    def _seen_through(self, graph: JunctionGraph) -> JunctionGraph:
+        r = self.p.explore.arrive_radius
+        nodes = tuple(
+            replace(n, kind=NodeKind.DEAD_END, exit_candidate=False)
+            if n.kind is NodeKind.FRONTIER and any(math.hypot(n.x - x, n.y - y) <= r for x, y in self.visited)
+            else n
+            for n in graph.nodes
+        )
+        return JunctionGraph(nodes, graph.edges)
+
+    def _ranked(self, graph: JunctionGraph, found: list[Goal]) -> list[Goal]:
+        """The goals by cost, the current one's successor ``keep_bonus`` cheaper (PICO keeps to its goal
+        unless another is clearly cheaper), the blocked and the visited frontiers dropped."""
+        e = self.p.explore
+        out = []
+        for g in found:
+            n = graph.nodes[g.node]
+            if any(math.hypot(n.x - x, n.y - y) <= e.arrive_radius for x, y, _ in self._blocked):
+                continue
+            keep = self.goal_at is not None and math.dist(self.goal_at, (n.x, n.y)) <= e.keep_radius
+            out.append((g.cost - (e.keep_bonus if keep else 0.0), g.node, g))
+        return [g for _, _, g in sorted(out, key=lambda t: (t[0], t[1]))]
+
+    def _no_goal(self, now: float, why: str) -> None:
+        if self.mode is not Mode.PLEDGE:
+            log.info("%.2f s: %s: Pledge drives for %.0f s", now, why, self.p.explore.lost_hold)
+            self._trust_after = now + self.p.explore.lost_hold
+        self.mode, self.path, self.goal, self.goal_at, self._push = Mode.PLEDGE, None, None, None, None
+
+    def _block(self, at: tuple[float, float], until: float) -> None:
+        self._blocked.append((at[0], at[1], until))
+        self.path, self.goal, self.goal_at = None, None, None
+
+    def _start_push(self, now: float, graph: JunctionGraph, g: Goal, odom: Odometry) -> None:
+        """From a frontier on along its corridor's direction into the unseen."""
+        node = graph.nodes[g.node]
+        ux, uy = _outward(graph, g.node)
+        d = self.p.explore.push_distance
+        self._push = np.array([[odom.x, odom.y], [node.x + d * ux, node.y + d * uy]])
+        self.goal, self.goal_at, self.path, self.mode = g, (node.x, node.y), None, Mode.PUSH
+        self.visited.append((node.x, node.y))
+        self._push_until = now + 2.0 * d / self.p.follow.max_speed + 1.0
+
+    # -- driving ---------------------------------------------------------------------------------------------
+
+    def _drive(self, now: float, sight: Sight, odom: Odometry) -> Intent:
+        path = self._push if self.mode is Mode.PUSH else self.path
+        if path is None:
+            return HALT
+        view = sight.view
+        twist = follow(path, (odom.x, odom.y, odom.a), view.x, view.y, push=view.repulsion, p=self.p.follow)
+        if twist is not None and (self.mode is not Mode.PUSH or now < self._push_until):
+            return Drive(twist)
+        if self.mode is Mode.PUSH:
+            self._push = None
+            self._next_build = -math.inf
+            return HALT
+        return self._arrived(now, odom)
+
+    def _arrived(self, now: float, odom: Odometry) -> Intent:
+        g, graph = self.goal, self.graph
+        self.path = None
+        self._next_build = -math.inf
+        if g is None or graph is None or g.node >= len(graph.nodes):
+            return HALT
+        if graph.nodes[g.node].kind is NodeKind.FRONTIER:
+            self._start_push(now, graph, g, odom)
+            return HALT
+        if g.ring and not self.door_found:
+            ux, uy = _outward(graph, g.node)
+            self._ring = Ring(math.atan2(uy, ux), now)
+            self.mode = Mode.RING
+            log.info("%.2f s: at a door candidate (%.2f, %.2f): ringing", now, odom.x, odom.y)
+        return HALT
+
+    def _ringing(self, now: float, sight: Sight, odom: Odometry, feedback: ActuationFeedback) -> Intent:
+        r = self._ring
+        assert r is not None
+        d, dp = self.p.door, self.p.drive
+        if r.phase == "facing":
+            err = wrap_angle(r.facing - odom.a)
+            if abs(err) > _FACE_TOLERANCE and now - r.since < self.p.clear.time:
+                rate = max(-dp.max_turn_rate, min(dp.max_turn_rate, self.p.follow.turn_gain * err))
+                return Drive(Twist(0.0, 0.0, rate))
+            r.phase, r.since = "clearing", now
+        if r.phase == "clearing":
+            footprint = Outline(dp.half_length, dp.half_width, 0.0)
+            away = clearing_move(sight.view, footprint, d.margin, self.p.clear, dp)
+            if away is not None and now - r.since < self.p.clear.time:
+                return Drive(away)
+            self._token += 1
+            r.phase, r.since, r.token = "ringing", now, self._token
+            self.rung_at.append((odom.x, odom.y))
+        if r.phase == "ringing":
+            if feedback.completed_token != r.token:
+                return RingBell(r.token)
+            r.phase, r.since = "waiting", now
+            log.info("%.2f s: rang the bell; waiting up to %.1f s", now, d.wait)
+        if sight.view.stamp > r.since and sight.view.front >= d.open_distance:
+            log.info("%.2f s: the door is open", now)
+            self.door_found = True
+        elif now - r.since < d.wait:
+            return HALT
+        self._ring, self.mode, self._next_build = None, Mode.FOLLOW, -math.inf
+        return HALT
+
+    def _finish(self, now: float, sight: Sight, odom: Odometry) -> Intent:
+        assert self._run_out is not None
+        if self.outcome_done:
+            return HALT
+        twist = self._run_out.step(sight.view, odom, self.p.finish, self.p.drive)
+        if twist is not None:
+            return Drive(twist)
+        if is_out(sight.view, self.p.finish):
+            self.outcome_done = True
+            return HALT
+        log.info("%.2f s: walls all around after the run-out: a big room, not the outside", now)
+        self._exit.strict = True
+        self.mode, self.path, self._next_build = Mode.FOLLOW, None, -math.inf
+        return HALT
+
+    def _pledge_may_stop(self) -> bool:
+        """Pledge hands back only between its actions: along a leg, not in a turn or at a door."""
+        f = self._fallback
+        return f is None or (f.state in (State.STRAIGHT, State.STRAIGHT_PREF) and f.plan is None)
+
+    def _pledge(self, now: float, sight: Sight, odom: Odometry, feedback: ActuationFeedback) -> Intent:
+        if self._fallback is None:
+            self._fallback = self._make_fallback()
+        intent = self._fallback.tick(now, sight, odom, feedback)
+        if self._fallback.outcome_done:
+            self.outcome_done = True
+        if not self._lost() and now >= self._trust_after and self._pledge_may_stop():
+            self._fallback = None
+            self.mode, self.path, self._next_build = Mode.FOLLOW, None, -math.inf
+        return intent
+
+    def _nudging(self, feedback: ActuationFeedback) -> Intent | None:
+        if self._nudge is None and self._nudge_wanted:
+            self._nudge_wanted = False
+            self._nudge_sign = -self._nudge_sign
+            self._token += 1
+            self._nudge = (self._token, self._nudge_sign * self.p.nudge_angle)
+        if self._nudge is None:
+            return None
+        if feedback.completed_token == self._nudge[0]:
+            self._nudge = None
+            return None
+        return RotateBy(self._nudge[1], self._nudge[0])
+
+    def _note_doors(self, sight: Sight, odom: Odometry) -> None:
+        """Keep the end walls of the doors this scan shows, in the map frame (once per 0.3 m)."""
+        if not len(sight.doors):
+            return
+        c, s = math.cos(odom.a), math.sin(odom.a)
+        for x, y in sight.doors:
+            mx, my = odom.x + c * x - s * y, odom.y + s * x + c * y
+            if all(math.hypot(mx - a, my - b) > 0.3 for a, b in self.doors):
+                self.doors.append((mx, my))
+
+    @property
+    def fallback_active(self) -> bool:
+        return self._fallback is not None
+
+
+def located(graph: JunctionGraph, x: float, y: float) -> dict[int, float]:
+    """Where PICO is on the graph: the ends of the edge nearest to it, with the way to each along
+    the edge (m); the nearest node when the graph has no edges."""
+    best: tuple[float, int] | None = None
+    for i, e in enumerate(graph.edges):
+        d = float(np.min(np.hypot(e.points[:, 0] - x, e.points[:, 1] - y)))
+        if best is None or d < best[0]:
+            best = (d, i)
+    if best is None:
+        return {graph.nearest_node(x, y): 0.0}
+    e = graph.edges[best[1]]
+    k = int(np.argmin(np.hypot(e.points[:, 0] - x, e.points[:, 1] - y)))
+    steps = np.hypot(*np.diff(e.points, axis=0).T)
+    to_a, to_b = float(steps[:k].sum()), float(steps[k:].sum())
+    out = {e.a: to_a + best[0], e.b: to_b + best[0]}
+    if e.a == e.b:
+        out[e.a] = min(to_a, to_b) + best[0]
+    return out
+
+
+def _candidate(node: GraphNode) -> GraphNode:
+    return replace(node, door_candidate=True)
+
+
+def _outward(graph: JunctionGraph, node: int) -> tuple[float, float]:
+    """The unit direction from an end node's corridor out through the end (into the unseen, or to
+    the end wall): along its edge's last half metre."""
+    edges = graph.incident(node)
+    if not edges:
+        return (1.0, 0.0)
+    e = graph.edges[edges[0]]
+    pts = e.points if e.b == node else e.points[::-1]
+    n = graph.nodes[node]
+    back = pts[max(0, len(pts) - 11)]
+    dx, dy = n.x - float(back[0]), n.y - float(back[1])
+    norm = math.hypot(dx, dy)
+    if norm < 1e-6:
+        return (1.0, 0.0)
+    return (dx / norm, dy / norm)
+
+
+def _reachable_point(costs: CostMap, at: tuple[float, float]) -> tuple[float, float]:
+    """``at``, or the nearest cell centre within 0.3 m of it that keeps the planner's hard clearance."""
+    if costs.clearance_at(np.array([at]))[0] >= costs.hard_clearance:
+        return at
+    r = costs.resolution
+    row, col = costs.cell(*at)
+    k = math.ceil(0.3 / r)
+    ny, nx = costs.clearance.shape
+    r0, r1, c0, c1 = max(0, row - k), min(ny, row + k + 1), max(0, col - k), min(nx, col + k + 1)
+    if r0 >= r1 or c0 >= c1:
+        return at
+    window = costs.clearance[r0:r1, c0:c1]
+    rows, cols = np.nonzero(window >= costs.hard_clearance)
+    if rows.size == 0:
+        return at
+    xs = costs.origin[0] + (cols + c0 + 0.5) * r
+    ys = costs.origin[1] + (rows + r0 + 0.5) * r
+    i = int(np.argmin(np.hypot(xs - at[0], ys - at[1])))
+    return (float(xs[i]), float(ys[i]))

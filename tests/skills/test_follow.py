@@ -1,0 +1,63 @@
+"""The holonomic path follower: at the limit where straight, turning while it moves, safe on the live scan."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from pico.config import default_config
+from pico.skills.follow import follow, path_speed, progress
+from pico.skills.repulsion import Force
+from pico.tasks.params import follow_params
+
+P = follow_params(default_config())
+NONE = np.zeros(0)
+CALM = Force()
+
+
+def test_a_straight_path_is_driven_at_the_limit_facing_along_it() -> None:
+    path = np.array([[0.0, 0.0], [5.0, 0.0]])
+    t = follow(path, (0.0, 0.0, 0.0), NONE, NONE, push=CALM, p=P)
+    assert t is not None
+    assert math.hypot(t.vx, t.vy) == P.max_speed
+    assert abs(t.va) < 1e-9
+
+
+def test_it_turns_and_translates_at_once_towards_a_path_to_its_side() -> None:
+    path = np.array([[0.0, 0.0], [5.0, 5.0]])  # the way goes off 45 degrees left; PICO faces +x
+    t = follow(path, (0.0, 0.0, 0.0), NONE, NONE, push=CALM, p=P)
+    assert t is not None
+    assert math.hypot(t.vx, t.vy) == P.max_speed and t.vy > 0.3
+    assert t.va == P.max_turn_rate
+
+
+def test_it_does_not_move_towards_what_the_laser_cannot_see() -> None:
+    path = np.array([[0.0, 0.0], [-5.0, 0.0]])  # straight behind PICO
+    t = follow(path, (0.0, 0.0, 0.0), NONE, NONE, push=CALM, p=P)
+    assert t is not None
+    assert math.hypot(t.vx, t.vy) == 0.0 and abs(t.va) == P.max_turn_rate
+
+
+def test_a_wall_across_the_way_stops_it_even_where_the_map_said_free() -> None:
+    path = np.array([[0.0, 0.0], [5.0, 0.0]])
+    wall_y = np.linspace(-1.0, 1.0, 41)
+    far = follow(path, (0.0, 0.0, 0.0), np.full(41, 2.0), wall_y, push=CALM, p=P)
+    near = follow(path, (0.0, 0.0, 0.0), np.full(41, 0.1 + P.safety_margin + 0.005), wall_y, push=CALM, p=P)
+    assert far is not None and near is not None
+    assert far.vx == P.max_speed
+    assert near.vx < 0.15
+
+
+def test_it_slows_for_a_right_angle_ahead_and_for_the_goal_only() -> None:
+    path = np.array([[0.0, 0.0], [3.0, 0.0], [3.0, 3.0]])
+    assert path_speed(path, 0.0, 6.0, P) == P.max_speed  # the corner is 3 m away
+    assert path_speed(path, 3.0, 3.0, P) == P.corner_speed
+    assert P.corner_speed < path_speed(path, 2.98, 3.02, P) < P.max_speed
+    assert path_speed(path, 5.99, 0.01, P) <= 0.2
+
+
+def test_the_goal_reached_ends_the_follow() -> None:
+    path = np.array([[0.0, 0.0], [1.0, 0.0]])
+    assert follow(path, (1.0 - 0.5 * P.goal_tolerance, 0.0, 0.0), NONE, NONE, push=CALM, p=P) is None
+    assert progress(path, 0.5, 0.2).along == 0.5
