@@ -106,6 +106,7 @@ class Explorer:
         self._lost = lost
         self._make_fallback = fallback
         self._fallback: TaskManager[Any] | None = None
+        self._pledging = False
         self.mode = Mode.FOLLOW
         self.outcome_done = False
         self.passes = PassMarks(p.resolution, p.explore.mark_radius)
@@ -178,7 +179,7 @@ class Explorer:
 
     def request_replan(self, until: float) -> None:
         """No progress on the way to the goal: leave it aside and choose again at the next tick."""
-        if self._fallback is not None and self.mode is Mode.PLEDGE:
+        if self._fallback is not None and self._pledging:
             self._fallback.request_replan(until)
         if self.goal_at is not None:
             log.info("no progress towards (%.2f, %.2f): left aside", *self.goal_at)
@@ -191,7 +192,8 @@ class Explorer:
         self._next_build = now + self.p.explore.rebuild_period
         self._blocked = [b for b in self._blocked if b[2] > now]
         grid = self._grid()
-        graph = build_graph(grid, self.p.graph)
+        # A frontier PICO drove on from is seen as far as it goes: closed, as a dead end is.
+        graph = self._seen_through(build_graph(grid, self.p.graph))
         doors = np.array(self.doors, dtype=np.float64).reshape(-1, 2)
         graph = mark_doors(graph, doors, self.p.graph.door_radius)
         self.graph, self.rebuilds = graph, self.rebuilds + 1
@@ -200,20 +202,14 @@ class Explorer:
             return
         marks = marks_for(graph, self.passes, self.rung_at, self.p.door.revisit_radius, self.door_found)
         at = located(graph, odom.x, odom.y)
-        # A frontier PICO drove on from is seen as far as it goes: closed, as a dead end is.
-        seen = self._seen_through(graph)
-        found = goals(seen, marks, at, self.p.tremaux)
+        found = goals(graph, marks, at, self.p.tremaux)
         if not found and not self.door_found:
             # No frontier and no candidate perception saw: every dead end not rung may hold the door.
             every = JunctionGraph(
-                tuple(
-                    _candidate(n) if o.kind is NodeKind.DEAD_END else n
-                    for n, o in zip(seen.nodes, graph.nodes, strict=True)
-                ),
-                graph.edges,
+                tuple(_candidate(n) if n.kind is NodeKind.DEAD_END else n for n in graph.nodes), graph.edges
             )
             found = goals(every, marks, at, self.p.tremaux)
-        graph = seen
+            graph = every
         self.graph = graph
         costs = cost_map(grid, self.p.planner)
         self._costs = costs
@@ -266,8 +262,9 @@ class Explorer:
 
     def _no_goal(self, now: float, why: str) -> None:
         if self.mode is not Mode.PLEDGE:
-            log.info("%.2f s: %s: Pledge drives for %.0f s", now, why, self.p.explore.lost_hold)
-            self._trust_after = now + self.p.explore.lost_hold
+            # Long enough for Pledge to get somewhere new (a spell of seconds restarted it every rebuild).
+            log.info("%.2f s: %s: Pledge drives for %.0f s", now, why, self.p.explore.blocked_time)
+            self._trust_after = now + self.p.explore.blocked_time
         self.mode, self.path, self.goal, self.goal_at, self._push = Mode.PLEDGE, None, None, None, None
 
     def _block(self, at: tuple[float, float], until: float) -> None:
@@ -365,16 +362,25 @@ class Explorer:
     def _pledge_may_stop(self) -> bool:
         """Pledge hands back only between its actions: along a leg, not in a turn or at a door."""
         f = self._fallback
-        return f is None or (f.state in (State.STRAIGHT, State.STRAIGHT_PREF) and f.plan is None)
+        return (
+            not self._pledging
+            or f is None
+            or (f.state in (State.STRAIGHT, State.STRAIGHT_PREF) and f.plan is None)
+        )
 
     def _pledge(self, now: float, sight: Sight, odom: Odometry, feedback: ActuationFeedback) -> Intent:
         if self._fallback is None:
             self._fallback = self._make_fallback()
-        intent = self._fallback.tick(now, sight, odom, feedback)
-        if self._fallback.outcome_done:
-            self.outcome_done = True
+        f = self._fallback
+        if not self._pledging:
+            # One task manager for the attempt, so that it remembers where it rang; each spell starts
+            # afresh from its START (aligning to the walls), as its old leg means nothing now.
+            f.state, self._pledging = State.START, True
+        intent = f.tick(now, sight, odom, feedback)
+        self.outcome_done = self.outcome_done or f.outcome_done
+        self.door_found = self.door_found or f.door_opened
         if not self._lost() and now >= self._trust_after and self._pledge_may_stop():
-            self._fallback = None
+            self._pledging = False
             self.mode, self.path, self._next_build = Mode.FOLLOW, None, -math.inf
         return intent
 
@@ -402,8 +408,9 @@ class Explorer:
                 self.doors.append((mx, my))
 
     @property
-    def fallback_active(self) -> bool:
-        return self._fallback is not None
+    def pledging(self) -> bool:
+        """Whether Pledge's task manager drives now."""
+        return self._pledging
 
 
 def located(graph: JunctionGraph, x: float, y: float) -> dict[int, float]:

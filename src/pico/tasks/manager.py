@@ -208,6 +208,11 @@ class TaskManager(Generic[S]):
     def leg(self) -> Leg | None:
         return self._leg
 
+    @property
+    def door_opened(self) -> bool:
+        """Whether a door opened after PICO rang (then no other end is rung)."""
+        return self._door_opened
+
     def request_nudge(self) -> None:
         """The watchdog saw PICO stand still too long: turn a little on the spot soon."""
         self._nudge_wanted = True
