@@ -165,7 +165,7 @@ def axes_seen(percept: Percept | Walls, cfg: Config) -> AxisSighting:
     return AxisSighting(d, support, percept.timestamp)
 
 
-def door_walls(percept: Percept) -> FloatArray:
+def door_walls(percept: Walls) -> FloatArray:
     """The midpoints of the recognised doors' end walls, (N, 2) in the robot frame."""
     walls = [d.end_wall for d in percept.doors]
     mid = [((x0 + x1) / 2.0, (y0 + y1) / 2.0) for x0, y0, x1, y1 in walls]
