@@ -197,3 +197,25 @@ def test_a_stopped_bench_kills_its_workers_and_keeps_its_journal(tmp_path: Path,
     with pytest.raises(ProcessLookupError):
         os.killpg(bench.pid, 0)
     assert all(json.loads(line)["rows"] for line in journal.read_text().splitlines())
+
+
+def test_a_journal_key_names_files_relative_to_the_working_directory(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A journal committed with the repository must replay in a clone anywhere: its keys hold no
+    absolute path, and one file spelled two ways is one key."""
+    (tmp_path / "worlds").mkdir()
+    (tmp_path / "worlds" / "w.toml").write_text("")
+    (tmp_path / "p.toml").write_text("")
+    monkeypatch.chdir(tmp_path)
+
+    def key(world: str, config: str) -> dict[str, object]:
+        job = pico.bench.jobs.Job("set", world, "pledge", 0, None, (config,), ())
+        decoded: dict[str, object] = json.loads(pico.bench.jobs.job_key(job))
+        return decoded
+
+    spelled = key("worlds/w.toml", "p.toml")
+    assert spelled["world"] == os.path.join("worlds", "w.toml")
+    assert spelled["config_files"] == ["p.toml"]
+    assert key(str(tmp_path / "worlds" / "w.toml"), "./worlds/../p.toml") == spelled
+    assert key("gen:3", "p.toml")["world"] == "gen:3"

@@ -12,6 +12,7 @@ import glob
 import hashlib
 import json
 import logging
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -103,12 +104,23 @@ def make_jobs(args: argparse.Namespace) -> list[Job]:
 
 def job_key(job: Job) -> str:
     """What identifies a run in a journal: everything that decides its outcome (not the world set's spelling)."""
-    world = job.world if job.world.startswith(GENERATED) else str(Path(job.world).resolve())
+    world = job.world if job.world.startswith(GENERATED) else key_path(job.world)
     return json.dumps(
         {"world": world, "strategy": job.strategy, "seed": job.seed, "time_budget": job.time_budget,
-         "config_files": [str(Path(p).resolve()) for p in job.config_files], "overrides": list(job.overrides)},
+         "config_files": [key_path(p) for p in job.config_files], "overrides": list(job.overrides)},
         sort_keys=True,
     )  # fmt: skip
+
+
+def key_path(path: str) -> str:
+    """A file as a journal names it: relative to the working directory, however it was spelled.
+
+    Relative, not absolute, so that a journal committed with the repository
+    replays in any clone of it (the README's commands run from the root, with
+    the shared data beside it as ../shared); resolved first, so that
+    ``./a/../b.toml`` and ``b.toml`` are one file.
+    """
+    return os.path.relpath(Path(path).resolve())
 
 
 def failure_row(job: Job, result: str, error: str) -> dict[str, Any]:
