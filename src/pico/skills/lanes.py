@@ -248,15 +248,9 @@ def front_free(ax: FloatArray, ay: FloatArray, lane_width: float, limit: float) 
     return float(np.partition(ahead, _FRONT_RETURNS - 1)[_FRONT_RETURNS - 1])
 
 
-def side_distance(ax: FloatArray, ay: FloatArray, side: int, band: float) -> float:
-    """Distance to the nearest return beside PICO (|x| <= band) on ``side`` (inf if none)."""
-    depth = side * ay
-    beside = (np.abs(ax) <= band) & (depth > 0.0)
-    return float(np.min(depth[beside])) if np.any(beside) else math.inf
-
-
 def side_distances(ax: FloatArray, ay: FloatArray, band: float) -> tuple[float, float]:
-    """``side_distance`` on the right and on the left, sharing the band test."""
+    """Distances to the nearest return beside PICO (|x| <= band) on the right and on the left (inf if
+    none), sharing the band test."""
     beside = np.abs(ax) <= band
     right = beside & (ay < 0.0)
     left = beside & (ay > 0.0)
