@@ -201,21 +201,22 @@ def goals(graph: JunctionGraph, marks: Marks, at: dict[int, float], cfg: Tremaux
       the door is found).
     - Closed dead ends are never a goal, nor a way through.
     """
+
+    def cost(n: int, d: float) -> float:
+        return d + cfg.boundary_weight * max(graph.nodes[n].boundary_distance, 0.0)
+
+    found: dict[int, float] = {}
     for limit in (2, math.inf):
         found = _reachable(graph, marks, at, limit)
         ends = [
-            Goal(n, d + cfg.boundary_weight * max(graph.nodes[n].boundary_distance, 0.0), ring=False)
+            Goal(n, cost(n, d), ring=False)
             for n, d in found.items()
             if graph.nodes[n].kind is NodeKind.FRONTIER
         ]
         if ends:
             return sorted(ends, key=lambda g: g.cost)
-    found = _reachable(graph, marks, at, math.inf)
-    doors = [
-        Goal(n, d + cfg.boundary_weight * max(graph.nodes[n].boundary_distance, 0.0), ring=True)
-        for n, d in found.items()
-        if ringable(graph, marks, n)
-    ]
+    # ``found`` is now every node reachable through any passage: the door candidates among them.
+    doors = [Goal(n, cost(n, d), ring=True) for n, d in found.items() if ringable(graph, marks, n)]
     return sorted(doors, key=lambda g: g.cost)
 
 
