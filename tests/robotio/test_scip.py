@@ -138,21 +138,38 @@ def test_fuzz_no_byte_string_makes_the_decoder_raise(chunks: list[bytes], where:
     assert scans and scans[-1].timestamp_ms == 42 and int(scans[-1].ranges_mm.sum()) == 2000 * 1081
 
 
-@settings(max_examples=100, deadline=None)
-@given(st.lists(st.tuples(st.integers(0, 3500), st.integers(0, 7)), min_size=1, max_size=4))
-@example(flips=[(3, 7)])  # bit 7 of the II reply's status: the checksum cannot see it
-@example(flips=[(200, 7)])  # ... nor in a scan's data
-def test_fuzz_bit_flips_of_a_valid_stream_never_raise_nor_pass_as_other_data(
-    flips: list[tuple[int, int]],
-) -> None:
+def _flipped_stream(flips: list[tuple[int, int]]) -> tuple[list[scip.ScipReply | scip.ScipScan], np.ndarray]:
     dev, dec, _ = _streaming_device()
     ranges = np.full(1081, 1234)
     wire = bytearray(dev.feed(scip.cmd_ii()) + dev.scan(ranges, 77))
     for pos, bit in flips:
         wire[pos % len(wire)] ^= 1 << bit
-    for m in dec.feed(bytes(wire)):
-        # Bit 7 flips keep the 6-bit checksum: the decoder must still refuse them.
+    return dec.feed(bytes(wire)), ranges
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.tuples(st.integers(0, 3500), st.integers(0, 7)))
+@example(flip=(3, 7))  # bit 7 of the II reply's status: the checksum cannot see it
+@example(flip=(200, 7))  # ... nor in a scan's data
+def test_fuzz_one_bit_flip_never_passes_as_other_data(flip: tuple[int, int]) -> None:
+    # One flip changes a line's byte sum by a power of two below 256, which the
+    # 6-bit checksum sees for bits 0-5; bits 6 and 7 take a byte out of SCIP's
+    # character range, which the decoder must refuse.
+    decoded, ranges = _flipped_stream([flip])
+    for m in decoded:
         assert isinstance(m, scip.ScipReply) or (m.timestamp_ms == 77 and np.array_equal(m.ranges_mm, ranges))
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, 3500), st.integers(0, 7)), min_size=2, max_size=4))
+@example(flips=[(183, 1), (184, 1)])  # +2 and -2 in one line: the byte sum and so the checksum unchanged
+def test_fuzz_several_bit_flips_never_raise(flips: list[tuple[int, int]]) -> None:
+    # Flips that cancel in a line's byte sum pass SCIP's checksum and read as
+    # other ranges: no decoder can refuse them. Perception's spike rule is what
+    # stands between such a reading and the controller; here only: no exception,
+    # and what comes out is a well-formed message.
+    for m in _flipped_stream(flips)[0]:
+        assert isinstance(m, scip.ScipReply) or (m.ranges_mm.shape == (1081,) and m.timestamp_ms >= 0)
 
 
 # Random bytes seldom hold an LF LF or a valid reply head; replies with real
