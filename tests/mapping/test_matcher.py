@@ -156,6 +156,40 @@ def test_a_heading_prior_centres_the_search_and_pulls_the_refinement(
     assert abs(math.degrees(wrap_angle(pulled.pose.a - biased))) < 0.05
 
 
+def test_a_loose_heading_prior_does_not_hold_the_heading_against_the_walls(
+    maze: tuple[list[Pose2D], DistanceField],
+) -> None:
+    # The localiser's use: the prior is the anchored heading, 2 degrees either way. Walls
+    # pin the heading to a tenth of a degree, so a prior 1 degree off may pull it by a
+    # fifth at most (it pulled by 0.98 degrees when it weighed as much as 500 beams).
+    poses, field = maze
+    las = laser(world_of(3, CFG), CFG.sim.laser, seed=11)
+    for p in poses[2:40:6]:
+        truth = Pose2D(p.x, p.y, 0.3)
+        prior = (truth.a + math.radians(1.0), math.radians(2.0))
+        m = match(field, las.scan(truth, 0.0), truth, CFG.matching, heading_prior=prior)
+        assert m.accepted
+        assert errors(m.pose, truth)[1] < 0.2, m
+
+
+def test_a_refinement_that_leaves_the_search_window_is_not_accepted(
+    maze: tuple[list[Pose2D], DistanceField],
+) -> None:
+    # The pose the walls give lies 0.15 m from the seed: inside a 0.3 m window it is taken,
+    # from a window of nothing (the coarse step cannot move) only the refinement gets there,
+    # more than a cell out of the window: that is a slide, not this scan's peak.
+    poses, field = maze
+    las = laser(world_of(3, CFG), CFG.sim.laser, seed=12)
+    truth = Pose2D(poses[14].x, poses[14].y, 0.2)
+    guess = Pose2D(truth.x + 0.12, truth.y - 0.09, truth.a)
+    scan = las.scan(truth, 0.0)
+    wide = match(field, scan, guess, CFG.matching)
+    assert wide.accepted and not wide.strayed and errors(wide.pose, truth)[0] < 0.02
+    pinned = match(field, scan, guess, dataclasses.replace(CFG.matching, search_xy=0.0, search_angle=0.0))
+    assert errors(pinned.pose, truth)[0] < 0.05  # the refinement alone got there
+    assert pinned.strayed and not pinned.accepted and "left the search window" in pinned.reason
+
+
 def test_the_coarse_search_alone_lands_within_a_cell_and_a_step(
     maze: tuple[list[Pose2D], DistanceField],
 ) -> None:

@@ -177,7 +177,12 @@ class Localiser:
             return Verdict.ACCEPTED
         if m.mapped_beams < cfg.min_known_beams:
             return Verdict.UNMAPPED
-        if m.inlier_fraction < cfg.min_inlier_fraction or m.crossing_fraction > cfg.max_crossing_fraction:
+        poor_fit = (
+            m.inlier_fraction < cfg.min_inlier_fraction or m.crossing_fraction > cfg.max_crossing_fraction
+        )
+        # A match that strayed out of the window is poor, unless it slid along a corridor (the
+        # conditioning failed too), where only the well-pinned direction is taken anyway.
+        if poor_fit or (m.strayed and m.conditioning >= cfg.min_conditioning):
             self.poor_streak += 1
             return Verdict.POOR
         self.poor_streak = 0

@@ -160,7 +160,8 @@ class Match:
     inlier_fraction: float  # of those, the share within inlier_distance of a wall
     crossing_fraction: float  # share of beams whose ray runs through a mapped wall
     conditioning: float  # smallest / largest eigenvalue of the translation information, 0..1
-    information: FloatArray  # (3, 3) Gauss-Newton information of x, y, a at the result
+    information: FloatArray  # (3, 3) Gauss-Newton information of x, y, a (1/m^2, 1/rad^2: beams spread by robust_scale)
+    strayed: bool = False  # the refinement ran out of the search window (more than a cell past it)
 
 
 def match(
@@ -192,7 +193,7 @@ def match_points(
     seed = guess if heading_prior is None else Pose2D(guess.x, guess.y, heading_prior[0])
     coarse = _coarse(field, local, seed, cfg)
     pose, info = _refine(field, _evenly(local, cfg.refine_beams), coarse, cfg, heading_prior)
-    return _verdict(field, local, pose, info, cfg)
+    return _verdict(field, local, pose, info, cfg, moved=math.hypot(pose.x - guess.x, pose.y - guess.y))
 
 
 def _evenly(points: npt.NDArray[_T], count: int) -> npt.NDArray[_T]:
@@ -289,6 +290,11 @@ def _refine(
     x, y, a = start.x, start.y, start.a
     info = np.zeros((3, 3))
     scale2 = cfg.robust_scale**2
+    # The information in the prior's units: each beam's residual counted as spread by
+    # robust_scale (a conservative sigma: beams share the map's own errors). Without the
+    # 1 / scale2 a prior of 2 degrees weighed as much as 500 beams, and the matched heading
+    # followed odometry's drift instead of the walls (docs/mapping.md).
+    prior_weight = 0.0 if heading_prior is None else 1.0 / heading_prior[1] ** 2
     c, s = math.cos(a), math.sin(a)
     # A beam's quadrant, taken once: the refinement turns it by a degree or two at most.
     q, side = _sides(c * local[:, 0] - s * local[:, 1], s * local[:, 0] + c * local[:, 1])
@@ -301,15 +307,14 @@ def _refine(
         d = n[:, 0] * (x + rx - m[:, 0]) + n[:, 1] * (y + ry - m[:, 1])
         w = 1.0 / (1.0 + d * d / scale2)
         jac = np.column_stack((n[:, 0], n[:, 1], -ry * n[:, 0] + rx * n[:, 1]))  # d(residual) / d(x, y, a)
-        info = (jac * w[:, None]).T @ jac
+        info = (jac * (w / scale2)[:, None]).T @ jac
         if it == cfg.refine_iterations or d.size < 3:
             break
         h = info.copy()
-        g = jac.T @ (w * d)
+        g = jac.T @ (w * d) / scale2
         if heading_prior is not None:
-            wp = 1.0 / heading_prior[1] ** 2
-            h[2, 2] += wp
-            g[2] += wp * wrap_angle(a - heading_prior[0])
+            h[2, 2] += prior_weight
+            g[2] += prior_weight * wrap_angle(a - heading_prior[0])
         # Levenberg damping at 0.1% of the information: a direction the scan does not pin
         # (a corridor's length, 1e-5 of it) stays where it is; the others slow by under 5%.
         h += np.eye(3) * (1e-3 * np.trace(h) + 1e-12)
@@ -321,7 +326,13 @@ def _refine(
 
 
 def _verdict(
-    field: DistanceField, local: FloatArray, pose: Pose2D, info: FloatArray, cfg: MatchingConfig
+    field: DistanceField,
+    local: FloatArray,
+    pose: Pose2D,
+    info: FloatArray,
+    cfg: MatchingConfig,
+    *,
+    moved: float,
 ) -> Match:
     """The match's figures: beams on mapped cells counted over the whole scan (two lookups a
     beam), the fit judged on the refinement's evenly picked beams (the wall lookup is the
@@ -356,7 +367,13 @@ def _verdict(
         reason = f"{crossing:.2f} of the beams pass through mapped walls (> {cfg.max_crossing_fraction})"
     elif conditioning < cfg.min_conditioning:
         reason = f"translation poorly constrained (conditioning {conditioning:.3f} < {cfg.min_conditioning})"
-    return Match(pose, not reason, reason, n_mapped, fraction, crossing, conditioning, info)
+    # The coarse step lands within a cell of the peak; a refinement that ends farther than a
+    # cell past the window has slid along a corridor into another fit (on gen:5, 1.3 m away,
+    # every other test passed): that pose is not this scan's.
+    strayed = moved > cfg.search_xy + field.resolution
+    if strayed and not reason:
+        reason = f"the refinement left the search window ({moved:.2f} m from the seed)"
+    return Match(pose, not reason, reason, n_mapped, fraction, crossing, conditioning, info, strayed)
 
 
 def _crossing_fraction(field: DistanceField, local: FloatArray, pose: Pose2D, cfg: MatchingConfig) -> float:
