@@ -25,6 +25,7 @@ DEGRADED = [
     "sim.odometry.drift_per_radian=0.01",
     "sim.laser.dropout_probability=0.02",
     "sim.laser.outlier_probability=0.01",
+    "mapping.fusion_drift=0.1",  # the fusion told the drift it faces (config.toml assumes the profile's)
 ]
 
 

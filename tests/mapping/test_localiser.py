@@ -6,10 +6,12 @@ import dataclasses
 import math
 
 import numpy as np
+import pytest
 
 from pico.mapping.anchor import AxisSighting, HeadingAnchor
 from pico.mapping.frame import MapFromOdom
-from pico.mapping.localiser import Localiser, Verdict, scan_points
+from pico.mapping.localiser import Localiser, Verdict, fused, scan_points
+from pico.mapping.matcher import Match
 from pico.mapping.params import anchor_params, localiser_params
 from pico.perception.scan import CleanScan, clean_scan
 from pico.types import Odometry, Pose2D
@@ -104,3 +106,29 @@ def test_an_opened_door_is_cleared_from_the_map_without_moving_the_estimate() ->
     assert not loc.grid.occupied()[door_cell[1][0], door_cell[0][0]]  # the door's cells were cleared
     assert loc.correction == MapFromOdom()  # and no poor match moved the estimate
     assert loc.last.crossing_fraction <= CFG.matching.max_crossing_fraction  # the field shows the door open
+
+
+def _match_at(x: float, y: float, information: np.ndarray) -> Match:
+    return Match(Pose2D(x, y, 0.01), True, "", 500, 0.95, 0.0, 1.0, information)
+
+
+def test_a_match_is_fused_by_its_information_across_a_corridor_and_odometry_keeps_its_length() -> None:
+    seed = Pose2D(1.0, 2.0, 0.0)
+    odometry = np.eye(2) * 0.01**2  # 1 cm since the last match
+    # Hundreds of beams on both axes (1 mm either way): the match's position, nearly whole.
+    pose, after = fused(seed, odometry, _match_at(1.04, 1.97, np.diag([1e6, 1e6, 1e5])), pinned_only=False)
+    assert abs(pose.x - 1.04) < 0.002 and abs(pose.y - 1.97) < 0.002 and pose.a == 0.01
+    assert after[0, 0] < 0.001**2  # surer than either
+    # A corridor along x: the walls pin y; x is the coarse step's guess, 30 cm out. Odometry keeps x.
+    corridor = np.diag([500.0, 1e6, 1e5])
+    pose, after = fused(seed, odometry, _match_at(1.3, 1.97, corridor), pinned_only=True)
+    assert pose.x == pytest.approx(1.0, abs=1e-6) and abs(pose.y - 1.97) < 0.002
+    assert after[0, 0] == pytest.approx(odometry[0, 0]) and after[1, 1] < 0.001**2
+    # Few beams (the exit, 3 cm either way) against odometry sure to 5 mm: a little of the shift.
+    pose, _ = fused(
+        seed, np.eye(2) * 0.005**2, _match_at(1.04, 2.0, np.diag([1e3, 1e3, 1e3])), pinned_only=False
+    )
+    assert 0.0 < pose.x - 1.0 < 0.01
+    # An exact seed (the start) does not move.
+    pose, _ = fused(seed, np.zeros((2, 2)), _match_at(1.04, 2.0, np.diag([1e6, 1e6, 1e5])), pinned_only=False)
+    assert abs(pose.x - 1.0) < 1e-6

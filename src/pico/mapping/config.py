@@ -22,3 +22,4 @@ class MappingConfig:
     grid_every: int = bounded(1, 1000)
     field_every: int = bounded(1, 1000)
     lost_after: int = bounded(1, 10000)
+    fusion_drift: float = bounded(0.0, 1.0)

@@ -11,9 +11,10 @@ odometry pose at the scan's time:
    pose, with the anchored heading as the heading prior; the tracking window
    is narrow, the full ``[matching]`` window is used after a poor match;
 3. the verdict decides what the correction takes:
-   - accepted: the whole pose (position and heading);
-   - a corridor (only the conditioning failed): the heading and the position
-     along the well-constrained direction, the corridor's length stays
+   - accepted: the heading, and the position weighed against odometry's by
+     their information (``fused``): the match's where hundreds of beams pin it;
+   - a corridor (only the conditioning failed): the same, with only the
+     well-constrained direction's information, so the corridor's length stays
      odometry's;
    - too few beams on mapped cells (a new area, the open space past the
      exit): nothing, odometry carries the pose;
@@ -54,6 +55,7 @@ class LocaliserParams:
     grid_every: int  # scans between grid updates (taken on matched scans only)
     field_every: int  # scans between distance-field rebuilds (when the grid changed)
     lost_after: int  # poor matches in a row that make the estimate lost
+    fusion_drift: float  # m/sqrt(m): odometry's position random walk, the prior each match is weighed against
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -93,6 +95,10 @@ class Localiser:
         self.anchor = anchor
         self.grid = OccupancyGrid(occupancy) if grid is None else grid
         self._recover = matching
+        # After a poor match the position is in doubt, not the heading: the anchor holds it
+        # within the tracking window. The full heading window let a corridor's partial match
+        # turn gen:7's estimate 2.6 degrees (the walls pin position across it, heading less).
+        self._search = dataclasses.replace(matching, search_angle=min(p.track_angle, matching.search_angle))
         self._track = dataclasses.replace(
             matching,
             search_xy=min(p.track_xy, matching.search_xy),
@@ -106,6 +112,10 @@ class Localiser:
         self._since_grid = p.grid_every  # the first scan builds the map
         self._since_field = 0
         self._since_match = p.match_every  # the first scan with a field is matched
+        # The position estimate's covariance (m^2, map frame): grows with odometry's travel,
+        # shrinks with each fused match. The start pose is exact.
+        self.covariance = np.zeros((2, 2))
+        self._odom: Odometry | None = None
 
     @property
     def correction(self) -> MapFromOdom:
@@ -126,6 +136,7 @@ class Localiser:
         self.anchor.observe(axes, odom)
         if not self.p.scan_matching:
             return self.verdict  # NO_MAP: the heading is anchored, the position is odometry's
+        self._travelled(odom)
         self._since_grid += 1
         self._since_field += 1
         self._since_match += 1
@@ -137,17 +148,19 @@ class Localiser:
         field = self._field_now()
         verdict = Verdict.NO_MAP
         if field is not None and len(points.local):
-            window = self._recover if self.poor_streak else self._track
+            window = self._search if self.poor_streak else self._track
             m = match_points(field, points.local, pose, window, (pose.a, self.p.heading_sigma))
             self.last = m
             verdict = self._judge(m)
-            if verdict is Verdict.ACCEPTED:
-                pose = m.pose
-            elif verdict is Verdict.PARTIAL:
-                pose = _along_constrained(pose, m)
             if verdict in (Verdict.ACCEPTED, Verdict.PARTIAL):
+                pose, self.covariance = fused(
+                    pose, self.covariance, m, pinned_only=verdict is Verdict.PARTIAL
+                )
                 self.anchor.correction = correction_for(pose, odom)
-            elif verdict is Verdict.POOR and m.crossing_fraction > self._recover.max_crossing_fraction:
+            elif verdict is Verdict.POOR:
+                # The pose may be off by the tracking window: the next match that fits is taken whole.
+                self.covariance += np.eye(2) * self.p.track_xy**2
+            if verdict is Verdict.POOR and m.crossing_fraction > self._recover.max_crossing_fraction:
                 # Rays run through mapped walls. If the other beams fit at the estimate (odometry
                 # carried from the last good match, not the rejected match's pose), the walls are
                 # gone (an opened door): only the cells those rays pass lose a miss; the rest of
@@ -159,6 +172,13 @@ class Localiser:
             self.grid.integrate_points(points.local, points.ranges, pose)
             self._since_grid = 0
         return verdict
+
+    def _travelled(self, odom: Odometry) -> None:
+        """Grow the covariance by odometry's random walk over the travel since the last scan."""
+        last, self._odom = self._odom, odom
+        if last is not None:
+            travel = math.hypot(odom.x - last.x, odom.y - last.y)
+            self.covariance += np.eye(2) * (self.p.fusion_drift**2 * travel)
 
     def _field_now(self) -> DistanceField | None:
         """The field to match against, rebuilt on the schedule (at once while there is none)."""
@@ -189,12 +209,28 @@ class Localiser:
         return Verdict.PARTIAL
 
 
-def _along_constrained(seed: Pose2D, m: Match) -> Pose2D:
-    """The match's heading, and its position moved from the seed only along the best-pinned direction."""
-    _, vectors = np.linalg.eigh(m.information[:2, :2])
-    v = vectors[:, 1]  # the largest eigenvalue's: across the corridor
-    shift = v * float(v @ np.array([m.pose.x - seed.x, m.pose.y - seed.y]))
-    return Pose2D(seed.x + float(shift[0]), seed.y + float(shift[1]), m.pose.a)
+def fused(seed: Pose2D, covariance: FloatArray, m: Match, *, pinned_only: bool) -> tuple[Pose2D, FloatArray]:
+    """The match's heading, and its position weighed against the seed's by their information;
+    the position's covariance after.
+
+    The match's position information is its translation block with the heading marginalised
+    out (the heading is the match's). Where the walls pin the position (hundreds of beams on
+    two axes) the match wins; with the few beams left past the exit the seed (odometry since
+    the last match, ``covariance`` its random walk) keeps more of its own. ``pinned_only`` (a
+    corridor): only the best-pinned direction's information counts; along the corridor the
+    match's position is the coarse step's guess, which its small information does not say
+    (fused, it pulled gen:19 85 cm off at the exit). A covariance of 0 is an exact seed.
+    """
+    info = m.information
+    match_info = info[:2, :2]
+    if info[2, 2] > 0.0:
+        match_info = match_info - np.outer(info[:2, 2], info[2, :2]) / info[2, 2]
+    if pinned_only:
+        values, vectors = np.linalg.eigh(match_info)
+        match_info = values[1] * np.outer(vectors[:, 1], vectors[:, 1])  # across the corridor
+    after = np.asarray(np.linalg.inv(np.linalg.inv(covariance + np.eye(2) * 1e-12) + match_info), np.float64)
+    shift = after @ match_info @ np.array([m.pose.x - seed.x, m.pose.y - seed.y])
+    return Pose2D(seed.x + float(shift[0]), seed.y + float(shift[1]), m.pose.a), after
 
 
 def correction_for(pose: Pose2D, odom: Odometry) -> MapFromOdom:

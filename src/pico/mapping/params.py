@@ -28,4 +28,5 @@ def localiser_params(cfg: Config) -> LocaliserParams:
         grid_every=m.grid_every,
         field_every=m.field_every,
         lost_after=m.lost_after,
+        fusion_drift=m.fusion_drift,
     )
