@@ -151,15 +151,18 @@ class Localiser:
             window = self._search if self.poor_streak else self._track
             m = match_points(field, points.local, pose, window, (pose.a, self.p.heading_sigma))
             self.last = m
+            was_lost = self.lost
             verdict = self._judge(m)
+            if verdict is Verdict.ACCEPTED and was_lost:
+                # The pose was in doubt: the match that ends it is taken whole. Only then: a
+                # covariance inflated by every poor match let the exit corridor's partial matches
+                # after a poor streak take their across shift whole (gen:2 2.9 -> 7.0 cm).
+                self.covariance = np.eye(2) * self.p.track_xy**2
             if verdict in (Verdict.ACCEPTED, Verdict.PARTIAL):
                 pose, self.covariance = fused(
                     pose, self.covariance, m, pinned_only=verdict is Verdict.PARTIAL
                 )
                 self.anchor.correction = correction_for(pose, odom)
-            elif verdict is Verdict.POOR:
-                # The pose may be off by the tracking window: the next match that fits is taken whole.
-                self.covariance += np.eye(2) * self.p.track_xy**2
             if verdict is Verdict.POOR and m.crossing_fraction > self._recover.max_crossing_fraction:
                 # Rays run through mapped walls. If the other beams fit at the estimate (odometry
                 # carried from the last good match, not the rejected match's pose), the walls are
