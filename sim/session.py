@@ -12,6 +12,7 @@ import argparse
 import dataclasses
 import json
 import logging
+import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -22,7 +23,7 @@ import numpy as np
 
 from pico.brain import make_controller, require_map
 from pico.controller import Controller, Localising
-from pico.errors import UserError
+from pico.errors import MapFileError, UserError
 from pico.mapping.grid import OccupancyGrid
 from pico.mapping.store import MapStore
 from pico.maze import World
@@ -31,6 +32,7 @@ from pico.runtime.rate import StepFn
 from pico.runtime.runner import EndReason, RunResult, Runtime
 from pico.strategy import MAP_STRATEGY
 from pico.telemetry.session import Telemetry
+from pico.way_notes import WayNotes, load_notes, save_notes
 from sim.config import SimConfig, SimRunConfig
 from sim.estimate import EstimateErrors
 from sim.formats import load_world, validate_world
@@ -216,6 +218,9 @@ def simulate(
         grid = getattr(result.runtime.controller, "occupancy", None)
         if map_store is not None and isinstance(grid, OccupancyGrid):
             map_store.save(grid)
+            notes = getattr(result.runtime.controller, "way_notes", None)
+            if isinstance(notes, WayNotes) and grid.shape[0] > 0:
+                save_notes(map_store.path, notes)  # the doors and the outside seen, with the map
         if result.run.reason is EndReason.SIGNAL:
             break  # Ctrl-C or SIGTERM ends the mission, not just this attempt
         if not may_start_another(
@@ -233,14 +238,29 @@ def prepare_world(spec: str, cfg: SimConfig) -> World:
 
 
 def controller_factory(
-    cfg: SimRunConfig, strategy: str, map_store: MapStore | None = None
+    cfg: SimRunConfig, strategy: str, map_store: MapStore | None = None, attempts: int | None = None
 ) -> ControllerFactory:
-    """Fresh controllers of one strategy, one per attempt; each starts from the stored map, if any."""
+    """Fresh controllers of one strategy, one per attempt; each starts from the stored map, if any,
+    and the notes stored with it. Under ``strategy.restart = "when_known"`` every attempt but the
+    last (of ``attempts``, default the config's) may call a restart; the others never do."""
+    last = cfg.sim.referee.attempts if attempts is None else attempts
 
     def factory(attempt: int, rng: np.random.Generator) -> Controller[Any]:
-        return make_controller(cfg, strategy, rng, None if map_store is None else map_store.load())
+        grid = None if map_store is None else map_store.load()
+        notes = None if map_store is None or grid is None else stored_notes(map_store.path)
+        may_restart = cfg.strategy.restart == "when_known" and attempt < last
+        return make_controller(cfg, strategy, rng, grid, notes=notes, may_restart=may_restart)
 
     return factory
+
+
+def stored_notes(path: Path) -> WayNotes | None:
+    """The notes kept with the map at ``path``; None, logged, if they cannot be read."""
+    try:
+        return load_notes(path)
+    except MapFileError as e:
+        log.warning("%s; going on without the notes", e)
+        return None
 
 
 def simulate_spec(
@@ -252,17 +272,24 @@ def simulate_spec(
     attempts: int | None = None,
     time_budget: float | None = None,
 ) -> list[AttemptReport]:
-    """A whole mission on a world spec, as a bench job runs it."""
+    """A whole mission on a world spec, as a bench job runs it. The map-based strategy with more than
+    one attempt keeps its map in a file of a temporary directory between them, as on the robot."""
     world = prepare_world(spec, cfg.sim)
-    runs = simulate(
-        world,
-        cfg,
-        controller_factory(cfg, strategy),
-        strategy=strategy,
-        seed=seed,
-        attempts=attempts,
-        time_budget=time_budget,
-    )
+    n = cfg.sim.referee.attempts if attempts is None else attempts
+    with tempfile.TemporaryDirectory(prefix="pico-map-") as folder:
+        store = (
+            MapStore(Path(folder) / "map.yaml", cfg.occupancy) if strategy == MAP_STRATEGY and n > 1 else None
+        )
+        runs = simulate(
+            world,
+            cfg,
+            controller_factory(cfg, strategy, store, n),
+            strategy=strategy,
+            seed=seed,
+            attempts=n,
+            time_budget=time_budget,
+            map_store=store,
+        )
     return [a.report for a in runs]
 
 
@@ -277,11 +304,15 @@ def run_cli_session(args: argparse.Namespace, cfg: SimRunConfig) -> int:
     if strategy == MAP_STRATEGY:
         require_map(cfg, f"--strategy {strategy}")
     store = None if args.map is None else MapStore(args.map, cfg.occupancy)
+    n = cfg.sim.referee.attempts if args.attempts is None else args.attempts
+    folder = tempfile.TemporaryDirectory(prefix="pico-map-")
+    if store is None and strategy == MAP_STRATEGY and n > 1:
+        store = MapStore(Path(folder.name) / "map.yaml", cfg.occupancy)  # attempt 2 starts from it
     try:
         runs = simulate(
             world,
             cfg,
-            controller_factory(cfg, strategy, store),
+            controller_factory(cfg, strategy, store, args.attempts),
             strategy=strategy,
             seed=args.seed,
             attempts=args.attempts,
@@ -292,6 +323,7 @@ def run_cli_session(args: argparse.Namespace, cfg: SimRunConfig) -> int:
         )
     finally:
         written = telemetry.close()
+        folder.cleanup()
     reports = [a.report for a in runs]
     if args.json:
         print(json.dumps([r.to_dict() for r in reports], indent=1))

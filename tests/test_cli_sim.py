@@ -113,7 +113,7 @@ def forward(now: float) -> Intent:
 
 def use_controller(monkeypatch: pytest.MonkeyPatch, controller: ScriptedController) -> None:
     def make(
-        cfg: Config, strategy: str, rng: np.random.Generator, grid: OccupancyGrid | None = None
+        cfg: Config, strategy: str, rng: np.random.Generator, grid: OccupancyGrid | None = None, **_: object
     ) -> ScriptedController:
         return controller
 

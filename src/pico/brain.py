@@ -28,10 +28,14 @@ from pico.skills.alignment import nearest_right_wall_error
 from pico.skills.params import view_params
 from pico.skills.view import corridor_view
 from pico.strategy import MAP_STRATEGY, Pledge, make_strategy
+from pico.strategy.way_out import void_runs
 from pico.tasks.explore import Explorer
+from pico.tasks.known_way import KnownWay
 from pico.tasks.manager import Sight, TaskManager
-from pico.tasks.params import explore_params, manager_params
+from pico.tasks.params import explore_params, known_way_params, manager_params
+from pico.tasks.way_watch import WayWatch
 from pico.types import FloatArray, LaserScan, Odometry, Pose2D
+from pico.way_notes import WayNotes
 
 
 class Tasks(Protocol):
@@ -91,6 +95,7 @@ class Brain(Generic[T]):
             axes_seen(percept, self.cfg),
             scan_points(cleaned),
             door_walls(percept),
+            void_runs(cleaned.valid, cleaned.angles, self.cfg.strategy.way_out.min_beams),
         )
 
     def localise(self, sight: Sight, odometry: Odometry | None) -> None:
@@ -136,7 +141,16 @@ class Brain(Generic[T]):
 
     @property
     def outcome(self) -> Outcome | None:
-        return Outcome.DONE if self.tasks.outcome_done else None
+        if self.tasks.outcome_done:
+            return Outcome.DONE
+        # Only a task given a WayWatch (when_known, with an attempt left) ever wants a restart.
+        return Outcome.RESTART if getattr(self.tasks, "restart_wanted", False) else None
+
+    @property
+    def way_notes(self) -> WayNotes | None:
+        """What the next attempt needs besides the grid (doors seen open, the outside seen), if any."""
+        notes = getattr(self.tasks, "way_notes", None)
+        return notes if isinstance(notes, WayNotes) else None
 
 
 def heading_error(scan: CleanScan, dominant_direction: float | None) -> float:
@@ -173,25 +187,48 @@ def door_walls(percept: Walls) -> FloatArray:
 
 
 def make_controller(
-    cfg: Config, strategy_name: str, rng: np.random.Generator, grid: OccupancyGrid | None = None
+    cfg: Config,
+    strategy_name: str,
+    rng: np.random.Generator,
+    grid: OccupancyGrid | None = None,
+    *,
+    notes: WayNotes | None = None,
+    may_restart: bool = False,
 ) -> Brain[Any]:
     """The controller for one attempt; ``strategy_name`` "" means the configured default; ``grid`` a
-    loaded map."""
+    loaded map and ``notes`` what came with it; ``may_restart``: the map-based strategy ends the
+    attempt with a restart once it knows a way out (``strategy.restart = "when_known"`` with an
+    attempt left)."""
     name = strategy_name or cfg.strategy.name
     if name == MAP_STRATEGY:
         require_map(cfg, f"--strategy {name}")
-        return Brain(cfg, lambda localiser: explorer(cfg, localiser), grid)
+        if grid is not None and notes is not None and notes.knows_a_way:
+            known = notes
+            return Brain(
+                cfg,
+                lambda localiser: KnownWay(
+                    known_way_params(cfg),
+                    known,
+                    lambda: localiser.grid,
+                    lambda: explorer(cfg, localiser, may_restart),
+                ),
+                grid,
+            )
+        return Brain(cfg, lambda localiser: explorer(cfg, localiser, may_restart), grid)
     strategy = make_strategy(name, rng)
     return Brain(cfg, lambda _: TaskManager(strategy, manager_params(cfg)), grid)
 
 
-def explorer(cfg: Config, localiser: Localiser) -> Explorer:
-    """The tremaux task on the localiser's map, with Pledge's task manager for when it is lost."""
+def explorer(cfg: Config, localiser: Localiser, may_restart: bool = False) -> Explorer:
+    """The tremaux task on the localiser's map, with Pledge's task manager for when it is lost, and
+    the watch for a way out when it may call a restart."""
+    s = cfg.strategy
     return Explorer(
         explore_params(cfg),
         lambda: localiser.grid,
         lambda: localiser.lost,
         lambda: TaskManager(Pledge(), manager_params(cfg)),
+        WayWatch(s.way_out, s.planner) if may_restart else None,
     )
 
 

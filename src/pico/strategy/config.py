@@ -62,6 +62,24 @@ class ExploreConfig:
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
+class WayOutConfig:
+    """``[strategy.way_out]``: when a way out is known (``strategy.way_out``) and how attempt 2 drives it."""
+
+    min_beams: int = bounded(2, 1000)
+    min_width: float = bounded(0.1, 5.0)
+    out_distance: float = bounded(0.1, 5.0)
+    door_half_width: float = bounded(0.1, 2.0)
+    door_depth: float = bounded(0.01, 1.0)
+    door_reach: float = bounded(0.05, 2.0)
+    ring_cost: float = bounded(0.0, 100.0)
+    linger: float = bounded(0.0, 20.0)
+    block_distance: float = bounded(0.1, 5.0)
+    block_clearance: float = bounded(0.05, 1.0)
+    corner_speed: float = bounded(0.05, 0.5)
+    safety_margin: float = bounded(0.0, 0.5)
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
 class StrategyConfig:
     name: Literal["pledge", "random", "tremaux"]
     restart: Literal["never", "on_failure", "when_known"]
@@ -70,3 +88,4 @@ class StrategyConfig:
     planner: PlannerConfig
     follow: FollowConfig
     explore: ExploreConfig
+    way_out: WayOutConfig

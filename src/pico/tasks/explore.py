@@ -51,7 +51,9 @@ from pico.tasks.finish import ExitWatch, FinishParams, RunOut, is_out
 from pico.tasks.manager import DoorParams, Sight, TaskManager
 from pico.tasks.motion import DriveParams
 from pico.tasks.states import State
-from pico.types import FloatArray, Odometry, Twist, wrap_angle
+from pico.tasks.way_watch import WayWatch
+from pico.types import FloatArray, Odometry, Pose2D, Twist, wrap_angle
+from pico.way_notes import WayNotes
 
 log = logging.getLogger("pico.tasks.explore")
 
@@ -100,8 +102,13 @@ class Explorer:
         grid: Callable[[], OccupancyGrid],
         lost: Callable[[], bool],
         fallback: Callable[[], TaskManager[Any]],
+        watch: WayWatch | None = None,
     ) -> None:
         self.p = p
+        self.watch = watch  # strategy.restart = "when_known" and a later attempt to restart into
+        self.restart_wanted = False
+        self._linger_until = -math.inf  # when_known: PICO stands in the door just opened until then
+        self._lingered = -math.inf  # the stamp of the last scan mapped while standing there
         self._grid = grid
         self._lost = lost
         self._make_fallback = fallback
@@ -143,6 +150,10 @@ class Explorer:
             return HALT
         self.passes.visit(odom.x, odom.y)
         self._note_doors(sight, odom)
+        if self.watch is not None and self._way_known(now, sight, odom):
+            return HALT
+        if now < self._linger_until:
+            return self._linger(sight, odom)
         if self.mode is Mode.FINISH:
             return self._finish(now, sight, odom)
         if self._lost():
@@ -185,6 +196,44 @@ class Explorer:
             log.info("no progress towards (%.2f, %.2f): left aside", *self.goal_at)
             self._block(self.goal_at, until)
         self._next_build = -math.inf
+
+    def _way_known(self, now: float, sight: Sight, odom: Odometry) -> bool:
+        """when_known: the attempt ends with a restart once the grid holds a way to the outside seen
+        (``tasks.way_watch``); nothing is seen while lost, when the map frame is in doubt, nor while
+        PICO stands in a door just opened, mapping what lies behind it (the way is judged after)."""
+        assert self.watch is not None
+        if not self.restart_wanted and not self._lost() and now >= self._linger_until:
+            grid = self._grid()
+            self.watch.see(grid, sight.voids, odom)
+            way = self.watch.known(grid)
+            if way is not None:
+                log.info(
+                    "%.2f s: a way out is known (%.1f m, %d doors): calling a restart",
+                    now,
+                    way.length,
+                    len(way.doors),
+                )
+                self.restart_wanted = True
+        return self.restart_wanted
+
+    def _linger(self, sight: Sight, odom: Odometry) -> Intent:
+        """Stand in the door just opened and map what lies behind it.
+
+        The localiser rejects the scans through a door it mapped shut (the beams cross mapped walls)
+        until it has cleared the door's cells, and maps nothing meanwhile: behind the door the map
+        stayed empty up to the exit (gen:1). PICO stands still where its pose was matched before the
+        door opened, so these scans go into the map at that pose.
+        """
+        points = sight.points
+        if points.stamp != self._lingered and len(points.local):
+            self._grid().integrate_points(points.local, points.ranges, Pose2D(odom.x, odom.y, odom.a))
+            self._lingered = points.stamp
+        return HALT
+
+    @property
+    def way_notes(self) -> WayNotes | None:
+        """What the next attempt needs besides the grid: the doors seen open, the outside seen."""
+        return None if self.watch is None else self.watch.notes()
 
     # -- goals and plans ----------------------------------------------------------------------------------
 
@@ -331,6 +380,8 @@ class Explorer:
             self._token += 1
             r.phase, r.since, r.token = "ringing", now, self._token
             self.rung_at.append((odom.x, odom.y))
+            if self.watch is not None:
+                self.watch.rang(self._grid(), (odom.x, odom.y), r.facing, sight.view.front)
         if r.phase == "ringing":
             if feedback.completed_token != r.token:
                 return RingBell(r.token)
@@ -339,6 +390,11 @@ class Explorer:
         if sight.view.stamp > r.since and sight.view.front >= d.open_distance:
             log.info("%.2f s: the door is open", now)
             self.door_found = True
+            if self.watch is not None:
+                # The map shows what lies behind the door only once the localiser has cleared it:
+                # stand and look through it a moment, the way out may be known from here.
+                self.watch.opened()
+                self._linger_until = now + self.watch.cfg.linger
         elif now - r.since < d.wait:
             return HALT
         self._ring, self.mode, self._next_build = None, Mode.FOLLOW, -math.inf

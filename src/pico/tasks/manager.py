@@ -19,8 +19,10 @@ import enum
 import logging
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from typing import Generic, TypeVar
+
+import numpy as np
 
 from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell, RotateBy
 from pico.mapping.anchor import AxisSighting
@@ -69,6 +71,8 @@ class Sight:
     axes: AxisSighting  # the maze's axes in this scan, for the heading anchor
     points: ScanPoints  # the cleaned scan's returns, for localisation
     doors: FloatArray  # (N, 2) m: the end walls' midpoints of the doors perception recognised, robot frame
+    # (K, 2) rad: the runs of beams without a return, middle angle and half width (strategy.way_out)
+    voids: FloatArray = field(default_factory=lambda: np.zeros((0, 2)))
 
 
 @dataclass(frozen=True, slots=True)

@@ -8,6 +8,8 @@ lane width from the skills, the rest from ``[skills]`` and ``[tasks]``.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from pico.config import Config
 from pico.skills.follow import FollowParams
 from pico.skills.params import lane_width, stall_params
@@ -15,6 +17,7 @@ from pico.tasks.clearing import ClearParams
 from pico.tasks.explore import ExploreParams
 from pico.tasks.finish import FinishParams
 from pico.tasks.junctions import JunctionParams
+from pico.tasks.known_way import KnownWayParams
 from pico.tasks.manager import DoorParams, ManagerParams
 from pico.tasks.motion import DriveParams
 from pico.tasks.turning import TurnParams
@@ -153,4 +156,16 @@ def explore_params(cfg: Config) -> ExploreParams:
         finish=finish_params(cfg),
         nudge_angle=cfg.tasks.nudge_angle,
         resolution=cfg.occupancy.resolution,
+    )
+
+
+def known_way_params(cfg: Config) -> KnownWayParams:
+    """Attempt 2's: the explorer's follower with the known way's corner speed and safety margin."""
+    w = cfg.strategy.way_out
+    return KnownWayParams(
+        way=w,
+        planner=cfg.strategy.planner,
+        follow=replace(follow_params(cfg), corner_speed=w.corner_speed, safety_margin=w.safety_margin),
+        door=door_params(cfg),
+        max_turn_rate=drive_params(cfg).max_turn_rate,
     )
