@@ -95,7 +95,7 @@ class Brain(Generic[T]):
             axes_seen(percept, self.cfg),
             scan_points(cleaned),
             door_walls(percept),
-            void_runs(cleaned.valid, cleaned.angles, self.cfg.strategy.way_out.min_beams),
+            void_runs(cleaned.valid, cleaned.angles, cleaned.ranges, self.cfg.strategy.way_out.min_beams),
         )
 
     def localise(self, sight: Sight, odometry: Odometry | None) -> None:

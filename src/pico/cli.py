@@ -160,6 +160,13 @@ def build_bench_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--time-budget", type=float, default=None, metavar="S", help="seconds per run")
     parser.add_argument(
+        "--attempts",
+        type=int,
+        default=1,
+        metavar="N",
+        help="attempts per run in its budget (default 1); with more, the table has a line per attempt and one for all",
+    )
+    parser.add_argument(
         "--json", type=Path, default=None, metavar="FILE", help="write every report as a JSON list"
     )
     parser.add_argument(

@@ -38,6 +38,7 @@ class Job:
     time_budget: float | None
     config_files: tuple[str, ...]
     overrides: tuple[str, ...]
+    attempts: int = 1  # attempts in the budget (--attempts): a second follows a failure or a restart
 
 
 def expand_worlds(arg: str) -> list[str]:
@@ -77,6 +78,8 @@ def make_jobs(args: argparse.Namespace) -> list[Job]:
         raise UserError("--strategy names no strategy")
     if args.seeds < 1:
         raise UserError("--seeds must be at least 1")
+    if args.attempts < 1:
+        raise UserError("--attempts must be at least 1")
     cfg = load_sim_run_config(args.config, args.set)
     if MAP_STRATEGY in strategies:
         require_map(cfg, f"--strategy {MAP_STRATEGY}")
@@ -97,6 +100,7 @@ def make_jobs(args: argparse.Namespace) -> list[Job]:
                             args.time_budget,
                             tuple(str(p) for p in args.config),
                             tuple(args.set),
+                            args.attempts,
                         )
                     )
     return jobs
@@ -105,11 +109,17 @@ def make_jobs(args: argparse.Namespace) -> list[Job]:
 def job_key(job: Job) -> str:
     """What identifies a run in a journal: everything that decides its outcome (not the world set's spelling)."""
     world = job.world if job.world.startswith(GENERATED) else key_path(job.world)
-    return json.dumps(
-        {"world": world, "strategy": job.strategy, "seed": job.seed, "time_budget": job.time_budget,
-         "config_files": [key_path(p) for p in job.config_files], "overrides": list(job.overrides)},
-        sort_keys=True,
-    )  # fmt: skip
+    key = {
+        "world": world,
+        "strategy": job.strategy,
+        "seed": job.seed,
+        "time_budget": job.time_budget,
+        "config_files": [key_path(p) for p in job.config_files],
+        "overrides": list(job.overrides),
+    }
+    if job.attempts != 1:  # one attempt is what every key meant before --attempts: old journals stay valid
+        key["attempts"] = job.attempts
+    return json.dumps(key, sort_keys=True)  # fmt: skip
 
 
 def key_path(path: str) -> str:
@@ -138,7 +148,7 @@ def run_job(job: Job) -> list[dict[str, Any]]:
             cfg,
             strategy=job.strategy,
             seed=job.seed,
-            attempts=1,
+            attempts=job.attempts,
             time_budget=job.time_budget,
         )
         rows = [r.to_dict() for r in reports]

@@ -3,8 +3,8 @@
 The grid cannot show the outside: a beam without a return updates nothing
 (docs/mapping.md), so past the exit the map stays unknown. What shows the
 outside is the laser seeing nothing: a run of beams without a return whose
-middle ray leaves the walls' bounding box without crossing a wall, wide
-enough there for PICO (``void_runs`` per scan, ``sighting`` per run). Such
+middle ray leaves the walls' bounding box without crossing a wall, through
+an opening (between the returns that bound the run) wide enough for PICO (``void_runs`` per scan, ``sighting`` per run). Such
 a sighting is kept as the place PICO saw it from, the point
 ``out_distance`` past the box along the middle ray, and the run's half
 angle: the wedge between its edge rays is free space the laser saw through.
@@ -62,16 +62,27 @@ class WayOut:
     cost: float  # m: the length plus the rings
 
 
-def void_runs(valid: BoolArray, angles: FloatArray, min_beams: int) -> FloatArray:
-    """Runs of at least ``min_beams`` consecutive beams without a return: (K, 2) of the run's middle
-    angle and half its angular width (rad, robot frame)."""
+def void_runs(valid: BoolArray, angles: FloatArray, ranges: FloatArray, min_beams: int) -> FloatArray:
+    """Runs of at least ``min_beams`` consecutive beams without a return: (K, 4) of the run's middle
+    angle and half its angular width (rad, robot frame), the width of the opening it looks through
+    and that opening's distance along the middle ray (m): between the returns that bound it, NaN
+    at the edge of the laser's view."""
     gap = np.concatenate(([0], (~valid).astype(np.int8), [0]))
     edges = np.diff(gap)
     first = np.flatnonzero(edges == 1)
     last = np.flatnonzero(edges == -1) - 1
     keep = last - first + 1 >= min_beams
-    a0, a1 = angles[first[keep]], angles[last[keep]]
-    return np.column_stack((0.5 * (a0 + a1), 0.5 * (a1 - a0)))
+    first, last = first[keep], last[keep]
+    a0, a1 = angles[first], angles[last]
+    n = len(valid)
+    before, after = np.maximum(first - 1, 0), np.minimum(last + 1, n - 1)
+    bounded = (first > 0) & (last < n - 1)
+    x0, y0 = ranges[before] * np.cos(angles[before]), ranges[before] * np.sin(angles[before])
+    x1, y1 = ranges[after] * np.cos(angles[after]), ranges[after] * np.sin(angles[after])
+    width = np.where(bounded, np.hypot(x1 - x0, y1 - y0), np.nan)
+    mid = 0.5 * (a0 + a1)
+    depth = 0.5 * ((x0 + x1) * np.cos(mid) + (y0 + y1) * np.sin(mid))
+    return np.column_stack((mid, 0.5 * (a1 - a0), width, np.where(bounded, depth, np.nan)))
 
 
 def wall_box(grid: OccupancyGrid) -> tuple[float, float, float, float] | None:
@@ -88,15 +99,16 @@ def sighting(
     box: tuple[float, float, float, float],
     at: tuple[float, float],
     heading: float,
-    run: tuple[float, float],
+    run: tuple[float, float, float, float],
     *,
     doors: list[DoorNote],
     cfg: WayOutConfig,
 ) -> Sighting | None:
-    """The outside, if the void run ``run`` (middle angle, half width; robot frame) seen from ``at``
-    with ``heading`` (map frame) shows it: its middle ray leaves ``box`` without crossing a wall cell
-    (a door's cells do not count: the door may be mapped shut and be open now), and the run is
-    ``min_width`` wide where it leaves."""
+    """The outside, if the void run ``run`` (``void_runs``: middle angle, half width, opening, its distance) seen
+    from ``at`` with ``heading`` (map frame) shows it: its middle ray leaves ``box`` without crossing a
+    wall cell (a door's cells do not count: the door may be mapped shut and be open now), and the
+    opening it looks through (where the laser's view ends: its width where it leaves the box) is
+    ``min_width`` wide."""
     x, y = at
     a = heading + run[0]
     ux, uy = math.cos(a), math.sin(a)
@@ -107,7 +119,8 @@ def sighting(
     tx = (x1 - x) / ux if ux > 1e-12 else (x0 - x) / ux if ux < -1e-12 else math.inf
     ty = (y1 - y) / uy if uy > 1e-12 else (y0 - y) / uy if uy < -1e-12 else math.inf
     t = min(tx, ty)
-    if 2.0 * t * math.sin(run[1]) < cfg.min_width:
+    opening = run[2] if math.isfinite(run[2]) else 2.0 * t * math.sin(run[1])
+    if opening < cfg.min_width:
         return None
     steps = np.arange(0.0, t, 0.5 * grid.resolution)
     px, py = x + steps * ux, y + steps * uy
@@ -118,7 +131,8 @@ def sighting(
     wall[inside] = grid.occupied()[iy[inside], ix[inside]]
     if (wall & ~in_doors(px, py, doors, cfg)).any():
         return None  # through a wall: a dropout, not the outside
-    d = t + cfg.out_distance
+    # Out past the box, and past the opening: the box may end at a door, the opening beyond it.
+    d = max(t, run[3] if math.isfinite(run[3]) else 0.0) + cfg.out_distance
     return Sighting(x, y, x + d * ux, y + d * uy, run[1])
 
 
@@ -158,7 +172,8 @@ def passable(
         along = (gx - s.x) * ux + (gy - s.y) * uy
         across = np.abs(-(gx - s.x) * uy + (gy - s.y) * ux)
         room = along * math.sin(s.half) - across * math.cos(s.half)  # to the nearer edge ray
-        free |= (along > 0.0) & (along <= length + r) & (room >= inset)
+        wedge = (along > 0.0) & (along <= length + r) & (room >= inset)
+        free |= wedge & ~(logodds > 0.0)  # what the laser saw through is free, unless mapped a wall since
     logodds[free] = grid.cfg.logodds_min
     out = OccupancyGrid(grid.cfg)
     out.replace(lo, logodds)

@@ -51,7 +51,7 @@ from pico.tasks.finish import ExitWatch, FinishParams, RunOut, is_out
 from pico.tasks.manager import DoorParams, Sight, TaskManager
 from pico.tasks.motion import DriveParams
 from pico.tasks.states import State
-from pico.tasks.way_watch import WayWatch
+from pico.tasks.way_watch import DOOR_AHEAD, WayWatch
 from pico.types import FloatArray, Odometry, Pose2D, Twist, wrap_angle
 from pico.way_notes import WayNotes
 
@@ -434,6 +434,10 @@ class Explorer:
             f.state, self._pledging = State.START, True
         intent = f.tick(now, sight, odom, feedback)
         self.outcome_done = self.outcome_done or f.outcome_done
+        if f.door_opened and not self.door_found and self.watch is not None:
+            # Pledge's own ring opened the door: it stands where it rang, facing the door.
+            self.watch.rang(self._grid(), (odom.x, odom.y), odom.a, DOOR_AHEAD)
+            self.watch.opened()
         self.door_found = self.door_found or f.door_opened
         if not self._lost() and now >= self._trust_after and self._pledge_may_stop():
             self._pledging = False

@@ -71,8 +71,8 @@ class Sight:
     axes: AxisSighting  # the maze's axes in this scan, for the heading anchor
     points: ScanPoints  # the cleaned scan's returns, for localisation
     doors: FloatArray  # (N, 2) m: the end walls' midpoints of the doors perception recognised, robot frame
-    # (K, 2) rad: the runs of beams without a return, middle angle and half width (strategy.way_out)
-    voids: FloatArray = field(default_factory=lambda: np.zeros((0, 2)))
+    # (K, 4): runs of beams without a return: middle angle, half width (rad), opening, its distance (m)
+    voids: FloatArray = field(default_factory=lambda: np.zeros((0, 4)))
 
 
 @dataclass(frozen=True, slots=True)

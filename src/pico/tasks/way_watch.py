@@ -23,6 +23,7 @@ from pico.way_notes import WayNotes
 MAX_SEEN = 12  # sightings kept: the outside is seen through one or two exits, from a few places
 SEEN_APART = 0.5  # m between the outside points of two sightings kept
 DOOR_LOOK = 2.0  # m along the facing in which the door's cells are looked for on the grid
+DOOR_AHEAD = 0.65  # m from PICO's centre to a door it rang at, when the grid no longer shows it: the dead end stop (0.45 m) and the half-length
 
 
 class WayWatch:
@@ -47,7 +48,13 @@ class WayWatch:
         doors = self.doors if self._rung is None else [*self.doors, self._rung]
         for run in voids:
             s = sighting(
-                grid, box, (odom.x, odom.y), odom.a, (float(run[0]), float(run[1])), doors=doors, cfg=self.cfg
+                grid,
+                box,
+                (odom.x, odom.y),
+                odom.a,
+                (float(run[0]), float(run[1]), float(run[2]), float(run[3])),
+                doors=doors,
+                cfg=self.cfg,
             )
             if s is not None and all(
                 math.dist((s.out_x, s.out_y), (o.out_x, o.out_y)) > SEEN_APART for o in self.seen
