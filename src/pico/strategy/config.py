@@ -75,8 +75,9 @@ class WayOutConfig:
     linger: float = bounded(0.0, 20.0)
     block_distance: float = bounded(0.1, 5.0)
     block_clearance: float = bounded(0.05, 1.0)
+    stall_time: float = bounded(0.1, 30.0)
+    ring_distance: float = bounded(0.1, 1.2)
     corner_speed: float = bounded(0.05, 0.5)
-    safety_margin: float = bounded(0.0, 0.5)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

@@ -11,10 +11,13 @@ from the first scan):
 - each leg driven by the holonomic follower at the limits, corners at
   ``way_out.corner_speed``; a leg ends at the stand of the next door the
   way crosses, or outside;
-- at a door: face it, stand still, ring, and drive on as soon as the laser
-  sees it open (``tasks.door_wait`` at most), then plan the rest from there;
-- blocked (a return on the way ahead where the map had free, the progress
-  watchdog, the door not opening, no way planned): the explorer takes over
+- at ``ring_distance`` before the door the way crosses: stand still, ring,
+  and drive on towards the door while it opens (5 s), so the wait overlaps
+  the last metre; the door counts open when the laser sees the lane free
+  past it or PICO is through (``tasks.door_wait`` at most, else blocked);
+- blocked (a return on the way ahead where the map had free, the follower
+  held still ``stall_time``, the progress watchdog, the door not opening, no
+  way planned): the explorer takes over
   from there, on the same map; so it does at the end of the way, where its
   exit watch and run-out finish the attempt.
 
@@ -35,32 +38,32 @@ from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell
 from pico.mapping.grid import OccupancyGrid
 from pico.skills.follow import FollowParams, follow, point_at, progress
 from pico.strategy.config import PlannerConfig, WayOutConfig
-from pico.strategy.planner import CostMap, plan
-from pico.strategy.way_out import DoorNote, plan_costs, way_out
+from pico.strategy.way_out import plan_costs, way_out
 from pico.tasks.explore import Explorer
 from pico.tasks.manager import DoorParams, Sight
-from pico.types import FloatArray, Odometry, Twist, wrap_angle
+from pico.types import FloatArray, Odometry
 from pico.way_notes import WayNotes
 
 log = logging.getLogger("pico.tasks.known_way")
 
 _FACE_TOLERANCE = 0.05  # rad: facing the door this well is facing it (as the explorer)
+_STILL = 0.02  # m/s and rad/s: a command below both holds PICO still
+_SEEN_PAST = 0.5  # m: the lane ahead free this far past the door means it is open (the leaf is 5 cm)
 
 
 @dataclass(frozen=True, slots=True)
 class KnownWayParams:
     way: WayOutConfig
     planner: PlannerConfig
-    follow: FollowParams  # the explorer's, with the known way's corner speed and safety margin
+    follow: FollowParams  # the explorer's, with the known way's corner speed
     door: DoorParams
     max_turn_rate: float  # rad/s
 
 
 class Phase(enum.Enum):
-    DRIVE = "drive"  # along a leg
-    FACE = "face"  # at a door's stand, turning to it
+    DRIVE = "drive"  # along the way (to where it rings, or out)
     RING = "ring"  # ringing (the actuator stands PICO still first)
-    WAIT = "wait"  # for the laser to see the door open
+    THROUGH = "through"  # on along the way while the door opens
     EXPLORE = "explore"  # the explorer drives: the way is done or blocked
 
 
@@ -83,11 +86,12 @@ class KnownWay:
         self.outcome_done = False
         self.restart_wanted = False
         self.rings = 0
-        self._costs: CostMap | None = None
         self._leg: FloatArray | None = None
-        self._door: int | None = None  # the door the current leg ends at
-        self._rung: set[int] = set()
+        self._rest: FloatArray | None = None  # the way past the ring point
+        self._door: int | None = None  # the door on the way, until it is open
+        self._door_at = 0.0  # m along the leg being driven (past the ring point) to the door
         self._since = 0.0
+        self._moving = 0.0  # when the follower last asked for motion
         self._token = 0
 
     @property
@@ -103,9 +107,9 @@ class KnownWay:
             return HALT
         if self._leg is None and self.phase is Phase.DRIVE and not self._plan_leg(now, odom):
             return self._explore(now, sight, odom, feedback)
-        if self.phase is Phase.DRIVE:
-            return self._drive(now, sight, odom, feedback)
-        return self._at_door(now, sight, odom, feedback)
+        if self.phase is Phase.RING:
+            return self._ring(now, feedback)
+        return self._drive(now, sight, odom, feedback)
 
     def request_nudge(self) -> None:
         if self._explorer is not None:
@@ -115,35 +119,29 @@ class KnownWay:
         """No progress along the known way: it is blocked; explore from here."""
         if self.phase is Phase.EXPLORE and self._explorer is not None:
             self._explorer.request_replan(until)
-        elif self.phase is Phase.DRIVE:
+        elif self.phase in (Phase.DRIVE, Phase.THROUGH):
             log.info("no progress along the known way: exploring from here")
             self.phase = Phase.EXPLORE
 
     # -- the way ------------------------------------------------------------------------------------------
 
     def _plan_leg(self, now: float, odom: Odometry) -> bool:
-        """The next leg from here: to the stand of the next door not rung, or out. False: no way."""
+        """The way from here: to where it comes ``ring_distance`` near its first door, then the rest;
+        or all of it. False: no way."""
         doors, seen = list(self.notes.doors), list(self.notes.seen)
-        if self._costs is None:  # made afresh after each door: the grid now shows what lies beyond it
-            self._costs = plan_costs(self._grid(), doors, seen, self.p.planner, self.p.way)
-        ahead = [d for i, d in enumerate(doors) if i not in self._rung]
-        way = way_out(self._costs, (odom.x, odom.y), seen, ahead, self.p.way)
+        costs = plan_costs(self._grid(), doors, seen, self.p.planner, self.p.way)
+        way = way_out(costs, (odom.x, odom.y), seen, doors, self.p.way)
         if way is None:
             log.warning("%.2f s: the loaded map holds no way out from here: exploring", now)
             return False
         if way.doors:
-            index = doors.index(ahead[way.doors[0]])
-            d = doors[index]
-            to_door = plan(self._costs, (odom.x, odom.y), (d.stand_x, d.stand_y))
-            if to_door is None:
-                log.warning(
-                    "%.2f s: no way to the door's stand at (%.2f, %.2f): exploring", now, d.stand_x, d.stand_y
-                )
-                return False
-            self._leg, self._door = to_door.waypoints, index
-            log.info(
-                "%.2f s: the known way: %.1f m to the door, %.1f m in all", now, to_door.length, way.length
-            )
+            self._door = way.doors[0]
+            d = doors[self._door]
+            ring, self._door_at = ring_point(way.waypoints, (d.x, d.y), self.p.way.ring_distance)
+            self._leg, self._rest = cut(way.waypoints, 0.0, ring), cut(way.waypoints, ring, math.inf)
+            self._door_at -= ring
+            log.info("%.2f s: the known way: %.1f m, the door %.1f m along: ringing %.1f m before it", now,
+                     way.length, ring + self._door_at, self._door_at)  # fmt: skip
         else:
             self._leg, self._door = way.waypoints, None
             log.info("%.2f s: the known way out: %.1f m", now, way.length)
@@ -153,47 +151,56 @@ class KnownWay:
         leg = self._leg
         assert leg is not None
         view = sight.view
-        if blocked(leg, odom, view.x, view.y, self.p.way):
+        through = self.phase is Phase.THROUGH
+        if through and self._door_open(now, sight, odom, leg):
+            self.phase, self._moving, through = Phase.DRIVE, now, False
+        if through and now - self._since > self.p.door.wait:
+            log.warning("%.2f s: the door did not open: exploring", now)
+            self.phase = Phase.EXPLORE
+            return self._explore(now, sight, odom, feedback)
+        # Towards the door while it opens, its leaf is on the way: no block, no stall until it is open.
+        if not through and blocked(leg, odom, view.x, view.y, self.p.way):
             log.info("%.2f s: the known way is blocked at (%.2f, %.2f): exploring", now, odom.x, odom.y)
             self.phase = Phase.EXPLORE
             return self._explore(now, sight, odom, feedback)
         twist = follow(leg, (odom.x, odom.y, odom.a), view.x, view.y, push=view.repulsion, p=self.p.follow)
         if twist is not None:
+            if through or twist.speed > _STILL or abs(twist.va) > _STILL:
+                self._moving = now
+            elif now - self._moving > self.p.way.stall_time:
+                log.info(
+                    "%.2f s: held still on the known way at (%.2f, %.2f): exploring", now, odom.x, odom.y
+                )
+                self.phase = Phase.EXPLORE
+                return self._explore(now, sight, odom, feedback)
             return Drive(twist)
-        self._leg = None
-        if self._door is None:
-            log.info("%.2f s: at the end of the known way: the explorer finishes", now)
-            self.phase = Phase.EXPLORE
-            return self._explore(now, sight, odom, feedback)
-        self.phase, self._since = Phase.FACE, now
+        if self.phase is Phase.DRIVE and self._door is not None and self._rest is not None:
+            self.phase, self._since = Phase.RING, now
+            self._token += 1
+            self.rings += 1
+            log.info("%.2f s: %.1f m before the door: ringing", now, self._door_at)
+            return RingBell(self._token)
+        log.info("%.2f s: at the end of the known way: the explorer finishes", now)
+        self.phase = Phase.EXPLORE
+        return self._explore(now, sight, odom, feedback)
+
+    def _ring(self, now: float, feedback: ActuationFeedback) -> Intent:
+        """Stand still and ring (the actuator stops PICO first); then on towards the door."""
+        if feedback.completed_token != self._token:
+            return RingBell(self._token)
+        self.phase, self._since, self._leg, self._rest = Phase.THROUGH, now, self._rest, None
+        self._moving = now
         return HALT
 
-    def _at_door(self, now: float, sight: Sight, odom: Odometry, feedback: ActuationFeedback) -> Intent:
-        assert self._door is not None
-        d: DoorNote = self.notes.doors[self._door]
-        if self.phase is Phase.FACE:
-            err = wrap_angle(d.facing - odom.a)
-            if abs(err) > _FACE_TOLERANCE:
-                rate = max(-self.p.max_turn_rate, min(self.p.max_turn_rate, self.p.follow.turn_gain * err))
-                return Drive(Twist(0.0, 0.0, rate))
-            self._token += 1
-            self.phase, self._since = Phase.RING, now
-            self.rings += 1
-            log.info("%.2f s: at the door: ringing", now)
-        if self.phase is Phase.RING:
-            if feedback.completed_token != self._token:
-                return RingBell(self._token)
-            self.phase, self._since = Phase.WAIT, now
-        if sight.view.stamp > self._since and sight.view.front >= self.p.door.open_distance:
-            log.info("%.2f s: the door is open after %.1f s", now, now - self._since)
-            self._rung.add(self._door)
-            self.phase, self._door, self._costs = Phase.DRIVE, None, None
-            return HALT
-        if now - self._since < self.p.door.wait:
-            return HALT
-        log.warning("%.2f s: the door did not open: exploring", now)
-        self.phase = Phase.EXPLORE
-        return HALT
+    def _door_open(self, now: float, sight: Sight, odom: Odometry, leg: FloatArray) -> bool:
+        """Whether the door is seen open (the lane ahead free ``_SEEN_PAST`` beyond it) or passed."""
+        along = progress(leg, odom.x, odom.y).along
+        passed = along > self._door_at + self.p.door.margin
+        seen = sight.view.stamp > self._since and along + sight.view.front > self._door_at + _SEEN_PAST
+        if passed or seen:
+            log.info("%.2f s: the door is open, %.1f s after the ring", now, now - self._since)
+            self._door = None
+        return passed or seen
 
     def _explore(
         self, now: float, sight: Sight | None, odom: Odometry | None, feedback: ActuationFeedback
@@ -220,3 +227,32 @@ def blocked(leg: FloatArray, odom: Odometry, x: FloatArray, y: FloatArray, cfg: 
     mx, my = odom.x + c * x - sn * y, odom.y + sn * x + c * y
     d = np.hypot(ahead[:, None, 0] - mx[None, :], ahead[:, None, 1] - my[None, :])
     return bool((d < cfg.block_clearance).any())
+
+
+def ring_point(way: FloatArray, door: tuple[float, float], distance: float) -> tuple[float, float]:
+    """Where along ``way`` (m) it first comes ``distance`` near the door's centre, and where it passes
+    nearest to it: ringing there, PICO drives on while the door opens (it takes 5 s)."""
+    s, points = _dense(way)
+    d = np.hypot(points[:, 0] - door[0], points[:, 1] - door[1])
+    nearest = int(np.argmin(d))
+    within = np.flatnonzero(d[: nearest + 1] <= distance)
+    ring = int(within[0]) if within.size else nearest
+    return float(s[ring]), float(s[nearest])
+
+
+def cut(way: FloatArray, start: float, end: float) -> FloatArray:
+    """The stretch of the polyline ``way`` between ``start`` and ``end`` m along it."""
+    leg = np.diff(way, axis=0)
+    at = np.concatenate(([0.0], np.cumsum(np.hypot(leg[:, 0], leg[:, 1]))))
+    end = min(end, float(at[-1]))
+    inner = way[(at > start) & (at < end)]
+    out: FloatArray = np.vstack((point_at(way, start), inner, point_at(way, end)))
+    return out
+
+
+def _dense(way: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The polyline sampled every 5 cm: the arc length and the points."""
+    leg = np.diff(way, axis=0)
+    total = float(np.hypot(leg[:, 0], leg[:, 1]).sum())
+    s = np.linspace(0.0, total, max(2, math.ceil(total / 0.05) + 1))
+    return s, np.array([point_at(way, float(v)) for v in s])

@@ -160,12 +160,12 @@ def explore_params(cfg: Config) -> ExploreParams:
 
 
 def known_way_params(cfg: Config) -> KnownWayParams:
-    """Attempt 2's: the explorer's follower with the known way's corner speed and safety margin."""
+    """Attempt 2's: the explorer's follower with the known way's corner speed."""
     w = cfg.strategy.way_out
     return KnownWayParams(
         way=w,
         planner=cfg.strategy.planner,
-        follow=replace(follow_params(cfg), corner_speed=w.corner_speed, safety_margin=w.safety_margin),
+        follow=replace(follow_params(cfg), corner_speed=w.corner_speed),
         door=door_params(cfg),
         max_turn_rate=drive_params(cfg).max_turn_rate,
     )

@@ -1,0 +1,44 @@
+"""The restart end to end, in virtual time: attempt 1 (tremaux) calls it once a way out is known,
+attempt 2 drives that way from the saved map, rings once and gets out faster."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from pico.tasks.explore import Explorer
+from pico.tasks.known_way import KnownWay
+from sim.config import SimRunConfig, load_sim_run_config
+from sim.referee import Result
+from sim.session import controller_factory, simulate_spec
+
+CFG = load_sim_run_config([], ["mapping.scan_matching=true", 'strategy.restart="when_known"'])
+
+
+def with_restart(restart: str) -> SimRunConfig:
+    return dataclasses.replace(CFG, strategy=dataclasses.replace(CFG.strategy, restart=restart))  # type: ignore[arg-type]
+
+
+def test_attempt_1_restarts_once_the_way_is_known_and_attempt_2_drives_it_out_faster() -> None:
+    """tiny_restart: PICO starts facing a dead end; attempt 1 rings there first, then at the door,
+    and restarts when the door opens onto the outside; attempt 2 goes straight to the door."""
+    first, second = simulate_spec(
+        "tiny_restart", CFG, strategy="tremaux", seed=0, attempts=2, time_budget=120.0
+    )
+    assert first.result is Result.RESTARTED and first.door_opened
+    assert second.result is Result.EXITED
+    assert second.sim_time_s < first.sim_time_s - 5.0  # no ring at the dead end, no search
+    assert second.door_requests == 1 and second.door_opened
+    assert second.min_clearance_m >= 0.10 and second.violations == 0
+    assert second.mission_time_s == pytest.approx(first.sim_time_s + second.sim_time_s)
+
+
+@pytest.mark.parametrize("restart", ["never", "on_failure"])
+def test_only_when_known_lets_the_explorer_call_a_restart_and_never_in_the_last_attempt(restart: str) -> None:
+    rng = np.random.default_rng(0)
+    for cfg, attempt, may in ((with_restart(restart), 1, False), (CFG, 1, True), (CFG, 2, False)):
+        tasks = controller_factory(cfg, "tremaux", None, 2)(attempt, rng).tasks  # type: ignore[attr-defined]
+        assert isinstance(tasks, Explorer) and (tasks.watch is not None) is may
+    assert not isinstance(tasks, KnownWay)  # no map loaded: nothing to drive but exploring
