@@ -219,3 +219,33 @@ def test_a_journal_key_names_files_relative_to_the_working_directory(
     assert spelled["config_files"] == ["p.toml"]
     assert key(str(tmp_path / "worlds" / "w.toml"), "./worlds/../p.toml") == spelled
     assert key("gen:3", "p.toml")["world"] == "gen:3"
+
+
+def test_runs_of_two_attempts_get_a_line_per_attempt_and_one_for_whole_runs() -> None:
+    from pico.bench.table import format_table, summarise
+
+    def row(
+        world: str, attempt: int, result: str, *, t: float, mission: float, clear: float
+    ) -> dict[str, object]:
+        return {"world_set": "w", "world": world, "world_spec": world, "strategy": "tremaux", "seed": 0,
+                "attempt": attempt, "result": result, "sim_time_s": t, "oracle_time_s": 10.0,
+                "mission_time_s": mission, "min_clearance_m": clear, "violations": 0}  # fmt: skip
+
+    rows = [
+        row("a", 1, "restarted", t=100.0, mission=100.0, clear=0.2),
+        row("a", 2, "exited", t=12.0, mission=112.0, clear=0.3),
+        row("b", 1, "exited", t=50.0, mission=50.0, clear=0.15),
+        row("c", 1, "restarted", t=80.0, mission=80.0, clear=0.25),
+        row("c", 2, "timeout", t=340.0, mission=420.0, clear=0.12),
+    ]
+    lines = {t["strategy"]: t for t in summarise(rows)}
+    assert set(lines) == {"tremaux #1", "tremaux #2", "tremaux all"}
+    assert lines["tremaux #1"]["runs"] == 3 and lines["tremaux #1"]["success_rate"] == pytest.approx(1 / 3)
+    assert lines["tremaux #2"]["median_time_over_oracle"] == pytest.approx(1.2)  # attempt 2 alone
+    whole = lines["tremaux all"]
+    assert whole["runs"] == 3 and whole["success_rate"] == pytest.approx(2 / 3)
+    assert whole["median_time_s"] == pytest.approx(81.0)  # (112 + 50) / 2: both attempts together
+    assert whole["min_clearance_m"] == pytest.approx(0.12)
+    assert "tremaux all" in format_table(summarise(rows))
+    one = [r | {"attempt": 1} for r in rows if r["attempt"] == 1]
+    assert [t["strategy"] for t in summarise(one)] == ["tremaux"]  # single attempts: the table as before
