@@ -220,7 +220,10 @@ def simulate(
             map_store.save(grid)
             notes = getattr(result.runtime.controller, "way_notes", None)
             if isinstance(notes, WayNotes) and grid.shape[0] > 0:
-                save_notes(map_store.path, notes)  # the doors and the outside seen, with the map
+                try:
+                    save_notes(map_store.path, notes)  # the doors and the outside seen, with the map
+                except OSError as e:
+                    log.warning("%s: cannot save the way's notes: %s", map_store.path, e.strerror or e)
         if result.run.reason is EndReason.SIGNAL:
             break  # Ctrl-C or SIGTERM ends the mission, not just this attempt
         if not may_start_another(

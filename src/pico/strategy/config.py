@@ -67,10 +67,10 @@ class WayOutConfig:
 
     min_beams: int = bounded(2, 1000)
     min_width: float = bounded(0.1, 5.0)
+    wedge_inset: float = bounded(0.0, 1.0)
     out_distance: float = bounded(0.1, 5.0)
     door_half_width: float = bounded(0.1, 2.0)
     door_depth: float = bounded(0.01, 1.0)
-    door_reach: float = bounded(0.05, 2.0)
     ring_cost: float = bounded(0.0, 100.0)
     linger: float = bounded(0.0, 20.0)
     block_distance: float = bounded(0.1, 5.0)

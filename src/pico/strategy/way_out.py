@@ -14,7 +14,8 @@ its clearance from the start to a sighting's outside point, through the
 grid's free cells and the sightings' wedges (each wedge made free a cell
 inside its edge rays: the walls beside them are mapped, from their returns,
 and the planner keeps its clearance from them). A door PICO saw open counts as passable
-(its cells are made free, ``passable``) and each door the way crosses adds
+(its cells are made free, ``passable``) and each door whose box the way
+crosses adds
 ``ring_cost`` metres: the ring and the wait.
 """
 
@@ -194,28 +195,47 @@ def way_out(
         way = plan(costs, start, (s.out_x, s.out_y))
         if way is None:
             continue
-        crossed = crossings(way.waypoints, doors, cfg.door_reach)
+        crossed = crossings(way.waypoints, doors, cfg)
         cost = way.length + cfg.ring_cost * len(crossed)
         if best is None or cost < best.cost:
             best = WayOut(way.waypoints, way.length, crossed, cost)
     return best
 
 
-def crossings(points: FloatArray, doors: list[DoorNote], reach: float) -> tuple[int, ...]:
-    """The doors the polyline passes within ``reach`` of, in the order it reaches them."""
+def crossings(points: FloatArray, doors: list[DoorNote], cfg: WayOutConfig) -> tuple[int, ...]:
+    """The doors whose box (``in_doors``) the polyline passes through, in the order it reaches them."""
     if not doors:
         return ()
-    samples = [points[:1]]
+    _, path = dense(points)
+    first = []
+    for i, d in enumerate(doors):
+        inside = np.flatnonzero(in_doors(path[:, 0], path[:, 1], [d], cfg))
+        if inside.size:
+            first.append((int(inside[0]), i))
+    return tuple(i for _, i in sorted(first))
+
+
+def door_crossing(points: FloatArray, door: DoorNote, cfg: WayOutConfig) -> float:
+    """How far along the polyline (m) it enters the door's box; where it passes nearest the door's
+    centre if it never does."""
+    s, path = dense(points)
+    inside = np.flatnonzero(in_doors(path[:, 0], path[:, 1], [door], cfg))
+    k = int(inside[0]) if inside.size else int(np.argmin(np.hypot(path[:, 0] - door.x, path[:, 1] - door.y)))
+    return float(s[k])
+
+
+def dense(points: FloatArray, step: float = 0.05) -> tuple[FloatArray, FloatArray]:
+    """The polyline sampled at most ``step`` apart, its corners included: arc lengths and points."""
+    samples, at = [points[:1]], [np.zeros(1)]
+    done = 0.0
     for a, b in itertools.pairwise(points):
-        k = max(1, math.ceil(float(np.hypot(*(b - a))) / 0.05))
-        samples.append(a + (np.arange(1, k + 1)[:, None] / k) * (b - a))
-    path = np.concatenate(samples)
-    centres = np.array([[d.x, d.y] for d in doors])
-    dist = np.hypot(path[:, None, 0] - centres[None, :, 0], path[:, None, 1] - centres[None, :, 1])
-    near = dist <= reach
-    hit = np.flatnonzero(near.any(axis=0))
-    first = near.argmax(axis=0)
-    return tuple(int(i) for i in sorted(hit, key=lambda i: first[i]))
+        length = float(np.hypot(*(b - a)))
+        k = max(1, math.ceil(length / step))
+        t = np.arange(1, k + 1) / k
+        samples.append(a + t[:, None] * (b - a))
+        at.append(done + t * length)
+        done += length
+    return np.concatenate(at), np.concatenate(samples)
 
 
 def plan_costs(
@@ -226,6 +246,4 @@ def plan_costs(
     cfg: WayOutConfig,
 ) -> CostMap:
     """The planner's cost map with the doors seen open passable and the outside seen free."""
-    # A wedge's cells a cell inside its edge rays: the rays are the laser's own, the walls beside
-    # them are mapped (their returns), and the planner keeps its clearance from those.
-    return cost_map(passable(grid, doors, seen, cfg, grid.resolution), planner)
+    return cost_map(passable(grid, doors, seen, cfg, cfg.wedge_inset), planner)

@@ -11,14 +11,16 @@ from the first scan):
 - each leg driven by the holonomic follower at the limits, corners at
   ``way_out.corner_speed``; a leg ends at the stand of the next door the
   way crosses, or outside;
-- at ``ring_distance`` before the door the way crosses: stand still, ring,
+- ``ring_distance`` along the way before it enters the door's box: stand still, ring,
   and drive on towards the door while it opens (5 s), so the wait overlaps
   the last metre; the door counts open when the laser sees the lane free
-  past it or PICO is through (``tasks.door_wait`` at most, else blocked);
+  past it or PICO is through (``tasks.door_wait`` at most; then it rings
+  once more from where it stands, at the leaf, and then it is blocked);
+- held still ``stall_time`` by the follower: the way is planned again from
+  there (twice at most);
 - blocked (a return on the way ahead where the map had free, the follower
-  held still ``stall_time``, the progress watchdog, the door not opening, no
-  way planned): the explorer takes over
-  from there, on the same map; so it does at the end of the way, where its
+  held still after that, the progress watchdog, the door not opening, no
+  way planned): the explorer takes over from there, on the same map; so it does at the end of the way, where its
   exit watch and run-out finish the attempt.
 
 State, no IO, no clock: ``now`` comes with each tick.
@@ -38,7 +40,7 @@ from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell
 from pico.mapping.grid import OccupancyGrid
 from pico.skills.follow import FollowParams, follow, point_at, progress
 from pico.strategy.config import PlannerConfig, WayOutConfig
-from pico.strategy.way_out import plan_costs, way_out
+from pico.strategy.way_out import door_crossing, plan_costs, way_out
 from pico.tasks.explore import Explorer
 from pico.tasks.manager import DoorParams, Sight
 from pico.types import FloatArray, Odometry
@@ -48,6 +50,7 @@ log = logging.getLogger("pico.tasks.known_way")
 
 _FACE_TOLERANCE = 0.05  # rad: facing the door this well is facing it (as the explorer)
 _STILL = 0.02  # m/s and rad/s: a command below both holds PICO still
+_REPLANS = 2  # times the way is planned again from where the follower got wedged, before exploring
 _SEEN_PAST = 0.5  # m: the lane ahead free this far past the door means it is open (the leaf is 5 cm)
 
 
@@ -92,6 +95,8 @@ class KnownWay:
         self._door_at = 0.0  # m along the leg being driven (past the ring point) to the door
         self._since = 0.0
         self._moving = 0.0  # when the follower last asked for motion
+        self._rang_again = False
+        self._replans = 0
         self._token = 0
 
     @property
@@ -137,7 +142,8 @@ class KnownWay:
         if way.doors:
             self._door = way.doors[0]
             d = doors[self._door]
-            ring, self._door_at = ring_point(way.waypoints, (d.x, d.y), self.p.way.ring_distance)
+            self._door_at = door_crossing(way.waypoints, d, self.p.way)
+            ring = max(0.0, self._door_at - self.p.way.ring_distance)  # along the way: nearer still
             self._leg, self._rest = cut(way.waypoints, 0.0, ring), cut(way.waypoints, ring, math.inf)
             self._door_at -= ring
             log.info("%.2f s: the known way: %.1f m, the door %.1f m along: ringing %.1f m before it", now,
@@ -155,6 +161,11 @@ class KnownWay:
         if through and self._door_open(now, sight, odom, leg):
             self.phase, self._moving, through = Phase.DRIVE, now, False
         if through and now - self._since > self.p.door.wait:
+            if not self._rang_again:
+                # Refused, most likely: rung from a little too far. PICO has come up to the leaf since.
+                log.warning("%.2f s: the door did not open: ringing again from here", now)
+                self._rang_again, self._rest = True, leg
+                return self._ring_now(now)
             log.warning("%.2f s: the door did not open: exploring", now)
             self.phase = Phase.EXPLORE
             return self._explore(now, sight, odom, feedback)
@@ -167,22 +178,29 @@ class KnownWay:
         if twist is not None:
             if through or twist.speed > _STILL or abs(twist.va) > _STILL:
                 self._moving = now
+            elif now - self._moving > self.p.way.stall_time and self._replans < _REPLANS:
+                # The follower is wedged on this path (a sharp turn near a wall): a way from here.
+                log.info("%.2f s: held still at (%.2f, %.2f): planning again", now, odom.x, odom.y)
+                self._replans += 1
+                self._leg, self._rest, self._door, self._moving = None, None, None, now
+                return HALT
             elif now - self._moving > self.p.way.stall_time:
-                log.info(
-                    "%.2f s: held still on the known way at (%.2f, %.2f): exploring", now, odom.x, odom.y
-                )
+                log.info("%.2f s: held still at (%.2f, %.2f): exploring", now, odom.x, odom.y)
                 self.phase = Phase.EXPLORE
                 return self._explore(now, sight, odom, feedback)
             return Drive(twist)
         if self.phase is Phase.DRIVE and self._door is not None and self._rest is not None:
-            self.phase, self._since = Phase.RING, now
-            self._token += 1
-            self.rings += 1
             log.info("%.2f s: %.1f m before the door: ringing", now, self._door_at)
-            return RingBell(self._token)
+            return self._ring_now(now)
         log.info("%.2f s: at the end of the known way: the explorer finishes", now)
         self.phase = Phase.EXPLORE
         return self._explore(now, sight, odom, feedback)
+
+    def _ring_now(self, now: float) -> Intent:
+        self.phase, self._since = Phase.RING, now
+        self._token += 1
+        self.rings += 1
+        return RingBell(self._token)
 
     def _ring(self, now: float, feedback: ActuationFeedback) -> Intent:
         """Stand still and ring (the actuator stops PICO first); then on towards the door."""
@@ -229,17 +247,6 @@ def blocked(leg: FloatArray, odom: Odometry, x: FloatArray, y: FloatArray, cfg: 
     return bool((d < cfg.block_clearance).any())
 
 
-def ring_point(way: FloatArray, door: tuple[float, float], distance: float) -> tuple[float, float]:
-    """Where along ``way`` (m) it first comes ``distance`` near the door's centre, and where it passes
-    nearest to it: ringing there, PICO drives on while the door opens (it takes 5 s)."""
-    s, points = _dense(way)
-    d = np.hypot(points[:, 0] - door[0], points[:, 1] - door[1])
-    nearest = int(np.argmin(d))
-    within = np.flatnonzero(d[: nearest + 1] <= distance)
-    ring = int(within[0]) if within.size else nearest
-    return float(s[ring]), float(s[nearest])
-
-
 def cut(way: FloatArray, start: float, end: float) -> FloatArray:
     """The stretch of the polyline ``way`` between ``start`` and ``end`` m along it."""
     leg = np.diff(way, axis=0)
@@ -248,11 +255,3 @@ def cut(way: FloatArray, start: float, end: float) -> FloatArray:
     inner = way[(at > start) & (at < end)]
     out: FloatArray = np.vstack((point_at(way, start), inner, point_at(way, end)))
     return out
-
-
-def _dense(way: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """The polyline sampled every 5 cm: the arc length and the points."""
-    leg = np.diff(way, axis=0)
-    total = float(np.hypot(leg[:, 0], leg[:, 1]).sum())
-    s = np.linspace(0.0, total, max(2, math.ceil(total / 0.05) + 1))
-    return s, np.array([point_at(way, float(v)) for v in s])
