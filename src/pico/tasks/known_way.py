@@ -111,6 +111,7 @@ class KnownWay:
         if sight is None or odom is None:
             return HALT
         if self._leg is None and self.phase is Phase.DRIVE and not self._plan_leg(now, odom):
+            self.phase = Phase.EXPLORE  # once: a plan costs tens of ms, not one per tick
             return self._explore(now, sight, odom, feedback)
         if self.phase is Phase.RING:
             return self._ring(now, feedback)
