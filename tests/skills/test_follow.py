@@ -61,3 +61,17 @@ def test_the_goal_reached_ends_the_follow() -> None:
     path = np.array([[0.0, 0.0], [1.0, 0.0]])
     assert follow(path, (1.0 - 0.5 * P.goal_tolerance, 0.0, 0.0), NONE, NONE, push=CALM, p=P) is None
     assert progress(path, 0.5, 0.2).along == 0.5
+
+
+def test_a_wall_end_inside_the_grown_outline_s_corner_is_slid_past_not_stood_at() -> None:
+    """gen:3 and gen:29 stood for good: a wall's end just inside the grown outline's front corner
+    blocks every motion towards it, straight on included, while the turning room's circle sees no
+    need to back off. PICO slides past it instead, away from it, still gaining along the path."""
+    path = np.array([[0.0, 0.0], [5.0, 0.0]])
+    wall_y = np.linspace(0.3, 1.0, 24)  # a wall across the left side, its end at (0.21, 0.3)
+    wall_x = np.full(wall_y.size, 0.21)
+    assert P.half_length + P.safety_margin > 0.21 and P.half_width + P.safety_margin > 0.3
+    assert math.hypot(0.21, 0.3) > math.hypot(P.half_length, P.half_width) + P.safety_margin
+    t = follow(path, (0.0, 0.0, 0.0), wall_x, wall_y, push=CALM, p=P)
+    assert t is not None
+    assert t.vx > 0.1 and t.vy < 0.0

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pico.skills.clearance import free_travel, stopping_speed
+from pico.skills.clearance import free_travel, free_travels, stopping_speed
 from pico.skills.repulsion import Force
 from pico.types import FloatArray, Twist, wrap_angle
 
@@ -139,7 +139,7 @@ def follow(
     vx = c * mx + s * my + p.repulsion_scale * push.fx
     vy = -s * mx + c * my + p.repulsion_scale * push.fy
     vx, vy = _seen(vx, vy, p.see_angle)
-    vx, vy = _capped(scan_x, scan_y, vx, vy, p)
+    vx, vy = _slid(scan_x, scan_y, vx, vy, p)
     # Face the way to the carrot: the laser must see where PICO goes. Its corners sweep a circle
     # as it turns, so it turns only as far as that circle is clear of the returns.
     rate = max(-p.max_turn_rate, min(p.max_turn_rate, p.turn_gain * wrap_angle(math.atan2(dy, dx) - heading)))
@@ -179,6 +179,34 @@ def _seen(vx: float, vy: float, see_angle: float) -> tuple[float, float]:
     off = abs(math.atan2(vy, vx))
     k = min(max((see_angle - off) / 0.3, 0.0), 1.0)
     return vx * k, vy * k
+
+
+_SLIDE_OFFSETS = np.radians(np.arange(-90.0, 91.0, 15.0))  # directions tried beside a blocked one
+
+
+def _slid(x: FloatArray, y: FloatArray, vx: float, vy: float, p: FollowParams) -> tuple[float, float]:
+    """(vx, vy) capped by the swept outline, or, when that leaves less than half of it, the motion within
+    90 degrees of it (and within sight) that makes the most headway along it. A return inside the grown
+    outline's corner blocks any motion towards it, and the circle the turning room keeps is no help
+    there: at a wall's end, or beside a wall the map put a little farther, PICO stood for good."""
+    cx, cy = _capped(x, y, vx, vy, p)
+    speed = math.hypot(vx, vy)
+    if speed < 1e-6 or math.hypot(cx, cy) >= 0.5 * speed:
+        return cx, cy
+    want = math.atan2(vy, vx)
+    angles = want + _SLIDE_OFFSETS
+    angles = angles[np.abs(np.arctan2(np.sin(angles), np.cos(angles))) <= p.see_angle - 0.3]
+    if angles.size == 0:
+        return cx, cy
+    travel = free_travels(
+        x, y, angles, half_length=p.half_length + p.safety_margin, half_width=p.half_width + p.safety_margin
+    )
+    speeds = np.minimum(speed, np.sqrt(2.0 * p.safety_deceleration * np.maximum(travel, 0.0)))
+    headway = speeds * np.cos(angles - want)
+    k = int(np.argmax(headway))
+    if headway[k] <= math.hypot(cx, cy):
+        return cx, cy
+    return float(speeds[k] * math.cos(angles[k])), float(speeds[k] * math.sin(angles[k]))
 
 
 def _capped(x: FloatArray, y: FloatArray, vx: float, vy: float, p: FollowParams) -> tuple[float, float]:

@@ -59,6 +59,8 @@ class ExploreConfig:
     keep_bonus: float = bounded(0.0, 10.0)
     keep_radius: float = bounded(0.0, 5.0)
     lost_hold: float = bounded(0.0, 60.0)
+    stall_time: float = bounded(1.0, 60.0)
+    stall_distance: float = bounded(0.01, 1.0)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

@@ -133,6 +133,8 @@ class Explorer:
         self._nudge_wanted = False
         self._nudge: tuple[int, float] | None = None
         self._nudge_sign = 1.0
+        self._stall: tuple[float, float, float] | None = None  # x, y, since: where PICO last made headway
+        self._stall_checked = -math.inf
 
     # -- the task manager's interface, as the brain drives it -------------------------------------------
 
@@ -158,6 +160,9 @@ class Explorer:
             self._was_lost = False
         if now < self._trust_after or not self._pledge_may_stop():
             return self._pledge(now, sight, odom, feedback)
+        if self._pledging:  # its spell ran out between two of its ticks
+            self._pledging = False
+            self.mode, self.path, self._next_build = Mode.FOLLOW, None, -math.inf
         if self._exit.update(now, sight.view):
             log.info("%.2f s: out of the maze: running out", now)
             self.mode = Mode.FINISH
@@ -172,6 +177,7 @@ class Explorer:
             self._rebuild(now, odom)
         if self.mode is Mode.PLEDGE:
             return self._pledge(now, sight, odom, feedback)
+        self._check_stall(now, odom)
         return self._drive(now, sight, odom)
 
     def request_nudge(self) -> None:
@@ -282,6 +288,34 @@ class Explorer:
         self._push_until = now + 2.0 * d / self.p.follow.max_speed + 1.0
 
     # -- driving ---------------------------------------------------------------------------------------------
+
+    def _check_stall(self, now: float, odom: Odometry) -> None:
+        """Following or pushing, PICO moves: less than ``stall_distance`` in ``stall_time`` leaves the goal
+        aside and plans afresh. The runtime's standstill call comes only after 12 s, and its nudge
+        handed PICO back to the same path (gen:3 and gen:29 stood 400 s at one spot)."""
+        e = self.p.explore
+        fresh = self._stall_checked < now - 0.5  # it rang, waited or let Pledge drive meanwhile
+        self._stall_checked = now
+        if (
+            fresh
+            or self._stall is None
+            or math.hypot(odom.x - self._stall[0], odom.y - self._stall[1]) > e.stall_distance
+        ):
+            self._stall = (odom.x, odom.y, now)
+            return
+        if now - self._stall[2] < e.stall_time:
+            return
+        log.info(
+            "%.2f s: no headway for %.0f s at (%.2f, %.2f): the goal left aside",
+            now,
+            e.stall_time,
+            odom.x,
+            odom.y,
+        )
+        self._stall = (odom.x, odom.y, now)
+        if self.goal_at is not None:
+            self._block(self.goal_at, now + e.blocked_time)
+        self._push, self._next_build = None, -math.inf
 
     def _drive(self, now: float, sight: Sight, odom: Odometry) -> Intent:
         path = self._push if self.mode is Mode.PUSH else self.path

@@ -1,0 +1,48 @@
+"""The tremaux explorer gives up a goal it makes no headway towards, and only then."""
+
+from __future__ import annotations
+
+from pico.config import default_config
+from pico.mapping.grid import OccupancyGrid
+from pico.strategy.pledge import Pledge
+from pico.tasks.explore import Explorer
+from pico.tasks.manager import TaskManager
+from pico.tasks.params import explore_params, manager_params
+from pico.types import Odometry
+
+CFG = default_config()
+
+
+def explorer() -> Explorer:
+    grid = OccupancyGrid(CFG.occupancy)
+    return Explorer(
+        explore_params(CFG), lambda: grid, lambda: False, lambda: TaskManager(Pledge(), manager_params(CFG))
+    )
+
+
+def test_standing_while_following_leaves_the_goal_aside_after_stall_time_not_before() -> None:
+    """gen:3 stood 400 s at a wall's end on its way to one frontier: the runtime's nudge turned PICO
+    and gave it back the same path. Standing ``stall_time`` leaves that goal aside."""
+    e, stall = explorer(), CFG.strategy.explore.stall_time
+    e.goal_at = (3.0, 0.0)
+    ticks = [0.05 * k for k in range(int(stall / 0.05) + 2)]
+    for now in ticks[:-2]:
+        e._check_stall(now, Odometry(0.0, 0.0, 0.0, now))
+        assert e.goal_at is not None, now
+    e._check_stall(ticks[-1], Odometry(0.0, 0.0, 0.0, ticks[-1]))
+    assert e.goal_at is None and e._blocked and e._blocked[0][:2] == (3.0, 0.0)
+
+
+def test_headway_or_a_pause_in_following_keeps_the_goal() -> None:
+    """Creeping on (more than ``stall_distance`` per ``stall_time``) is headway; a door wait between
+    two spells of following is no stall."""
+    e, x = explorer(), explorer().p.explore
+    e.goal_at = (3.0, 0.0)
+    for k in range(400):  # 20 s at 20 Hz, 1.5 stall_distance per stall_time
+        now = 0.05 * k
+        e._check_stall(now, Odometry(1.5 * x.stall_distance * now / x.stall_time, 0.0, 0.0, now))
+    assert e.goal_at is not None
+    e._check_stall(30.0, Odometry(1.0, 1.0, 0.0, 30.0))
+    e._check_stall(30.0 + 0.8 * x.stall_time, Odometry(1.0, 1.0, 0.0, 0.0))
+    e._check_stall(50.0, Odometry(1.0, 1.0, 0.0, 50.0))  # after a pause of 19 s
+    assert e.goal_at is not None
