@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+import math
+
+import numpy as np
+
 from pico.config import default_config
 from pico.mapping.grid import OccupancyGrid
 from pico.strategy.pledge import Pledge
-from pico.tasks.explore import Explorer
+from pico.tasks.explore import Explorer, behind
 from pico.tasks.manager import TaskManager
 from pico.tasks.params import explore_params, manager_params
 from pico.types import Odometry
@@ -46,3 +50,21 @@ def test_headway_or_a_pause_in_following_keeps_the_goal() -> None:
     e._check_stall(30.0 + 0.8 * x.stall_time, Odometry(1.0, 1.0, 0.0, 0.0))
     e._check_stall(50.0, Odometry(1.0, 1.0, 0.0, 50.0))  # after a pause of 19 s
     assert e.goal_at is not None
+
+
+def test_the_walls_behind_pico_come_from_the_map_and_those_in_view_do_not() -> None:
+    """Turning round a wall's end, PICO swung its back corner into the end it no longer saw (gen:32,
+    0.024 m): the follower gets the map's walls outside the laser's view. In view the live scan rules
+    alone: an opened door stays a wall on the map for a while."""
+    grid = OccupancyGrid(CFG.occupancy)
+    r = grid.resolution
+    logodds = np.zeros((40, 40), dtype=np.float32)  # cells -20..19 each way: -1 m .. 1 m
+    logodds[:, 20 - round(0.3 / r)] = CFG.occupancy.logodds_max  # a wall across x = -0.3 m, behind
+    logodds[:, 20 + round(0.3 / r)] = CFG.occupancy.logodds_max  # and one across x = +0.3 m, ahead
+    grid.replace((-20, -20), logodds)
+    beams = np.linspace(-2.0, 2.0, 81)
+    x, y = behind(grid, np.cos(beams), np.sin(beams), Odometry(0.0, 0.0, 0.0, 0.0), 0.7)
+    assert x.size > 0 and np.all(x < -0.25) and np.all(np.abs(np.arctan2(y, x)) > 2.0)
+    assert np.all(np.hypot(x, y) <= 0.7)
+    turned = behind(grid, np.cos(beams), np.sin(beams), Odometry(0.0, 0.0, math.pi, 0.0), 0.7)[0]
+    assert turned.size == x.size and np.all(turned < -0.25)  # the same wall count, the other one now

@@ -61,6 +61,7 @@ class ExploreConfig:
     lost_hold: float = bounded(0.0, 60.0)
     stall_time: float = bounded(1.0, 60.0)
     stall_distance: float = bounded(0.01, 1.0)
+    memory_reach: float = bounded(0.0, 2.0)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

@@ -322,7 +322,9 @@ class Explorer:
         if path is None:
             return HALT
         view = sight.view
-        twist = follow(path, (odom.x, odom.y, odom.a), view.x, view.y, push=view.repulsion, p=self.p.follow)
+        bx, by = behind(self._grid(), view.x, view.y, odom, self.p.explore.memory_reach)
+        x, y = np.concatenate((view.x, bx)), np.concatenate((view.y, by))
+        twist = follow(path, (odom.x, odom.y, odom.a), x, y, push=view.repulsion, p=self.p.follow)
         if twist is not None and (self.mode is not Mode.PUSH or now < self._push_until):
             return Drive(twist)
         if self.mode is Mode.PUSH:
@@ -465,6 +467,35 @@ def located(graph: JunctionGraph, x: float, y: float) -> dict[int, float]:
     if e.a == e.b:
         out[e.a] = min(to_a, to_b) + best[0]
     return out
+
+
+def behind(
+    grid: OccupancyGrid, scan_x: FloatArray, scan_y: FloatArray, odom: Odometry, reach: float
+) -> tuple[FloatArray, FloatArray]:
+    """The map's walls within ``reach`` of PICO outside the laser's field of view, in the robot frame:
+    the follower's outline cap and turning room know what PICO passed. Turning round a wall's end,
+    it swung its back corner into the end it could no longer see (gen:32: 0.024 m). Only outside
+    the view: in it the live scan has the last word (an opened door is still a wall on the map)."""
+    if grid.logodds.size == 0 or scan_x.size == 0:
+        return np.zeros(0), np.zeros(0)
+    r = grid.resolution
+    ix, iy = grid.cells(np.array([odom.x]), np.array([odom.y]))
+    k = math.ceil(reach / r)
+    ny, nx = grid.shape
+    r0, r1 = max(0, int(iy[0]) - k), min(ny, int(iy[0]) + k + 1)
+    c0, c1 = max(0, int(ix[0]) - k), min(nx, int(ix[0]) + k + 1)
+    if r0 >= r1 or c0 >= c1:
+        return np.zeros(0), np.zeros(0)
+    rows, cols = np.nonzero(grid.occupied()[r0:r1, c0:c1])
+    if rows.size == 0:
+        return np.zeros(0), np.zeros(0)
+    pts = grid.wall_points((rows + r0) * nx + cols + c0)
+    dx, dy = pts[:, 0] - odom.x, pts[:, 1] - odom.y
+    c, s = math.cos(odom.a), math.sin(odom.a)
+    x, y = c * dx + s * dy, -s * dx + c * dy
+    sight = float(np.max(np.abs(np.arctan2(scan_y, scan_x))))
+    keep = (np.hypot(x, y) <= reach) & (np.abs(np.arctan2(y, x)) > sight)
+    return x[keep], y[keep]
 
 
 def _candidate(node: GraphNode) -> GraphNode:
