@@ -213,20 +213,46 @@ def test_goals_take_the_frontier_cheapest_with_the_boundary_and_never_a_closed_d
 
 
 def test_door_candidates_only_once_no_frontier_is_left_and_none_after_the_door() -> None:
+    """``ring = "last"``: the issue's rule."""
+    last = dataclasses.replace(CFG, ring="last")
     g, names = graph_of(
         {"a": node(J, 0, 0), "door": node(D, -1, 0, door_candidate=True), "f": node(F, 0, 1)},
         [("a", "door"), ("a", "f")],
     )
     at = {names.index("a"): 0.0}
-    assert [names[x.node] for x in goals(g, Marks.none(g), at, CFG)] == ["f"]
+    assert [names[x.node] for x in goals(g, Marks.none(g), at, last)] == ["f"]
     closed_f = dataclasses.replace(
         g, nodes=tuple(dataclasses.replace(n, kind=D) if n.kind is F else n for n in g.nodes)
     )
-    found = goals(closed_f, Marks.none(closed_f), at, CFG)
+    found = goals(closed_f, Marks.none(closed_f), at, last)
     assert [(names[x.node], x.ring) for x in found] == [("door", True)]
-    assert goals(closed_f, rang(Marks.none(closed_f), names.index("door"), opened=False), at, CFG) == []
+    assert goals(closed_f, rang(Marks.none(closed_f), names.index("door"), opened=False), at, last) == []
     door_open = dataclasses.replace(Marks.none(closed_f), door_found=True)
-    assert goals(closed_f, door_open, at, CFG) == []
+    assert goals(closed_f, door_open, at, last) == []
+
+
+def test_by_cost_a_door_candidate_nearer_than_a_frontier_by_more_than_the_ring_is_rung_first() -> None:
+    """``ring = "by_cost"``: a recognised candidate 1 m away beats a frontier 6 m away (1 + ring_cost
+    < 6), not one 2 m away; with the frontier closed it is the only goal, at no surcharge."""
+    by_cost = dataclasses.replace(CFG, ring="by_cost")
+    assert 2.0 < 1.0 + CFG.ring_cost < 6.0
+    g, names = graph_of(
+        {"a": node(J, 0, 0), "door": node(D, -1, 0, door_candidate=True), "f": node(F, 0, 6)},
+        [("a", "door"), ("a", "f")],
+    )
+    at = {names.index("a"): 0.0}
+    found = goals(g, Marks.none(g), at, by_cost)
+    assert [(names[x.node], x.ring) for x in found] == [("door", True), ("f", False)]
+    assert found[0].cost == pytest.approx(1.0 + CFG.boundary_weight * 1.0 + CFG.ring_cost)
+    near = dataclasses.replace(
+        g, nodes=tuple(dataclasses.replace(n, y=2.0) if n.kind is F else n for n in g.nodes)
+    )
+    near = dataclasses.replace(near, edges=(g.edges[0], dataclasses.replace(g.edges[1], length=2.0)))
+    assert [names[x.node] for x in goals(near, Marks.none(near), at, by_cost)] == ["f", "door"]
+    assert goals(g, rang(Marks.none(g), names.index("door"), opened=False), at, by_cost)[0].ring is False
+    assert [x.node for x in goals(g, dataclasses.replace(Marks.none(g), door_found=True), at, by_cost)] == [
+        names.index("f")
+    ]
 
 
 def test_goals_keep_off_passages_walked_twice_while_another_way_leads_to_a_frontier() -> None:

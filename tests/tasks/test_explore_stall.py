@@ -1,4 +1,5 @@
-"""The tremaux explorer gives up a goal it makes no headway towards, and only then."""
+"""The tremaux explorer: it gives up a goal it makes no headway towards (and only then), knows the
+walls behind it, and offers the planner the frontiers the graph does not reach."""
 
 from __future__ import annotations
 
@@ -8,7 +9,9 @@ import numpy as np
 
 from pico.config import default_config
 from pico.mapping.grid import OccupancyGrid
+from pico.strategy.graph import GraphEdge, GraphNode, JunctionGraph, NodeKind
 from pico.strategy.pledge import Pledge
+from pico.strategy.tremaux import Goal, Marks, goals
 from pico.tasks.explore import Explorer, behind
 from pico.tasks.manager import TaskManager
 from pico.tasks.params import explore_params, manager_params
@@ -68,3 +71,46 @@ def test_the_walls_behind_pico_come_from_the_map_and_those_in_view_do_not() -> N
     assert np.all(np.hypot(x, y) <= 0.7)
     turned = behind(grid, np.cos(beams), np.sin(beams), Odometry(0.0, 0.0, math.pi, 0.0), 0.7)[0]
     assert turned.size == x.size and np.all(turned < -0.25)  # the same wall count, the other one now
+
+
+def test_a_frontier_the_graph_does_not_reach_is_still_offered_to_the_planner() -> None:
+    """The skeleton breaks where the map is rough: gen:5 had six frontiers on pieces of the graph
+    not joined to PICO's and gave them to Pledge's spells. They come after the graph's goals,
+    nearest first, at most ``stranded_tries`` of them, none left aside."""
+
+    def n(kind: NodeKind, x: float) -> GraphNode:
+        return GraphNode(kind, x, 0.0, 0.5, False, False, 0.0)
+
+    pts = np.array([[0.0, 0.0], [1.0, 0.0]])
+    graph = JunctionGraph(
+        (
+            n(NodeKind.JUNCTION, 0.0),
+            n(NodeKind.DEAD_END, 1.0),
+            n(NodeKind.FRONTIER, 3.0),
+            n(NodeKind.FRONTIER, 9.0),
+        ),
+        (GraphEdge(0, 1, 1.0, pts),),
+    )
+    e = explorer()
+    found = goals(graph, Marks.none(graph), {0: 0.0}, CFG.strategy.tremaux)
+    assert found == []
+    stranded = e._stranded(graph, found, Odometry(0.0, 0.0, 0.0, 0.0))
+    assert [g.node for g in stranded] == [2, 3] and not any(g.ring for g in stranded)
+    e._blocked.append((3.0, 0.0, 1e9))
+    assert [g.node for g in e._stranded(graph, found, Odometry(0.0, 0.0, 0.0, 0.0))] == [3]
+
+
+def test_a_push_from_a_frontier_is_not_cut_short_by_the_next_rebuild() -> None:
+    """Every push lasted one tick: the rebuild due next saw its frontier as seen through and took
+    another goal. During a push no rebuild is due; at its end one is, at once."""
+    e = explorer()
+    graph = JunctionGraph(
+        (GraphNode(NodeKind.JUNCTION, 0.0, 0.0, 0.5, False, False, 1.0),
+         GraphNode(NodeKind.FRONTIER, 1.0, 0.0, 0.5, False, False, 1.0)),
+        (GraphEdge(0, 1, 1.0, np.column_stack((np.arange(0.0, 1.01, 0.05), np.zeros(21)))),),
+    )  # fmt: skip
+    e._start_push(10.0, graph, Goal(1, 1.0, False), Odometry(1.0, 0.0, 0.0, 10.0))
+    assert not e.wants_rebuild(10.05) and not e.wants_rebuild(10.0 + 2.0 * e.p.explore.rebuild_period)
+    e._push = None  # the push ended
+    e._next_build = -math.inf
+    assert e.wants_rebuild(12.0)

@@ -24,6 +24,8 @@ class TremauxConfig:
     """``[strategy.tremaux]``: the choice among the passages Trémaux's marks allow."""
 
     boundary_weight: float = bounded(0.0, 10.0)
+    ring: Literal["last", "by_cost"]
+    ring_cost: float = bounded(0.0, 100.0)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -62,6 +64,8 @@ class ExploreConfig:
     stall_time: float = bounded(1.0, 60.0)
     stall_distance: float = bounded(0.01, 1.0)
     memory_reach: float = bounded(0.0, 2.0)
+    beyond_depth: float = bounded(0.0, 3.0)
+    stranded_tries: int = bounded(0, 100)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

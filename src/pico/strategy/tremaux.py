@@ -11,7 +11,7 @@ On top of the rules:
 - A dead end that the laser shows closed is never entered: its passage is
   not a choice at all.
 - Door candidates (dead ends that passed the door checks) are entered and
-  rung once each, and only when no other way is left: no unmarked passage
+  rung once each, and (``choose``; ``goals`` with ``ring = "last"``) only when no other way is left: no unmarked passage
   anywhere leads to anything but a dead end. By then Trémaux's walk may have
   passed a candidate's junction for the last time, so the candidates are
   toured by the shortest ways (these walks are outside the marks' limit of
@@ -197,15 +197,17 @@ def goals(graph: JunctionGraph, marks: Marks, at: dict[int, float], cfg: Tremaux
     - The frontiers, each costing its way along the graph plus ``boundary_weight`` times how far
       inside the walls' bounding box it lies. The ways run through passages walked less than twice,
       as Trémaux's rule wants; only if that leaves no frontier in reach, through any passage.
-    - Only when no frontier is left: the door candidates not rung yet, by the same cost (none once
-      the door is found).
+    - The door candidates not rung yet, by the same cost (none once the door is found): with
+      ``cfg.ring`` "last" only when no frontier is left (the issue's rule), with "by_cost" beside the
+      frontiers, each ``ring_cost`` dearer (the stop, the ring and the door's wait, in metres of
+      driving), through any passage.
     - Closed dead ends are never a goal, nor a way through.
     """
 
     def cost(n: int, d: float) -> float:
         return d + cfg.boundary_weight * max(graph.nodes[n].boundary_distance, 0.0)
 
-    found: dict[int, float] = {}
+    ends: list[Goal] = []
     for limit in (2, math.inf):
         found = _reachable(graph, marks, at, limit)
         ends = [
@@ -214,10 +216,14 @@ def goals(graph: JunctionGraph, marks: Marks, at: dict[int, float], cfg: Tremaux
             if graph.nodes[n].kind is NodeKind.FRONTIER
         ]
         if ends:
-            return sorted(ends, key=lambda g: g.cost)
+            break
+    if ends and cfg.ring == "last":
+        return sorted(ends, key=lambda g: g.cost)
     # ``found`` is now every node reachable through any passage: the door candidates among them.
-    doors = [Goal(n, cost(n, d), ring=True) for n, d in found.items() if ringable(graph, marks, n)]
-    return sorted(doors, key=lambda g: g.cost)
+    anywhere = found if limit == math.inf else _reachable(graph, marks, at, math.inf)
+    extra = cfg.ring_cost if ends else 0.0
+    doors = [Goal(n, cost(n, d) + extra, ring=True) for n, d in anywhere.items() if ringable(graph, marks, n)]
+    return sorted(ends + doors, key=lambda g: g.cost)
 
 
 def _reachable(graph: JunctionGraph, marks: Marks, start: dict[int, float], limit: float) -> dict[int, float]:

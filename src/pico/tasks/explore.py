@@ -41,6 +41,7 @@ import numpy as np
 from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell, RotateBy
 from pico.mapping.grid import OccupancyGrid
 from pico.skills.follow import FollowParams, follow
+from pico.strategy.beyond import outward, plausible_doors
 from pico.strategy.config import ExploreConfig, GraphConfig, PlannerConfig, TremauxConfig
 from pico.strategy.graph import GraphNode, JunctionGraph, NodeKind, build_graph, mark_doors
 from pico.strategy.passes import PassMarks, marks_for
@@ -173,12 +174,20 @@ class Explorer:
             return nudge
         if self.mode is Mode.RING and self._ring is not None:
             return self._ringing(now, sight, odom, feedback)
-        if now >= self._next_build or (self.path is None and self._push is None):
+        if self.wants_rebuild(now):
             self._rebuild(now, odom)
         if self.mode is Mode.PLEDGE:
             return self._pledge(now, sight, odom, feedback)
         self._check_stall(now, odom)
         return self._drive(now, sight, odom)
+
+    def wants_rebuild(self, now: float) -> bool:
+        """Whether to choose the goal and plan afresh now: every ``rebuild_period``, or without a path;
+        never during a push. A push runs to its end: the frontier it starts from counts as seen through
+        at once, so a rebuild meanwhile took another goal on the next tick and no push lasted 0.1 s."""
+        if self.mode is Mode.PUSH and self._push is not None:
+            return False
+        return now >= self._next_build or self.path is None
 
     def request_nudge(self) -> None:
         self._nudge_wanted = True
@@ -201,10 +210,15 @@ class Explorer:
         # A frontier PICO drove on from is seen as far as it goes: closed, as a dead end is.
         graph = self._seen_through(build_graph(grid, self.p.graph))
         doors = np.array(self.doors, dtype=np.float64).reshape(-1, 2)
-        graph = mark_doors(graph, doors, self.p.graph.door_radius)
+        graph = plausible_doors(
+            mark_doors(graph, doors, self.p.graph.door_radius), grid, self.p.explore.beyond_depth
+        )
         self.graph, self.rebuilds = graph, self.rebuilds + 1
         if not graph.nodes:
-            self._no_goal(now, "no graph yet")
+            # No scan in the map yet (the first ticks): try again at the next tick, not after a spell
+            # of Pledge (the start of every run went to Pledge for blocked_time).
+            self._next_build = now
+            self.path = None
             return
         marks = marks_for(graph, self.passes, self.rung_at, self.p.door.revisit_radius, self.door_found)
         at = located(graph, odom.x, odom.y)
@@ -214,12 +228,15 @@ class Explorer:
             every = JunctionGraph(
                 tuple(_candidate(n) if n.kind is NodeKind.DEAD_END else n for n in graph.nodes), graph.edges
             )
+            plausible = plausible_doors(every, grid, self.p.explore.beyond_depth)
+            if any(n.door_candidate for n in plausible.nodes):  # else the map may be wrong: try them all
+                every = plausible
             found = goals(every, marks, at, self.p.tremaux)
             graph = every
         self.graph = graph
         costs = cost_map(grid, self.p.planner)
         self._costs = costs
-        for g in self._ranked(graph, found):
+        for g in self._ranked(graph, found) + self._stranded(graph, found, odom):
             node = graph.nodes[g.node]
             here = math.hypot(node.x - odom.x, node.y - odom.y)
             if node.kind is NodeKind.FRONTIER and here <= self.p.explore.arrive_radius:
@@ -242,6 +259,23 @@ class Explorer:
             f"ends, {len(found)} goals, {len(self._blocked)} left aside, {len(self.visited)} visited, "
             f"{len(self.doors)} doors seen)",
         )
+
+    def _stranded(self, graph: JunctionGraph, found: list[Goal], odom: Odometry) -> list[Goal]:
+        """The frontiers the graph does not connect to PICO, nearest first by the straight way plus the
+        boundary term, for the planner to try after the graph's goals: the skeleton breaks where the
+        map is rough, and gen:5 left six frontiers to Pledge's spells (114 s of its 224 s)."""
+        e, reached = self.p.explore, {g.node for g in found}
+        out = []
+        for i, n in enumerate(graph.nodes):
+            if n.kind is not NodeKind.FRONTIER or i in reached:
+                continue
+            if any(math.hypot(n.x - x, n.y - y) <= e.arrive_radius for x, y, _ in self._blocked):
+                continue
+            straight = math.hypot(n.x - odom.x, n.y - odom.y)
+            out.append(
+                Goal(i, straight + self.p.tremaux.boundary_weight * max(n.boundary_distance, 0.0), False)
+            )
+        return sorted(out, key=lambda g: (g.cost, g.node))[: e.stranded_tries]
 
     def _seen_through(self, graph: JunctionGraph) -> JunctionGraph:
         r = self.p.explore.arrive_radius
@@ -280,7 +314,7 @@ class Explorer:
     def _start_push(self, now: float, graph: JunctionGraph, g: Goal, odom: Odometry) -> None:
         """From a frontier on along its corridor's direction into the unseen."""
         node = graph.nodes[g.node]
-        ux, uy = _outward(graph, g.node)
+        ux, uy = outward(graph, g.node)
         d = self.p.explore.push_distance
         self._push = np.array([[odom.x, odom.y], [node.x + d * ux, node.y + d * uy]])
         self.goal, self.goal_at, self.path, self.mode = g, (node.x, node.y), None, Mode.PUSH
@@ -343,7 +377,7 @@ class Explorer:
             self._start_push(now, graph, g, odom)
             return HALT
         if g.ring and not self.door_found:
-            ux, uy = _outward(graph, g.node)
+            ux, uy = outward(graph, g.node)
             self._ring = Ring(math.atan2(uy, ux), now)
             self.mode = Mode.RING
             log.info("%.2f s: at a door candidate (%.2f, %.2f): ringing", now, odom.x, odom.y)
@@ -500,23 +534,6 @@ def behind(
 
 def _candidate(node: GraphNode) -> GraphNode:
     return replace(node, door_candidate=True)
-
-
-def _outward(graph: JunctionGraph, node: int) -> tuple[float, float]:
-    """The unit direction from an end node's corridor out through the end (into the unseen, or to
-    the end wall): along its edge's last half metre."""
-    edges = graph.incident(node)
-    if not edges:
-        return (1.0, 0.0)
-    e = graph.edges[edges[0]]
-    pts = e.points if e.b == node else e.points[::-1]
-    n = graph.nodes[node]
-    back = pts[max(0, len(pts) - 11)]
-    dx, dy = n.x - float(back[0]), n.y - float(back[1])
-    norm = math.hypot(dx, dy)
-    if norm < 1e-6:
-        return (1.0, 0.0)
-    return (dx / norm, dy / norm)
 
 
 def _reachable_point(costs: CostMap, at: tuple[float, float]) -> tuple[float, float]:

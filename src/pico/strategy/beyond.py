@@ -1,0 +1,84 @@
+"""Which dead ends may hold the door: those whose end wall hides ground the map has not seen.
+
+The door closes a corridor that goes on behind it. A dead end whose end
+wall has free ground right behind it on the map closes nothing PICO could
+not see into: ringing there is a wasted stop and wait (gen:1 rang six
+candidates perception found when they were goals beside the frontiers,
+gen:8 eight dead ends once none was left). The test looks along the end's
+outward direction: the first occupied cell within reach is the end wall,
+and the cells ``depth`` beyond it must hold no free one. An end with no
+wall found in reach is not judged (kept).
+
+Pure numpy on the occupancy grid; no IO.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+
+from pico.mapping.grid import BoolArray, OccupancyGrid
+from pico.strategy.graph import JunctionGraph
+
+_STEP = 0.025  # m between samples along the ray: half a 5 cm cell, so no cell is skipped
+
+
+def outward(graph: JunctionGraph, node: int) -> tuple[float, float]:
+    """The unit direction from an end node's corridor out through the end (into the unseen, or to
+    the end wall): along its edge's last half metre."""
+    edges = graph.incident(node)
+    if not edges:
+        return (1.0, 0.0)
+    e = graph.edges[edges[0]]
+    pts = e.points if e.b == node else e.points[::-1]
+    n = graph.nodes[node]
+    back = pts[max(0, len(pts) - 11)]
+    dx, dy = n.x - float(back[0]), n.y - float(back[1])
+    norm = math.hypot(dx, dy)
+    if norm < 1e-6:
+        return (1.0, 0.0)
+    return (dx / norm, dy / norm)
+
+
+def seen_beyond(
+    grid: OccupancyGrid,
+    graph: JunctionGraph,
+    node: int,
+    *,
+    occupied: BoolArray,
+    free: BoolArray,
+    depth: float,
+) -> bool:
+    """Whether the map shows free ground within ``depth`` behind the end wall of end ``node``."""
+    n = graph.nodes[node]
+    ux, uy = outward(graph, node)
+    reach = n.clearance + 0.5  # the wall lies about the node's clearance ahead; slack for a rough end
+    s = np.arange(0.0, reach + depth + _STEP, _STEP)
+    ix, iy = grid.cells(n.x + s * ux, n.y + s * uy)
+    ny, nx = grid.shape
+    inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+    occ = np.zeros(s.size, dtype=bool)
+    fre = np.zeros(s.size, dtype=bool)
+    occ[inside] = occupied[iy[inside], ix[inside]]
+    fre[inside] = free[iy[inside], ix[inside]]
+    walls = np.flatnonzero(occ & (s <= reach))
+    if walls.size == 0:
+        return False
+    wall = s[walls[0]]
+    past = (s > wall) & (s <= wall + depth) & ~occ
+    # Free ground behind the wall, past its own cells (a 5-10 cm wall is 1-3 cells thick).
+    return bool(np.any(fre & past & (s >= wall + 2.0 * grid.resolution)))
+
+
+def plausible_doors(graph: JunctionGraph, grid: OccupancyGrid, depth: float) -> JunctionGraph:
+    """The graph with ``door_candidate`` cleared on the candidates whose end wall has seen ground behind."""
+    occupied, free = grid.occupied(), grid.free()
+    nodes = tuple(
+        replace(n, door_candidate=False)
+        if n.door_candidate and seen_beyond(grid, graph, i, occupied=occupied, free=free, depth=depth)
+        else n
+        for i, n in enumerate(graph.nodes)
+    )
+    return JunctionGraph(nodes, graph.edges)
