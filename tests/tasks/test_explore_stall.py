@@ -11,7 +11,7 @@ from pico.config import default_config
 from pico.mapping.grid import OccupancyGrid
 from pico.strategy.graph import GraphEdge, GraphNode, JunctionGraph, NodeKind
 from pico.strategy.pledge import Pledge
-from pico.strategy.tremaux import Goal, Marks, goals
+from pico.strategy.tremaux import Marks, goals
 from pico.tasks.explore import Explorer, behind
 from pico.tasks.manager import TaskManager
 from pico.tasks.params import explore_params, manager_params
@@ -100,16 +100,12 @@ def test_a_frontier_the_graph_does_not_reach_is_still_offered_to_the_planner() -
     assert [g.node for g in e._stranded(graph, found, Odometry(0.0, 0.0, 0.0, 0.0))] == [3]
 
 
-def test_a_push_from_a_frontier_is_not_cut_short_by_the_next_rebuild() -> None:
-    """Every push lasted one tick: the rebuild due next saw its frontier as seen through and took
-    another goal. During a push no rebuild is due; at its end one is, at once."""
+def test_the_push_through_an_opened_door_is_not_cut_short_by_the_next_rebuild() -> None:
+    """Just after the door opens the map still holds its cells: a rebuild then finds no way on
+    (gen:4 gave up the open door to Pledge). During the push no rebuild is due; at its end one is."""
     e = explorer()
-    graph = JunctionGraph(
-        (GraphNode(NodeKind.JUNCTION, 0.0, 0.0, 0.5, False, False, 1.0),
-         GraphNode(NodeKind.FRONTIER, 1.0, 0.0, 0.5, False, False, 1.0)),
-        (GraphEdge(0, 1, 1.0, np.column_stack((np.arange(0.0, 1.01, 0.05), np.zeros(21)))),),
-    )  # fmt: skip
-    e._start_push(10.0, graph, Goal(1, 1.0, False), Odometry(1.0, 0.0, 0.0, 10.0))
+    e._through(10.0, Odometry(1.0, 0.0, 0.0, 10.0), 0.0)
+    assert e._push is not None and e._push[-1, 0] == 1.0 + e.p.explore.door_push
     assert not e.wants_rebuild(10.05) and not e.wants_rebuild(10.0 + 2.0 * e.p.explore.rebuild_period)
     e._push = None  # the push ended
     e._next_build = -math.inf

@@ -55,7 +55,6 @@ class ExploreConfig:
 
     rebuild_period: float = bounded(0.1, 10.0)
     arrive_radius: float = bounded(0.05, 2.0)
-    push_distance: float = bounded(0.1, 5.0)
     blocked_time: float = bounded(1.0, 420.0)
     mark_radius: float = bounded(0.05, 1.0)
     keep_bonus: float = bounded(0.0, 10.0)
@@ -66,6 +65,7 @@ class ExploreConfig:
     memory_reach: float = bounded(0.0, 2.0)
     beyond_depth: float = bounded(0.0, 3.0)
     stranded_tries: int = bounded(0, 100)
+    door_push: float = bounded(0.1, 5.0)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

@@ -10,8 +10,9 @@ decision per control tick, in the map frame:
   and plans to it with clearance (``strategy.planner``);
 - between rebuilds it follows the plan with the holonomic follower
   (``skills.follow``), safe against the live scan;
-- at a frontier it drives on ``push_distance`` towards the unseen, so the
-  laser shows what is there (at the exit: out);
+- a frontier reached counts as seen through: the laser shows on from there,
+  and the next rebuild takes the frontier the map has moved to;
+- through a door it opened, it drives on ``door_push`` before it chooses again;
 - at a door candidate it faces the end wall, makes room, rings and waits
   for the door as the task manager does; once the door opens no other
   candidate is rung;
@@ -39,7 +40,7 @@ from typing import Any
 import numpy as np
 
 from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell, RotateBy
-from pico.mapping.grid import OccupancyGrid
+from pico.mapping.grid import OccupancyGrid, logodds_of
 from pico.skills.follow import FollowParams, follow
 from pico.strategy.beyond import outward, plausible_doors
 from pico.strategy.config import ExploreConfig, GraphConfig, PlannerConfig, TremauxConfig
@@ -240,8 +241,8 @@ class Explorer:
             node = graph.nodes[g.node]
             here = math.hypot(node.x - odom.x, node.y - odom.y)
             if node.kind is NodeKind.FRONTIER and here <= self.p.explore.arrive_radius:
-                self._start_push(now, graph, g, odom)
-                return
+                self.visited.append((node.x, node.y))  # the laser sees on from here
+                continue
             way = plan(costs, (odom.x, odom.y), _reachable_point(costs, (node.x, node.y)))
             if way is None:
                 self._block((node.x, node.y), now + self.p.explore.blocked_time)
@@ -311,16 +312,6 @@ class Explorer:
         self._blocked.append((at[0], at[1], until))
         self.path, self.goal, self.goal_at = None, None, None
 
-    def _start_push(self, now: float, graph: JunctionGraph, g: Goal, odom: Odometry) -> None:
-        """From a frontier on along its corridor's direction into the unseen."""
-        node = graph.nodes[g.node]
-        ux, uy = outward(graph, g.node)
-        d = self.p.explore.push_distance
-        self._push = np.array([[odom.x, odom.y], [node.x + d * ux, node.y + d * uy]])
-        self.goal, self.goal_at, self.path, self.mode = g, (node.x, node.y), None, Mode.PUSH
-        self.visited.append((node.x, node.y))
-        self._push_until = now + 2.0 * d / self.p.follow.max_speed + 1.0
-
     # -- driving ---------------------------------------------------------------------------------------------
 
     def _check_stall(self, now: float, odom: Odometry) -> None:
@@ -359,6 +350,8 @@ class Explorer:
         bx, by = behind(self._grid(), view.x, view.y, odom, self.p.explore.memory_reach)
         x, y = np.concatenate((view.x, bx)), np.concatenate((view.y, by))
         twist = follow(path, (odom.x, odom.y, odom.a), x, y, push=view.repulsion, p=self.p.follow)
+        if self.mode is Mode.PUSH and twist is not None and _blocked(twist):
+            twist = None  # the unseen was a wall after all: seen as far as it goes
         if twist is not None and (self.mode is not Mode.PUSH or now < self._push_until):
             return Drive(twist)
         if self.mode is Mode.PUSH:
@@ -374,7 +367,10 @@ class Explorer:
         if g is None or graph is None or g.node >= len(graph.nodes):
             return HALT
         if graph.nodes[g.node].kind is NodeKind.FRONTIER:
-            self._start_push(now, graph, g, odom)
+            # Seen as far as it goes from here: the laser shows on. A push of a metre on into the
+            # unseen, straight and off the map, was measured slower (gen:1-10: 7.48 x oracle against
+            # 6.43) and came to 0.074 m of a wall.
+            self.visited.append((graph.nodes[g.node].x, graph.nodes[g.node].y))
             return HALT
         if g.ring and not self.door_found:
             ux, uy = outward(graph, g.node)
@@ -407,12 +403,25 @@ class Explorer:
             r.phase, r.since = "waiting", now
             log.info("%.2f s: rang the bell; waiting up to %.1f s", now, d.wait)
         if sight.view.stamp > r.since and sight.view.front >= d.open_distance:
-            log.info("%.2f s: the door is open", now)
+            log.info("%.2f s: the door is open: through it", now)
             self.door_found = True
-        elif now - r.since < d.wait:
+            self._ring = None
+            self._through(now, odom, r.facing)
+            return HALT
+        if now - r.since < d.wait:
             return HALT
         self._ring, self.mode, self._next_build = None, Mode.FOLLOW, -math.inf
         return HALT
+
+    def _through(self, now: float, odom: Odometry, heading: float) -> None:
+        """On through the door just opened, ``door_push`` straight on. The map still holds the door's
+        cells for a few scans, so a rebuild at once found no way on (gen:4 handed to Pledge, which
+        drove away from the open door and timed out)."""
+        d = self.p.explore.door_push
+        end = (odom.x + d * math.cos(heading), odom.y + d * math.sin(heading))
+        self._push = np.array([[odom.x, odom.y], end])
+        self.mode, self.path, self.goal, self.goal_at = Mode.PUSH, None, None, None
+        self._push_until = now + 2.0 * d / self.p.follow.max_speed + 1.0
 
     def _finish(self, now: float, sight: Sight, odom: Odometry) -> Intent:
         assert self._run_out is not None
@@ -520,7 +529,8 @@ def behind(
     c0, c1 = max(0, int(ix[0]) - k), min(nx, int(ix[0]) + k + 1)
     if r0 >= r1 or c0 >= c1:
         return np.zeros(0), np.zeros(0)
-    rows, cols = np.nonzero(grid.occupied()[r0:r1, c0:c1])
+    # The window only: the whole grid's mask each tick cost more than the follower.
+    rows, cols = np.nonzero(grid.logodds[r0:r1, c0:c1] > logodds_of(grid.cfg.occupied_probability))
     if rows.size == 0:
         return np.zeros(0), np.zeros(0)
     pts = grid.wall_points((rows + r0) * nx + cols + c0)
@@ -530,6 +540,11 @@ def behind(
     sight = float(np.max(np.abs(np.arctan2(scan_y, scan_x))))
     keep = (np.hypot(x, y) <= reach) & (np.abs(np.arctan2(y, x)) > sight)
     return x[keep], y[keep]
+
+
+def _blocked(twist: Twist) -> bool:
+    """The follower neither moves nor turns: the live scan closes the way."""
+    return math.hypot(twist.vx, twist.vy) < 0.02 and abs(twist.va) < 0.05
 
 
 def _candidate(node: GraphNode) -> GraphNode:
