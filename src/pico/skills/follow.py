@@ -139,7 +139,7 @@ def follow(
     vx = c * mx + s * my + p.repulsion_scale * push.fx
     vy = -s * mx + c * my + p.repulsion_scale * push.fy
     vx, vy = _seen(vx, vy, p.see_angle)
-    vx, vy = _slid(scan_x, scan_y, vx, vy, p)
+    vx, vy = guarded(scan_x, scan_y, vx, vy, p)
     # Face the way to the carrot: the laser must see where PICO goes. Its corners sweep a circle
     # as it turns, so it turns only as far as that circle is clear of the returns.
     rate = max(-p.max_turn_rate, min(p.max_turn_rate, p.turn_gain * wrap_angle(math.atan2(dy, dx) - heading)))
@@ -184,7 +184,7 @@ def _seen(vx: float, vy: float, see_angle: float) -> tuple[float, float]:
 _SLIDE_OFFSETS = np.radians(np.arange(-90.0, 91.0, 15.0))  # directions tried beside a blocked one
 
 
-def _slid(x: FloatArray, y: FloatArray, vx: float, vy: float, p: FollowParams) -> tuple[float, float]:
+def guarded(x: FloatArray, y: FloatArray, vx: float, vy: float, p: FollowParams) -> tuple[float, float]:
     """(vx, vy) capped by the swept outline, or, when that leaves less than half of it, the motion within
     90 degrees of it (and within sight) that makes the most headway along it. A return inside the grown
     outline's corner blocks any motion towards it, and the circle the turning room keeps is no help

@@ -41,7 +41,7 @@ import numpy as np
 
 from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell, RotateBy
 from pico.mapping.grid import OccupancyGrid, logodds_of
-from pico.skills.follow import FollowParams, follow
+from pico.skills.follow import FollowParams, follow, guarded
 from pico.strategy.beyond import outward, plausible_doors
 from pico.strategy.config import ExploreConfig, GraphConfig, PlannerConfig, TremauxConfig
 from pico.strategy.graph import GraphNode, JunctionGraph, NodeKind, build_graph, mark_doors
@@ -429,7 +429,13 @@ class Explorer:
             return HALT
         twist = self._run_out.step(sight.view, odom, self.p.finish, self.p.drive)
         if twist is not None:
-            return Drive(twist)
+            # The run-out keeps the task manager's 6 cm; past the exit's wall end at an angle that was
+            # 0.084 m (gen:9). The follower's guard keeps its margin, the walls behind included.
+            view = sight.view
+            bx, by = behind(self._grid(), view.x, view.y, odom, self.p.explore.memory_reach)
+            x, y = np.concatenate((view.x, bx)), np.concatenate((view.y, by))
+            vx, vy = guarded(x, y, twist.vx, twist.vy, self.p.follow)
+            return Drive(Twist(vx, vy, twist.va))
         if is_out(sight.view, self.p.finish):
             self.outcome_done = True
             return HALT
