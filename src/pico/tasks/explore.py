@@ -9,7 +9,8 @@ decision per control tick, in the map frame:
   (``strategy.passes``), takes the cheapest goal (``strategy.tremaux.goals``)
   and plans to it with clearance (``strategy.planner``);
 - between rebuilds it follows the plan with the holonomic follower
-  (``skills.follow``), safe against the live scan;
+  (``skills.follow``), safe against the live scan and the map's walls
+  behind the laser's view (``behind``);
 - a frontier reached counts as seen through: the laser shows on from there,
   and the next rebuild takes the frontier the map has moved to;
 - through a door it opened, it drives on ``door_push`` before it chooses again;
@@ -22,10 +23,10 @@ decision per control tick, in the map frame:
   fresh each time), and the map is trusted again ``lost_hold`` after the
   estimate is good.
 
-A goal that cannot be planned to, or on whose way the progress watchdog saw
-no progress, is left aside for ``blocked_time``; with no goal at all Pledge
-drives until the next rebuild. State, no IO, no clock: ``now`` comes with
-each tick.
+A goal that cannot be planned to, on whose way the progress watchdog saw
+no progress, or towards which PICO made no headway for ``stall_time``, is
+left aside for ``blocked_time``; with no goal at all Pledge drives for
+``blocked_time``. State, no IO, no clock: ``now`` comes with each tick.
 """
 
 from __future__ import annotations
