@@ -9,9 +9,11 @@ decision per control tick, in the map frame:
   (``strategy.passes``), takes the cheapest goal (``strategy.tremaux.goals``)
   and plans to it with clearance (``strategy.planner``);
 - between rebuilds it follows the plan with the holonomic follower
-  (``skills.follow``), safe against the live scan;
-- at a frontier it drives on ``push_distance`` towards the unseen, so the
-  laser shows what is there (at the exit: out);
+  (``skills.follow``), safe against the live scan and the map's walls
+  behind the laser's view (``behind``);
+- a frontier reached counts as seen through: the laser shows on from there,
+  and the next rebuild takes the frontier the map has moved to;
+- through a door it opened, it drives on ``door_push`` before it chooses again;
 - at a door candidate it faces the end wall, makes room, rings and waits
   for the door as the task manager does; once the door opens no other
   candidate is rung;
@@ -21,10 +23,10 @@ decision per control tick, in the map frame:
   fresh each time), and the map is trusted again ``lost_hold`` after the
   estimate is good.
 
-A goal that cannot be planned to, or on whose way the progress watchdog saw
-no progress, is left aside for ``blocked_time``; with no goal at all Pledge
-drives until the next rebuild. State, no IO, no clock: ``now`` comes with
-each tick.
+A goal that cannot be planned to, on whose way the progress watchdog saw
+no progress, or towards which PICO made no headway for ``stall_time``, is
+left aside for ``blocked_time``; with no goal at all Pledge drives for
+``blocked_time``. State, no IO, no clock: ``now`` comes with each tick.
 """
 
 from __future__ import annotations
@@ -39,8 +41,9 @@ from typing import Any
 import numpy as np
 
 from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell, RotateBy
-from pico.mapping.grid import OccupancyGrid
-from pico.skills.follow import FollowParams, follow
+from pico.mapping.grid import OccupancyGrid, logodds_of
+from pico.skills.follow import FollowParams, follow, guarded
+from pico.strategy.beyond import outward, plausible_doors
 from pico.strategy.config import ExploreConfig, GraphConfig, PlannerConfig, TremauxConfig
 from pico.strategy.graph import GraphNode, JunctionGraph, NodeKind, build_graph, mark_doors
 from pico.strategy.passes import PassMarks, marks_for
@@ -140,6 +143,8 @@ class Explorer:
         self._nudge_wanted = False
         self._nudge: tuple[int, float] | None = None
         self._nudge_sign = 1.0
+        self._stall: tuple[float, float, float] | None = None  # x, y, since: where PICO last made headway
+        self._stall_checked = -math.inf
 
     # -- the task manager's interface, as the brain drives it -------------------------------------------
 
@@ -169,6 +174,9 @@ class Explorer:
             self._was_lost = False
         if now < self._trust_after or not self._pledge_may_stop():
             return self._pledge(now, sight, odom, feedback)
+        if self._pledging:  # its spell ran out between two of its ticks
+            self._pledging = False
+            self.mode, self.path, self._next_build = Mode.FOLLOW, None, -math.inf
         if self._exit.update(now, sight.view):
             log.info("%.2f s: out of the maze: running out", now)
             self.mode = Mode.FINISH
@@ -179,11 +187,20 @@ class Explorer:
             return nudge
         if self.mode is Mode.RING and self._ring is not None:
             return self._ringing(now, sight, odom, feedback)
-        if now >= self._next_build or (self.path is None and self._push is None):
+        if self.wants_rebuild(now):
             self._rebuild(now, odom)
         if self.mode is Mode.PLEDGE:
             return self._pledge(now, sight, odom, feedback)
+        self._check_stall(now, odom)
         return self._drive(now, sight, odom)
+
+    def wants_rebuild(self, now: float) -> bool:
+        """Whether to choose the goal and plan afresh now: every ``rebuild_period``, or without a path;
+        never during a push. A push runs to its end: the frontier it starts from counts as seen through
+        at once, so a rebuild meanwhile took another goal on the next tick and no push lasted 0.1 s."""
+        if self.mode is Mode.PUSH and self._push is not None:
+            return False
+        return now >= self._next_build or self.path is None
 
     def request_nudge(self) -> None:
         self._nudge_wanted = True
@@ -244,10 +261,15 @@ class Explorer:
         # A frontier PICO drove on from is seen as far as it goes: closed, as a dead end is.
         graph = self._seen_through(build_graph(grid, self.p.graph))
         doors = np.array(self.doors, dtype=np.float64).reshape(-1, 2)
-        graph = mark_doors(graph, doors, self.p.graph.door_radius)
+        graph = plausible_doors(
+            mark_doors(graph, doors, self.p.graph.door_radius), grid, self.p.explore.beyond_depth
+        )
         self.graph, self.rebuilds = graph, self.rebuilds + 1
         if not graph.nodes:
-            self._no_goal(now, "no graph yet")
+            # No scan in the map yet (the first ticks): try again at the next tick, not after a spell
+            # of Pledge (the start of every run went to Pledge for blocked_time).
+            self._next_build = now
+            self.path = None
             return
         marks = marks_for(graph, self.passes, self.rung_at, self.p.door.revisit_radius, self.door_found)
         at = located(graph, odom.x, odom.y)
@@ -257,17 +279,20 @@ class Explorer:
             every = JunctionGraph(
                 tuple(_candidate(n) if n.kind is NodeKind.DEAD_END else n for n in graph.nodes), graph.edges
             )
+            plausible = plausible_doors(every, grid, self.p.explore.beyond_depth)
+            if any(n.door_candidate for n in plausible.nodes):  # else the map may be wrong: try them all
+                every = plausible
             found = goals(every, marks, at, self.p.tremaux)
             graph = every
         self.graph = graph
         costs = cost_map(grid, self.p.planner)
         self._costs = costs
-        for g in self._ranked(graph, found):
+        for g in self._ranked(graph, found) + self._stranded(graph, found, odom):
             node = graph.nodes[g.node]
             here = math.hypot(node.x - odom.x, node.y - odom.y)
             if node.kind is NodeKind.FRONTIER and here <= self.p.explore.arrive_radius:
-                self._start_push(now, graph, g, odom)
-                return
+                self.visited.append((node.x, node.y))  # the laser sees on from here
+                continue
             way = plan(costs, (odom.x, odom.y), _reachable_point(costs, (node.x, node.y)))
             if way is None:
                 self._block((node.x, node.y), now + self.p.explore.blocked_time)
@@ -285,6 +310,23 @@ class Explorer:
             f"ends, {len(found)} goals, {len(self._blocked)} left aside, {len(self.visited)} visited, "
             f"{len(self.doors)} doors seen)",
         )
+
+    def _stranded(self, graph: JunctionGraph, found: list[Goal], odom: Odometry) -> list[Goal]:
+        """The frontiers the graph does not connect to PICO, nearest first by the straight way plus the
+        boundary term, for the planner to try after the graph's goals: the skeleton breaks where the
+        map is rough, and gen:5 left six frontiers to Pledge's spells (114 s of its 224 s)."""
+        e, reached = self.p.explore, {g.node for g in found}
+        out = []
+        for i, n in enumerate(graph.nodes):
+            if n.kind is not NodeKind.FRONTIER or i in reached:
+                continue
+            if any(math.hypot(n.x - x, n.y - y) <= e.arrive_radius for x, y, _ in self._blocked):
+                continue
+            straight = math.hypot(n.x - odom.x, n.y - odom.y)
+            out.append(
+                Goal(i, straight + self.p.tremaux.boundary_weight * max(n.boundary_distance, 0.0), False)
+            )
+        return sorted(out, key=lambda g: (g.cost, g.node))[: e.stranded_tries]
 
     def _seen_through(self, graph: JunctionGraph) -> JunctionGraph:
         r = self.p.explore.arrive_radius
@@ -320,24 +362,46 @@ class Explorer:
         self._blocked.append((at[0], at[1], until))
         self.path, self.goal, self.goal_at = None, None, None
 
-    def _start_push(self, now: float, graph: JunctionGraph, g: Goal, odom: Odometry) -> None:
-        """From a frontier on along its corridor's direction into the unseen."""
-        node = graph.nodes[g.node]
-        ux, uy = _outward(graph, g.node)
-        d = self.p.explore.push_distance
-        self._push = np.array([[odom.x, odom.y], [node.x + d * ux, node.y + d * uy]])
-        self.goal, self.goal_at, self.path, self.mode = g, (node.x, node.y), None, Mode.PUSH
-        self.visited.append((node.x, node.y))
-        self._push_until = now + 2.0 * d / self.p.follow.max_speed + 1.0
-
     # -- driving ---------------------------------------------------------------------------------------------
+
+    def _check_stall(self, now: float, odom: Odometry) -> None:
+        """Following or pushing, PICO moves: less than ``stall_distance`` in ``stall_time`` leaves the goal
+        aside and plans afresh. The runtime's standstill call comes only after 12 s, and its nudge
+        handed PICO back to the same path (gen:3 and gen:29 stood 400 s at one spot)."""
+        e = self.p.explore
+        fresh = self._stall_checked < now - 0.5  # it rang, waited or let Pledge drive meanwhile
+        self._stall_checked = now
+        if (
+            fresh
+            or self._stall is None
+            or math.hypot(odom.x - self._stall[0], odom.y - self._stall[1]) > e.stall_distance
+        ):
+            self._stall = (odom.x, odom.y, now)
+            return
+        if now - self._stall[2] < e.stall_time:
+            return
+        log.info(
+            "%.2f s: no headway for %.0f s at (%.2f, %.2f): the goal left aside",
+            now,
+            e.stall_time,
+            odom.x,
+            odom.y,
+        )
+        self._stall = (odom.x, odom.y, now)
+        if self.goal_at is not None:
+            self._block(self.goal_at, now + e.blocked_time)
+        self._push, self._next_build = None, -math.inf
 
     def _drive(self, now: float, sight: Sight, odom: Odometry) -> Intent:
         path = self._push if self.mode is Mode.PUSH else self.path
         if path is None:
             return HALT
         view = sight.view
-        twist = follow(path, (odom.x, odom.y, odom.a), view.x, view.y, push=view.repulsion, p=self.p.follow)
+        bx, by = behind(self._grid(), view.x, view.y, odom, self.p.explore.memory_reach)
+        x, y = np.concatenate((view.x, bx)), np.concatenate((view.y, by))
+        twist = follow(path, (odom.x, odom.y, odom.a), x, y, push=view.repulsion, p=self.p.follow)
+        if self.mode is Mode.PUSH and twist is not None and _blocked(twist):
+            twist = None  # the unseen was a wall after all: seen as far as it goes
         if twist is not None and (self.mode is not Mode.PUSH or now < self._push_until):
             return Drive(twist)
         if self.mode is Mode.PUSH:
@@ -353,10 +417,13 @@ class Explorer:
         if g is None or graph is None or g.node >= len(graph.nodes):
             return HALT
         if graph.nodes[g.node].kind is NodeKind.FRONTIER:
-            self._start_push(now, graph, g, odom)
+            # Seen as far as it goes from here: the laser shows on. A push of a metre on into the
+            # unseen, straight and off the map, was measured slower (gen:1-10: 7.48 x oracle against
+            # 6.43) and came to 0.074 m of a wall.
+            self.visited.append((graph.nodes[g.node].x, graph.nodes[g.node].y))
             return HALT
         if g.ring and not self.door_found:
-            ux, uy = _outward(graph, g.node)
+            ux, uy = outward(graph, g.node)
             self._ring = Ring(math.atan2(uy, ux), now)
             self.mode = Mode.RING
             log.info("%.2f s: at a door candidate (%.2f, %.2f): ringing", now, odom.x, odom.y)
@@ -388,17 +455,31 @@ class Explorer:
             r.phase, r.since = "waiting", now
             log.info("%.2f s: rang the bell; waiting up to %.1f s", now, d.wait)
         if sight.view.stamp > r.since and sight.view.front >= d.open_distance:
-            log.info("%.2f s: the door is open", now)
+            log.info("%.2f s: the door is open: through it", now)
             self.door_found = True
+            self._ring = None
+            through_from = now
             if self.watch is not None:
                 # The map shows what lies behind the door only once the localiser has cleared it:
-                # stand and look through it a moment, the way out may be known from here.
+                # stand and look through it a moment (the way out may be known from here), then on.
                 self.watch.opened()
-                self._linger_until = now + self.watch.cfg.linger
-        elif now - r.since < d.wait:
+                self._linger_until = through_from = now + self.watch.cfg.linger
+            self._through(through_from, odom, r.facing)
+            return HALT
+        if now - r.since < d.wait:
             return HALT
         self._ring, self.mode, self._next_build = None, Mode.FOLLOW, -math.inf
         return HALT
+
+    def _through(self, now: float, odom: Odometry, heading: float) -> None:
+        """On through the door just opened, ``door_push`` straight on. The map still holds the door's
+        cells for a few scans, so a rebuild at once found no way on (gen:4 handed to Pledge, which
+        drove away from the open door and timed out)."""
+        d = self.p.explore.door_push
+        end = (odom.x + d * math.cos(heading), odom.y + d * math.sin(heading))
+        self._push = np.array([[odom.x, odom.y], end])
+        self.mode, self.path, self.goal, self.goal_at = Mode.PUSH, None, None, None
+        self._push_until = now + 2.0 * d / self.p.follow.max_speed + 1.0
 
     def _finish(self, now: float, sight: Sight, odom: Odometry) -> Intent:
         assert self._run_out is not None
@@ -406,7 +487,13 @@ class Explorer:
             return HALT
         twist = self._run_out.step(sight.view, odom, self.p.finish, self.p.drive)
         if twist is not None:
-            return Drive(twist)
+            # The run-out keeps the task manager's 6 cm; past the exit's wall end at an angle that was
+            # 0.084 m (gen:9). The follower's guard keeps its margin, the walls behind included.
+            view = sight.view
+            bx, by = behind(self._grid(), view.x, view.y, odom, self.p.explore.memory_reach)
+            x, y = np.concatenate((view.x, bx)), np.concatenate((view.y, by))
+            vx, vy = guarded(x, y, twist.vx, twist.vy, self.p.follow)
+            return Drive(Twist(vx, vy, twist.va))
         if is_out(sight.view, self.p.finish):
             self.outcome_done = True
             return HALT
@@ -493,25 +580,43 @@ def located(graph: JunctionGraph, x: float, y: float) -> dict[int, float]:
     return out
 
 
+def behind(
+    grid: OccupancyGrid, scan_x: FloatArray, scan_y: FloatArray, odom: Odometry, reach: float
+) -> tuple[FloatArray, FloatArray]:
+    """The map's walls within ``reach`` of PICO outside the laser's field of view, in the robot frame:
+    the follower's outline cap and turning room know what PICO passed. Turning round a wall's end,
+    it swung its back corner into the end it could no longer see (gen:32: 0.024 m). Only outside
+    the view: in it the live scan has the last word (an opened door is still a wall on the map)."""
+    if grid.logodds.size == 0 or scan_x.size == 0:
+        return np.zeros(0), np.zeros(0)
+    r = grid.resolution
+    ix, iy = grid.cells(np.array([odom.x]), np.array([odom.y]))
+    k = math.ceil(reach / r)
+    ny, nx = grid.shape
+    r0, r1 = max(0, int(iy[0]) - k), min(ny, int(iy[0]) + k + 1)
+    c0, c1 = max(0, int(ix[0]) - k), min(nx, int(ix[0]) + k + 1)
+    if r0 >= r1 or c0 >= c1:
+        return np.zeros(0), np.zeros(0)
+    # The window only: the whole grid's mask each tick cost more than the follower.
+    rows, cols = np.nonzero(grid.logodds[r0:r1, c0:c1] > logodds_of(grid.cfg.occupied_probability))
+    if rows.size == 0:
+        return np.zeros(0), np.zeros(0)
+    pts = grid.wall_points((rows + r0) * nx + cols + c0)
+    dx, dy = pts[:, 0] - odom.x, pts[:, 1] - odom.y
+    c, s = math.cos(odom.a), math.sin(odom.a)
+    x, y = c * dx + s * dy, -s * dx + c * dy
+    sight = float(np.max(np.abs(np.arctan2(scan_y, scan_x))))
+    keep = (np.hypot(x, y) <= reach) & (np.abs(np.arctan2(y, x)) > sight)
+    return x[keep], y[keep]
+
+
+def _blocked(twist: Twist) -> bool:
+    """The follower neither moves nor turns: the live scan closes the way."""
+    return math.hypot(twist.vx, twist.vy) < 0.02 and abs(twist.va) < 0.05
+
+
 def _candidate(node: GraphNode) -> GraphNode:
     return replace(node, door_candidate=True)
-
-
-def _outward(graph: JunctionGraph, node: int) -> tuple[float, float]:
-    """The unit direction from an end node's corridor out through the end (into the unseen, or to
-    the end wall): along its edge's last half metre."""
-    edges = graph.incident(node)
-    if not edges:
-        return (1.0, 0.0)
-    e = graph.edges[edges[0]]
-    pts = e.points if e.b == node else e.points[::-1]
-    n = graph.nodes[node]
-    back = pts[max(0, len(pts) - 11)]
-    dx, dy = n.x - float(back[0]), n.y - float(back[1])
-    norm = math.hypot(dx, dy)
-    if norm < 1e-6:
-        return (1.0, 0.0)
-    return (dx / norm, dy / norm)
 
 
 def _reachable_point(costs: CostMap, at: tuple[float, float]) -> tuple[float, float]:

@@ -1,0 +1,112 @@
+"""The tremaux explorer: it gives up a goal it makes no headway towards (and only then), knows the
+walls behind it, and offers the planner the frontiers the graph does not reach."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from pico.config import default_config
+from pico.mapping.grid import OccupancyGrid
+from pico.strategy.graph import GraphEdge, GraphNode, JunctionGraph, NodeKind
+from pico.strategy.pledge import Pledge
+from pico.strategy.tremaux import Marks, goals
+from pico.tasks.explore import Explorer, behind
+from pico.tasks.manager import TaskManager
+from pico.tasks.params import explore_params, manager_params
+from pico.types import Odometry
+
+CFG = default_config()
+
+
+def explorer() -> Explorer:
+    grid = OccupancyGrid(CFG.occupancy)
+    return Explorer(
+        explore_params(CFG), lambda: grid, lambda: False, lambda: TaskManager(Pledge(), manager_params(CFG))
+    )
+
+
+def test_standing_while_following_leaves_the_goal_aside_after_stall_time_not_before() -> None:
+    """gen:3 stood 400 s at a wall's end on its way to one frontier: the runtime's nudge turned PICO
+    and gave it back the same path. Standing ``stall_time`` leaves that goal aside."""
+    e, stall = explorer(), CFG.strategy.explore.stall_time
+    e.goal_at = (3.0, 0.0)
+    ticks = [0.05 * k for k in range(int(stall / 0.05) + 2)]
+    for now in ticks[:-2]:
+        e._check_stall(now, Odometry(0.0, 0.0, 0.0, now))
+        assert e.goal_at is not None, now
+    e._check_stall(ticks[-1], Odometry(0.0, 0.0, 0.0, ticks[-1]))
+    assert e.goal_at is None and e._blocked and e._blocked[0][:2] == (3.0, 0.0)
+
+
+def test_headway_or_a_pause_in_following_keeps_the_goal() -> None:
+    """Creeping on (more than ``stall_distance`` per ``stall_time``) is headway; a door wait between
+    two spells of following is no stall."""
+    e, x = explorer(), explorer().p.explore
+    e.goal_at = (3.0, 0.0)
+    for k in range(400):  # 20 s at 20 Hz, 1.5 stall_distance per stall_time
+        now = 0.05 * k
+        e._check_stall(now, Odometry(1.5 * x.stall_distance * now / x.stall_time, 0.0, 0.0, now))
+    assert e.goal_at is not None
+    e._check_stall(30.0, Odometry(1.0, 1.0, 0.0, 30.0))
+    e._check_stall(30.0 + 0.8 * x.stall_time, Odometry(1.0, 1.0, 0.0, 0.0))
+    e._check_stall(50.0, Odometry(1.0, 1.0, 0.0, 50.0))  # after a pause of 19 s
+    assert e.goal_at is not None
+
+
+def test_the_walls_behind_pico_come_from_the_map_and_those_in_view_do_not() -> None:
+    """Turning round a wall's end, PICO swung its back corner into the end it no longer saw (gen:32,
+    0.024 m): the follower gets the map's walls outside the laser's view. In view the live scan rules
+    alone: an opened door stays a wall on the map for a while."""
+    grid = OccupancyGrid(CFG.occupancy)
+    r = grid.resolution
+    logodds = np.zeros((40, 40), dtype=np.float32)  # cells -20..19 each way: -1 m .. 1 m
+    logodds[:, 20 - round(0.3 / r)] = CFG.occupancy.logodds_max  # a wall across x = -0.3 m, behind
+    logodds[:, 20 + round(0.3 / r)] = CFG.occupancy.logodds_max  # and one across x = +0.3 m, ahead
+    grid.replace((-20, -20), logodds)
+    beams = np.linspace(-2.0, 2.0, 81)
+    x, y = behind(grid, np.cos(beams), np.sin(beams), Odometry(0.0, 0.0, 0.0, 0.0), 0.7)
+    assert x.size > 0 and np.all(x < -0.25) and np.all(np.abs(np.arctan2(y, x)) > 2.0)
+    assert np.all(np.hypot(x, y) <= 0.7)
+    turned = behind(grid, np.cos(beams), np.sin(beams), Odometry(0.0, 0.0, math.pi, 0.0), 0.7)[0]
+    assert turned.size == x.size and np.all(turned < -0.25)  # the same wall count, the other one now
+
+
+def test_a_frontier_the_graph_does_not_reach_is_still_offered_to_the_planner() -> None:
+    """The skeleton breaks where the map is rough: gen:5 had six frontiers on pieces of the graph
+    not joined to PICO's and gave them to Pledge's spells. They come after the graph's goals,
+    nearest first, at most ``stranded_tries`` of them, none left aside."""
+
+    def n(kind: NodeKind, x: float) -> GraphNode:
+        return GraphNode(kind, x, 0.0, 0.5, False, False, 0.0)
+
+    pts = np.array([[0.0, 0.0], [1.0, 0.0]])
+    graph = JunctionGraph(
+        (
+            n(NodeKind.JUNCTION, 0.0),
+            n(NodeKind.DEAD_END, 1.0),
+            n(NodeKind.FRONTIER, 3.0),
+            n(NodeKind.FRONTIER, 9.0),
+        ),
+        (GraphEdge(0, 1, 1.0, pts),),
+    )
+    e = explorer()
+    found = goals(graph, Marks.none(graph), {0: 0.0}, CFG.strategy.tremaux)
+    assert found == []
+    stranded = e._stranded(graph, found, Odometry(0.0, 0.0, 0.0, 0.0))
+    assert [g.node for g in stranded] == [2, 3] and not any(g.ring for g in stranded)
+    e._blocked.append((3.0, 0.0, 1e9))
+    assert [g.node for g in e._stranded(graph, found, Odometry(0.0, 0.0, 0.0, 0.0))] == [3]
+
+
+def test_the_push_through_an_opened_door_is_not_cut_short_by_the_next_rebuild() -> None:
+    """Just after the door opens the map still holds its cells: a rebuild then finds no way on
+    (gen:4 gave up the open door to Pledge). During the push no rebuild is due; at its end one is."""
+    e = explorer()
+    e._through(10.0, Odometry(1.0, 0.0, 0.0, 10.0), 0.0)
+    assert e._push is not None and e._push[-1, 0] == 1.0 + e.p.explore.door_push
+    assert not e.wants_rebuild(10.05) and not e.wants_rebuild(10.0 + 2.0 * e.p.explore.rebuild_period)
+    e._push = None  # the push ended
+    e._next_build = -math.inf
+    assert e.wants_rebuild(12.0)
