@@ -14,8 +14,9 @@ import multiprocessing
 import os
 import signal
 import sys
+import threading
 import time
-from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from pathlib import Path
 from typing import Any
 
@@ -25,6 +26,8 @@ from pico.bench.table import format_table, summarise
 from pico.errors import UserError
 from pico.progress import Progress
 
+_STOP_POLL = 0.2  # [s] how soon a stop request is seen while every worker is busy with a run
+
 
 def _run(jobs: list[Job], workers: int, journal: Journal | None) -> list[dict[str, Any]]:
     """Run the jobs on a pool of ``workers`` processes; each finished one goes into the journal at once.
@@ -32,45 +35,48 @@ def _run(jobs: list[Job], workers: int, journal: Journal | None) -> list[dict[st
     On Ctrl-C or SIGTERM the workers are killed rather than waited for (a run
     can take a minute): what finished is in the journal, the rest runs next time.
     SIGTERM matters because a bench started in the background ignores SIGINT.
+    The signal handler only sets a flag, and the loop raises KeyboardInterrupt at
+    a point of its own: raised from the handler, it could land inside the pool's
+    locks and come out as "release unlocked lock" with a traceback.
     """
     rows: list[dict[str, Any]] = []
     if not jobs:
         return rows
     progress = Progress(len(jobs), "bench", sys.stderr)
-    previous_sigterm = signal.signal(signal.SIGTERM, _interrupt)
+    stop = threading.Event()
+    previous = {s: signal.signal(s, lambda signum, frame: stop.set()) for s in (signal.SIGINT, signal.SIGTERM)}
     pool = ProcessPoolExecutor(max_workers=workers, initializer=_leave_signals_to_parent)
     try:
-        futures: dict[Future[list[dict[str, Any]]], Job] = {pool.submit(run_job, job): job for job in jobs}
-        for fut in as_completed(futures):
-            job = futures[fut]
-            try:
-                new = fut.result()
-            except Exception as exc:  # the worker process itself died
-                new = [failure_row(job, ERROR, f"worker died: {exc}")]
-                new[0] |= {"world_set": job.world_set, "world_spec": job.world}
+        pending: dict[Future[list[dict[str, Any]]], Job] = {pool.submit(run_job, job): job for job in jobs}
+        while pending and not stop.is_set():
+            done, _ = wait(pending, timeout=_STOP_POLL, return_when=FIRST_COMPLETED)
+            for fut in done:
+                job = pending.pop(fut)
+                try:
+                    new = fut.result()
+                except Exception as exc:  # the worker process itself died
+                    new = [failure_row(job, ERROR, f"worker died: {exc}")]
+                    new[0] |= {"world_set": job.world_set, "world_spec": job.world}
+                if journal is not None:
+                    journal.record(job_key(job), new)
+                rows.extend(new)
+                progress.update(1, f"{Path(job.world).name} {job.strategy} seed {job.seed}: {new[-1]['result']}")
+        if stop.is_set():
+            pool.shutdown(wait=False, cancel_futures=True)
+            for child in multiprocessing.active_children():
+                child.terminate()
             if journal is not None:
-                journal.record(job_key(job), new)
-            rows.extend(new)
-            progress.update(1, f"{Path(job.world).name} {job.strategy} seed {job.seed}: {new[-1]['result']}")
-    except KeyboardInterrupt:
-        pool.shutdown(wait=False, cancel_futures=True)
-        for child in multiprocessing.active_children():
-            child.terminate()
-        if journal is not None:
-            print(
-                f"\n{len(journal)} finished runs are in {journal.path}: run the same command to go on",
-                file=sys.stderr,
-            )
-        raise
+                print(
+                    f"\n{len(journal)} finished runs are in {journal.path}: run the same command to go on",
+                    file=sys.stderr,
+                )
+            raise KeyboardInterrupt
     finally:
-        signal.signal(signal.SIGTERM, previous_sigterm)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     pool.shutdown()
     progress.close()
     return rows
-
-
-def _interrupt(signum: int, frame: object) -> None:
-    raise KeyboardInterrupt
 
 
 def _leave_signals_to_parent() -> None:
