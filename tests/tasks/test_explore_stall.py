@@ -12,9 +12,10 @@ from pico.mapping.grid import OccupancyGrid
 from pico.strategy.graph import GraphEdge, GraphNode, JunctionGraph, NodeKind
 from pico.strategy.pledge import Pledge
 from pico.strategy.tremaux import Marks, goals
-from pico.tasks.explore import Explorer, behind
+from pico.tasks.explore import Explorer
 from pico.tasks.manager import TaskManager
 from pico.tasks.params import explore_params, manager_params
+from pico.tasks.walls_behind import behind
 from pico.types import Odometry
 
 CFG = default_config()
@@ -37,7 +38,7 @@ def test_standing_while_following_leaves_the_goal_aside_after_stall_time_not_bef
         e._check_stall(now, Odometry(0.0, 0.0, 0.0, now))
         assert e.goal_at is not None, now
     e._check_stall(ticks[-1], Odometry(0.0, 0.0, 0.0, ticks[-1]))
-    assert e.goal_at is None and e._blocked and e._blocked[0][:2] == (3.0, 0.0)
+    assert e.goal_at is None and e.choice.blocked and e.choice.blocked[0][:2] == (3.0, 0.0)
 
 
 def test_headway_or_a_pause_in_following_keeps_the_goal() -> None:
@@ -94,10 +95,10 @@ def test_a_frontier_the_graph_does_not_reach_is_still_offered_to_the_planner() -
     e = explorer()
     found = goals(graph, Marks.none(graph), {0: 0.0}, CFG.strategy.tremaux)
     assert found == []
-    stranded = e._stranded(graph, found, Odometry(0.0, 0.0, 0.0, 0.0))
+    stranded = e.choice.stranded(graph, found, Odometry(0.0, 0.0, 0.0, 0.0))
     assert [g.node for g in stranded] == [2, 3] and not any(g.ring for g in stranded)
-    e._blocked.append((3.0, 0.0, 1e9))
-    assert [g.node for g in e._stranded(graph, found, Odometry(0.0, 0.0, 0.0, 0.0))] == [3]
+    e.choice.leave_aside((3.0, 0.0), 1e9)
+    assert [g.node for g in e.choice.stranded(graph, found, Odometry(0.0, 0.0, 0.0, 0.0))] == [3]
 
 
 def test_the_push_through_an_opened_door_is_not_cut_short_by_the_next_rebuild() -> None:

@@ -35,47 +35,30 @@ import enum
 import logging
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
-from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell, RotateBy
-from pico.mapping.grid import OccupancyGrid, logodds_of
-from pico.skills.follow import FollowParams, follow, guarded
-from pico.strategy.beyond import outward, plausible_doors
-from pico.strategy.config import ExploreConfig, GraphConfig, PlannerConfig, TremauxConfig
-from pico.strategy.graph import GraphNode, JunctionGraph, NodeKind, build_graph, mark_doors
-from pico.strategy.passes import PassMarks, marks_for
-from pico.strategy.planner import CostMap, cost_map, plan
-from pico.strategy.tremaux import Goal, goals
-from pico.tasks.clearing import ClearParams, Outline, clearing_move
-from pico.tasks.finish import ExitWatch, FinishParams, RunOut, is_out
-from pico.tasks.manager import DoorParams, Sight, TaskManager
-from pico.tasks.motion import DriveParams
+from pico.intent import HALT, ActuationFeedback, Drive, Intent, RotateBy
+from pico.mapping.grid import OccupancyGrid
+from pico.skills.follow import follow, guarded
+from pico.strategy.beyond import outward
+from pico.strategy.graph import JunctionGraph, NodeKind
+from pico.strategy.passes import PassMarks
+from pico.strategy.tremaux import Goal
+from pico.tasks.door_ring import Ring, RingEvent, ring_step
+from pico.tasks.explore_params import ExploreParams
+from pico.tasks.finish import ExitWatch, RunOut, is_out
+from pico.tasks.goal_choice import GoalChoice
+from pico.tasks.headway import HeadwayWatch
+from pico.tasks.manager import Sight, TaskManager
 from pico.tasks.states import State
+from pico.tasks.walls_behind import scan_and_walls_behind
 from pico.tasks.way_watch import DOOR_AHEAD, WayWatch
-from pico.types import FloatArray, Odometry, Pose2D, Twist, wrap_angle
+from pico.types import FloatArray, Odometry, Pose2D, Twist
 from pico.way_notes import WayNotes
 
 log = logging.getLogger("pico.tasks.explore")
-
-_FACE_TOLERANCE = 0.05  # rad: facing the end wall this well is facing it (the door lies square across it)
-
-
-@dataclass(frozen=True, slots=True)
-class ExploreParams:
-    explore: ExploreConfig
-    graph: GraphConfig
-    tremaux: TremauxConfig
-    planner: PlannerConfig
-    follow: FollowParams
-    drive: DriveParams
-    door: DoorParams
-    clear: ClearParams
-    finish: FinishParams
-    nudge_angle: float  # rad turned when the watchdog calls
-    resolution: float  # m, the grid's cell: Trémaux's marks are kept on the same lattice
 
 
 class Mode(enum.Enum):
@@ -84,16 +67,6 @@ class Mode(enum.Enum):
     RING = "ring"  # at a door candidate: face, make room, ring, wait
     FINISH = "finish"  # out: the run-out
     PLEDGE = "pledge"  # lost, or no goal: the 2017 task manager drives
-
-
-@dataclass(slots=True)
-class Ring:
-    """A ring in progress at a door candidate."""
-
-    facing: float  # map-frame heading that faces the end wall
-    since: float
-    phase: str = "facing"  # facing -> clearing -> ringing -> waiting
-    token: int = -1
 
 
 class Explorer:
@@ -128,10 +101,8 @@ class Explorer:
         self.goal: Goal | None = None
         self.goal_at: tuple[float, float] | None = None
         self.path: FloatArray | None = None
-        self._costs: CostMap | None = None
         self._next_build = -math.inf
-        self._blocked: list[tuple[float, float, float]] = []  # x, y, until
-        self.visited: list[tuple[float, float]] = []  # frontiers PICO drove on from: seen as far as they go
+        self.choice = GoalChoice(p)  # the goals left aside, the frontiers seen through
         self._push_until = -math.inf
         self._push: FloatArray | None = None
         self._ring: Ring | None = None
@@ -143,8 +114,7 @@ class Explorer:
         self._nudge_wanted = False
         self._nudge: tuple[int, float] | None = None
         self._nudge_sign = 1.0
-        self._stall: tuple[float, float, float] | None = None  # x, y, since: where PICO last made headway
-        self._stall_checked = -math.inf
+        self._headway = HeadwayWatch(p.explore)
 
     # -- the task manager's interface, as the brain drives it -------------------------------------------
 
@@ -256,100 +226,28 @@ class Explorer:
 
     def _rebuild(self, now: float, odom: Odometry) -> None:
         self._next_build = now + self.p.explore.rebuild_period
-        self._blocked = [b for b in self._blocked if b[2] > now]
-        grid = self._grid()
-        # A frontier PICO drove on from is seen as far as it goes: closed, as a dead end is.
-        graph = self._seen_through(build_graph(grid, self.p.graph))
-        doors = np.array(self.doors, dtype=np.float64).reshape(-1, 2)
-        graph = plausible_doors(
-            mark_doors(graph, doors, self.p.graph.door_radius), grid, self.p.explore.beyond_depth
+        c = self.choice.choose(
+            now,
+            self._grid(),
+            odom,
+            doors=self.doors,
+            passes=self.passes,
+            rung_at=self.rung_at,
+            door_found=self.door_found,
+            current=self.goal_at,
         )
-        self.graph, self.rebuilds = graph, self.rebuilds + 1
-        if not graph.nodes:
+        self.graph, self.rebuilds = c.graph, self.rebuilds + 1
+        if not c.graph.nodes:
             # No scan in the map yet (the first ticks): try again at the next tick, not after a spell
             # of Pledge (the start of every run went to Pledge for blocked_time).
             self._next_build = now
             self.path = None
             return
-        marks = marks_for(graph, self.passes, self.rung_at, self.p.door.revisit_radius, self.door_found)
-        at = located(graph, odom.x, odom.y)
-        found = goals(graph, marks, at, self.p.tremaux)
-        if not found and not self.door_found:
-            # No frontier and no candidate perception saw: every dead end not rung may hold the door.
-            every = JunctionGraph(
-                tuple(_candidate(n) if n.kind is NodeKind.DEAD_END else n for n in graph.nodes), graph.edges
-            )
-            plausible = plausible_doors(every, grid, self.p.explore.beyond_depth)
-            if any(n.door_candidate for n in plausible.nodes):  # else the map may be wrong: try them all
-                every = plausible
-            found = goals(every, marks, at, self.p.tremaux)
-            graph = every
-        self.graph = graph
-        costs = cost_map(grid, self.p.planner)
-        self._costs = costs
-        for g in self._ranked(graph, found) + self._stranded(graph, found, odom):
-            node = graph.nodes[g.node]
-            here = math.hypot(node.x - odom.x, node.y - odom.y)
-            if node.kind is NodeKind.FRONTIER and here <= self.p.explore.arrive_radius:
-                self.visited.append((node.x, node.y))  # the laser sees on from here
-                continue
-            way = plan(costs, (odom.x, odom.y), _reachable_point(costs, (node.x, node.y)))
-            if way is None:
-                self._block((node.x, node.y), now + self.p.explore.blocked_time)
-                continue
-            log.debug(
-                "%.2f s: goal %s at (%.2f, %.2f), %.1f m", now, node.kind.value, node.x, node.y, way.length
-            )
-            self.goal, self.goal_at, self.path = g, (node.x, node.y), way.waypoints
+        if c.goal is not None:
+            self.goal, self.goal_at, self.path = c.goal, c.at, c.path
             self.mode, self._push = Mode.FOLLOW, None
             return
-        kinds = [n.kind for n in graph.nodes]
-        self._no_goal(
-            now,
-            f"no goal in reach ({kinds.count(NodeKind.FRONTIER)} frontiers, {kinds.count(NodeKind.DEAD_END)} dead "
-            f"ends, {len(found)} goals, {len(self._blocked)} left aside, {len(self.visited)} visited, "
-            f"{len(self.doors)} doors seen)",
-        )
-
-    def _stranded(self, graph: JunctionGraph, found: list[Goal], odom: Odometry) -> list[Goal]:
-        """The frontiers the graph does not connect to PICO, nearest first by the straight way plus the
-        boundary term, for the planner to try after the graph's goals: the skeleton breaks where the
-        map is rough, and gen:5 left six frontiers to Pledge's spells (114 s of its 224 s)."""
-        e, reached = self.p.explore, {g.node for g in found}
-        out = []
-        for i, n in enumerate(graph.nodes):
-            if n.kind is not NodeKind.FRONTIER or i in reached:
-                continue
-            if any(math.hypot(n.x - x, n.y - y) <= e.arrive_radius for x, y, _ in self._blocked):
-                continue
-            straight = math.hypot(n.x - odom.x, n.y - odom.y)
-            out.append(
-                Goal(i, straight + self.p.tremaux.boundary_weight * max(n.boundary_distance, 0.0), False)
-            )
-        return sorted(out, key=lambda g: (g.cost, g.node))[: e.stranded_tries]
-
-    def _seen_through(self, graph: JunctionGraph) -> JunctionGraph:
-        r = self.p.explore.arrive_radius
-        nodes = tuple(
-            replace(n, kind=NodeKind.DEAD_END, exit_candidate=False)
-            if n.kind is NodeKind.FRONTIER and any(math.hypot(n.x - x, n.y - y) <= r for x, y in self.visited)
-            else n
-            for n in graph.nodes
-        )
-        return JunctionGraph(nodes, graph.edges)
-
-    def _ranked(self, graph: JunctionGraph, found: list[Goal]) -> list[Goal]:
-        """The goals by cost, the current one's successor ``keep_bonus`` cheaper (PICO keeps to its goal
-        unless another is clearly cheaper), the blocked and the visited frontiers dropped."""
-        e = self.p.explore
-        out = []
-        for g in found:
-            n = graph.nodes[g.node]
-            if any(math.hypot(n.x - x, n.y - y) <= e.arrive_radius for x, y, _ in self._blocked):
-                continue
-            keep = self.goal_at is not None and math.dist(self.goal_at, (n.x, n.y)) <= e.keep_radius
-            out.append((g.cost - (e.keep_bonus if keep else 0.0), g.node, g))
-        return [g for _, _, g in sorted(out, key=lambda t: (t[0], t[1]))]
+        self._no_goal(now, c.why)
 
     def _no_goal(self, now: float, why: str) -> None:
         if self.mode is not Mode.PLEDGE:
@@ -359,37 +257,18 @@ class Explorer:
         self.mode, self.path, self.goal, self.goal_at, self._push = Mode.PLEDGE, None, None, None, None
 
     def _block(self, at: tuple[float, float], until: float) -> None:
-        self._blocked.append((at[0], at[1], until))
+        self.choice.leave_aside(at, until)
         self.path, self.goal, self.goal_at = None, None, None
 
     # -- driving ---------------------------------------------------------------------------------------------
 
     def _check_stall(self, now: float, odom: Odometry) -> None:
-        """Following or pushing, PICO moves: less than ``stall_distance`` in ``stall_time`` leaves the goal
-        aside and plans afresh. The runtime's standstill call comes only after 12 s, and its nudge
-        handed PICO back to the same path (gen:3 and gen:29 stood 400 s at one spot)."""
-        e = self.p.explore
-        fresh = self._stall_checked < now - 0.5  # it rang, waited or let Pledge drive meanwhile
-        self._stall_checked = now
-        if (
-            fresh
-            or self._stall is None
-            or math.hypot(odom.x - self._stall[0], odom.y - self._stall[1]) > e.stall_distance
-        ):
-            self._stall = (odom.x, odom.y, now)
+        """Following or pushing, no headway for ``stall_time`` leaves the goal aside and plans afresh
+        (``tasks.headway``)."""
+        if not self._headway.stalled(now, odom):
             return
-        if now - self._stall[2] < e.stall_time:
-            return
-        log.info(
-            "%.2f s: no headway for %.0f s at (%.2f, %.2f): the goal left aside",
-            now,
-            e.stall_time,
-            odom.x,
-            odom.y,
-        )
-        self._stall = (odom.x, odom.y, now)
         if self.goal_at is not None:
-            self._block(self.goal_at, now + e.blocked_time)
+            self._block(self.goal_at, now + self.p.explore.blocked_time)
         self._push, self._next_build = None, -math.inf
 
     def _drive(self, now: float, sight: Sight, odom: Odometry) -> Intent:
@@ -397,8 +276,7 @@ class Explorer:
         if path is None:
             return HALT
         view = sight.view
-        bx, by = behind(self._grid(), view.x, view.y, odom, self.p.explore.memory_reach)
-        x, y = np.concatenate((view.x, bx)), np.concatenate((view.y, by))
+        x, y = scan_and_walls_behind(self._grid(), view.x, view.y, odom, self.p.explore.memory_reach)
         twist = follow(path, (odom.x, odom.y, odom.a), x, y, push=view.repulsion, p=self.p.follow)
         if self.mode is Mode.PUSH and twist is not None and _blocked(twist):
             twist = None  # the unseen was a wall after all: seen as far as it goes
@@ -420,7 +298,7 @@ class Explorer:
             # Seen as far as it goes from here: the laser shows on. A push of a metre on into the
             # unseen, straight and off the map, was measured slower (gen:1-10: 7.48 x oracle against
             # 6.43) and came to 0.074 m of a wall.
-            self.visited.append((graph.nodes[g.node].x, graph.nodes[g.node].y))
+            self.choice.visited.append((graph.nodes[g.node].x, graph.nodes[g.node].y))
             return HALT
         if g.ring and not self.door_found:
             ux, uy = outward(graph, g.node)
@@ -432,30 +310,16 @@ class Explorer:
     def _ringing(self, now: float, sight: Sight, odom: Odometry, feedback: ActuationFeedback) -> Intent:
         r = self._ring
         assert r is not None
-        d, dp = self.p.door, self.p.drive
-        if r.phase == "facing":
-            err = wrap_angle(r.facing - odom.a)
-            if abs(err) > _FACE_TOLERANCE and now - r.since < self.p.clear.time:
-                rate = max(-dp.max_turn_rate, min(dp.max_turn_rate, self.p.follow.turn_gain * err))
-                return Drive(Twist(0.0, 0.0, rate))
-            r.phase, r.since = "clearing", now
-        if r.phase == "clearing":
-            footprint = Outline(dp.half_length, dp.half_width, 0.0)
-            away = clearing_move(sight.view, footprint, d.margin, self.p.clear, dp)
-            if away is not None and now - r.since < self.p.clear.time:
-                return Drive(away)
+
+        def rings_here(r: Ring) -> int:
             self._token += 1
-            r.phase, r.since, r.token = "ringing", now, self._token
             self.rung_at.append((odom.x, odom.y))
             if self.watch is not None:
                 self.watch.rang(self._grid(), (odom.x, odom.y), r.facing, sight.view.front)
-        if r.phase == "ringing":
-            if feedback.completed_token != r.token:
-                return RingBell(r.token)
-            r.phase, r.since = "waiting", now
-            log.info("%.2f s: rang the bell; waiting up to %.1f s", now, d.wait)
-        if sight.view.stamp > r.since and sight.view.front >= d.open_distance:
-            log.info("%.2f s: the door is open: through it", now)
+            return self._token
+
+        intent, event = ring_step(r, now, sight, odom, feedback, p=self.p, rings_here=rings_here)
+        if event is RingEvent.OPENED:
             self.door_found = True
             self._ring = None
             through_from = now
@@ -465,11 +329,9 @@ class Explorer:
                 self.watch.opened()
                 self._linger_until = through_from = now + self.watch.cfg.linger
             self._through(through_from, odom, r.facing)
-            return HALT
-        if now - r.since < d.wait:
-            return HALT
-        self._ring, self.mode, self._next_build = None, Mode.FOLLOW, -math.inf
-        return HALT
+        elif event is RingEvent.GAVE_UP:
+            self._ring, self.mode, self._next_build = None, Mode.FOLLOW, -math.inf
+        return intent
 
     def _through(self, now: float, odom: Odometry, heading: float) -> None:
         """On through the door just opened, ``door_push`` straight on. The map still holds the door's
@@ -490,8 +352,7 @@ class Explorer:
             # The run-out keeps the task manager's 6 cm; past the exit's wall end at an angle that was
             # 0.084 m (gen:9). The follower's guard keeps its margin, the walls behind included.
             view = sight.view
-            bx, by = behind(self._grid(), view.x, view.y, odom, self.p.explore.memory_reach)
-            x, y = np.concatenate((view.x, bx)), np.concatenate((view.y, by))
+            x, y = scan_and_walls_behind(self._grid(), view.x, view.y, odom, self.p.explore.memory_reach)
             vx, vy = guarded(x, y, twist.vx, twist.vy, self.p.follow)
             return Drive(Twist(vx, vy, twist.va))
         if is_out(sight.view, self.p.finish):
@@ -560,81 +421,6 @@ class Explorer:
         return self._pledging
 
 
-def located(graph: JunctionGraph, x: float, y: float) -> dict[int, float]:
-    """Where PICO is on the graph: the ends of the edge nearest to it, with the way to each along
-    the edge (m); the nearest node when the graph has no edges."""
-    best: tuple[float, int] | None = None
-    for i, e in enumerate(graph.edges):
-        d = float(np.min(np.hypot(e.points[:, 0] - x, e.points[:, 1] - y)))
-        if best is None or d < best[0]:
-            best = (d, i)
-    if best is None:
-        return {graph.nearest_node(x, y): 0.0}
-    e = graph.edges[best[1]]
-    k = int(np.argmin(np.hypot(e.points[:, 0] - x, e.points[:, 1] - y)))
-    steps = np.hypot(*np.diff(e.points, axis=0).T)
-    to_a, to_b = float(steps[:k].sum()), float(steps[k:].sum())
-    out = {e.a: to_a + best[0], e.b: to_b + best[0]}
-    if e.a == e.b:
-        out[e.a] = min(to_a, to_b) + best[0]
-    return out
-
-
-def behind(
-    grid: OccupancyGrid, scan_x: FloatArray, scan_y: FloatArray, odom: Odometry, reach: float
-) -> tuple[FloatArray, FloatArray]:
-    """The map's walls within ``reach`` of PICO outside the laser's field of view, in the robot frame:
-    the follower's outline cap and turning room know what PICO passed. Turning round a wall's end,
-    it swung its back corner into the end it could no longer see (gen:32: 0.024 m). Only outside
-    the view: in it the live scan has the last word (an opened door is still a wall on the map)."""
-    if grid.logodds.size == 0 or scan_x.size == 0:
-        return np.zeros(0), np.zeros(0)
-    r = grid.resolution
-    ix, iy = grid.cells(np.array([odom.x]), np.array([odom.y]))
-    k = math.ceil(reach / r)
-    ny, nx = grid.shape
-    r0, r1 = max(0, int(iy[0]) - k), min(ny, int(iy[0]) + k + 1)
-    c0, c1 = max(0, int(ix[0]) - k), min(nx, int(ix[0]) + k + 1)
-    if r0 >= r1 or c0 >= c1:
-        return np.zeros(0), np.zeros(0)
-    # The window only: the whole grid's mask each tick cost more than the follower.
-    rows, cols = np.nonzero(grid.logodds[r0:r1, c0:c1] > logodds_of(grid.cfg.occupied_probability))
-    if rows.size == 0:
-        return np.zeros(0), np.zeros(0)
-    pts = grid.wall_points((rows + r0) * nx + cols + c0)
-    dx, dy = pts[:, 0] - odom.x, pts[:, 1] - odom.y
-    c, s = math.cos(odom.a), math.sin(odom.a)
-    x, y = c * dx + s * dy, -s * dx + c * dy
-    sight = float(np.max(np.abs(np.arctan2(scan_y, scan_x))))
-    keep = (np.hypot(x, y) <= reach) & (np.abs(np.arctan2(y, x)) > sight)
-    return x[keep], y[keep]
-
-
 def _blocked(twist: Twist) -> bool:
     """The follower neither moves nor turns: the live scan closes the way."""
     return math.hypot(twist.vx, twist.vy) < 0.02 and abs(twist.va) < 0.05
-
-
-def _candidate(node: GraphNode) -> GraphNode:
-    return replace(node, door_candidate=True)
-
-
-def _reachable_point(costs: CostMap, at: tuple[float, float]) -> tuple[float, float]:
-    """``at``, or the nearest cell centre within 0.3 m of it that keeps the planner's hard clearance."""
-    if costs.clearance_at(np.array([at]))[0] >= costs.hard_clearance:
-        return at
-    r = costs.resolution
-    row, col = costs.cell(*at)
-    k = math.ceil(0.3 / r)
-    ny, nx = costs.clearance.shape
-    r0, r1, c0, c1 = max(0, row - k), min(ny, row + k + 1), max(0, col - k), min(nx, col + k + 1)
-    if r0 >= r1 or c0 >= c1:
-        return at
-    window = costs.clearance[r0:r1, c0:c1]
-    rows, cols = np.nonzero(window >= costs.hard_clearance)
-    if rows.size == 0:
-        return at
-    xs = costs.origin[0] + (cols + c0 + 0.5) * r
-    ys = costs.origin[1] + (rows + r0 + 0.5) * r
-    i = int(np.argmin(np.hypot(xs - at[0], ys - at[1])))
-    return (float(xs[i]), float(ys[i]))

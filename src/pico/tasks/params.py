@@ -14,7 +14,7 @@ from pico.config import Config
 from pico.skills.follow import FollowParams
 from pico.skills.params import lane_width, stall_params
 from pico.tasks.clearing import ClearParams
-from pico.tasks.explore import ExploreParams
+from pico.tasks.explore_params import ExploreParams
 from pico.tasks.finish import FinishParams
 from pico.tasks.junctions import JunctionParams
 from pico.tasks.known_way import KnownWayParams

@@ -1,0 +1,199 @@
+"""The explorer's choice of a goal at each rebuild: the junction graph, Trémaux's marks, a plan.
+
+From the localiser's grid it builds the junction graph, marks the door candidates near the doors
+perception saw, reads Trémaux's marks (``strategy.passes``), ranks the goals
+(``strategy.tremaux.goals``) and plans to the cheapest one it can reach with clearance
+(``strategy.planner``). It keeps what the choice needs from one rebuild to the next: the goals
+left aside until a time, and the frontiers PICO drove on from (seen as far as they go). State, no
+IO, no clock: ``now`` comes with each call.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from pico.mapping.grid import OccupancyGrid
+from pico.strategy.beyond import plausible_doors
+from pico.strategy.graph import GraphNode, JunctionGraph, NodeKind, build_graph, mark_doors
+from pico.strategy.passes import PassMarks, marks_for
+from pico.strategy.planner import CostMap, cost_map, plan
+from pico.strategy.tremaux import Goal, goals
+from pico.tasks.explore_params import ExploreParams
+from pico.types import FloatArray, Odometry
+
+log = logging.getLogger("pico.tasks.goal_choice")
+
+
+@dataclass(frozen=True, slots=True)
+class Choice:
+    """A rebuild's outcome: the graph it chose on and the goal with the way to it, or why none."""
+
+    graph: JunctionGraph  # no nodes: no scan in the map yet
+    goal: Goal | None
+    at: tuple[float, float] | None  # the goal node's place (map frame)
+    path: FloatArray | None
+    why: str  # with no goal: what the graph held, for the log
+
+
+class GoalChoice:
+    def __init__(self, p: ExploreParams) -> None:
+        self.p = p
+        self.blocked: list[tuple[float, float, float]] = []  # goals left aside: x, y, until
+        self.visited: list[tuple[float, float]] = []  # frontiers PICO drove on from: seen as far as they go
+
+    def leave_aside(self, at: tuple[float, float], until: float) -> None:
+        self.blocked.append((at[0], at[1], until))
+
+    def choose(
+        self,
+        now: float,
+        grid: OccupancyGrid,
+        odom: Odometry,
+        *,
+        doors: list[tuple[float, float]],
+        passes: PassMarks,
+        rung_at: list[tuple[float, float]],
+        door_found: bool,
+        current: tuple[float, float] | None,
+    ) -> Choice:
+        """The goal to drive to now, from PICO's pose; ``current`` is the goal driven to so far (kept
+        unless another is clearly cheaper). A goal that cannot be planned to is left aside for
+        ``blocked_time``; a frontier PICO stands at counts as seen through."""
+        e = self.p.explore
+        self.blocked = [b for b in self.blocked if b[2] > now]
+        # A frontier PICO drove on from is seen as far as it goes: closed, as a dead end is.
+        graph = self._seen_through(build_graph(grid, self.p.graph))
+        door_ends = np.array(doors, dtype=np.float64).reshape(-1, 2)
+        graph = plausible_doors(mark_doors(graph, door_ends, self.p.graph.door_radius), grid, e.beyond_depth)
+        if not graph.nodes:
+            return Choice(graph, None, None, None, "no scan in the map yet")
+        marks = marks_for(graph, passes, rung_at, self.p.door.revisit_radius, door_found)
+        at = located(graph, odom.x, odom.y)
+        found = goals(graph, marks, at, self.p.tremaux)
+        if not found and not door_found:
+            # No frontier and no candidate perception saw: every dead end not rung may hold the door.
+            every = JunctionGraph(
+                tuple(as_candidate(n) if n.kind is NodeKind.DEAD_END else n for n in graph.nodes), graph.edges
+            )
+            plausible = plausible_doors(every, grid, e.beyond_depth)
+            if any(n.door_candidate for n in plausible.nodes):  # else the map may be wrong: try them all
+                every = plausible
+            found = goals(every, marks, at, self.p.tremaux)
+            graph = every
+        costs = cost_map(grid, self.p.planner)
+        for g in self.ranked(graph, found, current) + self.stranded(graph, found, odom):
+            node = graph.nodes[g.node]
+            here = math.hypot(node.x - odom.x, node.y - odom.y)
+            if node.kind is NodeKind.FRONTIER and here <= e.arrive_radius:
+                self.visited.append((node.x, node.y))  # the laser sees on from here
+                continue
+            way = plan(costs, (odom.x, odom.y), reachable_point(costs, (node.x, node.y)))
+            if way is None:
+                self.leave_aside((node.x, node.y), now + e.blocked_time)
+                continue
+            log.debug(
+                "%.2f s: goal %s at (%.2f, %.2f), %.1f m", now, node.kind.value, node.x, node.y, way.length
+            )
+            return Choice(graph, g, (node.x, node.y), way.waypoints, "")
+        kinds = [n.kind for n in graph.nodes]
+        why = (
+            f"no goal in reach ({kinds.count(NodeKind.FRONTIER)} frontiers, {kinds.count(NodeKind.DEAD_END)} dead "
+            f"ends, {len(found)} goals, {len(self.blocked)} left aside, {len(self.visited)} visited, "
+            f"{len(doors)} doors seen)"
+        )
+        return Choice(graph, None, None, None, why)
+
+    def stranded(self, graph: JunctionGraph, found: list[Goal], odom: Odometry) -> list[Goal]:
+        """The frontiers the graph does not connect to PICO, nearest first by the straight way plus the
+        boundary term, for the planner to try after the graph's goals: the skeleton breaks where the
+        map is rough, and gen:5 left six frontiers to Pledge's spells (114 s of its 224 s)."""
+        e, reached = self.p.explore, {g.node for g in found}
+        out = []
+        for i, n in enumerate(graph.nodes):
+            if n.kind is not NodeKind.FRONTIER or i in reached:
+                continue
+            if self._left_aside(n, e.arrive_radius):
+                continue
+            straight = math.hypot(n.x - odom.x, n.y - odom.y)
+            out.append(
+                Goal(i, straight + self.p.tremaux.boundary_weight * max(n.boundary_distance, 0.0), False)
+            )
+        return sorted(out, key=lambda g: (g.cost, g.node))[: e.stranded_tries]
+
+    def ranked(
+        self, graph: JunctionGraph, found: list[Goal], current: tuple[float, float] | None
+    ) -> list[Goal]:
+        """The goals by cost, the current one's successor ``keep_bonus`` cheaper (PICO keeps to its goal
+        unless another is clearly cheaper), the blocked and the visited frontiers dropped."""
+        e = self.p.explore
+        out = []
+        for g in found:
+            n = graph.nodes[g.node]
+            if self._left_aside(n, e.arrive_radius):
+                continue
+            keep = current is not None and math.dist(current, (n.x, n.y)) <= e.keep_radius
+            out.append((g.cost - (e.keep_bonus if keep else 0.0), g.node, g))
+        return [g for _, _, g in sorted(out, key=lambda t: (t[0], t[1]))]
+
+    def _left_aside(self, n: GraphNode, radius: float) -> bool:
+        return any(math.hypot(n.x - x, n.y - y) <= radius for x, y, _ in self.blocked)
+
+    def _seen_through(self, graph: JunctionGraph) -> JunctionGraph:
+        r = self.p.explore.arrive_radius
+        nodes = tuple(
+            replace(n, kind=NodeKind.DEAD_END, exit_candidate=False)
+            if n.kind is NodeKind.FRONTIER and any(math.hypot(n.x - x, n.y - y) <= r for x, y in self.visited)
+            else n
+            for n in graph.nodes
+        )
+        return JunctionGraph(nodes, graph.edges)
+
+
+def located(graph: JunctionGraph, x: float, y: float) -> dict[int, float]:
+    """Where PICO is on the graph: the ends of the edge nearest to it, with the way to each along
+    the edge (m); the nearest node when the graph has no edges."""
+    best: tuple[float, int] | None = None
+    for i, e in enumerate(graph.edges):
+        d = float(np.min(np.hypot(e.points[:, 0] - x, e.points[:, 1] - y)))
+        if best is None or d < best[0]:
+            best = (d, i)
+    if best is None:
+        return {graph.nearest_node(x, y): 0.0}
+    e = graph.edges[best[1]]
+    k = int(np.argmin(np.hypot(e.points[:, 0] - x, e.points[:, 1] - y)))
+    steps = np.hypot(*np.diff(e.points, axis=0).T)
+    to_a, to_b = float(steps[:k].sum()), float(steps[k:].sum())
+    out = {e.a: to_a + best[0], e.b: to_b + best[0]}
+    if e.a == e.b:
+        out[e.a] = min(to_a, to_b) + best[0]
+    return out
+
+
+def as_candidate(node: GraphNode) -> GraphNode:
+    """The node as a door candidate: with no other goal left, any dead end may hold the door."""
+    return replace(node, door_candidate=True)
+
+
+def reachable_point(costs: CostMap, at: tuple[float, float]) -> tuple[float, float]:
+    """``at``, or the nearest cell centre within 0.3 m of it that keeps the planner's hard clearance."""
+    if costs.clearance_at(np.array([at]))[0] >= costs.hard_clearance:
+        return at
+    r = costs.resolution
+    row, col = costs.cell(*at)
+    k = math.ceil(0.3 / r)
+    ny, nx = costs.clearance.shape
+    r0, r1, c0, c1 = max(0, row - k), min(ny, row + k + 1), max(0, col - k), min(nx, col + k + 1)
+    if r0 >= r1 or c0 >= c1:
+        return at
+    window = costs.clearance[r0:r1, c0:c1]
+    rows, cols = np.nonzero(window >= costs.hard_clearance)
+    if rows.size == 0:
+        return at
+    xs = costs.origin[0] + (cols + c0 + 0.5) * r
+    ys = costs.origin[1] + (rows + r0 + 0.5) * r
+    i = int(np.argmin(np.hypot(xs - at[0], ys - at[1])))
+    return (float(xs[i]), float(ys[i]))
