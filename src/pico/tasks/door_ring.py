@@ -14,9 +14,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell
+from pico.skills.view import CorridorView
 from pico.tasks.clearing import Outline, clearing_move
 from pico.tasks.explore_params import ExploreParams
-from pico.tasks.manager import Sight
 from pico.types import Odometry, Twist, wrap_angle
 
 log = logging.getLogger("pico.tasks.door_ring")
@@ -43,14 +43,15 @@ class Ring:
 def ring_step(
     r: Ring,
     now: float,
-    sight: Sight,
+    view: CorridorView,
     odom: Odometry,
     feedback: ActuationFeedback,
     *,
     p: ExploreParams,
     rings_here: Callable[[Ring], int],
 ) -> tuple[Intent, RingEvent]:
-    """One tick of the ring ``r`` (advanced in place): what to do, and what happened.
+    """One tick of the ring ``r`` (advanced in place) on this scan's ``view``: what to do, and what
+    happened.
 
     ``rings_here`` is called once, as the bell is asked for: the explorer notes where it rang and
     gives the bell's token (its nudges take theirs from the same count)."""
@@ -63,7 +64,7 @@ def ring_step(
         r.phase, r.since = "clearing", now
     if r.phase == "clearing":
         footprint = Outline(dp.half_length, dp.half_width, 0.0)
-        away = clearing_move(sight.view, footprint, d.margin, p.clear, dp)
+        away = clearing_move(view, footprint, d.margin, p.clear, dp)
         if away is not None and now - r.since < p.clear.time:
             return Drive(away), RingEvent.NONE
         token = rings_here(r)
@@ -73,7 +74,7 @@ def ring_step(
             return RingBell(r.token), RingEvent.NONE
         r.phase, r.since = "waiting", now
         log.info("%.2f s: rang the bell; waiting up to %.1f s", now, d.wait)
-    if sight.view.stamp > r.since and sight.view.front >= d.open_distance:
+    if view.stamp > r.since and view.front >= d.open_distance:
         log.info("%.2f s: the door is open: through it", now)
         return HALT, RingEvent.OPENED
     if now - r.since < d.wait:

@@ -52,7 +52,7 @@ from pico.tasks.finish import ExitWatch, RunOut, is_out
 from pico.tasks.goal_choice import GoalChoice
 from pico.tasks.headway import HeadwayWatch
 from pico.tasks.manager import Sight, TaskManager
-from pico.tasks.states import State
+from pico.tasks.pledge_spell import PledgeSpells
 from pico.tasks.walls_behind import scan_and_walls_behind
 from pico.tasks.way_watch import DOOR_AHEAD, WayWatch
 from pico.types import FloatArray, Odometry, Pose2D, Twist
@@ -87,9 +87,7 @@ class Explorer:
         self._lingered = -math.inf  # the stamp of the last scan mapped while standing there
         self._grid = grid
         self._lost = lost
-        self._make_fallback = fallback
-        self._fallback: TaskManager[Any] | None = None
-        self._pledging = False
+        self._spells = PledgeSpells(fallback)
         self.mode = Mode.FOLLOW
         self.outcome_done = False
         self.passes = PassMarks(p.resolution, p.explore.mark_radius)
@@ -142,10 +140,10 @@ class Explorer:
                 "%.2f s: the estimate is good again; the map is trusted from %.1f s", now, self._trust_after
             )
             self._was_lost = False
-        if now < self._trust_after or not self._pledge_may_stop():
+        if now < self._trust_after or not self._spells.may_stop():
             return self._pledge(now, sight, odom, feedback)
-        if self._pledging:  # its spell ran out between two of its ticks
-            self._pledging = False
+        if self._spells.driving:  # its spell ran out between two of its ticks
+            self._spells.end()
             self.mode, self.path, self._next_build = Mode.FOLLOW, None, -math.inf
         if self._exit.update(now, sight.view):
             log.info("%.2f s: out of the maze: running out", now)
@@ -177,8 +175,7 @@ class Explorer:
 
     def request_replan(self, until: float) -> None:
         """No progress on the way to the goal: leave it aside and choose again at the next tick."""
-        if self._fallback is not None and self._pledging:
-            self._fallback.request_replan(until)
+        self._spells.request_replan(until)
         if self.goal_at is not None:
             log.info("no progress towards (%.2f, %.2f): left aside", *self.goal_at)
             self._block(self.goal_at, until)
@@ -318,7 +315,7 @@ class Explorer:
                 self.watch.rang(self._grid(), (odom.x, odom.y), r.facing, sight.view.front)
             return self._token
 
-        intent, event = ring_step(r, now, sight, odom, feedback, p=self.p, rings_here=rings_here)
+        intent, event = ring_step(r, now, sight.view, odom, feedback, p=self.p, rings_here=rings_here)
         if event is RingEvent.OPENED:
             self.door_found = True
             self._ring = None
@@ -363,32 +360,18 @@ class Explorer:
         self.mode, self.path, self._next_build = Mode.FOLLOW, None, -math.inf
         return HALT
 
-    def _pledge_may_stop(self) -> bool:
-        """Pledge hands back only between its actions: along a leg, not in a turn or at a door."""
-        f = self._fallback
-        return (
-            not self._pledging
-            or f is None
-            or (f.state in (State.STRAIGHT, State.STRAIGHT_PREF) and f.plan is None)
-        )
-
     def _pledge(self, now: float, sight: Sight, odom: Odometry, feedback: ActuationFeedback) -> Intent:
-        if self._fallback is None:
-            self._fallback = self._make_fallback()
-        f = self._fallback
-        if not self._pledging:
-            # One task manager for the attempt, so that it remembers where it rang; each spell starts
-            # afresh from its START (aligning to the walls), as its old leg means nothing now.
-            f.state, self._pledging = State.START, True
-        intent = f.tick(now, sight, odom, feedback)
+        intent = self._spells.tick(now, sight, odom, feedback)
+        f = self._spells.manager
+        assert f is not None
         self.outcome_done = self.outcome_done or f.outcome_done
         if f.door_opened and not self.door_found and self.watch is not None:
             # Pledge's own ring opened the door: it stands where it rang, facing the door.
             self.watch.rang(self._grid(), (odom.x, odom.y), odom.a, DOOR_AHEAD)
             self.watch.opened()
         self.door_found = self.door_found or f.door_opened
-        if not self._lost() and now >= self._trust_after and self._pledge_may_stop():
-            self._pledging = False
+        if not self._lost() and now >= self._trust_after and self._spells.may_stop():
+            self._spells.end()
             self.mode, self.path, self._next_build = Mode.FOLLOW, None, -math.inf
         return intent
 
@@ -418,7 +401,7 @@ class Explorer:
     @property
     def pledging(self) -> bool:
         """Whether Pledge's task manager drives now."""
-        return self._pledging
+        return self._spells.driving
 
 
 def _blocked(twist: Twist) -> bool:
