@@ -44,7 +44,9 @@ def _run(jobs: list[Job], workers: int, journal: Journal | None) -> list[dict[st
         return rows
     progress = Progress(len(jobs), "bench", sys.stderr)
     stop = threading.Event()
-    previous = {s: signal.signal(s, lambda signum, frame: stop.set()) for s in (signal.SIGINT, signal.SIGTERM)}
+    previous = {
+        s: signal.signal(s, lambda signum, frame: stop.set()) for s in (signal.SIGINT, signal.SIGTERM)
+    }
     pool = ProcessPoolExecutor(max_workers=workers, initializer=_leave_signals_to_parent)
     try:
         pending: dict[Future[list[dict[str, Any]]], Job] = {pool.submit(run_job, job): job for job in jobs}
@@ -60,7 +62,9 @@ def _run(jobs: list[Job], workers: int, journal: Journal | None) -> list[dict[st
                 if journal is not None:
                     journal.record(job_key(job), new)
                 rows.extend(new)
-                progress.update(1, f"{Path(job.world).name} {job.strategy} seed {job.seed}: {new[-1]['result']}")
+                progress.update(
+                    1, f"{Path(job.world).name} {job.strategy} seed {job.seed}: {new[-1]['result']}"
+                )
         if stop.is_set():
             pool.shutdown(wait=False, cancel_futures=True)
             for child in multiprocessing.active_children():
