@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from pico.config import default_config
-from pico.skills.follow import follow, path_speed, progress
+from pico.skills.follow import follow, path_speed, point_at, points_at, progress
 from pico.skills.repulsion import Force
 from pico.tasks.params import follow_params
 
@@ -75,3 +75,12 @@ def test_a_wall_end_inside_the_grown_outline_s_corner_is_slid_past_not_stood_at(
     t = follow(path, (0.0, 0.0, 0.0), wall_x, wall_y, push=CALM, p=P)
     assert t is not None
     assert t.vx > 0.1 and t.vy < 0.0
+
+
+def test_points_at_gives_the_scalar_form_s_points_clamped_and_at_zero_length_legs() -> None:
+    # zero-length legs inside and at the end
+    path = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 0.0], [2.0, 1.5], [2.0, 1.5]])
+    s = np.array([-1.0, 0.0, 0.7, 2.0, 2.6, 3.5, 9.0])
+    got = points_at(path, s)
+    assert [tuple(map(float, p)) for p in got] == [point_at(path, float(v)) for v in s]
+    assert tuple(got[0]) == (0.0, 0.0) and tuple(got[-1]) == (2.0, 1.5)

@@ -38,7 +38,7 @@ import numpy as np
 
 from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell
 from pico.mapping.grid import OccupancyGrid
-from pico.skills.follow import FollowParams, follow, point_at, progress
+from pico.skills.follow import FollowParams, follow, point_at, points_at, progress
 from pico.strategy.config import PlannerConfig, WayOutConfig
 from pico.strategy.way_out import door_crossing, plan_costs, way_out
 from pico.tasks.explore import Explorer
@@ -235,13 +235,17 @@ class KnownWay:
 def blocked(leg: FloatArray, odom: Odometry, x: FloatArray, y: FloatArray, cfg: WayOutConfig) -> bool:
     """Whether a return (robot frame) lies within ``block_clearance`` of the next ``block_distance`` of
     the leg (map frame): a wall where the map had free."""
+    where = progress(leg, odom.x, odom.y)
+    # The way ahead lies within off + block_distance of PICO: returns beyond that and the clearance
+    # cannot be near it, and most of a scan is (a tenth of the work on a 1000-beam scan).
+    near = np.hypot(x, y) < where.off + cfg.block_distance + cfg.block_clearance
+    x, y = x[near], y[near]
     if x.size == 0:
         return False
-    where = progress(leg, odom.x, odom.y)
     s = np.arange(where.along, min(where.along + cfg.block_distance, where.along + where.to_go), 0.05)
     if s.size == 0:
         return False
-    ahead = np.array([point_at(leg, float(v)) for v in s])
+    ahead = points_at(leg, s)
     c, sn = math.cos(odom.a), math.sin(odom.a)
     mx, my = odom.x + c * x - sn * y, odom.y + sn * x + c * y
     d = np.hypot(ahead[:, None, 0] - mx[None, :], ahead[:, None, 1] - my[None, :])
