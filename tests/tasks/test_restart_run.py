@@ -4,15 +4,19 @@ attempt 2 drives that way from the saved map, rings once and gets out faster."""
 from __future__ import annotations
 
 import dataclasses
+import tempfile
+from pathlib import Path
 
 import numpy as np
 import pytest
 
+from pico.mapping.store import MapStore
 from pico.tasks.explore import Explorer
 from pico.tasks.known_way import KnownWay
+from pico.way_notes import load_notes
 from sim.config import SimRunConfig, load_sim_run_config
 from sim.referee import Result
-from sim.session import controller_factory, simulate_spec
+from sim.session import controller_factory, prepare_world, simulate, simulate_spec
 
 CFG = load_sim_run_config([], ["mapping.scan_matching=true", 'strategy.restart="when_known"'])
 
@@ -42,3 +46,24 @@ def test_only_when_known_lets_the_explorer_call_a_restart_and_never_in_the_last_
         tasks = controller_factory(cfg, "tremaux", None, 2)(attempt, rng).tasks  # type: ignore[attr-defined]
         assert isinstance(tasks, Explorer) and (tasks.watch is not None) is may
     assert not isinstance(tasks, KnownWay)  # no map loaded: nothing to drive but exploring
+
+
+def test_attempt_2_rings_where_its_way_is_shut_though_no_door_was_noted_there() -> None:
+    """Attempt 1 saw the outside through the door open without noting a door (here: the world without
+    it); attempt 2 finds its way shut where the map had free: the world's door, closed again. It
+    rings there once and drives on through, instead of exploring (gen:40: 183 s -> 25 s)."""
+    with_door = prepare_world("tiny_restart", CFG.sim)
+    without = dataclasses.replace(with_door, doors=())
+    with tempfile.TemporaryDirectory(prefix="pico-test-map-") as folder:
+        store = MapStore(Path(folder) / "map.yaml", CFG.occupancy)
+        factory = controller_factory(CFG, "tremaux", store, 2)
+        (first,) = simulate(without, CFG, factory, strategy="tremaux", seed=0, attempts=1, map_store=store)
+        assert first.report.result is Result.RESTARTED and not load_notes(store.path).doors
+        (second,) = simulate(
+            with_door, CFG, lambda _, rng: factory(2, rng), strategy="tremaux", seed=0, attempts=1
+        )
+    assert isinstance(second.runtime.controller.tasks, KnownWay)  # type: ignore[attr-defined]
+    report = second.report
+    assert report.result is Result.EXITED and report.door_requests == 1 and report.door_opened
+    assert report.sim_time_s < 20.0
+    assert report.min_clearance_m >= 0.10 and report.violations == 0

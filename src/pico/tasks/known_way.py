@@ -18,7 +18,14 @@ from the first scan):
   once more from where it stands, at the leaf, and then it is blocked);
 - held still ``stall_time`` by the follower: the way is planned again from
   there (twice at most);
-- blocked (a return on the way ahead where the map had free, the follower
+- a return on the way ahead where the map had free, with no door noted
+  there: the world changes between attempts only by its door, closed
+  again on the restart, so attempt 1 saw through this door open (it rang
+  within 1.3 m of it at another candidate, gen:40) without noting it. PICO
+  drives on to ``ring_distance`` before the blocking face and rings there,
+  as at a door noted, if it has not rung yet (the rules' one door; the
+  door not opening: as below);
+- blocked (a return on the way ahead once that ring is spent, the follower
   held still after that, the progress watchdog, the door not opening, no
   way planned): the explorer takes over from there, on the same map; so it does at the end of the way, where its
   exit watch and run-out finish the attempt.
@@ -91,7 +98,7 @@ class KnownWay:
         self.rings = 0
         self._leg: FloatArray | None = None
         self._rest: FloatArray | None = None  # the way past the ring point
-        self._door: int | None = None  # the door on the way, until it is open
+        self._door: int | None = None  # the door on the way (its note, -1 guessed), until it is open
         self._door_at = 0.0  # m along the leg being driven (past the ring point) to the door
         self._since = 0.0
         self._moving = 0.0  # when the follower last asked for motion
@@ -171,7 +178,12 @@ class KnownWay:
             self.phase = Phase.EXPLORE
             return self._explore(now, sight, odom, feedback)
         # Towards the door while it opens, its leaf is on the way: no block, no stall until it is open.
-        if not through and blocked(leg, odom, view.x, view.y, self.p.way):
+        hit = None if through else blocked_at(leg, odom, view.x, view.y, self.p.way)
+        if hit is not None and self._door is None and self.rings == 0:  # the world has one door
+            self._guess_door(now, leg, hit, odom)
+            leg = self._leg
+            assert leg is not None
+        elif hit is not None:
             log.info("%.2f s: the known way is blocked at (%.2f, %.2f): exploring", now, odom.x, odom.y)
             self.phase = Phase.EXPLORE
             return self._explore(now, sight, odom, feedback)
@@ -196,6 +208,19 @@ class KnownWay:
         log.info("%.2f s: at the end of the known way: the explorer finishes", now)
         self.phase = Phase.EXPLORE
         return self._explore(now, sight, odom, feedback)
+
+    def _guess_door(self, now: float, leg: FloatArray, hit: float, odom: Odometry) -> None:
+        """The way is blocked ``hit`` m along ``leg`` where the map had free and no door is noted: the
+        door, shut again. The leg ends ``ring_distance`` before its face (a blocking return lies up to
+        ``block_clearance`` past ``hit``), or here if PICO is nearer; the rest goes through it."""
+        w = self.p.way
+        here = progress(leg, odom.x, odom.y).along
+        ring = max(here, hit + w.block_clearance - w.ring_distance)
+        self._door = -1
+        self._leg, self._rest = cut(leg, 0.0, ring), cut(leg, ring, math.inf)
+        self._door_at = hit + w.block_clearance - ring
+        log.info("%.2f s: the known way is shut at (%.2f, %.2f), where the map had free: the door, "
+                 "closed again; ringing %.1f m before it", now, *point_at(leg, hit), self._door_at)  # fmt: skip
 
     def _ring_now(self, now: float) -> Intent:
         self.phase, self._since = Phase.RING, now
@@ -232,24 +257,27 @@ class KnownWay:
         return intent
 
 
-def blocked(leg: FloatArray, odom: Odometry, x: FloatArray, y: FloatArray, cfg: WayOutConfig) -> bool:
-    """Whether a return (robot frame) lies within ``block_clearance`` of the next ``block_distance`` of
-    the leg (map frame): a wall where the map had free."""
+def blocked_at(
+    leg: FloatArray, odom: Odometry, x: FloatArray, y: FloatArray, cfg: WayOutConfig
+) -> float | None:
+    """Where (m along the leg, map frame) the next ``block_distance`` of it first comes within
+    ``block_clearance`` of a return (robot frame): a wall where the map had free. None: clear."""
     where = progress(leg, odom.x, odom.y)
     # The way ahead lies within off + block_distance of PICO: returns beyond that and the clearance
     # cannot be near it, and most of a scan is (a tenth of the work on a 1000-beam scan).
     near = np.hypot(x, y) < where.off + cfg.block_distance + cfg.block_clearance
     x, y = x[near], y[near]
     if x.size == 0:
-        return False
+        return None
     s = np.arange(where.along, min(where.along + cfg.block_distance, where.along + where.to_go), 0.05)
     if s.size == 0:
-        return False
+        return None
     ahead = points_at(leg, s)
     c, sn = math.cos(odom.a), math.sin(odom.a)
     mx, my = odom.x + c * x - sn * y, odom.y + sn * x + c * y
     d = np.hypot(ahead[:, None, 0] - mx[None, :], ahead[:, None, 1] - my[None, :])
-    return bool((d < cfg.block_clearance).any())
+    near_way = (d < cfg.block_clearance).any(axis=1)
+    return float(s[int(np.argmax(near_way))]) if near_way.any() else None
 
 
 def cut(way: FloatArray, start: float, end: float) -> FloatArray:
