@@ -189,8 +189,11 @@ class OccupancyGrid:
         hit, inside = self._flat(ex, ey)
         self._add_hit_positions(hit, ex[inside], ey[inside], quadrant(dx[inside], dy[inside]))
         flat = self.logodds.reshape(-1)
-        # Buffered fancy indexing applies each update once per cell however many
-        # beams share it: one scan is one observation of a cell, not forty.
+        # One scan is one observation of a cell, not forty: each cell its samples fall
+        # in once (a mask of the grid, where the samples are some 20 per cell).
+        once = np.zeros(flat.size, dtype=np.bool_)
+        once[free] = True
+        free = np.flatnonzero(once)
         flat[free] += np.float32(self.cfg.miss_logodds)
         flat[hit] += np.float32(self.cfg.hit_logodds)
         touched = np.concatenate((free, hit))
@@ -234,6 +237,10 @@ class OccupancyGrid:
         """Flat indices of the points that fall inside the grid (the others are dropped), and which."""
         ix, iy = self.cells(x, y)
         ny, nx = self.shape
+        if ix.size and ix.min() >= 0 and ix.max() < nx and iy.min() >= 0 and iy.max() < ny:
+            # Nearly always so (the grid grows to hold the returns): four reductions instead
+            # of four comparisons and two selections over some 50 000 beam samples.
+            return iy * nx + ix, np.ones(ix.shape, dtype=np.bool_)
         inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
         flat: IntArray = iy[inside] * nx + ix[inside]
         return flat, inside
