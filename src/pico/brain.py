@@ -31,7 +31,7 @@ from pico.strategy import MAP_STRATEGY, Pledge, make_strategy
 from pico.strategy.way_out import void_runs
 from pico.tasks.explore import Explorer
 from pico.tasks.known_way import KnownWay
-from pico.tasks.manager import Sight, TaskManager
+from pico.tasks.manager import Scene, Sight, TaskManager
 from pico.tasks.params import explore_params, known_way_params, manager_params
 from pico.tasks.way_watch import WayWatch
 from pico.types import FloatArray, LaserScan, Odometry, Pose2D
@@ -88,15 +88,16 @@ class Brain(Generic[T]):
             return None
         self._rejects.accepted()
         percept = perceive_walls(cleaned, self.cfg.perception)  # no space beams: nothing reads them
-        view = corridor_view(cleaned, heading_error(cleaned, percept.dominant_direction), self._view)
-        return Sight(
-            view,
-            any(d.robot_in_area for d in percept.doors),
-            axes_seen(percept, self.cfg),
-            scan_points(cleaned),
-            door_walls(percept),
-            void_runs(cleaned.valid, cleaned.angles, cleaned.ranges, self.cfg.strategy.way_out.min_beams),
-        )
+
+        def scene() -> Scene:  # made when the tasks first read it: a third of the scans reach no tick
+            return Scene(
+                corridor_view(cleaned, heading_error(cleaned, percept.dominant_direction), self._view),
+                any(d.robot_in_area for d in percept.doors),
+                door_walls(percept),
+                void_runs(cleaned.valid, cleaned.angles, cleaned.ranges, self.cfg.strategy.way_out.min_beams),
+            )
+
+        return Sight(axes_seen(percept, self.cfg), scan_points(cleaned), scene)
 
     def localise(self, sight: Sight, odometry: Odometry | None) -> None:
         """Match one scan, once, right after its perception (the runtime calls it per scan, at 30 Hz,

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from pico.mapping.clearance import cell_distance, face_clearance
+from pico.mapping.clearance import cell_distance
 from pico.mapping.grid import BoolArray
 from pico.types import FloatArray
 

@@ -19,10 +19,8 @@ import enum
 import logging
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import Generic, TypeVar
-
-import numpy as np
 
 from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell, RotateBy
 from pico.mapping.anchor import AxisSighting
@@ -63,16 +61,65 @@ QUARTER = 0.5 * math.pi
 
 
 @dataclass(frozen=True, slots=True)
-class Sight:
-    """What the task manager gets from one scan: the corridor view and whether a door is rung-able."""
+class Scene:
+    """The part of a sight that only the tasks read."""
 
     view: CorridorView
     door_in_reach: bool  # perception sees a door and PICO stands in its area
-    axes: AxisSighting  # the maze's axes in this scan, for the heading anchor
-    points: ScanPoints  # the cleaned scan's returns, for localisation
     doors: FloatArray  # (N, 2) m: the end walls' midpoints of the doors perception recognised, robot frame
     # (K, 4): runs of beams without a return: middle angle, half width (rad), opening, its distance (m)
-    voids: FloatArray = field(default_factory=lambda: np.zeros((0, 4)))
+    voids: FloatArray
+
+
+class Sight:
+    """What the task manager gets from one scan: the corridor view and whether a door is rung-able;
+    the maze's axes and the returns, for localisation.
+
+    The perception stage makes a sight for every scan (30 Hz) and localisation reads its axes
+    and returns at once; the control stage reads the newest sight at 20 Hz, so a third of the
+    sights reach no tick. Their corridor views, door checks and void runs were made for nobody:
+    now the brain hands the sight a recipe (``scene``), run on the first reading, once, on the
+    same immutable scan and percept (the same values, made later or not at all).
+    """
+
+    __slots__ = ("_axes", "_points", "_recipe", "_scene")
+
+    def __init__(self, axes: AxisSighting, points: ScanPoints, scene: Callable[[], Scene]) -> None:
+        self._axes = axes
+        self._points = points
+        self._recipe: Callable[[], Scene] | None = scene
+        self._scene: Scene | None = None
+
+    @property
+    def axes(self) -> AxisSighting:
+        return self._axes
+
+    @property
+    def points(self) -> ScanPoints:
+        return self._points
+
+    @property
+    def scene(self) -> Scene:
+        if self._scene is None:
+            assert self._recipe is not None
+            self._scene, self._recipe = self._recipe(), None  # the scan and percept go with the recipe
+        return self._scene
+
+    @property
+    def view(self) -> CorridorView:
+        return self.scene.view
+
+    @property
+    def door_in_reach(self) -> bool:
+        return self.scene.door_in_reach
+
+    @property
+    def doors(self) -> FloatArray:
+        return self.scene.doors
+
+    @property
+    def voids(self) -> FloatArray:
+        return self.scene.voids
 
 
 @dataclass(frozen=True, slots=True)
