@@ -56,7 +56,9 @@ LEGACY = ROOT.parent / "shared/data/emc/emc_simulator/data/heightmap_maze_legacy
 # (a module global or a class attribute), so patching it there times every call.
 PARTS: tuple[tuple[int, str, str, str], ...] = (
     (2, "pico.brain", "clean_scan", "perception: clean the scan"),
-    (2, "pico.brain", "perceive_walls", "perception: features"),
+    (2, "pico.brain", "perceive_lines", "perception: features"),
+    (2, "pico.brain", "walls_from_lines", "perception: nodes and doors"),
+    (2, "pico.brain", "perceive_walls", "perception: features"),  # before perceive_lines
     (2, "pico.brain", "perceive_clean", "perception: features"),  # before perceive_walls
     (2, "pico.brain", "corridor_view", "skills: corridor view"),
     (2, "pico.brain", "axes_seen", "mapping: axes seen"),

@@ -21,7 +21,7 @@ from pico.mapping.grid import OccupancyGrid
 from pico.mapping.history import OdometryHistory
 from pico.mapping.localiser import Localiser, scan_points
 from pico.mapping.params import anchor_params, localiser_params
-from pico.perception.pipeline import Percept, Walls, perceive_walls
+from pico.perception.pipeline import Lines, Percept, Walls, perceive_lines, walls_from_lines
 from pico.perception.scan import CleanScan, Rejected, clean_scan
 from pico.scan_rejects import RejectLog
 from pico.skills.alignment import nearest_right_wall_error
@@ -87,17 +87,18 @@ class Brain(Generic[T]):
             self._rejects.rejected(cleaned.reason)
             return None
         self._rejects.accepted()
-        percept = perceive_walls(cleaned, self.cfg.perception)  # no space beams: nothing reads them
+        lines = perceive_lines(cleaned, self.cfg.perception)  # no space beams: nothing reads them
 
         def scene() -> Scene:  # made when the tasks first read it: a third of the scans reach no tick
+            percept = walls_from_lines(lines, self.cfg.perception)
             return Scene(
-                corridor_view(cleaned, heading_error(cleaned, percept.dominant_direction), self._view),
+                corridor_view(cleaned, heading_error(cleaned, lines.dominant_direction), self._view),
                 any(d.robot_in_area for d in percept.doors),
                 door_walls(percept),
                 void_runs(cleaned.valid, cleaned.angles, cleaned.ranges, self.cfg.strategy.way_out.min_beams),
             )
 
-        return Sight(axes_seen(percept, self.cfg), scan_points(cleaned), scene)
+        return Sight(axes_seen(lines, self.cfg), scan_points(cleaned), scene)
 
     def localise(self, sight: Sight, odometry: Odometry | None) -> None:
         """Match one scan, once, right after its perception (the runtime calls it per scan, at 30 Hz,
@@ -167,7 +168,7 @@ def heading_error(scan: CleanScan, dominant_direction: float | None) -> float:
     return 0.0 if correction is None else -correction
 
 
-def axes_seen(percept: Percept | Walls, cfg: Config) -> AxisSighting:
+def axes_seen(percept: Percept | Walls | Lines, cfg: Config) -> AxisSighting:
     """The maze's axes in this scan, with the wall length that supports them."""
     d = percept.dominant_direction
     segments = percept.segments

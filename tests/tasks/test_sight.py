@@ -10,7 +10,7 @@ import pytest
 import pico.brain
 from pico.brain import door_walls, heading_error, make_controller
 from pico.config import default_config
-from pico.perception.pipeline import perceive_walls
+from pico.perception.pipeline import perceive_walls, walls_from_lines
 from pico.perception.scan import CleanScan, clean_scan
 from pico.skills.params import view_params
 from pico.skills.view import corridor_view
@@ -38,13 +38,18 @@ def test_the_scene_is_made_on_first_reading_once_and_as_it_would_be_at_once(
         made.append(args)
         return corridor_view(*args)  # type: ignore[arg-type]
 
+    def nodes_counted(*args: object) -> object:
+        made.append(args)
+        return walls_from_lines(*args)  # type: ignore[arg-type]
+
     monkeypatch.setattr(pico.brain, "corridor_view", counted)
+    monkeypatch.setattr(pico.brain, "walls_from_lines", nodes_counted)
     sight = brain.perceive(scan)
     assert sight is not None
     assert sight.points.stamp == 3.0 and sight.axes.stamp == 3.0  # localisation's, at once
-    assert made == []  # a sight no tick reads costs no view
+    assert made == []  # a sight no tick reads costs no view, no nodes, no doors
     view, doors, voids, reach = sight.view, sight.doors, sight.voids, sight.door_in_reach
-    assert sight.view is view and len(made) == 1  # made once
+    assert sight.view is view and len(made) == 2  # made once
 
     cleaned = clean_scan(scan, cfg.perception.range_step)
     assert isinstance(cleaned, CleanScan)

@@ -17,7 +17,7 @@ from pico.perception.doors import Door, find_doors
 from pico.perception.nodes import Node, nodes_from_beams, nodes_from_segments, walls_of
 from pico.perception.params import PerceptionConfig
 from pico.perception.preprocess import preprocess
-from pico.perception.runs import find_runs
+from pico.perception.runs import Runs, find_runs
 from pico.perception.scan import CleanScan, Rejected, clean_scan, empty_scan
 from pico.perception.segments import Segment, extract_segments
 from pico.perception.space import Space, recognise_space
@@ -59,19 +59,43 @@ class Walls:
     dominant_direction: float | None
 
 
-def perceive_walls(scan: CleanScan, params: PerceptionConfig) -> Walls:
-    """Segments, nodes, doors and the dominant direction of a cleaned scan."""
+@dataclass(frozen=True, slots=True)
+class Lines:
+    """The straight walls of one scan and the maze's axes they show: what localisation reads of
+    every scan. The nodes and doors (``walls_from_lines``) are for the tasks, which see a third
+    of the scans fewer (``pico.tasks.manager.Sight``)."""
+
+    timestamp: float
+    points: CleanScan  # the scan the walls were fitted to (smoothed if configured)
+    runs: Runs
+    segments: tuple[Segment, ...]
+    dominant_direction: float | None
+
+
+def perceive_lines(scan: CleanScan, params: PerceptionConfig) -> Lines:
+    """Segments and the dominant direction of a cleaned scan."""
     points = preprocess(scan, params)
     runs = find_runs(points, params)
     segments = extract_segments(runs, params)
     dominant = dominant_direction(
         [s.angle for s in segments], [s.length for s in segments], params.snap_tolerance
     )
+    return Lines(scan.timestamp, points, runs, segments, dominant)
+
+
+def walls_from_lines(lines: Lines, params: PerceptionConfig) -> Walls:
+    """The nodes and doors that rest on a scan's lines."""
+    points, segments, dominant = lines.points, lines.segments, lines.dominant_direction
     if params.node_method == "beams":
-        nodes = nodes_from_beams(points, runs, params)
+        nodes = nodes_from_beams(points, lines.runs, params)
     else:
         nodes = nodes_from_segments(segments, dominant, points.increment, params)
-    return Walls(scan.timestamp, points, segments, nodes, find_doors(nodes, points, params), dominant)
+    return Walls(lines.timestamp, points, segments, nodes, find_doors(nodes, points, params), dominant)
+
+
+def perceive_walls(scan: CleanScan, params: PerceptionConfig) -> Walls:
+    """Segments, nodes, doors and the dominant direction of a cleaned scan."""
+    return walls_from_lines(perceive_lines(scan, params), params)
 
 
 def perceive_clean(scan: CleanScan, params: PerceptionConfig) -> Percept:
