@@ -9,8 +9,9 @@ import numpy as np
 import pytest
 
 from pico.config import default_config
-from pico.mapping.grid import OccupancyGrid
-from pico.strategy.graph import JunctionGraph, NodeKind, build_graph, mark_doors
+from pico.mapping.grid import BoolArray, OccupancyGrid
+from pico.strategy.graph import JunctionGraph, NodeKind, _through_free, build_graph, mark_doors
+from pico.types import FloatArray
 from sim.geometry import point_segment_distance
 from tests.synthetic import ascii_walls
 
@@ -150,3 +151,36 @@ def test_a_generated_maze_has_one_frontier_its_exit_on_the_outer_boundary() -> N
     (exit_node,) = graph.of_kind(NodeKind.FRONTIER)  # none behind the outer walls, in the box's corners
     assert graph.nodes[exit_node].exit_candidate and graph.nodes[exit_node].boundary_distance <= 0.5
     assert graph.loops >= 1 and len(graph.of_kind(NodeKind.JUNCTION)) >= 3
+
+
+def _steps_through_free(seed: BoolArray, free: BoolArray, reach: float, resolution: float) -> FloatArray:
+    """Breadth first from the seeds over 8-connected free cells, a cell's length a step."""
+    ny, nx = seed.shape
+    dist = np.full(seed.shape, np.inf)
+    ring = [(int(r), int(c)) for r, c in zip(*np.nonzero(seed), strict=True)]
+    for r, c in ring:
+        dist[r, c] = 0.0
+    k, steps = 0, math.ceil(reach / resolution)
+    while ring and k < steps:
+        k += 1
+        nxt = []
+        for r, c in ring:
+            for dr in (-1, 0, 1):
+                for dc in (-1, 0, 1):
+                    q = (r + dr, c + dc)
+                    if 0 <= q[0] < ny and 0 <= q[1] < nx and free[q] and dist[q] == np.inf:
+                        dist[q] = k * resolution
+                        nxt.append(q)
+        ring = nxt
+    return dist
+
+
+def test_the_walk_through_free_cells_is_a_breadth_first_search() -> None:
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        ny, nx = (int(v) for v in rng.integers(1, 25, 2))
+        free = rng.random((ny, nx)) < rng.uniform(0.2, 1.0)
+        seed = free & (rng.random((ny, nx)) < 0.05)
+        reach = float(rng.uniform(0.0, 1.0))
+        got = _through_free(seed, free, reach, 0.05)
+        assert np.array_equal(got, _steps_through_free(seed, free, reach, 0.05))

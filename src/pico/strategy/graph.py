@@ -273,8 +273,20 @@ def _through_free(seed: BoolArray, free: BoolArray, reach: float, resolution: fl
     """Distance (m) from each cell to the nearest ``seed`` cell by 8-connected steps through free
     cells, each step counted a cell's length (diagonals: at most 29 % short), inf beyond ``reach``."""
     dist = np.where(seed, 0.0, np.inf)
+    # Only free cells are reached (the seeds are free too), so the walk keeps to their box:
+    # half the grid on the default world's maps, whose chunks run on into the unseen.
+    rows, cols = np.flatnonzero(free.any(axis=1)), np.flatnonzero(free.any(axis=0))
+    if rows.size == 0:
+        return dist
+    box = (slice(rows[0], rows[-1] + 1), slice(cols[0], cols[-1] + 1))
+    _walk(seed[box], free[box], dist[box], math.ceil(reach / resolution), resolution)
+    return dist
+
+
+def _walk(seed: BoolArray, free: BoolArray, dist: FloatArray, steps: int, resolution: float) -> None:
+    """``_through_free`` on a box of cells, writing into ``dist`` (a view)."""
     reached = seed.copy()
-    for k in range(1, math.ceil(reach / resolution) + 1):
+    for k in range(1, steps + 1):
         rows = reached.copy()  # one step in any of the eight directions: a 3 x 3 dilation, row then column
         rows[1:] |= reached[:-1]
         rows[:-1] |= reached[1:]
@@ -286,7 +298,6 @@ def _through_free(seed: BoolArray, free: BoolArray, reach: float, resolution: fl
             break
         dist[new] = k * resolution
         reached |= new
-    return dist
 
 
 def _bbox(wall: BoolArray, grid: OccupancyGrid) -> tuple[float, float, float, float]:
