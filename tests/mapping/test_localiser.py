@@ -104,8 +104,54 @@ def test_an_opened_door_is_cleared_from_the_map_without_moving_the_estimate() ->
     for _ in range(12):  # 3.5 -> under 0.62 log-odds at -0.4 a scan: 8 scans
         loc.update(scan, NO_AXES, odom)
     assert not loc.grid.occupied()[door_cell[1][0], door_cell[0][0]]  # the door's cells were cleared
-    assert loc.correction == MapFromOdom()  # and no poor match moved the estimate
+    _near_truth(loc, odom)  # poor matches moved nothing, the good ones after did not throw it off
     assert loc.last.crossing_fraction <= CFG.matching.max_crossing_fraction  # the field shows the door open
+
+
+def test_standing_in_an_opened_door_the_localiser_alone_frees_its_cells_and_matches_again() -> None:
+    # The shipped schedule, for the 3 s tremaux's restart stands in a door it opened: the door's cells
+    # must read free in the map saved at the end of attempt 1, or attempt 2 plans no way through it.
+    # Nothing but the localiser writes the grid here. Before the beams through the door were left out
+    # of the verdict, every match stayed poor (the ground behind misfits) and the door never read free.
+    world = world_of(3, SHIPPED)
+    poses = cell_centres(world, SHIPPED)
+    grid = mapped(world, SHIPPED, poses)  # mapped with the door closed
+    door = world.doors[0]
+    mx, my = 0.5 * (door.x0 + door.x1), 0.5 * (door.y0 + door.y1)
+    near = min(poses, key=lambda p: math.hypot(p.x - mx, p.y - my))
+    facing = math.atan2(my - near.y, mx - near.x)
+    here = Pose2D(near.x, near.y, facing)
+    loc = Localiser(
+        localiser_params(SHIPPED),
+        SHIPPED.occupancy,
+        SHIPPED.matching,
+        HeadingAnchor(anchor_params(SHIPPED)),
+        grid,
+    )
+    opened = laser(dataclasses.replace(world, doors=()), SHIPPED.sim.laser, seed=4)
+    odom = Odometry(here.x, here.y, here.a, 0.0)
+    scan = scan_points(cleaned(opened.scan(here, 0.0)))
+    for _ in range(90):  # 3 s at 30 Hz
+        loc.update(scan, NO_AXES, odom)
+    door_cells = _along_door(loc, door)
+    assert loc.grid.free()[door_cells[1], door_cells[0]].all()  # free, not just under the wall threshold
+    assert loc.verdict is Verdict.ACCEPTED  # matching again, with the door open on the map
+    _near_truth(loc, odom)
+
+
+def _near_truth(loc: Localiser, odom: Odometry) -> None:
+    """The estimate within the matcher's error of the true pose ``odom`` (the matches after the door
+    opened are judged without the beams through it, hundreds fewer: 7-12 mm here)."""
+    fixed = loc.correction.apply(odom)
+    assert math.hypot(fixed.x - odom.x, fixed.y - odom.y) < 0.02
+    assert abs(fixed.a - odom.a) < math.radians(0.5)
+
+
+def _along_door(loc: Localiser, door: object) -> tuple[np.ndarray, np.ndarray]:
+    """The grid cells of the door's middle half (its ends meet the posts, which stay walls)."""
+    x0, y0, x1, y1 = (getattr(door, k) for k in ("x0", "y0", "x1", "y1"))
+    t = np.linspace(0.25, 0.75, 9)
+    return loc.grid.cells(x0 + t * (x1 - x0), y0 + t * (y1 - y0))
 
 
 def _match_at(x: float, y: float, information: np.ndarray) -> Match:

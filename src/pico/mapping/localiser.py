@@ -41,6 +41,7 @@ from pico.mapping.frame import MapFromOdom
 from pico.mapping.grid import OccupancyGrid
 from pico.mapping.grid_params import MatchingConfig, OccupancyConfig
 from pico.mapping.matcher import DistanceField, Match, distance_field, match_points, opened_walls
+from pico.mapping.opened import OpenedCells
 from pico.perception.scan import CleanScan
 from pico.types import FloatArray, Odometry, Pose2D, wrap_angle
 
@@ -116,6 +117,9 @@ class Localiser:
         # shrinks with each fused match. The start pose is exact.
         self.covariance = np.zeros((2, 2))
         self._odom: Odometry | None = None
+        self.opened = (
+            OpenedCells()
+        )  # an opened door's cells, being cleared: the beams through them are new ground
 
     @property
     def correction(self) -> MapFromOdom:
@@ -149,7 +153,9 @@ class Localiser:
         verdict = Verdict.NO_MAP
         if field is not None and len(points.local):
             window = self._search if self.poor_streak else self._track
-            m = match_points(field, points.local, pose, window, (pose.a, self.p.heading_sigma))
+            # The beams through a door being cleared see ground the map has not: judged without them.
+            local = points.local[~self.opened.beams_through(self.grid, points.local, seed_pose)]
+            m = match_points(field, local, pose, window, (pose.a, self.p.heading_sigma))
             self.last = m
             was_lost = self.lost
             verdict = self._judge(m)
@@ -168,7 +174,9 @@ class Localiser:
                 # carried from the last good match, not the rejected match's pose), the walls are
                 # gone (an opened door): only the cells those rays pass lose a miss; the rest of
                 # the scan stays out of the map, as its pose is not vouched for.
-                self.grid.pass_through(*opened_walls(field, points.local, seed_pose, self._recover))
+                cleared = opened_walls(field, points.local, seed_pose, self._recover)
+                self.grid.pass_through(*cleared)
+                self.opened.add(*cleared)
         self.verdict = verdict
         self.counts[verdict] += 1
         if verdict is not Verdict.POOR and self._since_grid >= self.p.grid_every and len(points.local):

@@ -55,7 +55,7 @@ from pico.tasks.manager import Sight, TaskManager
 from pico.tasks.pledge_spell import PledgeSpells
 from pico.tasks.walls_behind import scan_and_walls_behind
 from pico.tasks.way_watch import DOOR_AHEAD, WayWatch
-from pico.types import FloatArray, Odometry, Pose2D, Twist
+from pico.types import FloatArray, Odometry, Twist
 from pico.way_notes import WayNotes
 
 log = logging.getLogger("pico.tasks.explore")
@@ -84,7 +84,6 @@ class Explorer:
         self.watch = watch  # strategy.restart = "when_known" and a later attempt to restart into
         self.restart_wanted = False
         self._linger_until = -math.inf  # when_known: PICO stands in the door just opened until then
-        self._lingered = -math.inf  # the stamp of the last scan mapped while standing there
         self._grid = grid
         self._lost = lost
         self._spells = PledgeSpells(fallback)
@@ -126,7 +125,7 @@ class Explorer:
         if self.watch is not None and self._way_known(now, sight, odom):
             return HALT
         if now < self._linger_until:
-            return self._linger(sight, odom)
+            return HALT  # looking through the door just opened: the localiser clears it, maps behind
         if self.mode is Mode.FINISH:
             return self._finish(now, sight, odom)
         if self._lost():
@@ -199,20 +198,6 @@ class Explorer:
                 )
                 self.restart_wanted = True
         return self.restart_wanted
-
-    def _linger(self, sight: Sight, odom: Odometry) -> Intent:
-        """Stand in the door just opened and map what lies behind it.
-
-        The localiser rejects the scans through a door it mapped shut (the beams cross mapped walls)
-        until it has cleared the door's cells, and maps nothing meanwhile: behind the door the map
-        stayed empty up to the exit (gen:1). PICO stands still where its pose was matched before the
-        door opened, so these scans go into the map at that pose.
-        """
-        points = sight.points
-        if points.stamp != self._lingered and len(points.local):
-            self._grid().integrate_points(points.local, points.ranges, Pose2D(odom.x, odom.y, odom.a))
-            self._lingered = points.stamp
-        return HALT
 
     @property
     def way_notes(self) -> WayNotes | None:
