@@ -84,9 +84,12 @@ def test_a_second_run_localises_against_the_first_runs_saved_map_from_its_first_
     assert any("loaded the map" in m for m in caplog.messages)
     brain = second.runtime.controller
     assert isinstance(brain, Brain)
-    # No scan of attempt 2 waited for a map of its own: every one matched against the loaded map.
+    # No scan of attempt 2 waited for a map of its own: every one matched against the loaded map,
+    # but for the last few past the corridor's open end, where under min_known_beams fall on the map.
     counts = brain.localiser.counts
-    assert counts[Verdict.ACCEPTED] + counts[Verdict.PARTIAL] == sum(counts.values())  # a corridor: partial
+    assert counts[Verdict.NO_MAP] == 0 and counts[Verdict.POOR] == 0
+    assert counts[Verdict.UNMAPPED] <= 0.05 * sum(counts.values())
+    assert counts[Verdict.ACCEPTED] + counts[Verdict.PARTIAL] > 0  # a corridor: partial
     assert second.report.result.value == "exited"
 
 
