@@ -52,7 +52,7 @@ def test_attempt_2_rings_where_its_way_is_shut_though_no_door_was_noted_there() 
     """Attempt 1 saw the outside through the door open without noting a door (here: the world without
     it); attempt 2 finds its way shut where the map had free: the world's door, closed again. It
     rings there once and drives on through, instead of exploring (gen:40: 183 s -> 25 s)."""
-    with_door = prepare_world("tiny_restart", CFG.sim)
+    with_door = prepare_world(str(Path(__file__).with_name("long_restart.toml")), CFG.sim)
     without = dataclasses.replace(with_door, doors=())
     with tempfile.TemporaryDirectory(prefix="pico-test-map-") as folder:
         store = MapStore(Path(folder) / "map.yaml", CFG.occupancy)
@@ -65,5 +65,5 @@ def test_attempt_2_rings_where_its_way_is_shut_though_no_door_was_noted_there() 
     assert isinstance(second.runtime.controller.tasks, KnownWay)  # type: ignore[attr-defined]
     report = second.report
     assert report.result is Result.EXITED and report.door_requests == 1 and report.door_opened
-    assert report.sim_time_s < 20.0
+    assert report.sim_time_s < 25.0  # 8 m on from a turn about, and the door's 5 s
     assert report.min_clearance_m >= 0.10 and report.violations == 0
