@@ -84,3 +84,16 @@ def test_points_at_gives_the_scalar_form_s_points_clamped_and_at_zero_length_leg
     got = points_at(path, s)
     assert [tuple(map(float, p)) for p in got] == [point_at(path, float(v)) for v in s]
     assert tuple(got[0]) == (0.0, 0.0) and tuple(got[-1]) == (2.0, 1.5)
+
+
+def test_told_to_face_a_point_behind_it_turns_only_as_far_as_keeps_the_way_in_sight() -> None:
+    """Driving away from a door it rang at, PICO turns towards it, but no farther than keeps the way it
+    moves within sight: it holds there and drives on at the limit."""
+    path = np.array([[0.0, 0.0], [5.0, 0.0]])
+    behind = math.pi - 0.01  # the door, a little to the left of straight behind
+    turning = follow(path, (0.0, 0.0, 0.0), NONE, NONE, push=CALM, p=P, face=behind)
+    assert turning is not None and turning.va == P.max_turn_rate
+    held_at = P.see_angle - 0.35  # the fade's 0.3 rad and 0.05 rad to spare
+    held = follow(path, (0.0, 0.0, held_at), NONE, NONE, push=CALM, p=P, face=behind)
+    assert held is not None and abs(held.va) < 1e-9
+    assert math.hypot(held.vx, held.vy) == P.max_speed

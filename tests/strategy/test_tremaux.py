@@ -255,6 +255,22 @@ def test_by_cost_a_door_candidate_nearer_than_a_frontier_by_more_than_the_ring_i
     ]
 
 
+def test_passing_a_door_candidate_is_a_goal_beside_the_frontiers_at_the_cost_of_a_stop() -> None:
+    """``ring = "passing"``: a candidate 1 m away beats a frontier 6 m away by its pass_cost, not
+    the ring_cost of a ring with its wait; once rung it is no goal (rung once)."""
+    passing = dataclasses.replace(CFG, ring="passing", pass_cost=1.0, ring_cost=10.0)
+    g, names = graph_of(
+        {"a": node(J, 0, 0), "door": node(D, -1, 0, door_candidate=True), "f": node(F, 0, 6)},
+        [("a", "door"), ("a", "f")],
+    )
+    at = {names.index("a"): 0.0}
+    found = goals(g, Marks.none(g), at, passing)
+    assert [(names[x.node], x.ring) for x in found] == [("door", True), ("f", False)]
+    assert found[0].cost == pytest.approx(1.0 + passing.boundary_weight * 1.0 + passing.pass_cost)
+    rung = goals(g, rang(Marks.none(g), names.index("door"), opened=False), at, passing)
+    assert [(names[x.node], x.ring) for x in rung] == [("f", False)]
+
+
 def test_goals_keep_off_passages_walked_twice_while_another_way_leads_to_a_frontier() -> None:
     """A loop a-b-c: the short way a-b to the frontier beyond b was walked twice, the long way round
     a-c-b not: the way goes round. With the long way walked twice too, any way will do."""

@@ -5,11 +5,21 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from pico.config import default_config
 from pico.intent import HALT, ActuationFeedback, Drive, RingBell
 from pico.skills.params import view_params
 from pico.skills.view import CorridorView, corridor_view
-from pico.tasks.door_ring import Ring, RingEvent, ring_step
+from pico.tasks.door_ring import (
+    PassRing,
+    Ring,
+    RingEvent,
+    door_seen_open,
+    in_ring_reach,
+    pass_ring_step,
+    ring_step,
+)
 from pico.tasks.params import explore_params
 from pico.types import Odometry, Pose2D
 from tests.perception.scenes import cleaned
@@ -68,3 +78,54 @@ def test_a_ring_gives_up_when_the_wait_runs_out_behind_a_wall() -> None:
         RingEvent.NONE
     )
     assert ring_step(r, wait, view(SHUT, wait), AT, done, p=P, rings_here=lambda _: 1)[1] is RingEvent.GAVE_UP
+
+
+# -- the ring on the pass ---------------------------------------------------------------------------------
+
+
+def local_returns(walls: list[tuple[float, float, float, float]], pose: Pose2D) -> np.ndarray:
+    c = cleaned(scan_from(walls, pose))
+    return np.column_stack((c.x[c.valid], c.y[c.valid]))
+
+
+def test_a_ring_on_the_pass_asks_once_until_the_base_has_rung_and_then_drives_on_without_waiting() -> None:
+    r = PassRing(node=(0.3, 0.0), wall=(0.6, 0.0), facing=0.0, token=4, since=0.0)
+    assert pass_ring_step(r, 0.05, ActuationFeedback()) == RingBell(4)
+    assert pass_ring_step(r, 0.10, ActuationFeedback()) == RingBell(4)  # the base is still stopping
+    assert pass_ring_step(r, 0.15, ActuationFeedback(completed_token=4)) is None  # rung: on at once
+    assert r.asked and r.since == 0.15  # the watch for the door counts from the request
+
+
+def test_a_ring_on_the_pass_goes_on_when_the_base_never_stands_still() -> None:
+    r = PassRing(node=(0.3, 0.0), wall=(0.6, 0.0), facing=0.0, token=4, since=0.0)
+    assert pass_ring_step(r, 1.0, ActuationFeedback()) == RingBell(4)
+    assert pass_ring_step(r, 2.5, ActuationFeedback()) is None
+
+
+def test_ring_reach_wants_every_corner_of_pico_near_the_end_wall() -> None:
+    dp = P.drive
+    wall = (1.0, 0.0)
+    reach = P.explore.ring_reach
+    near = Odometry(1.0 - reach + dp.half_length + 0.05, 0.0, 0.0, 0.0)  # the back corners just inside
+    assert in_ring_reach(near, wall, reach, dp.half_length, dp.half_width)
+    assert not in_ring_reach(
+        Odometry(near.x - 0.1, 0.0, 0.0, 0.0), wall, reach, dp.half_length, dp.half_width
+    )
+    # Turned across the way, the same centre puts a corner out of reach.
+    assert not in_ring_reach(
+        Odometry(near.x, 0.0, math.pi / 2, 0.0), wall, reach, dp.half_length, dp.half_width
+    )
+
+
+def test_the_door_rung_on_the_pass_is_seen_open_shut_or_not_at_all() -> None:
+    end = (2.0, -0.5, 2.0, 0.5)
+    shut = local_returns([*SIDES, end], Pose2D())
+    opened = local_returns(SIDES, Pose2D())
+    assert door_seen_open(shut, AT, (2.0, 0.0)) is False
+    assert door_seen_open(opened, AT, (2.0, 0.0)) is True
+    # Driving away from it, turned to hold it at the edge of the laser's field: still told.
+    away = Odometry(0.0, 0.0, math.pi - 1.85, 0.0)
+    assert door_seen_open(local_returns(SIDES, Pose2D(0.0, 0.0, away.a)), away, (2.0, 0.0)) is True
+    # Behind PICO the laser says nothing of it.
+    back = Odometry(0.0, 0.0, math.pi, 0.0)
+    assert door_seen_open(local_returns(SIDES, Pose2D(0.0, 0.0, math.pi)), back, (2.0, 0.0)) is None

@@ -135,10 +135,15 @@ def follow(
     *,
     push: Force,
     p: FollowParams,
+    face: float | None = None,
 ) -> Twist | None:
     """The robot-frame command that carries PICO along ``path`` (map frame) from ``pose`` (x, y, heading
     in the map frame), safe against the returns (``scan_x``, ``scan_y``, robot frame) and pushed off
-    them by ``push`` (the seed's field, robot frame); None once the goal is reached."""
+    them by ``push`` (the seed's field, robot frame); None once the goal is reached.
+
+    ``face`` (a map-frame heading): turn towards it rather than the way PICO moves, as far as keeps
+    that way within ``see_angle`` less the fade (``_seen``): the laser holds on something while PICO
+    drives away from it (a door rung on the pass)."""
     x, y, heading = pose
     where = progress(path, x, y)
     gx, gy = float(path[-1, 0]), float(path[-1, 1])
@@ -160,7 +165,11 @@ def follow(
     vx, vy = guarded(scan_x, scan_y, vx, vy, p)
     # Face the way to the carrot: the laser must see where PICO goes. Its corners sweep a circle
     # as it turns, so it turns only as far as that circle is clear of the returns.
-    rate = max(-p.max_turn_rate, min(p.max_turn_rate, p.turn_gain * wrap_angle(math.atan2(dy, dx) - heading)))
+    want = math.atan2(dy, dx)
+    if face is not None:
+        slack = max(p.see_angle - _FADE - 0.05, 0.0)
+        want += max(-slack, min(slack, wrap_angle(face - want)))
+    rate = max(-p.max_turn_rate, min(p.max_turn_rate, p.turn_gain * wrap_angle(want - heading)))
     factor, ex, ey = turn_room(scan_x, scan_y, p)
     rate *= factor
     vx, vy = vx + ex, vy + ey
@@ -191,11 +200,14 @@ def turn_room(x: FloatArray, y: FloatArray, p: FollowParams) -> tuple[float, flo
     return factor, -speed * float(x[k] / d[k]), -speed * float(y[k] / d[k])
 
 
+_FADE = 0.3  # rad before ``see_angle`` over which translation fades out
+
+
 def _seen(vx: float, vy: float, see_angle: float) -> tuple[float, float]:
     """(vx, vy) faded out over the last 0.3 rad before ``see_angle`` from the heading: behind PICO
     the laser sees nothing, so the swept outline could not stop it there; it turns first."""
     off = abs(math.atan2(vy, vx))
-    k = min(max((see_angle - off) / 0.3, 0.0), 1.0)
+    k = min(max((see_angle - off) / _FADE, 0.0), 1.0)
     return vx * k, vy * k
 
 

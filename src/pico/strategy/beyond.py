@@ -42,6 +42,26 @@ def outward(graph: JunctionGraph, node: int) -> tuple[float, float]:
     return (dx / norm, dy / norm)
 
 
+def end_wall(
+    grid: OccupancyGrid, graph: JunctionGraph, node: int, occupied: BoolArray
+) -> tuple[float, float] | None:
+    """The map-frame point where the ray out through end ``node`` first meets an occupied cell (its end
+    wall's face, to a cell), or None when no wall lies within the node's clearance and half a metre."""
+    n = graph.nodes[node]
+    ux, uy = outward(graph, node)
+    s = np.arange(0.0, n.clearance + 0.5 + _STEP, _STEP)
+    ix, iy = grid.cells(n.x + s * ux, n.y + s * uy)
+    ny, nx = grid.shape
+    inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+    occ = np.zeros(s.size, dtype=bool)
+    occ[inside] = occupied[iy[inside], ix[inside]]
+    hits = np.flatnonzero(occ)
+    if hits.size == 0:
+        return None
+    d = float(s[hits[0]])
+    return (n.x + d * ux, n.y + d * uy)
+
+
 def seen_beyond(
     grid: OccupancyGrid,
     graph: JunctionGraph,

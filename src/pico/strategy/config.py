@@ -24,8 +24,9 @@ class TremauxConfig:
     """``[strategy.tremaux]``: the choice among the passages Trémaux's marks allow."""
 
     boundary_weight: float = bounded(0.0, 10.0)
-    ring: Literal["last", "by_cost"]
+    ring: Literal["last", "by_cost", "passing"]
     ring_cost: float = bounded(0.0, 100.0)
+    pass_cost: float = bounded(0.0, 100.0)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -66,6 +67,8 @@ class ExploreConfig:
     beyond_depth: float = bounded(0.0, 3.0)
     stranded_tries: int = bounded(0, 100)
     door_push: float = bounded(0.1, 5.0)
+    ring_reach: float = bounded(0.3, 1.3)
+    door_watch: float = bounded(0.0, 30.0)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

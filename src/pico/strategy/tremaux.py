@@ -200,7 +200,8 @@ def goals(graph: JunctionGraph, marks: Marks, at: dict[int, float], cfg: Tremaux
     - The door candidates not rung yet, by the same cost (none once the door is found): with
       ``cfg.ring`` "last" only when no frontier is left (the issue's rule), with "by_cost" beside the
       frontiers, each ``ring_cost`` dearer (the stop, the ring and the door's wait, in metres of
-      driving), through any passage.
+      driving), with "passing" beside them, each ``pass_cost`` dearer (a ring on the pass: the stop
+      and the request, no wait), through any passage.
     - Closed dead ends are never a goal, nor a way through.
     """
 
@@ -221,7 +222,7 @@ def goals(graph: JunctionGraph, marks: Marks, at: dict[int, float], cfg: Tremaux
         return sorted(ends, key=lambda g: g.cost)
     # ``found`` is now every node reachable through any passage: the door candidates among them.
     anywhere = found if limit == math.inf else _reachable(graph, marks, at, math.inf)
-    extra = cfg.ring_cost if ends else 0.0
+    extra = (cfg.pass_cost if cfg.ring == "passing" else cfg.ring_cost) if ends else 0.0
     doors = [Goal(n, cost(n, d) + extra, ring=True) for n, d in anywhere.items() if ringable(graph, marks, n)]
     return sorted(ends + doors, key=lambda g: g.cost)
 

@@ -10,14 +10,17 @@ from __future__ import annotations
 
 import enum
 import logging
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
+
+import numpy as np
 
 from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell
 from pico.skills.view import CorridorView
 from pico.tasks.clearing import Outline, clearing_move
 from pico.tasks.explore_params import ExploreParams
-from pico.types import Odometry, Twist, wrap_angle
+from pico.types import FloatArray, Odometry, Twist, wrap_angle
 
 log = logging.getLogger("pico.tasks.door_ring")
 
@@ -80,3 +83,72 @@ def ring_step(
     if now - r.since < d.wait:
         return HALT, RingEvent.NONE
     return HALT, RingEvent.GAVE_UP
+
+
+# -- the ring on the pass (strategy.tremaux.ring = "passing") ------------------------------------------
+
+_FIELD_EDGE = 1.95  # rad: the laser sees +-2 rad; the outermost beams are left to the cleaning's edge
+_MIN_SPAN = 0.04  # rad of the door's window in view for a verdict: ten beams
+_NOISE = 2  # returns short of the door a window may hold and still see through it (wild readings)
+_WINDOW = 0.15  # m either side of the door's centre the check looks through: inside the rules' 0.5 m door
+_ASK_TIME = 2.0  # s the base may take to stand still for the request: a stop takes a few ticks
+_PAST = 0.3  # m past the end wall's mapped face a return must lie to count as seen through
+
+
+@dataclass(slots=True)
+class PassRing:
+    """A ring on the pass at a door candidate: stand, ask, and drive on at once; then the laser
+    watches the end wall for ``door_watch`` to see whether it was the door."""
+
+    node: tuple[float, float]  # the candidate's end node (map frame): where the marks say it was rung
+    wall: tuple[float, float]  # its end wall's mapped face: the door's centre, to a cell
+    facing: float  # map-frame heading out through the end
+    token: int
+    since: float  # when the ring began; after the request, when it was made
+    asked: bool = False  # the base stood still and the request went out
+
+
+def in_ring_reach(
+    odom: Odometry, wall: tuple[float, float], reach: float, half_length: float, half_width: float
+) -> bool:
+    """Whether every corner of PICO's outline at ``odom`` lies within ``reach`` of ``wall`` (map frame).
+    The rules measure to the door's centre line; the distance to its centre is never less."""
+    c, s = math.cos(odom.a), math.sin(odom.a)
+    for sx, sy in ((1, 1), (1, -1), (-1, 1), (-1, -1)):
+        x = odom.x + c * sx * half_length - s * sy * half_width
+        y = odom.y + s * sx * half_length + c * sy * half_width
+        if math.hypot(x - wall[0], y - wall[1]) > reach:
+            return False
+    return True
+
+
+def door_seen_open(local: FloatArray, odom: Odometry, wall: tuple[float, float]) -> bool | None:
+    """Whether this scan's returns (robot frame, (N, 2)) see through the end wall at ``wall`` (map
+    frame): the beams towards its middle ``_WINDOW`` either side run ``_PAST`` beyond it. None when too
+    little of that window is in the laser's view (behind PICO, or at the edge of its field)."""
+    dx, dy = wall[0] - odom.x, wall[1] - odom.y
+    d = math.hypot(dx, dy)
+    if d < 0.05:
+        return None
+    bearing = wrap_angle(math.atan2(dy, dx) - odom.a)
+    half = math.atan2(_WINDOW, d)
+    lo, hi = max(bearing - half, -_FIELD_EDGE), min(bearing + half, _FIELD_EDGE)
+    if hi - lo < _MIN_SPAN:
+        return None
+    angles = np.arctan2(local[:, 1], local[:, 0])
+    ranges = np.hypot(local[:, 0], local[:, 1])
+    short = (angles >= lo) & (angles <= hi) & (ranges < d + _PAST)
+    return int(np.count_nonzero(short)) <= _NOISE
+
+
+def pass_ring_step(r: PassRing, now: float, feedback: ActuationFeedback) -> Intent | None:
+    """One tick of the ring on the pass: the request until the base has made it (it stops PICO first),
+    then None: drive on. Nothing waits for the door."""
+    if feedback.completed_token == r.token or (not r.asked and now - r.since > _ASK_TIME):
+        if not r.asked and feedback.completed_token != r.token:
+            log.warning("%.2f s: the base did not stand still to ring: driving on", now)
+        if not r.asked:
+            r.asked, r.since = True, now
+            log.info("%.2f s: rang on the pass; driving on", now)
+        return None
+    return RingBell(r.token)

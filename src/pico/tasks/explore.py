@@ -39,14 +39,22 @@ from typing import Any
 
 import numpy as np
 
-from pico.intent import HALT, ActuationFeedback, Drive, Intent, RotateBy
+from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell, RotateBy
 from pico.mapping.grid import OccupancyGrid
 from pico.skills.follow import follow, guarded
-from pico.strategy.beyond import outward
+from pico.strategy.beyond import end_wall, outward
 from pico.strategy.graph import JunctionGraph, NodeKind
 from pico.strategy.passes import PassMarks
 from pico.strategy.tremaux import Goal
-from pico.tasks.door_ring import Ring, RingEvent, ring_step
+from pico.tasks.door_ring import (
+    PassRing,
+    Ring,
+    RingEvent,
+    door_seen_open,
+    in_ring_reach,
+    pass_ring_step,
+    ring_step,
+)
 from pico.tasks.explore_params import ExploreParams
 from pico.tasks.finish import ExitWatch, RunOut, is_out
 from pico.tasks.goal_choice import GoalChoice
@@ -55,16 +63,22 @@ from pico.tasks.manager import Sight, TaskManager
 from pico.tasks.pledge_spell import PledgeSpells
 from pico.tasks.walls_behind import scan_and_walls_behind
 from pico.tasks.way_watch import DOOR_AHEAD, WayWatch
-from pico.types import FloatArray, Odometry, Pose2D, Twist
+from pico.types import FloatArray, Odometry, Pose2D, Twist, wrap_angle
 from pico.way_notes import WayNotes
 
 log = logging.getLogger("pico.tasks.explore")
+
+_LOOK_TIME = (
+    2.0  # s PICO stands looking at a candidate rung on the pass, at the least: turning to it takes 1-2 s
+)
 
 
 class Mode(enum.Enum):
     FOLLOW = "follow"  # along the plan to the goal
     PUSH = "push"  # from a frontier towards the unseen
     RING = "ring"  # at a door candidate: face, make room, ring, wait
+    PASS = "pass"  # ring on the pass at a door candidate: stand, ask, drive on (ring = "passing")
+    LOOK = "look"  # no goal left: back at a candidate rung on the pass, looking whether it opened
     FINISH = "finish"  # out: the run-out
     PLEDGE = "pledge"  # lost, or no goal: the 2017 task manager drives
 
@@ -104,6 +118,14 @@ class Explorer:
         self._push_until = -math.inf
         self._push: FloatArray | None = None
         self._ring: Ring | None = None
+        self._passing = p.tremaux.ring == "passing"
+        self._goal_wall: tuple[float, float] | None = None  # a ring goal's end wall (ring on the pass)
+        self._pass: PassRing | None = None  # the ring on the pass being made
+        # Rung on the pass, neither seen open nor seen shut since the door would have opened: the live
+        # scan watches each; with no other goal left PICO goes back to look.
+        self.unconfirmed: list[PassRing] = []
+        self._look: PassRing | None = None  # the one PICO stands looking at (Mode.LOOK)
+        self._look_until = -math.inf
         self._token = 0
         self._exit = ExitWatch(p.finish)
         self._run_out: RunOut | None = None
@@ -155,6 +177,14 @@ class Explorer:
             return nudge
         if self.mode is Mode.RING and self._ring is not None:
             return self._ringing(now, sight, odom, feedback)
+        if self.mode is Mode.PASS and self._pass is not None:
+            pass_intent = self._ring_on_pass(now, feedback)
+            if pass_intent is not None:
+                return pass_intent
+        if self.unconfirmed and self._door_opened(now, sight, odom):
+            return HALT
+        if self.mode is Mode.LOOK and self._look is not None:
+            return self._looking(now, odom)
         if self.wants_rebuild(now):
             self._rebuild(now, odom)
         if self.mode is Mode.PLEDGE:
@@ -242,7 +272,10 @@ class Explorer:
             return
         if c.goal is not None:
             self.goal, self.goal_at, self.path = c.goal, c.at, c.path
-            self.mode, self._push = Mode.FOLLOW, None
+            self.mode, self._push, self._look = Mode.FOLLOW, None, None
+            self._goal_wall = self._wall_of(c.graph, c.goal.node) if c.goal.ring and self._passing else None
+            return
+        if self._look_back(now, odom):
             return
         self._no_goal(now, c.why)
 
@@ -272,9 +305,19 @@ class Explorer:
         path = self._push if self.mode is Mode.PUSH else self.path
         if path is None:
             return HALT
+        if self.mode is Mode.FOLLOW and self._goal_wall is not None and self._in_reach(odom, self._goal_wall):
+            return self._start_pass(now, odom)
         view = sight.view
         x, y = scan_and_walls_behind(self._grid(), view.x, view.y, odom, self.p.explore.memory_reach)
-        twist = follow(path, (odom.x, odom.y, odom.a), x, y, push=view.repulsion, p=self.p.follow)
+        twist = follow(
+            path,
+            (odom.x, odom.y, odom.a),
+            x,
+            y,
+            push=view.repulsion,
+            p=self.p.follow,
+            face=self._face(now, odom),
+        )
         if self.mode is Mode.PUSH and twist is not None and _blocked(twist):
             twist = None  # the unseen was a wall after all: seen as far as it goes
         if twist is not None and (self.mode is not Mode.PUSH or now < self._push_until):
@@ -289,6 +332,9 @@ class Explorer:
         g, graph = self.goal, self.graph
         self.path = None
         self._next_build = -math.inf
+        if self._look is not None and g is None:
+            self._begin_look(now)
+            return HALT
         if g is None or graph is None or g.node >= len(graph.nodes):
             return HALT
         if graph.nodes[g.node].kind is NodeKind.FRONTIER:
@@ -297,6 +343,9 @@ class Explorer:
             # 6.43) and came to 0.074 m of a wall.
             self.choice.visited.append((graph.nodes[g.node].x, graph.nodes[g.node].y))
             return HALT
+        if g.ring and not self.door_found and self._passing:
+            self._goal_wall = self._goal_wall or self._wall_of(graph, g.node)
+            return self._start_pass(now, odom)
         if g.ring and not self.door_found:
             ux, uy = outward(graph, g.node)
             self._ring = Ring(math.atan2(uy, ux), now)
@@ -329,6 +378,140 @@ class Explorer:
         elif event is RingEvent.GAVE_UP:
             self._ring, self.mode, self._next_build = None, Mode.FOLLOW, -math.inf
         return intent
+
+    # -- the ring on the pass (ring = "passing") -------------------------------------------------------
+
+    def _wall_of(self, graph: JunctionGraph, node: int) -> tuple[float, float]:
+        """The end wall of the candidate ``node``: its mapped face, else its clearance out past the node."""
+        grid = self._grid()
+        wall = end_wall(grid, graph, node, grid.occupied())
+        if wall is not None:
+            return wall
+        n = graph.nodes[node]
+        ux, uy = outward(graph, node)
+        return (n.x + n.clearance * ux, n.y + n.clearance * uy)
+
+    def _in_reach(self, odom: Odometry, wall: tuple[float, float]) -> bool:
+        dp = self.p.drive
+        return in_ring_reach(odom, wall, self.p.explore.ring_reach, dp.half_length, dp.half_width)
+
+    def _start_pass(self, now: float, odom: Odometry) -> Intent:
+        """In reach of the candidate's end wall: stand and ring, then on (``_ring_on_pass``)."""
+        assert self._goal_wall is not None and self.goal_at is not None
+        wall, node = self._goal_wall, self.goal_at
+        self._token += 1
+        facing = math.atan2(wall[1] - node[1], wall[0] - node[0])
+        self._pass = PassRing(node, wall, facing, self._token, now)
+        self.mode, self.path, self._goal_wall = Mode.PASS, None, None
+        log.info(
+            "%.2f s: in reach of a door candidate's end wall (%.2f, %.2f): ringing on the pass", now, *wall
+        )
+        return RingBell(self._token)
+
+    def _ring_on_pass(self, now: float, feedback: ActuationFeedback) -> Intent | None:
+        """The request until the base has made it; then the candidate counts rung, the laser watches
+        its end wall, and the goal is chosen afresh at once (None: drive on this tick)."""
+        r = self._pass
+        assert r is not None
+        intent = pass_ring_step(r, now, feedback)
+        if intent is not None:
+            return intent
+        self.rung_at.append(r.node)
+        self.unconfirmed.append(r)
+        self._pass, self.mode, self.path, self.goal, self.goal_at = None, Mode.FOLLOW, None, None, None
+        self._next_build = -math.inf
+        return None
+
+    def _face(self, now: float, odom: Odometry) -> float | None:
+        """For ``door_watch`` after a ring on the pass: the heading that keeps the laser on its end wall
+        while PICO drives on (the door opens 5 s after the request)."""
+        watched = [r for r in self.unconfirmed if now - r.since <= self.p.explore.door_watch]
+        if not watched or self.door_found:
+            return None
+        wall = watched[0].wall  # the earliest: its door opens first
+        return math.atan2(wall[1] - odom.y, wall[0] - odom.x)
+
+    def _door_opened(self, now: float, sight: Sight, odom: Odometry) -> bool:
+        """Whether the live scan sees through a candidate rung on the pass: then the door is found, and
+        the way goes back to it and through. One seen shut ``tasks.door_wait`` after its request was no
+        door, and is watched no more."""
+        stamp, wait = sight.points.stamp, self.p.door.wait
+        still: list[PassRing] = []
+        for r in self.unconfirmed:
+            seen = door_seen_open(sight.points.local, odom, r.wall) if stamp > r.since else None
+            if seen is True:
+                self._go_through(now, odom, r)
+                return True
+            if seen is False and stamp >= r.since + wait:
+                log.info("%.2f s: the candidate rung at %.1f s is shut: no door", now, r.since)
+                continue
+            still.append(r)
+        self.unconfirmed = still
+        return False
+
+    def _go_through(self, now: float, odom: Odometry, r: PassRing) -> None:
+        """The door rung on the pass is open: back to it (planned), and ``door_push`` on through it."""
+        log.info("%.2f s: the door rung %.1f s ago is open: back to it and through", now, now - r.since)
+        self.door_found = True
+        self.unconfirmed, self._look = [], None
+        start = now
+        if self.watch is not None:
+            self.watch.rang(self._grid(), r.node, r.facing, DOOR_AHEAD)
+            self.watch.opened()
+            self._linger_until = start = now + self.watch.cfg.linger
+        d = self.p.explore.door_push
+        beyond = (r.wall[0] + d * math.cos(r.facing), r.wall[1] + d * math.sin(r.facing))
+        way = self.choice.way_to(self._grid(), odom, r.node)
+        path = np.vstack((way, [beyond])) if way is not None else np.array([[odom.x, odom.y], r.node, beyond])
+        self._push = path
+        self.mode, self.path, self.goal, self.goal_at = Mode.PUSH, None, None, None
+        length = float(np.hypot(*np.diff(path, axis=0).T).sum())
+        self._push_until = start + 2.0 * length / self.p.follow.max_speed + 1.0
+
+    def _look_back(self, now: float, odom: Odometry) -> bool:
+        """No goal left: drive back to the nearest candidate rung on the pass (facing its end wall) to
+        see whether it opened. Each is rung once; this only looks."""
+        if not self.unconfirmed:
+            return False
+        # The one that can be told soonest: the drive there, or the wait until its door would be open.
+        wait, speed = self.p.door.wait, self.p.follow.max_speed
+        r = min(
+            self.unconfirmed,
+            key=lambda r: max(math.dist(r.node, (odom.x, odom.y)) / speed, r.since + wait - now),
+        )
+        self._look = r
+        if math.dist(r.node, (odom.x, odom.y)) <= self.p.explore.arrive_radius:
+            self._begin_look(now)
+            return True
+        way = self.choice.way_to(self._grid(), odom, r.node)
+        if way is None:
+            self._begin_look(now)  # look from here, then give it up
+            return True
+        log.info("%.2f s: no goal left: back to look at the candidate rung at %.1f s", now, r.since)
+        self.mode, self.path, self.goal, self.goal_at = Mode.FOLLOW, way, None, r.node
+        return True
+
+    def _begin_look(self, now: float) -> None:
+        assert self._look is not None
+        self.mode, self.path = Mode.LOOK, None
+        self._look_until = max(now + _LOOK_TIME, self._look.since + self.p.door.wait + 0.5)
+
+    def _looking(self, now: float, odom: Odometry) -> Intent:
+        """Turn to the end wall and stand until the door would have opened; the watch says if it did.
+        Then the candidate counts shut and the goal is chosen again."""
+        r = self._look
+        assert r is not None
+        if now >= self._look_until or r not in self.unconfirmed:
+            if r in self.unconfirmed:
+                log.info("%.2f s: the candidate rung at %.1f s was not seen open", now, r.since)
+            self.unconfirmed = [u for u in self.unconfirmed if u is not r]
+            self._look, self.mode, self.path, self._next_build = None, Mode.FOLLOW, None, -math.inf
+            return HALT
+        err = wrap_angle(math.atan2(r.wall[1] - odom.y, r.wall[0] - odom.x) - odom.a)
+        rate = max(
+            -self.p.drive.max_turn_rate, min(self.p.drive.max_turn_rate, self.p.follow.turn_gain * err)
+        )
+        return Drive(Twist(0.0, 0.0, rate))
 
     def _through(self, now: float, odom: Odometry, heading: float) -> None:
         """On through the door just opened, ``door_push`` straight on. The map still holds the door's

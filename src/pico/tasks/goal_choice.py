@@ -107,6 +107,12 @@ class GoalChoice:
         )
         return Choice(graph, None, None, None, why)
 
+    def way_to(self, grid: OccupancyGrid, odom: Odometry, at: tuple[float, float]) -> FloatArray | None:
+        """The planner's way from PICO to ``at`` (or the nearest point with clearance), None if none."""
+        costs = cost_map(grid, self.p.planner)
+        way = plan(costs, (odom.x, odom.y), reachable_point(costs, at))
+        return None if way is None else way.waypoints
+
     def stranded(self, graph: JunctionGraph, found: list[Goal], odom: Odometry) -> list[Goal]:
         """The frontiers the graph does not connect to PICO, nearest first by the straight way plus the
         boundary term, for the planner to try after the graph's goals: the skeleton breaks where the
