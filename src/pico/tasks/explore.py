@@ -68,6 +68,7 @@ from pico.way_notes import WayNotes
 
 log = logging.getLogger("pico.tasks.explore")
 
+_OUT_PAST = 1.0  # m driven past the opening the outside is seen through: the run-out takes over outside
 _LOOK_TIME = (
     2.0  # s PICO stands looking at a candidate rung on the pass, at the least: turning to it takes 1-2 s
 )
@@ -126,6 +127,7 @@ class Explorer:
         self.unconfirmed: list[PassRing] = []
         self._look: PassRing | None = None  # the one PICO stands looking at (Mode.LOOK)
         self._look_until = -math.inf
+        self._after_door = False  # pushing through a door opened on the pass: Pledge drives after
         self._token = 0
         self._exit = ExitWatch(p.finish)
         self._run_out: RunOut | None = None
@@ -325,6 +327,8 @@ class Explorer:
         if self.mode is Mode.PUSH:
             self._push = None
             self._next_build = -math.inf
+            if self._after_door:
+                self._beyond_door(now, sight, odom)
             return HALT
         return self._arrived(now, odom)
 
@@ -463,10 +467,32 @@ class Explorer:
         beyond = (r.wall[0] + d * math.cos(r.facing), r.wall[1] + d * math.sin(r.facing))
         way = self.choice.way_to(self._grid(), odom, r.node)
         path = np.vstack((way, [beyond])) if way is not None else np.array([[odom.x, odom.y], r.node, beyond])
-        self._push = path
+        self._push, self._after_door = path, True
         self.mode, self.path, self.goal, self.goal_at = Mode.PUSH, None, None, None
         length = float(np.hypot(*np.diff(path, axis=0).T).sum())
         self._push_until = start + 2.0 * length / self.p.follow.max_speed + 1.0
+
+    def _beyond_door(self, now: float, sight: Sight, odom: Odometry) -> None:
+        """Through a door opened on the pass: towards the widest run of beams without a return (the
+        outside seen), else Pledge for ``blocked_time``. Behind the door the map stays empty until the
+        localiser has cleared it (docs/mapping.md): gen:1 reached a frontier there, saw nothing more
+        and drove back into the maze for 70 s; Pledge, at the far wall of the cell, turned back."""
+        self._after_door = False
+        runs = sight.voids
+        if len(runs):
+            mid, _, _, depth = runs[int(np.argmax(runs[:, 1]))]
+            reach = (1.5 if math.isnan(depth) else min(float(depth), 3.0)) + _OUT_PAST
+            a = odom.a + float(mid)
+            end = (odom.x + reach * math.cos(a), odom.y + reach * math.sin(a))
+            log.info(
+                "%.2f s: through the door: towards the outside seen %.0f deg off", now, math.degrees(mid)
+            )
+            self._push = np.array([[odom.x, odom.y], end])
+            self.mode = Mode.PUSH
+            self._push_until = now + 2.0 * reach / self.p.follow.max_speed + 1.0
+            return
+        self._trust_after = now + self.p.explore.blocked_time
+        log.info("%.2f s: through the door: Pledge drives for %.0f s", now, self.p.explore.blocked_time)
 
     def _look_back(self, now: float, odom: Odometry) -> bool:
         """No goal left: drive back to the nearest candidate rung on the pass (facing its end wall) to
