@@ -6,12 +6,13 @@ from sim.config import load_sim_run_config
 from sim.referee import Result
 from sim.session import simulate_spec
 
-CFG = load_sim_run_config([], ["mapping.scan_matching=true"])
+CFG = load_sim_run_config([], ["mapping.scan_matching=true", "strategy.tremaux.ring=last"])
 
 
 def test_tremaux_rings_at_the_dead_ends_only_once_the_map_shows_no_other_way_and_gets_out() -> None:
-    """The tiny door world: a corridor closed behind PICO and by the door ahead. Once both ends are
-    seen closed, the explorer rings at each (the nearer first) and leaves through the door."""
+    """``ring = "last"`` on the tiny door world: a corridor closed behind PICO and by the door ahead.
+    Once both ends are seen closed, the explorer rings at each (the nearer first) and leaves through
+    the door."""
     (report,) = simulate_spec("tiny_door", CFG, strategy="tremaux", seed=3, attempts=1, time_budget=60.0)
     assert report.result is Result.EXITED
     assert report.door_opened and report.door_requests <= 2

@@ -16,7 +16,11 @@ decision per control tick, in the map frame:
 - through a door it opened, it drives on ``door_push`` before it chooses again;
 - at a door candidate it faces the end wall, makes room, rings and waits
   for the door as the task manager does; once the door opens no other
-  candidate is rung;
+  candidate is rung. With ``strategy.tremaux.ring = "passing"`` it rings on
+  the way in, as soon as all of it is in reach of the end wall, and drives
+  on at once; the live scan watches the end wall (``tasks.door_ring``) and
+  a door seen open is driven back to and through; with no goal left PICO
+  goes back to look at the candidates not yet seen open or shut;
 - the finish is the task manager's (the exit watch, the run-out, the check
   for a big room);
 - while the localiser says it is lost, Pledge drives (the 2017 task manager,
