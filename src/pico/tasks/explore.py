@@ -73,9 +73,7 @@ from pico.way_notes import WayNotes
 log = logging.getLogger("pico.tasks.explore")
 
 _OUT_PAST = 1.0  # m driven past the opening the outside is seen through: the run-out takes over outside
-_LOOK_TIME = (
-    2.0  # s PICO stands looking at a candidate rung on the pass, at the least: turning to it takes 1-2 s
-)
+_LOOK_TIME = 2.0  # s PICO looks at a candidate rung on the pass at the least: turning to it takes 1-2 s
 
 
 class Mode(enum.Enum):
@@ -131,7 +129,7 @@ class Explorer:
         self.unconfirmed: list[PassRing] = []
         self._look: PassRing | None = None  # the one PICO stands looking at (Mode.LOOK)
         self._look_until = -math.inf
-        self._after_door = False  # pushing through a door opened on the pass: Pledge drives after
+        self._after_door = False  # pushing through a door opened on the pass: then out (_beyond_door)
         self._token = 0
         self._exit = ExitWatch(p.finish)
         self._run_out: RunOut | None = None
@@ -499,8 +497,8 @@ class Explorer:
         log.info("%.2f s: through the door: Pledge drives for %.0f s", now, self.p.explore.blocked_time)
 
     def _look_back(self, now: float, odom: Odometry) -> bool:
-        """No goal left: drive back to the nearest candidate rung on the pass (facing its end wall) to
-        see whether it opened. Each is rung once; this only looks."""
+        """No goal left: drive back to the candidate rung on the pass that can be told soonest (facing
+        its end wall) to see whether it opened. Each is rung once; this only looks."""
         if not self.unconfirmed:
             return False
         # The one that can be told soonest: the drive there, or the wait until its door would be open.
