@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from pico.mapping.grid import OccupancyGrid
-from pico.mapping.matcher import DistanceField, distance_field, match
+from pico.mapping.matcher import DistanceField, NormalsMemo, distance_field, match
 from pico.types import LaserScan, Pose2D, wrap_angle
 from sim.config import default_sim_run_config
 from tests.mapping.scenes import cell_centres, laser, mapped, world_of
@@ -200,3 +200,21 @@ def test_the_coarse_search_alone_lands_within_a_cell_and_a_step(
     m = match(field, las.scan(truth, 0.0), Pose2D(truth.x - 0.25, truth.y + 0.15, truth.a - 0.07), cfg)
     dist, ang = errors(m.pose, truth)
     assert dist <= 0.05 * math.sqrt(2) and ang <= CFG.matching.angle_step
+
+
+def test_a_field_made_with_the_last_ones_normals_kept_is_the_field_made_afresh_to_the_bit() -> None:
+    """The memo fits again only the normals near a change; every field of a tour through a maze
+    (the grid growing, cells turning wall and free, returns moving) has the full fit's normals."""
+    world = world_of(3, CFG)
+    las = laser(world, CFG.sim.laser, 0)
+    grid, memo = OccupancyGrid(CFG.occupancy), NormalsMemo()
+    refits = 0
+    for i, p in enumerate(cell_centres(world, CFG)):
+        for k in range(2):
+            pose = Pose2D(p.x, p.y, p.a + k * math.pi + 0.3 * i)
+            grid.integrate(las.scan(pose, 0.0), pose)
+            kept, fresh = distance_field(grid, CFG.matching, memo), distance_field(grid, CFG.matching)
+            assert np.array_equal(kept.normals, fresh.normals)
+            assert np.array_equal(kept.lined, fresh.lined)
+            refits += int(memo.wall.shape == grid.shape)
+    assert refits > 10  # most fields were made from the memo, not afresh

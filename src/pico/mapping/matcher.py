@@ -25,6 +25,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import TypeVar
@@ -63,7 +64,24 @@ class DistanceField:
     version: int  # the grid's version it was built from
 
 
-def distance_field(grid: OccupancyGrid, cfg: MatchingConfig) -> DistanceField:
+@dataclass(slots=True)
+class NormalsMemo:
+    """The last field's wall cells, their mean returns and normals, by flat cell index: a wall
+    cell's normal depends only on the wall cells and returns within ``normal_window`` of it, and
+    one grid update touches a few hundred cells of thousands, so the next field fits again only
+    the normals near a change (half a rebuild's cost, docs/mapping.md). Same bits as fitting all."""
+
+    origin: tuple[float, float] = (math.nan, math.nan)
+    wall: BoolArray = dataclasses.field(default_factory=lambda: np.zeros((0, 0), dtype=bool))
+    points: FloatArray = dataclasses.field(default_factory=lambda: np.zeros((0, 2)))  # (ny * nx, 2)
+    normals: FloatArray = dataclasses.field(default_factory=lambda: np.zeros((0, 2)))  # (ny * nx, 2)
+
+
+def distance_field(
+    grid: OccupancyGrid, cfg: MatchingConfig, memo: NormalsMemo | None = None
+) -> DistanceField:
+    """The field of ``grid``'s walls; with ``memo`` (kept by the caller from one field to the next),
+    the wall normals are fitted again only near cells that changed since."""
     r = grid.resolution
     k = max(1, math.ceil(cfg.field_reach / r))
     wall = grid.occupied()
@@ -91,7 +109,15 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig) -> DistanceField:
     nearest = np.where(within, ordinal[best_at], -1)
     distance = np.minimum(np.sqrt(best.astype(np.float64)) * r, cfg.field_reach)
     seen = grid.hit_scans.reshape(-1, QUADRANTS)[cells] > 0
-    normals = _normals(wall, ordinal, grid.wall_points(cells), cfg.normal_window)
+    normals = _normals_kept(
+        memo,
+        grid.origin,
+        wall,
+        ordinal,
+        cells=cells,
+        points=grid.wall_points(cells),
+        window=cfg.normal_window,
+    )
     pad = 2 * math.ceil(cfg.search_xy / r) + 1  # the corner's window, +-search, stays in the border
     score = np.zeros((ny + 2 * pad, nx + 2 * pad))
     score[pad : pad + ny, pad : pad + nx] = np.exp(-0.5 * (distance / cfg.coarse_sigma) ** 2)
@@ -120,14 +146,65 @@ def _relax(dist: IntArray32, at: IntArray32, cand: IntArray32, cand_at: IntArray
     np.copyto(at, cand_at, where=better)
 
 
-def _normals(wall: BoolArray, ordinal: IntArray, points: FloatArray, window: int) -> FloatArray:
+def _normals_kept(
+    memo: NormalsMemo | None,
+    origin: tuple[float, float],
+    wall: BoolArray,
+    ordinal: IntArray,
+    *,
+    cells: IntArray,
+    points: FloatArray,
+    window: int,
+) -> FloatArray:
+    """``_normals`` of every wall cell, fitting again (with a memo of the same grid frame) only the
+    wall cells within ``window`` of a cell whose wall state or mean return changed."""
+    ny, nx = wall.shape
+    if memo is None:
+        return _normals(wall, ordinal, points, window)
+    at = np.zeros((ny * nx, 2))
+    at[cells] = points
+    if memo.origin != origin or memo.wall.shape != wall.shape:
+        normals = _normals(wall, ordinal, points, window)
+    else:
+        changed = (wall != memo.wall) | (wall & np.any(at != memo.points, axis=1).reshape(ny, nx))
+        near = _grown(changed, window) & wall
+        normals = memo.normals[cells]
+        redo = ordinal[np.flatnonzero(near)]
+        if redo.size:
+            normals[redo] = _normals(wall, ordinal, points, window, np.flatnonzero(near))
+    memo.origin, memo.wall, memo.points = origin, wall, at
+    memo.normals = np.zeros((ny * nx, 2))
+    memo.normals[cells] = normals
+    return normals
+
+
+def _grown(mask: BoolArray, k: int) -> BoolArray:
+    """``mask`` grown by ``k`` cells in every direction (a (2k+1) square), rows then columns."""
+    rows = mask.copy()
+    for d in range(1, k + 1):
+        rows[d:, :] |= mask[:-d, :]
+        rows[:-d, :] |= mask[d:, :]
+    out = rows.copy()
+    for d in range(1, k + 1):
+        out[:, d:] |= rows[:, :-d]
+        out[:, :-d] |= rows[:, d:]
+    return out
+
+
+def _normals(
+    wall: BoolArray, ordinal: IntArray, points: FloatArray, window: int, targets: IntArray | None = None
+) -> FloatArray:
     """Each wall cell's normal: the least-spread direction of the mean returns of the wall cells around it.
 
     ``ordinal`` maps a flat cell index to its row in ``points`` (the wall cells' mean returns).
+    ``targets`` (flat indices of wall cells): only theirs, in that order; by default every wall cell's.
     """
     ny, nx = wall.shape
-    normals = np.zeros((points.shape[0], 2))
-    iy, ix = np.nonzero(wall)
+    if targets is None:
+        iy, ix = np.nonzero(wall)
+    else:
+        iy, ix = np.divmod(targets, nx)
+    normals = np.zeros((iy.size, 2))
     if iy.size == 0:
         return normals
     off = np.arange(-window, window + 1)
