@@ -129,3 +129,9 @@ def test_the_door_rung_on_the_pass_is_seen_open_shut_or_not_at_all() -> None:
     # Behind PICO the laser says nothing of it.
     back = Odometry(0.0, 0.0, math.pi, 0.0)
     assert door_seen_open(local_returns(SIDES, Pose2D(0.0, 0.0, math.pi)), back, (2.0, 0.0)) is None
+    # A nearer wall between hides it (PICO drove on round a corner): no verdict, open or shut.
+    hidden = local_returns([*SIDES, (1.0, -0.5, 1.0, 0.5)], Pose2D())
+    assert door_seen_open(hidden, AT, (2.0, 0.0)) is None
+    assert (
+        door_seen_open(local_returns([*SIDES, (1.0, -0.5, 1.0, 0.5), end], Pose2D()), AT, (2.0, 0.0)) is None
+    )

@@ -124,8 +124,9 @@ def in_ring_reach(
 
 def door_seen_open(local: FloatArray, odom: Odometry, wall: tuple[float, float]) -> bool | None:
     """Whether this scan's returns (robot frame, (N, 2)) see through the end wall at ``wall`` (map
-    frame): the beams towards its middle ``_WINDOW`` either side run ``_PAST`` beyond it. None when too
-    little of that window is in the laser's view (behind PICO, or at the edge of its field)."""
+    frame): the beams towards its middle ``_WINDOW`` either side run ``_PAST`` beyond it; shut when they
+    end within ``_PAST`` of it. None when too little of that window is in the laser's view (behind
+    PICO, or at the edge of its field), or when a nearer wall hides it."""
     dx, dy = wall[0] - odom.x, wall[1] - odom.y
     d = math.hypot(dx, dy)
     if d < 0.05:
@@ -137,8 +138,13 @@ def door_seen_open(local: FloatArray, odom: Odometry, wall: tuple[float, float])
         return None
     angles = np.arctan2(local[:, 1], local[:, 0])
     ranges = np.hypot(local[:, 0], local[:, 1])
-    short = (angles >= lo) & (angles <= hi) & (ranges < d + _PAST)
-    return int(np.count_nonzero(short)) <= _NOISE
+    window = (angles >= lo) & (angles <= hi)
+    if int(np.count_nonzero(window & (ranges < d + _PAST))) <= _NOISE:
+        return True
+    # Shut only if the end wall itself is seen: returns well short of it are a nearer wall between
+    # (PICO drove on round a corner); on gen:1 such a view, 0.5 s after the door had opened,
+    # dropped the door for shut and cost 120 s.
+    return False if int(np.count_nonzero(window & (np.abs(ranges - d) < _PAST))) > _NOISE else None
 
 
 def pass_ring_step(r: PassRing, now: float, feedback: ActuationFeedback) -> Intent | None:
