@@ -98,7 +98,9 @@ class KnownWay:
         self.rings = 0
         self._leg: FloatArray | None = None
         self._rest: FloatArray | None = None  # the way past the ring point
-        self._door: int | None = None  # the door on the way (its note, -1 guessed), until it is open
+        self._door_ahead = (
+            False  # a door (noted, or guessed where the way is shut) lies on the way, not yet open
+        )
         self._door_at = 0.0  # m along the leg being driven (past the ring point) to the door
         self._since = 0.0
         self._moving = 0.0  # when the follower last asked for motion
@@ -148,8 +150,8 @@ class KnownWay:
             log.warning("%.2f s: the loaded map holds no way out from here: exploring", now)
             return False
         if way.doors:
-            self._door = way.doors[0]
-            d = doors[self._door]
+            self._door_ahead = True
+            d = doors[way.doors[0]]
             self._door_at = door_crossing(way.waypoints, d, self.p.way)
             ring = max(0.0, self._door_at - self.p.way.ring_distance)  # along the way: nearer still
             self._leg, self._rest = cut(way.waypoints, 0.0, ring), cut(way.waypoints, ring, math.inf)
@@ -157,7 +159,7 @@ class KnownWay:
             log.info("%.2f s: the known way: %.1f m, the door %.1f m along: ringing %.1f m before it", now,
                      way.length, ring + self._door_at, self._door_at)  # fmt: skip
         else:
-            self._leg, self._door = way.waypoints, None
+            self._leg, self._door_ahead = way.waypoints, False
             log.info("%.2f s: the known way out: %.1f m", now, way.length)
         return True
 
@@ -179,7 +181,7 @@ class KnownWay:
             return self._explore(now, sight, odom, feedback)
         # Towards the door while it opens, its leaf is on the way: no block, no stall until it is open.
         hit = None if through else blocked_at(leg, odom, view.x, view.y, self.p.way)
-        if hit is not None and self._door is None and self.rings == 0:  # the world has one door
+        if hit is not None and not self._door_ahead and self.rings == 0:  # the world has one door
             self._guess_door(now, leg, hit, odom)
             leg = self._leg
             assert leg is not None
@@ -195,14 +197,14 @@ class KnownWay:
                 # The follower is wedged on this path (a sharp turn near a wall): a way from here.
                 log.info("%.2f s: held still at (%.2f, %.2f): planning again", now, odom.x, odom.y)
                 self._replans += 1
-                self._leg, self._rest, self._door, self._moving = None, None, None, now
+                self._leg, self._rest, self._door_ahead, self._moving = None, None, False, now
                 return HALT
             elif now - self._moving > self.p.way.stall_time:
                 log.info("%.2f s: held still at (%.2f, %.2f): exploring", now, odom.x, odom.y)
                 self.phase = Phase.EXPLORE
                 return self._explore(now, sight, odom, feedback)
             return Drive(twist)
-        if self.phase is Phase.DRIVE and self._door is not None and self._rest is not None:
+        if self.phase is Phase.DRIVE and self._door_ahead and self._rest is not None:
             log.info("%.2f s: %.1f m before the door: ringing", now, self._door_at)
             return self._ring_now(now)
         log.info("%.2f s: at the end of the known way: the explorer finishes", now)
@@ -216,7 +218,7 @@ class KnownWay:
         w = self.p.way
         here = progress(leg, odom.x, odom.y).along
         ring = max(here, hit + w.block_clearance - w.ring_distance)
-        self._door = -1
+        self._door_ahead = True
         self._leg, self._rest = cut(leg, 0.0, ring), cut(leg, ring, math.inf)
         self._door_at = hit + w.block_clearance - ring
         log.info("%.2f s: the known way is shut at (%.2f, %.2f), where the map had free: the door, "
@@ -243,7 +245,7 @@ class KnownWay:
         seen = sight.view.stamp > self._since and along + sight.view.front > self._door_at + _SEEN_PAST
         if passed or seen:
             log.info("%.2f s: the door is open, %.1f s after the ring", now, now - self._since)
-            self._door = None
+            self._door_ahead = False
         return passed or seen
 
     def _explore(
