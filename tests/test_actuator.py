@@ -55,3 +55,14 @@ def test_the_bell_rings_once_and_only_when_standing_still() -> None:
     assert [c.ring_bell for c in commands].count(True) == 1
     assert all(c.twist.is_zero() for c in commands)
     assert act.feedback.completed_token == 1
+
+
+def test_the_bell_waits_for_a_tick_held_at_zero_even_when_odometry_reads_still() -> None:
+    """Creeping at a closed door, odometry moves under 1 mm a tick: the command must be zero first."""
+    act = Actuator(CFG)
+    creep = [Odometry(0.0005 * i, 0.0, 0.0, 0.02 * i) for i in range(3)]
+    for o in creep:
+        act.command(Drive(Twist(0.025, 0.0, 0.0)), o, o.timestamp)
+    rung = [act.command(RingBell(1), o, o.timestamp).ring_bell for o in (Odometry(0.0015, 0.0, 0.0, 0.06),
+            Odometry(0.0015, 0.0, 0.0, 0.08))]  # fmt: skip
+    assert rung == [False, True]

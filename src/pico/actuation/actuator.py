@@ -5,7 +5,9 @@ so a turn across the -pi/pi seam of the odometry counts correctly (the seed's
 fix for the same problem). The heading is odometry's, or with ``to_map`` the
 newest map -> odom correction applied to the newest odometry: then the
 rotation is measured against the maze, not against the wheels' slip. Ringing the bell waits until the base
-is commanded to zero and odometry shows it still, then sends one request.
+has been commanded to zero for a whole tick and odometry shows it still over that tick, then sends one
+request: odometry alone reads still while PICO creeps (4 cm/s is 1 mm a tick) or leans on a closed door,
+and the rule (and the simulator's referee) wants the commanded and the actual velocity zero.
 """
 
 from __future__ import annotations
@@ -42,12 +44,18 @@ class Actuator:
         self._last_heading: float | None = None
         self._prev_odom: Odometry | None = None
         self._bell_rung_at: float | None = None
+        self._held = False  # the last command sent was zero
 
     @property
     def feedback(self) -> ActuationFeedback:
         return ActuationFeedback(self._completed, self._rotated, self._bell_rung_at)
 
     def command(self, intent: Intent | None, odom: Odometry | None, now: float) -> BaseCommand:
+        out = self._command(intent, odom, now)
+        self._held = out.twist.is_zero()
+        return out
+
+    def _command(self, intent: Intent | None, odom: Odometry | None, now: float) -> BaseCommand:
         prev, self._prev_odom = self._prev_odom, odom
         if isinstance(intent, Drive):
             return BaseCommand(intent.twist)
@@ -87,7 +95,8 @@ class Actuator:
         if intent.token == self._completed:
             return BaseCommand(Twist())
         still = (
-            prev is not None
+            self._held  # held at zero since ``prev`` was read: the motion since is the base's own
+            and prev is not None
             and odom is not None
             and odom.timestamp > prev.timestamp
             and math.hypot(odom.x - prev.x, odom.y - prev.y) < _STILL_DISTANCE
