@@ -4,6 +4,7 @@ attempt 2 drives that way from the saved map, rings once and gets out faster."""
 from __future__ import annotations
 
 import dataclasses
+import math
 import tempfile
 from pathlib import Path
 
@@ -11,9 +12,10 @@ import numpy as np
 import pytest
 
 from pico.mapping.store import MapStore
+from pico.strategy.way_out import DoorNote
 from pico.tasks.explore import Explorer
 from pico.tasks.known_way import KnownWay
-from pico.way_notes import load_notes
+from pico.way_notes import WayNotes, load_notes, save_notes
 from sim.config import SimRunConfig, load_sim_run_config
 from sim.referee import Result
 from sim.session import controller_factory, prepare_world, simulate, simulate_spec
@@ -48,10 +50,13 @@ def test_only_when_known_lets_the_explorer_call_a_restart_and_never_in_the_last_
     assert not isinstance(tasks, KnownWay)  # no map loaded: nothing to drive but exploring
 
 
-def test_attempt_2_rings_where_its_way_is_shut_though_no_door_was_noted_there() -> None:
+@pytest.mark.parametrize("noted_past", [False, True])
+def test_attempt_2_rings_where_its_way_is_shut_though_no_door_was_noted_there(noted_past: bool) -> None:
     """Attempt 1 saw the outside through the door open without noting a door (here: the world without
-    it); attempt 2 finds its way shut where the map had free: the world's door, closed again. It
-    rings there once and drives on through, instead of exploring (gen:40: 183 s -> 25 s)."""
+    it), or noted it where it was not (``noted_past``: 2 m farther on, as a ring at a neighbouring
+    candidate does); attempt 2 finds its way shut where the map had free: the world's door, closed
+    again. It rings there once and drives on through, instead of exploring (gen:40: 183 s -> 25 s;
+    gen:29, a note 1 m past the door: a timeout -> 41 s)."""
     with_door = prepare_world(str(Path(__file__).with_name("long_restart.toml")), CFG.sim)
     without = dataclasses.replace(with_door, doors=())
     with tempfile.TemporaryDirectory(prefix="pico-test-map-") as folder:
@@ -59,6 +64,10 @@ def test_attempt_2_rings_where_its_way_is_shut_though_no_door_was_noted_there() 
         factory = controller_factory(CFG, "tremaux", store, 2)
         (first,) = simulate(without, CFG, factory, strategy="tremaux", seed=0, attempts=1, map_store=store)
         assert first.report.result is Result.RESTARTED and not load_notes(store.path).doors
+        if noted_past:
+            # map frame: PICO starts facing the world's -x, so the door at world x = 2.5 is at -2.5
+            save_notes(store.path, WayNotes(doors=(DoorNote(-4.0, 0.0, math.pi, -4.5, 0.0),)))
+            assert load_notes(store.path).doors
         (second,) = simulate(
             with_door, CFG, lambda _, rng: factory(2, rng), strategy="tremaux", seed=0, attempts=1
         )

@@ -11,17 +11,21 @@ from the first scan):
 - each leg driven by the holonomic follower at the limits, corners at
   ``way_out.corner_speed``; a leg ends at the stand of the next door the
   way crosses, or outside;
-- ``ring_distance`` along the way before it enters the door's box: stand still, ring,
-  and drive on towards the door while it opens (5 s), so the wait overlaps
-  the last metre; the door counts open when the laser sees the lane free
+- where every corner of PICO's outline first comes within ``ring_reach`` of
+  the noted door's centre (the explorer's test; a way coming in at a slant
+  is farther from the door than its length along the way says, gen:3), and
+  at the latest ``ring_distance`` along the way before it enters the door's
+  box: stand still, ring, and drive on towards the door while it opens
+  (5 s), so the wait overlaps the last metre; the door counts open when the laser sees the lane free
   past it or PICO is through (``tasks.door_wait`` at most; then it rings
   once more from where it stands, at the leaf, and then it is blocked);
 - held still ``stall_time`` by the follower: the way is planned again from
   there (twice at most);
-- a return on the way ahead where the map had free, with no door noted
-  there: the world changes between attempts only by its door, closed
-  again on the restart, so attempt 1 saw through this door open (it rang
-  within 1.3 m of it at another candidate, gen:40) without noting it. PICO
+- a return on the way ahead where the map had free, before any ring, with
+  no door noted there: the world changes between attempts only by its door,
+  closed again on the restart, so attempt 1 saw through this door open (it
+  rang within 1.3 m of it at another candidate, gen:40) without noting it,
+  or noted it at that other candidate (gen:29: the note lay 1 m past). PICO
   drives on to ``ring_distance`` before the blocking face and rings there,
   as at a door noted, if it has not rung yet (the rules' one door; the
   door not opening: as below);
@@ -48,6 +52,7 @@ from pico.mapping.grid import OccupancyGrid
 from pico.skills.follow import FollowParams, follow, point_at, points_at, progress
 from pico.strategy.config import PlannerConfig, WayOutConfig
 from pico.strategy.way_out import door_crossing, plan_costs, way_out
+from pico.tasks.door_ring import in_ring_reach
 from pico.tasks.explore import Explorer
 from pico.tasks.manager import DoorParams, Sight
 from pico.types import FloatArray, Odometry
@@ -68,6 +73,7 @@ class KnownWayParams:
     follow: FollowParams  # the explorer's, with the known way's corner speed
     door: DoorParams
     max_turn_rate: float  # rad/s
+    ring_reach: float  # m: every corner of the outline this near the door's centre rings
 
 
 class Phase(enum.Enum):
@@ -102,6 +108,7 @@ class KnownWay:
             False  # a door (noted, or guessed where the way is shut) lies on the way, not yet open
         )
         self._door_at = 0.0  # m along the leg being driven (past the ring point) to the door
+        self._door_centre: tuple[float, float] | None = None  # the noted door ahead, until rung
         self._since = 0.0
         self._moving = 0.0  # when the follower last asked for motion
         self._rang_again = False
@@ -152,6 +159,7 @@ class KnownWay:
         if way.doors:
             self._door_ahead = True
             d = doors[way.doors[0]]
+            self._door_centre = (d.x, d.y)
             self._door_at = door_crossing(way.waypoints, d, self.p.way)
             ring = max(0.0, self._door_at - self.p.way.ring_distance)  # along the way: nearer still
             self._leg, self._rest = cut(way.waypoints, 0.0, ring), cut(way.waypoints, ring, math.inf)
@@ -181,7 +189,7 @@ class KnownWay:
             return self._explore(now, sight, odom, feedback)
         # Towards the door while it opens, its leaf is on the way: no block, no stall until it is open.
         hit = None if through else blocked_at(leg, odom, view.x, view.y, self.p.way)
-        if hit is not None and not self._door_ahead and self.rings == 0:  # the world has one door
+        if hit is not None and self.rings == 0:  # the world has one door: this is it, noted or not
             self._guess_door(now, leg, hit, odom)
             leg = self._leg
             assert leg is not None
@@ -189,6 +197,11 @@ class KnownWay:
             log.info("%.2f s: the known way is blocked at (%.2f, %.2f): exploring", now, odom.x, odom.y)
             self.phase = Phase.EXPLORE
             return self._explore(now, sight, odom, feedback)
+        if not through and self._door_ahead and self._in_reach(odom):
+            log.info("%.2f s: in reach of the door, %.1f m before it along the way: ringing", now,
+                     self._door_at + progress(leg, odom.x, odom.y).to_go)  # fmt: skip
+            self._ring_from(leg, odom)
+            return self._ring_now(now)
         twist = follow(leg, (odom.x, odom.y, odom.a), view.x, view.y, push=view.repulsion, p=self.p.follow)
         if twist is not None:
             if through or twist.speed > _STILL or abs(twist.va) > _STILL:
@@ -211,6 +224,14 @@ class KnownWay:
         self.phase = Phase.EXPLORE
         return self._explore(now, sight, odom, feedback)
 
+    def _in_reach(self, odom: Odometry) -> bool:
+        c, f = self._door_centre, self.p.follow
+        return c is not None and in_ring_reach(odom, c, self.p.ring_reach, f.half_length, f.half_width)
+
+    def _ring_from(self, leg: FloatArray, odom: Odometry) -> None:
+        assert self._rest is not None
+        self._rest, self._door_at = way_on_from(leg, self._rest, self._door_at, odom.x, odom.y)
+
     def _guess_door(self, now: float, leg: FloatArray, hit: float, odom: Odometry) -> None:
         """The way is blocked ``hit`` m along ``leg`` where the map had free and no door is noted: the
         door, shut again. The leg ends ``ring_distance`` before its face (a blocking return lies up to
@@ -218,14 +239,17 @@ class KnownWay:
         w = self.p.way
         here = progress(leg, odom.x, odom.y).along
         ring = max(here, hit + w.block_clearance - w.ring_distance)
-        self._door_ahead = True
-        self._leg, self._rest = cut(leg, 0.0, ring), cut(leg, ring, math.inf)
+        self._door_ahead, self._door_centre = True, None
+        on = cut(leg, ring, math.inf)
+        if self._rest is not None:  # the leg led to a noted door's ring: the way on goes past it
+            on = np.vstack((on, self._rest[1:]))
+        self._leg, self._rest = cut(leg, 0.0, ring), on
         self._door_at = hit + w.block_clearance - ring
         log.info("%.2f s: the known way is shut at (%.2f, %.2f), where the map had free: the door, "
                  "closed again; ringing %.1f m before it", now, *point_at(leg, hit), self._door_at)  # fmt: skip
 
     def _ring_now(self, now: float) -> Intent:
-        self.phase, self._since = Phase.RING, now
+        self.phase, self._since, self._door_centre = Phase.RING, now, None
         self._token += 1
         self.rings += 1
         return RingBell(self._token)
@@ -280,6 +304,15 @@ def blocked_at(
     d = np.hypot(ahead[:, None, 0] - mx[None, :], ahead[:, None, 1] - my[None, :])
     near_way = (d < cfg.block_clearance).any(axis=1)
     return float(s[int(np.argmax(near_way))]) if near_way.any() else None
+
+
+def way_on_from(
+    leg: FloatArray, rest: FloatArray, door_at: float, x: float, y: float
+) -> tuple[FloatArray, float]:
+    """Ringing at (x, y), short of the end of ``leg`` (where ``rest`` begins, its door ``door_at`` m along
+    it): the way on through the door from PICO's nearest point on the leg, and the door's distance along it."""
+    where = progress(leg, x, y)
+    return np.vstack((cut(leg, where.along, math.inf), rest[1:])), door_at + where.to_go
 
 
 def cut(way: FloatArray, start: float, end: float) -> FloatArray:
