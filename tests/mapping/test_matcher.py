@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from pico.mapping.grid import OccupancyGrid
-from pico.mapping.matcher import DistanceField, NormalsMemo, distance_field, match
+from pico.mapping.matcher import DistanceField, FieldMemo, distance_field, match
 from pico.types import LaserScan, Pose2D, wrap_angle
 from sim.config import default_sim_run_config
 from tests.mapping.scenes import cell_centres, laser, mapped, world_of
@@ -202,19 +202,23 @@ def test_the_coarse_search_alone_lands_within_a_cell_and_a_step(
     assert dist <= 0.05 * math.sqrt(2) and ang <= CFG.matching.angle_step
 
 
-def test_a_field_made_with_the_last_ones_normals_kept_is_the_field_made_afresh_to_the_bit() -> None:
-    """The memo fits again only the normals near a change; every field of a tour through a maze
-    (the grid growing, cells turning wall and free, returns moving) has the full fit's normals."""
+FIELD_ARRAYS = ("distance", "nearest", "faces", "face_seen", "normals", "lined", "any_seen", "score")
+
+
+def test_a_field_made_from_the_last_ones_memo_is_the_field_made_afresh_to_the_bit() -> None:
+    """The memo fits again only the normals near a change and updates the transform only near
+    one; every field of a tour through a maze (the grid growing, cells turning wall and free,
+    returns moving) is the fresh field, array by array."""
     world = world_of(3, CFG)
     las = laser(world, CFG.sim.laser, 0)
-    grid, memo = OccupancyGrid(CFG.occupancy), NormalsMemo()
+    grid, memo = OccupancyGrid(CFG.occupancy), FieldMemo()
     refits = 0
     for i, p in enumerate(cell_centres(world, CFG)):
         for k in range(2):
             pose = Pose2D(p.x, p.y, p.a + k * math.pi + 0.3 * i)
             grid.integrate(las.scan(pose, 0.0), pose)
             kept, fresh = distance_field(grid, CFG.matching, memo), distance_field(grid, CFG.matching)
-            assert np.array_equal(kept.normals, fresh.normals)
-            assert np.array_equal(kept.lined, fresh.lined)
-            refits += int(memo.wall.shape == grid.shape)
+            for name in FIELD_ARRAYS:
+                assert np.array_equal(getattr(kept, name), getattr(fresh, name)), name
+            refits += int(memo.normals.wall.shape == grid.shape)
     assert refits > 10  # most fields were made from the memo, not afresh

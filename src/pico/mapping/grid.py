@@ -146,10 +146,11 @@ class OccupancyGrid:
         pts[..., 1] += (oy + r * (cells // nx))[:, None]
         return pts
 
-    def wall_points(self, cells: IntArray) -> FloatArray:
-        """Map-frame mean return over all quadrants of the given cells, (W, 2); the centre where none."""
+    def wall_points(self, cells: IntArray, faces: FloatArray | None = None) -> FloatArray:
+        """Map-frame mean return over all quadrants of the given cells, (W, 2); the centre where none.
+        ``faces``: their ``face_points`` if the caller has them already."""
         w = self.hit_scans.reshape(-1, QUADRANTS)[cells].astype(np.float64)
-        pts = self.face_points(cells)
+        pts = self.face_points(cells) if faces is None else faces
         total = w.sum(axis=1)
         mean = (pts * w[..., None]).sum(axis=1) / np.maximum(total, 1.0)[:, None]
         out: FloatArray = np.where(total[:, None] > 0, mean, pts[:, 0, :])

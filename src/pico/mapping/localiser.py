@@ -40,7 +40,7 @@ from pico.mapping.anchor import AxisSighting, HeadingAnchor
 from pico.mapping.frame import MapFromOdom
 from pico.mapping.grid import OccupancyGrid
 from pico.mapping.grid_params import MatchingConfig, OccupancyConfig
-from pico.mapping.matcher import DistanceField, Match, NormalsMemo, distance_field, match_points, opened_walls
+from pico.mapping.matcher import DistanceField, FieldMemo, Match, distance_field, match_points, opened_walls
 from pico.mapping.opened import OpenedCells
 from pico.perception.scan import CleanScan
 from pico.types import FloatArray, Odometry, Pose2D, wrap_angle
@@ -106,7 +106,7 @@ class Localiser:
             search_angle=min(p.track_angle, matching.search_angle),
         )
         self.field: DistanceField | None = None
-        self._normals = NormalsMemo()  # the last field's wall normals: the next fits only those near a change
+        self._memo = FieldMemo()  # what the last field's build kept: the next is made only near a change
         self.poor_streak = 0
         self.last: Match | None = None
         self.verdict = Verdict.NO_MAP
@@ -198,7 +198,7 @@ class Localiser:
         due = self._since_field >= self.p.field_every or self.poor_streak > 0  # a cleared door shows at once
         stale = f is not None and f.version != self.grid.version and due
         if (f is None and self.grid.occupied().any()) or stale:
-            self.field = distance_field(self.grid, self._recover, self._normals)
+            self.field = distance_field(self.grid, self._recover, self._memo)
             self._since_field = 0
         return self.field
 

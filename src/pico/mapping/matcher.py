@@ -35,9 +35,9 @@ import numpy.typing as npt
 
 from pico.mapping.grid import QUADRANTS, BoolArray, IntArray, OccupancyGrid, quadrant, scan_points
 from pico.mapping.grid_params import MatchingConfig
+from pico.mapping.transform import TransformMemo, nearest_walls
 from pico.types import FloatArray, LaserScan, Pose2D, wrap_angle
 
-IntArray32 = npt.NDArray[np.int32]
 _T = TypeVar("_T", bound=np.generic)
 STEEP = 0.5  # |cos| between a ray and a wall's normal above which the ray crosses the wall (30 degrees off the face)
 
@@ -77,57 +77,63 @@ class NormalsMemo:
     normals: FloatArray = dataclasses.field(default_factory=lambda: np.zeros((0, 2)))  # (ny * nx, 2)
 
 
-def distance_field(
-    grid: OccupancyGrid, cfg: MatchingConfig, memo: NormalsMemo | None = None
-) -> DistanceField:
+@dataclass(slots=True)
+class FieldMemo:
+    """What the caller keeps from one field to the next so the next is made only near the
+    changes: the wall normals and the transform (each the same bits as made afresh)."""
+
+    normals: NormalsMemo = dataclasses.field(default_factory=NormalsMemo)
+    transform: TransformMemo = dataclasses.field(default_factory=TransformMemo)
+    # The last field's arrays that depend only on the wall mask (and the settings in ``key``):
+    # most grid updates move returns but turn no cell wall or free, and then they are the same.
+    key: tuple[float, ...] = ()
+    distance: FloatArray = dataclasses.field(default_factory=lambda: np.zeros((0, 0)))
+    nearest: IntArray = dataclasses.field(default_factory=lambda: np.zeros((0, 0), dtype=np.intp))
+    score: FloatArray = dataclasses.field(default_factory=lambda: np.zeros((0, 0)))
+
+
+def distance_field(grid: OccupancyGrid, cfg: MatchingConfig, memo: FieldMemo | None = None) -> DistanceField:
     """The field of ``grid``'s walls; with ``memo`` (kept by the caller from one field to the next),
-    the wall normals are fitted again only near cells that changed since."""
+    the transform and the wall normals are made again only near cells that changed since."""
     r = grid.resolution
     k = max(1, math.ceil(cfg.field_reach / r))
     wall = grid.occupied()
     ny, nx = wall.shape
-    # Per row: squared cells to the nearest wall cell within k, and which cell (flat index).
-    # int32 throughout: the passes are memory bound and k^2 + k^2 is tiny.
-    far = np.int32(2 * (k + 1) ** 2)
-    base = np.where(wall, np.int32(0), far).astype(np.int32)
-    flat = np.arange(ny * nx, dtype=np.int32).reshape(ny, nx)
-    along, along_at = base.copy(), flat.copy()
-    for d in range(1, min(k, nx - 1) + 1):
-        dd = np.int32(d * d)
-        _relax(along[:, d:], along_at[:, d:], base[:, :-d] + dd, flat[:, :-d])
-        _relax(along[:, :-d], along_at[:, :-d], base[:, d:] + dd, flat[:, d:])
-    # Per column: the best row's squared distance (exact: the nearest cell within k along both axes).
-    best, best_at = along.copy(), along_at.copy()
-    for d in range(1, min(k, ny - 1) + 1):
-        dd = np.int32(d * d)
-        _relax(best[d:], best_at[d:], along[:-d] + dd, along_at[:-d])
-        _relax(best[:-d], best_at[:-d], along[d:] + dd, along_at[d:])
+    pad = 2 * math.ceil(cfg.search_xy / r) + 1  # the corner's window, +-search, stays in the border
+    key = (r, cfg.field_reach, cfg.coarse_sigma, float(pad))
+    same = memo is not None and memo.key == key and np.array_equal(memo.transform.wall, wall)
+    best, best_at = nearest_walls(wall, k, None if memo is None else memo.transform)
     cells = np.flatnonzero(wall)
     ordinal = np.full(ny * nx, -1, dtype=np.intp)
     ordinal[cells] = np.arange(cells.size)
-    within = best <= k * k
-    nearest = np.where(within, ordinal[best_at], -1)
-    distance = np.minimum(np.sqrt(best.astype(np.float64)) * r, cfg.field_reach)
+    if memo is not None and same:
+        distance, nearest, score = memo.distance, memo.nearest, memo.score
+    else:
+        within = best <= k * k
+        nearest = np.where(within, ordinal[best_at], -1)
+        distance = np.minimum(np.sqrt(best.astype(np.float64)) * r, cfg.field_reach)
+        score = np.zeros((ny + 2 * pad, nx + 2 * pad))
+        score[pad : pad + ny, pad : pad + nx] = np.exp(-0.5 * (distance / cfg.coarse_sigma) ** 2)
+        if memo is not None:
+            memo.key, memo.distance, memo.nearest, memo.score = key, distance, nearest, score
     seen = grid.hit_scans.reshape(-1, QUADRANTS)[cells] > 0
+    faces = grid.face_points(cells)
     normals = _normals_kept(
-        memo,
+        None if memo is None else memo.normals,
         grid.origin,
         wall,
         ordinal,
         cells=cells,
-        points=grid.wall_points(cells),
+        points=grid.wall_points(cells, faces),
         window=cfg.normal_window,
     )
-    pad = 2 * math.ceil(cfg.search_xy / r) + 1  # the corner's window, +-search, stays in the border
-    score = np.zeros((ny + 2 * pad, nx + 2 * pad))
-    score[pad : pad + ny, pad : pad + nx] = np.exp(-0.5 * (distance / cfg.coarse_sigma) ** 2)
     return DistanceField(
         r,
         grid.origin,
         cfg.field_reach,
         distance,
         nearest,
-        grid.face_points(cells),
+        faces,
         seen,
         normals,
         np.any(normals != 0.0, axis=1),
@@ -137,13 +143,6 @@ def distance_field(
         grid.known(),
         grid.version,
     )
-
-
-def _relax(dist: IntArray32, at: IntArray32, cand: IntArray32, cand_at: IntArray32) -> None:
-    """Where ``cand`` is nearer, take it and the cell it points at (in place, on views)."""
-    better = cand < dist
-    np.copyto(dist, cand, where=better)
-    np.copyto(at, cand_at, where=better)
 
 
 def _normals_kept(
@@ -166,7 +165,12 @@ def _normals_kept(
     if memo.origin != origin or memo.wall.shape != wall.shape:
         normals = _normals(wall, ordinal, points, window)
     else:
-        changed = (wall != memo.wall) | (wall & np.any(at != memo.points, axis=1).reshape(ny, nx))
+        # A wall cell that was one before has its old mean return in the memo; one that was not
+        # differs in its wall state already: so only the wall cells' returns need comparing.
+        before = memo.points[cells]
+        moved = cells[(before[:, 0] != points[:, 0]) | (before[:, 1] != points[:, 1])]
+        changed = wall != memo.wall
+        changed.reshape(-1)[moved] = True
         near = _grown(changed, window) & wall
         normals = memo.normals[cells]
         redo = ordinal[np.flatnonzero(near)]
