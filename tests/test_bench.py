@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 import signal
 import subprocess
@@ -238,8 +239,14 @@ def test_runs_of_two_attempts_get_a_line_per_attempt_and_one_for_whole_runs() ->
         row("c", 1, "restarted", t=80.0, mission=80.0, clear=0.25),
         row("c", 2, "timeout", t=340.0, mission=420.0, clear=0.12),
     ]
+    cpu = {"a": 4.0, "b": 1.0, "c": 8.0}  # the worker's CPU for each whole job (both attempts)
+    rows = [r | {"job_cpu_s": cpu[str(r["world"])]} for r in rows]
     lines = {t["strategy"]: t for t in summarise(rows)}
     assert set(lines) == {"tremaux #1", "tremaux #2", "tremaux all"}
+    # A whole run's simulated time (the mission's) over its job's CPU: 28, 50 and 52.5 x real time.
+    assert lines["tremaux all"]["real_time_median"] == pytest.approx(50.0)
+    assert lines["tremaux all"]["real_time_min"] == pytest.approx(28.0)
+    assert math.isnan(lines["tremaux #2"]["real_time_min"])  # an attempt's rows: no job of its own
     assert lines["tremaux #1"]["runs"] == 3 and lines["tremaux #1"]["success_rate"] == pytest.approx(1 / 3)
     assert lines["tremaux #2"]["median_time_over_oracle"] == pytest.approx(1.2)  # attempt 2 alone
     whole = lines["tremaux all"]
@@ -249,3 +256,17 @@ def test_runs_of_two_attempts_get_a_line_per_attempt_and_one_for_whole_runs() ->
     assert "tremaux all" in format_table(summarise(rows))
     one = [r | {"attempt": 1} for r in rows if r["attempt"] == 1]
     assert [t["strategy"] for t in summarise(one)] == ["tremaux"]  # single attempts: the table as before
+    assert summarise(one)[0]["real_time_min"] == pytest.approx(10.0)  # c: 80 s on 8 s of CPU
+
+
+def test_a_job_row_carries_the_cpu_of_that_job_alone() -> None:
+    """``job_cpu_s`` is the worker's CPU over the job, not since the worker started."""
+    job = pico.bench.jobs.Job("w", str(WORLDS / "tiny_corridor.toml"), "pledge", 0, 20.0, (), ())
+    busy = time.process_time()
+    while time.process_time() - busy < 0.5:  # CPU spent before the job, in the same process
+        pass
+    before = time.process_time()
+    rows = pico.bench.jobs.run_job(job)
+    spent = time.process_time() - before
+    assert rows and all(0.0 < r["job_cpu_s"] <= spent + 0.01 for r in rows)
+    assert rows[0]["job_cpu_s"] >= 0.5 * spent

@@ -13,6 +13,7 @@ import hashlib
 import json
 import logging
 import os
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -141,6 +142,9 @@ def failure_row(job: Job, result: str, error: str) -> dict[str, Any]:
 def run_job(job: Job) -> list[dict[str, Any]]:
     """One simulated run in a worker process; any failure becomes an error row."""
     logging.getLogger().setLevel(logging.ERROR)
+    # The worker's CPU (all its threads) over the whole job, every attempt: a worker runs one job
+    # at a time, so this is the run's own cost, whatever else shares the machine.
+    cpu = time.process_time()
     try:
         cfg = load_sim_run_config([Path(p) for p in job.config_files], list(job.overrides))
         reports = session.simulate_spec(
@@ -156,7 +160,9 @@ def run_job(job: Job) -> list[dict[str, Any]]:
         rows = [failure_row(job, INVALID, str(exc))]
     except Exception as exc:  # a crashing run is a row, not the end of the bench
         rows = [failure_row(job, ERROR, f"{type(exc).__name__}: {exc}")]
+    cpu = time.process_time() - cpu
     for row in rows:
         row["world_set"] = job.world_set
         row["world_spec"] = job.world
+        row["job_cpu_s"] = round(cpu, 3)
     return rows

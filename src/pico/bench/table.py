@@ -28,7 +28,8 @@ def summarise(rows: Iterable[dict[str, Any]]) -> list[dict[str, Any]]:
         for r in group:
             by_attempt[r.get("attempt", 1)].append(r)
         for k, attempt_rows in sorted(by_attempt.items()):
-            table.append(_line(world_set, f"{strategy} #{k}", attempt_rows))
+            # An attempt's rows carry their whole job's CPU: no real-time factor of its own.
+            table.append(_line(world_set, f"{strategy} #{k}", attempt_rows, whole_jobs=False))
         table.append(_line(world_set, f"{strategy} all", missions(group)))
     return table
 
@@ -62,8 +63,24 @@ def missions(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
     return out
 
 
-def _line(world_set: str, strategy: str, group: list[dict[str, Any]]) -> dict[str, Any]:
-    """The summary of ``group``'s rows."""
+def real_time_factors(rows: Iterable[dict[str, Any]]) -> list[float]:
+    """Per job (world, seed) whose rows carry ``job_cpu_s``: its simulated time (every attempt's,
+    or the mission's on a row merged by ``missions``) over the worker's CPU for the whole job."""
+    sim: dict[tuple[str, int], float] = defaultdict(float)
+    cpu: dict[tuple[str, int], float] = {}
+    for r in rows:
+        if r.get("job_cpu_s") and r.get("sim_time_s") is not None:
+            key = (r.get("world_spec", r["world"]), r["seed"])
+            sim[key] += r["sim_time_s"]
+            cpu[key] = r["job_cpu_s"]
+    return [sim[k] / cpu[k] for k in cpu]
+
+
+def _line(
+    world_set: str, strategy: str, group: list[dict[str, Any]], *, whole_jobs: bool = True
+) -> dict[str, Any]:
+    """The summary of ``group``'s rows; ``whole_jobs``: they are all of their jobs' rows."""
+    factors = real_time_factors(group) if whole_jobs else []
     done = [r for r in group if r["result"] == "exited"]
     ratios = [r["sim_time_s"] / r["oracle_time_s"] for r in done if r.get("oracle_time_s")]
     clearances = [r["min_clearance_m"] for r in group if r.get("min_clearance_m") is not None]
@@ -84,6 +101,8 @@ def _line(world_set: str, strategy: str, group: list[dict[str, Any]]) -> dict[st
         "collisions": sum(r["result"] == "collision" for r in group),
         "violations": sum(int(r.get("violations", 0)) for r in group),
         "errors": sum(r["result"] == ERROR for r in group),
+        "real_time_median": statistics.median(factors) if factors else math.nan,
+        "real_time_min": min(factors) if factors else math.nan,
     }
 
 
@@ -102,6 +121,8 @@ def format_table(table: list[dict[str, Any]]) -> str:
         "coll",
         "viol",
         "err",
+        "rt med x",
+        "rt min x",
     )
     lines = [head]
     for t in table:
@@ -120,6 +141,8 @@ def format_table(table: list[dict[str, Any]]) -> str:
                 str(t["collisions"]),
                 str(t["violations"]),
                 str(t["errors"]),
+                f"{t['real_time_median']:.1f}",
+                f"{t['real_time_min']:.1f}",
             )
         )
     widths = [max(len(row[i]) for row in lines) for i in range(len(head))]
