@@ -50,13 +50,22 @@ def test_only_when_known_lets_the_explorer_call_a_restart_and_never_in_the_last_
     assert not isinstance(tasks, KnownWay)  # no map loaded: nothing to drive but exploring
 
 
-@pytest.mark.parametrize("noted_past", [False, True])
-def test_attempt_2_rings_where_its_way_is_shut_though_no_door_was_noted_there(noted_past: bool) -> None:
+# map frame: PICO starts facing the world's -x, so the door at world x = 2.5 lies at map x = -2.5
+WRONG_NOTES = {
+    "none": None,
+    "past": DoorNote(-4.0, 0.0, math.pi, -4.5, 0.0),  # gen:29: 1 m past, from a neighbouring candidate
+    "short": DoorNote(-0.7, 0.0, math.pi, -1.2, 0.0),  # gen:26: the door credited to another dead end
+}
+
+
+@pytest.mark.parametrize("note", WRONG_NOTES)
+def test_attempt_2_rings_where_its_way_is_shut_though_no_door_was_noted_there(note: str) -> None:
     """Attempt 1 saw the outside through the door open without noting a door (here: the world without
-    it), or noted it where it was not (``noted_past``: 2 m farther on, as a ring at a neighbouring
-    candidate does); attempt 2 finds its way shut where the map had free: the world's door, closed
-    again. It rings there once and drives on through, instead of exploring (gen:40: 183 s -> 25 s;
-    gen:29, a note 1 m past the door: a timeout -> 41 s)."""
+    it), or noted it where it was not (as a ring on the pass at a neighbouring candidate does);
+    attempt 2 drives the map's own way and finds it shut where the map had free: the world's door,
+    closed again. It rings there once and drives on through, instead of exploring or ringing at the
+    note (gen:40: 183 s -> 25 s; gen:29, a note 1 m past: a timeout -> 41 s; gen:26, 2.6 m off:
+    124 s -> 32 s)."""
     with_door = prepare_world(str(Path(__file__).with_name("long_restart.toml")), CFG.sim)
     without = dataclasses.replace(with_door, doors=())
     with tempfile.TemporaryDirectory(prefix="pico-test-map-") as folder:
@@ -64,9 +73,9 @@ def test_attempt_2_rings_where_its_way_is_shut_though_no_door_was_noted_there(no
         factory = controller_factory(CFG, "tremaux", store, 2)
         (first,) = simulate(without, CFG, factory, strategy="tremaux", seed=0, attempts=1, map_store=store)
         assert first.report.result is Result.RESTARTED and not load_notes(store.path).doors
-        if noted_past:
-            # map frame: PICO starts facing the world's -x, so the door at world x = 2.5 is at -2.5
-            save_notes(store.path, WayNotes(doors=(DoorNote(-4.0, 0.0, math.pi, -4.5, 0.0),)))
+        wrong = WRONG_NOTES[note]
+        if wrong is not None:
+            save_notes(store.path, WayNotes(doors=(wrong,)))
             assert load_notes(store.path).doors
         (second,) = simulate(
             with_door, CFG, lambda _, rng: factory(2, rng), strategy="tremaux", seed=0, attempts=1

@@ -7,7 +7,12 @@ starts at the start pose, the localiser matches against the loaded grid
 from the first scan):
 
 - at the first tick, the shortest way with clearance from where PICO stands
-  to the outside (``strategy.way_out``, the doors seen open passable);
+  to the outside (``strategy.way_out``) on the map alone: the localiser
+  cleared the door attempt 1 saw open, so the map holds its gap, where the
+  door is; a note says where attempt 1 believed it was, and a ring on the
+  pass can credit the wrong candidate (gen:26: 2.6 m off, its box a way
+  through a wall). Only when the map alone has no way, the noted doors'
+  boxes are made passable;
 - each leg driven by the holonomic follower at the limits, corners at
   ``way_out.corner_speed``; a leg ends at the stand of the next door the
   way crosses, or outside;
@@ -51,7 +56,7 @@ from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell
 from pico.mapping.grid import OccupancyGrid
 from pico.skills.follow import FollowParams, follow, point_at, points_at, progress
 from pico.strategy.config import PlannerConfig, WayOutConfig
-from pico.strategy.way_out import door_crossing, plan_costs, way_out
+from pico.strategy.way_out import DoorNote, door_crossing, plan_costs, way_out
 from pico.tasks.door_ring import in_ring_reach
 from pico.tasks.explore import Explorer
 from pico.tasks.manager import DoorParams, Sight
@@ -150,9 +155,14 @@ class KnownWay:
     def _plan_leg(self, now: float, odom: Odometry) -> bool:
         """The way from here: to where it comes ``ring_distance`` near its first door, then the rest;
         or all of it. False: no way."""
-        doors, seen = list(self.notes.doors), list(self.notes.seen)
-        costs = plan_costs(self._grid(), doors, seen, self.p.planner, self.p.way)
-        way = way_out(costs, (odom.x, odom.y), seen, doors, self.p.way)
+        seen, here, doors = list(self.notes.seen), (odom.x, odom.y), list[DoorNote]()
+        way = way_out(
+            plan_costs(self._grid(), doors, seen, self.p.planner, self.p.way), here, seen, doors, self.p.way
+        )
+        if way is None:  # the map alone has no gap where the door is: through the doors noted
+            doors = list(self.notes.doors)
+            costs = plan_costs(self._grid(), doors, seen, self.p.planner, self.p.way)
+            way = way_out(costs, here, seen, doors, self.p.way)
         if way is None:
             log.warning("%.2f s: the loaded map holds no way out from here: exploring", now)
             return False
