@@ -40,6 +40,7 @@ from pico.mapping.anchor import AxisSighting, HeadingAnchor
 from pico.mapping.frame import MapFromOdom
 from pico.mapping.grid import OccupancyGrid
 from pico.mapping.grid_params import MatchingConfig, OccupancyConfig
+from pico.mapping.loops import Closure, LoopCloser, LoopParams
 from pico.mapping.matcher import DistanceField, Match, NormalsMemo, distance_field, match_points, opened_walls
 from pico.mapping.opened import OpenedCells
 from pico.perception.scan import CleanScan
@@ -57,6 +58,7 @@ class LocaliserParams:
     field_every: int  # scans between distance-field rebuilds (when the grid changed)
     lost_after: int  # poor matches in a row that make the estimate lost
     fusion_drift: float  # m/sqrt(m): odometry's position random walk, the prior each match is weighed against
+    loops: LoopParams | None  # loop closure's, None when off
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -121,6 +123,12 @@ class Localiser:
         self.opened = (
             OpenedCells()
         )  # an opened door's cells, being cleared: the beams through them are new ground
+        # Loop closure rebuilds the grid from its keyframes, so it runs only on a map of this run's
+        # own scans: a loaded map's walls are in no keyframe and would be lost.
+        self.loops = (
+            LoopCloser(p.loops, occupancy, matching) if p.loops is not None and grid is None else None
+        )
+        self.closure: Closure | None = None  # the last loop closed
 
     @property
     def correction(self) -> MapFromOdom:
@@ -183,7 +191,21 @@ class Localiser:
         if verdict is not Verdict.POOR and self._since_grid >= self.p.grid_every and len(points.local):
             self.grid.integrate_points(points.local, points.ranges, pose)
             self._since_grid = 0
+            if self.loops is not None:
+                self._close_loops(points, pose, odom)
         return verdict
+
+    def _close_loops(self, points: ScanPoints, pose: Pose2D, odom: Odometry) -> None:
+        """Hand the mapped scan to the loop closer; after a closure, the pose and the grid it corrected."""
+        assert self.loops is not None
+        closure = self.loops.observe(pose, points.local, self.p.heading_sigma)
+        if closure is None:
+            return
+        self.closure = closure
+        self.anchor.correction = correction_for(closure.pose, odom)
+        self.grid = self.loops.rebuilt()  # the one map: the strategy, recorder and map file read it anew
+        self.field = None
+        self._normals = NormalsMemo()
 
     def _travelled(self, odom: Odometry) -> None:
         """Grow the covariance by odometry's random walk over the travel since the last scan."""

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import math
+
 from pico.config import Config
 from pico.mapping.anchor import AnchorParams
 from pico.mapping.localiser import LocaliserParams
+from pico.mapping.loops import LoopParams
 
 
 def anchor_params(cfg: Config) -> AnchorParams:
@@ -29,4 +32,22 @@ def localiser_params(cfg: Config) -> LocaliserParams:
         field_every=m.field_every,
         lost_after=m.lost_after,
         fusion_drift=m.fusion_drift,
+        loops=loop_params(cfg) if m.loop_closure else None,
+    )
+
+
+def loop_params(cfg: Config) -> LoopParams:
+    m = cfg.mapping
+    return LoopParams(
+        keyframe_spacing=m.keyframe_spacing,
+        keyframe_angle=math.radians(m.keyframe_angle),
+        keyframe_scans=m.keyframe_scans,
+        min_travel=m.loop_min_travel,
+        radius=m.loop_radius,
+        chain_drift=m.chain_drift,
+        chain_heading_drift=m.chain_heading_drift,
+        sigma_xy=m.loop_sigma_xy,
+        sigma_angle=math.radians(m.loop_sigma_angle),
+        max_chi2=m.loop_max_chi2,
+        iterations=m.loop_iterations,
     )
