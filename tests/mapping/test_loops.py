@@ -36,8 +36,8 @@ def test_keyframes_grow_with_the_ground_covered_not_the_time_driven_in_circles()
     assert max(len(k.scans) for k in loops.keyframes) <= CFG.mapping.keyframe_scans
 
 
-def _tour() -> tuple[list[Pose2D], list[Pose2D], list[np.ndarray]]:
-    """Out along a row of a generated maze's cells and back; the estimate drifts 6 mm per metre along x."""
+def _tour(drift: float = 0.006) -> tuple[list[Pose2D], list[Pose2D], list[np.ndarray]]:
+    """Out along a row of a generated maze's cells and back; the estimate drifts ``drift`` per metre across the row."""
     world = world_of(3, CFG)
     cells = cell_centres(world, CFG)[:6]  # one row of the maze
     truth = [*cells, *cells[-2::-1]]
@@ -46,7 +46,7 @@ def _tour() -> tuple[list[Pose2D], list[Pose2D], list[np.ndarray]]:
     travel = np.concatenate(
         ([0.0], np.cumsum([math.hypot(b.x - a.x, b.y - a.y) for a, b in itertools.pairwise(truth)]))
     )
-    est = [Pose2D(p.x + 0.006 * t, p.y, p.a) for p, t in zip(truth, travel, strict=True)]
+    est = [Pose2D(p.x, p.y + drift * t, p.a) for p, t in zip(truth, travel, strict=True)]
     return truth, est, scans
 
 
@@ -57,19 +57,19 @@ def test_back_on_old_ground_the_drifted_estimate_is_corrected_and_the_grid_rebui
         (k, c) for k, (p, s) in enumerate(zip(est, scans, strict=True)) if (c := loops.observe(p, s, SIGMA))
     ]
     assert closures, "no loop closed"
-    k, c = closures[0]
+    k, c = closures[-1]
     before = math.hypot(est[k].x - truth[k].x, est[k].y - truth[k].y)
     after = math.hypot(c.pose.x - truth[k].x, c.pose.y - truth[k].y)
-    assert before > 0.05 and after < 0.02
+    assert before > 0.05 and after < 0.4 * before
     assert c.loop_chi2 < CFG.mapping.loop_max_chi2
     assert loops.rebuilt().occupied().sum() > 100
 
 
 def test_a_loop_the_chain_cannot_take_is_refused_and_moves_no_keyframe() -> None:
-    _, est, scans = _tour()
+    _, est, scans = _tour(drift=0.012)
     loops = _closer(
         min_travel=4.0, chain_drift=1e-4, chain_heading_drift=1e-5
-    )  # a chain told it is exact: 5 cm cannot fit
+    )  # a chain told it is exact: 5 cm off the old keyframes cannot fit
     for p, s in zip(est, scans, strict=True):
         kept = [k.pose.copy() for k in loops.keyframes]
         assert loops.observe(p, s, SIGMA) is None

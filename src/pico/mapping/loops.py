@@ -93,7 +93,7 @@ class LoopCloser:
         self.current = -1  # the keyframe PICO is at, or came from last: new scans are kept with it
         self.head = -1  # the node made last: the estimate hangs from it by the travel since
         self.travel = 0.0
-        self._tried = -math.inf  # travel at the last loop match
+        self._next_try = 0.0  # m of travel before the next loop match
         self._last: FloatArray | None = None
         self.closures = 0
         self.rejected = 0
@@ -105,23 +105,25 @@ class LoopCloser:
             self.travel += math.hypot(x[0] - self._last[0], x[1] - self._last[1])
         self._last = x
         near = self._nearest(x)
-        closure = None
         if near is None:
             self._new(x, local)
+        else:
+            self.current = near
+            kf = self.keyframes[near]
+            if len(kf.scans) < self.p.keyframe_scans:
+                kf.scans.append((relative(kf.pose, x), local[::2].astype(np.float32)))
+        if self.travel < self._next_try:
             return None
-        entering = near != self.current
-        old = self.travel - self.keyframes[near].travel > self.p.min_travel
-        # At most one loop match per half of min_travel: loop nodes (a few floats each) stay
-        # bounded by the distance driven, and the match's cost stays rare.
-        if entering and old and self.travel - self._tried > 0.5 * self.p.min_travel:
-            self._tried = self.travel
-            closure = self._close(x, local, near, heading_sigma)
-            if closure is not None:
-                x = _pose(closure.pose)
-        self.current = near
-        kf = self.keyframes[near]
-        if len(kf.scans) < self.p.keyframe_scans:
-            kf.scans.append((relative(kf.pose, x), local[::2].astype(np.float32)))
+        old = self._old_near(x)
+        if old.size == 0:
+            return None
+        # Tried as soon as old ground comes within loop_radius, before the live match has pulled
+        # the estimate onto its walls (then the chain would carry the pull, and the loop see none).
+        # A match that fails is tried again a keyframe on; one that gave an edge (or was refused)
+        # not before half of min_travel, so loop nodes (a few floats each) stay few and bounded by
+        # the distance driven.
+        self._next_try = self.travel + self.p.keyframe_spacing
+        closure = self._close(x, local, old, heading_sigma)
         return closure
 
     def rebuilt(self) -> OccupancyGrid:
@@ -174,12 +176,25 @@ class LoopCloser:
 
     # --- loops ----------------------------------------------------------------------------------------
 
-    def _close(self, x: FloatArray, local: FloatArray, near: int, heading_sigma: float) -> Closure | None:
-        """Match the scan against the old keyframes near ``near``; a loop edge, solved, if it fits."""
+    def _old_near(self, x: FloatArray) -> np.ndarray[tuple[int], np.dtype[np.intp]]:
+        """The keyframes (with scans) within loop_radius made more than min_travel ago, nearest first."""
         poses = np.array([k.pose for k in self.keyframes])
         travels = np.array([k.travel for k in self.keyframes])
+        scans = np.array([not k.loop for k in self.keyframes])
         d = np.hypot(poses[:, 0] - x[0], poses[:, 1] - x[1])
-        old = np.flatnonzero((d < self.p.radius) & (self.travel - travels > self.p.min_travel))
+        old = np.flatnonzero((d < self.p.radius) & (self.travel - travels > self.p.min_travel) & scans)
+        return old[np.argsort(d[old])]
+
+    def _close(
+        self,
+        x: FloatArray,
+        local: FloatArray,
+        old: np.ndarray[tuple[int], np.dtype[np.intp]],
+        heading_sigma: float,
+    ) -> Closure | None:
+        """Match the scan against the ``old`` keyframes alone; a loop edge to the nearest, solved, if it fits."""
+        poses = np.array([k.pose for k in self.keyframes])
+        near = int(old[0])
         grid = OccupancyGrid(self._occupancy)
         for k in old:
             self._integrate(grid, self.keyframes[k])
@@ -189,12 +204,13 @@ class LoopCloser:
         m = match_points(field_, local, _pose2d(x), self._matching, (float(x[2]), heading_sigma))
         if not m.accepted:
             return None
+        self._next_try = self.travel + 0.5 * self.p.min_travel
         # A node where PICO is, hung from the head by the travel since, and the loop edge: where
         # the old keyframe lies as seen from the matched pose.
         head, edges = self.head, len(self._edges)
         self._node(Keyframe(x.copy(), self.travel, loop=True))
         here = len(self.keyframes) - 1
-        info = np.diag([1.0 / self.p.sigma_xy**2, 1.0 / self.p.sigma_xy**2, 1.0 / self.p.sigma_angle**2])
+        info = self._loop_information(m.information, float(x[2]))
         self._edges.append((here, near, relative(_pose(m.pose), poses[near]), info, True))
         start = np.vstack((poses, x))
         solved, c2 = optimise(
@@ -212,6 +228,27 @@ class LoopCloser:
         self.closures += 1
         moved = float(np.hypot(*(solved[:, :2] - start[:, :2]).T).max())
         return Closure(_pose2d(solved[here]), moved, len(self.keyframes), float(c2[-1]))
+
+    def _loop_information(self, match_info: FloatArray, heading: float) -> FloatArray:
+        """A loop edge's information, in the frame of the node where PICO is.
+
+        The match's translation information (heading marginalised out), capped at 1 / sigma_xy^2
+        in each direction (the matcher counts its beams as independent; the old map's own error
+        is not in it), so a view that pins a corridor's length poorly pins the loop poorly along
+        it; the heading at 1 / sigma_angle^2.
+        """
+        xy = match_info[:2, :2]
+        if match_info[2, 2] > 0.0:
+            xy = xy - np.outer(match_info[:2, 2], match_info[2, :2]) / match_info[2, 2]
+        values, vectors = np.linalg.eigh(xy)
+        values = np.clip(values, 0.0, 1.0 / self.p.sigma_xy**2)
+        c, s = math.cos(heading), math.sin(heading)
+        rot = np.array([[c, s], [-s, c]])  # map -> the node's frame
+        v = rot @ vectors
+        info = np.zeros((3, 3))
+        info[:2, :2] = v @ np.diag(values) @ v.T
+        info[2, 2] = 1.0 / self.p.sigma_angle**2
+        return info
 
     def _graph(self) -> Edges:
         e = self._edges
