@@ -8,10 +8,15 @@ import math
 
 import numpy as np
 
+from pico.mapping.anchor import AxisSighting, HeadingAnchor
 from pico.mapping.grid import scan_points
+from pico.mapping.localiser import Localiser, Verdict
+from pico.mapping.localiser import scan_points as localiser_points
 from pico.mapping.loops import LoopCloser
-from pico.mapping.params import loop_params
-from pico.types import Pose2D
+from pico.mapping.params import anchor_params, localiser_params, loop_params
+from pico.maze import Finish, FinishKind, World
+from pico.perception.scan import CleanScan, clean_scan
+from pico.types import Odometry, Pose2D
 from sim.config import load_sim_run_config
 from tests.mapping.scenes import cell_centres, laser, world_of
 
@@ -75,3 +80,72 @@ def test_a_loop_the_chain_cannot_take_is_refused_and_moves_no_keyframe() -> None
         assert loops.observe(p, s, SIGMA) is None
         assert all(np.array_equal(a, k.pose) for a, k in zip(kept, loops.keyframes[: len(kept)], strict=True))
     assert loops.rejected >= 1 and loops.closures == 0
+
+
+def _ring() -> World:
+    """A square ring corridor 1.2 m wide round a 2.6 m block, with stubs on the outer wall so
+    that no straight stretch is a featureless corridor."""
+    t = 0.05
+    walls = [
+        (-2.5, -2.5, 2.5, -2.5), (2.5, -2.5, 2.5, 2.5), (2.5, 2.5, -2.5, 2.5), (-2.5, 2.5, -2.5, -2.5),
+        (-1.3, -1.3, 1.3, -1.3), (1.3, -1.3, 1.3, 1.3), (1.3, 1.3, -1.3, 1.3), (-1.3, 1.3, -1.3, -1.3),
+        (-0.4, -2.5, -0.4, -2.2), (2.5, 0.7, 2.2, 0.7), (0.9, 2.5, 0.9, 2.2), (-2.5, -0.2, -2.2, -0.2),
+    ]  # fmt: skip
+    return World(
+        "ring",
+        np.array([(*w, t) for w in walls]),
+        (),
+        Pose2D(-1.9, -1.9, 0.0),
+        Finish(FinishKind.OUTSIDE_BBOX),
+    )
+
+
+def _laps(laps: float, step: float) -> list[Pose2D]:
+    """Poses along the corridor's middle (a 3.8 m square), anticlockwise, heading along it."""
+    corners = [(-1.9, -1.9), (1.9, -1.9), (1.9, 1.9), (-1.9, 1.9)]
+    out = []
+    for k in range(round(laps * 15.2 / step)):
+        d = (k * step) % 15.2
+        side, along = int(d // 3.8), d % 3.8
+        (x0, y0), (x1, y1) = corners[side], corners[(side + 1) % 4]
+        a = math.atan2(y1 - y0, x1 - x0)
+        out.append(Pose2D(x0 + along * math.cos(a), y0 + along * math.sin(a), a))
+    return out
+
+
+def test_round_a_ring_the_closed_loop_keeps_the_second_lap_off_the_first_laps_drift() -> None:
+    """Odometry drifting 3 cm per metre sideways and 0.02 rad per lap (3x the degraded profile's
+    and more). Matching against its own map the estimate is 5.4 cm off late in the first lap,
+    and without loop closure (or without the rebuild) 5 cm again on the second, where the map
+    it built is bent; the closed loop rebuilds the map and the second lap stays within 2 cm.
+    After a closure the estimate is the closure's pose, on the rebuilt grid, and matches fit."""
+    cfg = load_sim_run_config(overrides=["mapping.scan_matching=true", "mapping.loop_closure=true"])
+    truth = _laps(1.9, 0.15)
+    las = laser(_ring(), cfg.sim.laser, seed=2, dropout=0.02, outlier=0.01)
+    loc = Localiser(localiser_params(cfg), cfg.occupancy, cfg.matching, HeadingAnchor(anchor_params(cfg)))
+    assert loc.loops is not None
+    errors, odometry_errors, closed_at = [], [], None
+    for t, p in enumerate(truth):
+        s = 0.15 * t
+        o = Pose2D(0.0, 0.03 * s, 0.02 * s / 15.2).compose(p)  # odometry's error grows with travel
+        odom = Odometry(o.x, o.y, o.a, float(t))
+        scan = clean_scan(las.scan(p, float(t)), cfg.perception.range_step)
+        assert isinstance(scan, CleanScan)
+        for _ in range(cfg.mapping.grid_every):  # one grid update a step
+            grid, closure = loc.grid, loc.closure
+            verdict = loc.update(localiser_points(scan), AxisSighting(None, 0.0, 0.0), odom)
+            if loc.closure is not closure:
+                assert loc.closure is not None
+                here = loc.correction.apply(odom)
+                assert math.hypot(here.x - loc.closure.pose.x, here.y - loc.closure.pose.y) < 1e-9
+                assert loc.grid is not grid and loc.field is None  # rebuilt; the field follows
+                closed_at = len(errors) if closed_at is None else closed_at
+            elif closed_at is not None:
+                assert verdict is not Verdict.POOR
+        est = loc.correction.apply(odom)
+        errors.append(math.hypot(est.x - p.x, est.y - p.y))
+        odometry_errors.append(math.hypot(o.x - p.x, o.y - p.y))
+    assert max(odometry_errors) > 0.3
+    assert closed_at is not None and 0.9 * 15.2 / 0.15 < closed_at < 1.1 * 15.2 / 0.15  # near the start again
+    assert max(errors[:closed_at]) > 0.03  # the drift the loop undoes
+    assert max(errors[closed_at:]) < 0.02
