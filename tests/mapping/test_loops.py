@@ -124,7 +124,9 @@ def test_round_a_ring_the_closed_loop_keeps_the_second_lap_off_the_first_laps_dr
     las = laser(_ring(), cfg.sim.laser, seed=2, dropout=0.02, outlier=0.01)
     loc = Localiser(localiser_params(cfg), cfg.occupancy, cfg.matching, HeadingAnchor(anchor_params(cfg)))
     assert loc.loops is not None
-    errors, odometry_errors, closed_at = [], [], None
+    errors: list[float] = []
+    odometry_errors: list[float] = []
+    closed_at: int | None = None
     for t, p in enumerate(truth):
         s = 0.15 * t
         o = Pose2D(0.0, 0.03 * s, 0.02 * s / 15.2).compose(p)  # odometry's error grows with travel
