@@ -118,7 +118,8 @@ def test_round_a_ring_the_closed_loop_keeps_the_second_lap_off_the_first_laps_dr
     and more). Matching against its own map the estimate is 5.4 cm off late in the first lap,
     and without loop closure (or without the rebuild) 5 cm again on the second, where the map
     it built is bent; the closed loop rebuilds the map and the second lap stays within 2 cm.
-    After a closure the estimate is the closure's pose, on the rebuilt grid, and matches fit."""
+    After a closure the estimate is the closure's pose, on the rebuilt grid (when it moved the
+    keyframes more than loop_rebuild_move), and matches fit."""
     cfg = load_sim_run_config(overrides=["mapping.scan_matching=true", "mapping.loop_closure=true"])
     truth = _laps(1.9, 0.15)
     las = laser(_ring(), cfg.sim.laser, seed=2, dropout=0.02, outlier=0.01)
@@ -127,6 +128,7 @@ def test_round_a_ring_the_closed_loop_keeps_the_second_lap_off_the_first_laps_dr
     errors: list[float] = []
     odometry_errors: list[float] = []
     closed_at: int | None = None
+    rebuilds = 0
     for t, p in enumerate(truth):
         s = 0.15 * t
         o = Pose2D(0.0, 0.03 * s, 0.02 * s / 15.2).compose(p)  # odometry's error grows with travel
@@ -140,7 +142,11 @@ def test_round_a_ring_the_closed_loop_keeps_the_second_lap_off_the_first_laps_dr
                 assert loc.closure is not None
                 here = loc.correction.apply(odom)
                 assert math.hypot(here.x - loc.closure.pose.x, here.y - loc.closure.pose.y) < 1e-9
-                assert loc.grid is not grid and loc.field is None  # rebuilt; the field follows
+                if loc.closure.moved > cfg.mapping.loop_rebuild_move:
+                    assert loc.grid is not grid and loc.field is None  # rebuilt; the field follows
+                    rebuilds += 1
+                else:
+                    assert loc.grid is grid  # a closure that moved the keyframes by a few mm: not worth it
                 closed_at = len(errors) if closed_at is None else closed_at
             elif closed_at is not None:
                 assert verdict is not Verdict.POOR
@@ -148,6 +154,7 @@ def test_round_a_ring_the_closed_loop_keeps_the_second_lap_off_the_first_laps_dr
         errors.append(math.hypot(est.x - p.x, est.y - p.y))
         odometry_errors.append(math.hypot(o.x - p.x, o.y - p.y))
     assert max(odometry_errors) > 0.3
+    assert rebuilds >= 1
     assert closed_at is not None and 0.9 * 15.2 / 0.15 < closed_at < 1.1 * 15.2 / 0.15  # near the start again
     assert max(errors[:closed_at]) > 0.03  # the drift the loop undoes
     assert max(errors[closed_at:]) < 0.02

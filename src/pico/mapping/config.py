@@ -35,3 +35,4 @@ class MappingConfig:
     loop_sigma_angle: float = bounded(0.01, 45.0)
     loop_max_chi2: float = bounded(0.1, 1000.0)
     loop_iterations: int = bounded(1, 1000)
+    loop_rebuild_move: float = bounded(0.0, 1.0)

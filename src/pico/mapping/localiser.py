@@ -203,9 +203,10 @@ class Localiser:
             return
         self.closure = closure
         self.anchor.correction = correction_for(closure.pose, odom)
-        self.grid = self.loops.rebuilt()  # the one map: the strategy, recorder and map file read it anew
-        self.field = None
-        self._normals = NormalsMemo()
+        if closure.moved > self.loops.p.rebuild_move:  # a rebuild stalls the loop (docs/mapping.md)
+            self.grid = self.loops.rebuilt()  # the one map: the strategy, recorder and map file read it anew
+            self.field = None
+            self._normals = NormalsMemo()
 
     def _travelled(self, odom: Odometry) -> None:
         """Grow the covariance by odometry's random walk over the travel since the last scan."""

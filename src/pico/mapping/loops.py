@@ -51,6 +51,7 @@ class LoopParams:
     sigma_angle: float  # rad: its heading spread
     max_chi2: float  # a loop edge worse than this after the solve does not fit
     iterations: int  # Levenberg-Marquardt iterations at most
+    rebuild_move: float  # m: a closure that moved no keyframe farther leaves the grid as it is
 
 
 @dataclass(slots=True, eq=False)

@@ -50,4 +50,5 @@ def loop_params(cfg: Config) -> LoopParams:
         sigma_angle=math.radians(m.loop_sigma_angle),
         max_chi2=m.loop_max_chi2,
         iterations=m.loop_iterations,
+        rebuild_move=m.loop_rebuild_move,
     )
