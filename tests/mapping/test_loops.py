@@ -70,6 +70,13 @@ def test_back_on_old_ground_the_drifted_estimate_is_corrected_and_the_grid_rebui
     assert loops.rebuilt().occupied().sum() > 100
 
 
+def test_a_loop_match_below_the_loops_own_fit_closes_nothing() -> None:
+    _, est, scans = _tour()
+    loops = _closer(min_travel=4.0, min_inliers=1.01)  # no match fits that well (with 0.85 one closes)
+    assert all(loops.observe(p, s, SIGMA) is None for p, s in zip(est, scans, strict=True))
+    assert loops.closures == 0 and loops.rejected == 0
+
+
 def test_a_loop_the_chain_cannot_take_is_refused_and_moves_no_keyframe() -> None:
     _, est, scans = _tour(drift=0.012)
     loops = _closer(

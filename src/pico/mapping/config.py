@@ -36,3 +36,5 @@ class MappingConfig:
     loop_max_chi2: float = bounded(0.1, 1000.0)
     loop_iterations: int = bounded(1, 1000)
     loop_rebuild_move: float = bounded(0.0, 1.0)
+    loop_min_inliers: float = bounded(0.0, 1.0)
+    loop_min_conditioning: float = bounded(0.0, 1.0)

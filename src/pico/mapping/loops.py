@@ -52,6 +52,8 @@ class LoopParams:
     max_chi2: float  # a loop edge worse than this after the solve does not fit
     iterations: int  # Levenberg-Marquardt iterations at most
     rebuild_move: float  # m: a closure that moved no keyframe farther leaves the grid as it is
+    min_inliers: float  # a loop match must fit at least this well (beyond [matching]'s verdict)
+    min_conditioning: float  # ... and pin both directions at least this evenly
 
 
 @dataclass(slots=True, eq=False)
@@ -203,7 +205,14 @@ class LoopCloser:
             return None
         field_ = distance_field(grid, self._matching)
         m = match_points(field_, local, _pose2d(x), self._matching, (float(x[2]), heading_sigma))
-        if not m.accepted:
+        # Held to more than the live verdict: a loop match bends the whole chain and rebuilds the
+        # map, so a loose one costs the rest of the run (gen:32: inliers 0.87, conditioning 0.14,
+        # 4.7 -> 8.5 cm; docs/mapping.md).
+        if (
+            not m.accepted
+            or m.inlier_fraction < self.p.min_inliers
+            or m.conditioning < self.p.min_conditioning
+        ):
             return None
         self._next_try = self.travel + 0.5 * self.p.min_travel
         # A node where PICO is, hung from the head by the travel since, and the loop edge: where

@@ -51,4 +51,6 @@ def loop_params(cfg: Config) -> LoopParams:
         max_chi2=m.loop_max_chi2,
         iterations=m.loop_iterations,
         rebuild_move=m.loop_rebuild_move,
+        min_inliers=m.loop_min_inliers,
+        min_conditioning=m.loop_min_conditioning,
     )
