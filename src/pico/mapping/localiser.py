@@ -22,7 +22,9 @@ odometry pose at the scan's time:
      counts towards ``lost``;
 4. every ``grid_every`` scans the grid takes the scan at the corrected pose,
    except after a poor fit (the pose is in doubt: it would smear the map);
-   the field is rebuilt every ``field_every`` scans when the grid changed.
+   the field is rebuilt every ``field_every`` scans when the grid changed;
+5. with loop closure on, each mapped scan also goes to the ``LoopCloser``: a
+   closed loop sets the pose and may replace the grid (``loops.py``).
 
 Pure: no IO, no clock; the scan's time comes with its points.
 """

@@ -7,20 +7,21 @@ hands every scan it maps (``observe``) with the pose it mapped it at:
   kept in its own frame (every other beam, float32). One is made only where
   none lies within ``keyframe_spacing`` and ``keyframe_angle``: driving round
   the same ground adds none, so memory grows with the area, not the time. A
-  new keyframe is linked to the one PICO came from by the estimate's own
-  travel between them (a sequential edge, weighed by the chain's drift per
-  metre).
-- **A loop.** When PICO comes to a keyframe made more than
-  ``loop_min_travel`` of travel ago (ground mapped long before), the scan is
-  matched against a grid of the old keyframes within ``loop_radius`` alone,
-  seeded at the estimate, with the full ``[matching]`` window and verdict.
-  An accepted match says where the keyframe PICO came from lies against the
-  old one: a loop edge.
-- **The graph.** Levenberg-Marquardt over all keyframes (``posegraph``); a
-  loop edge whose chi^2 after stays over ``loop_max_chi2`` does not fit the
-  chain (a wrong corridor, a poor match) and is dropped, the poses kept as
-  they were. One that fits moves the keyframes, the current pose with the
-  one it hangs from, and the grid is rebuilt from the keyframes' scans at
+  new node is linked to the node made last by the estimate's own travel
+  since it (a sequential edge, weighed by the chain's drift per metre).
+- **A loop.** As soon as a keyframe made more than ``loop_min_travel`` of
+  travel ago (ground mapped long before) lies within ``loop_radius``, the
+  scan is matched against a grid of those old keyframes alone, seeded at
+  the estimate, with the full ``[matching]`` window and verdict, and held to
+  ``loop_min_inliers`` and ``loop_min_conditioning`` beyond it. A match that
+  passes makes a node where PICO is (no scans) and a loop edge from it to
+  the nearest old keyframe.
+- **The graph.** Levenberg-Marquardt over all nodes (``posegraph``); a loop
+  edge whose chi^2 after stays over ``loop_max_chi2`` does not fit the chain
+  (a wrong corridor, an old map off) and is dropped with its node, the poses
+  kept as they were. One that fits moves the keyframes and gives the current
+  pose; the caller takes it and, when some keyframe moved more than
+  ``loop_rebuild_move``, rebuilds the grid from the keyframes' scans at
   their new poses (``rebuilt``).
 """
 
