@@ -62,6 +62,17 @@ def end_wall(
     return (n.x + d * ux, n.y + d * uy)
 
 
+def ring_wall(grid: OccupancyGrid, graph: JunctionGraph, node: int) -> tuple[float, float]:
+    """The end wall of the door candidate ``node``, where a ring on the pass measures its reach to: its
+    mapped face, else its clearance out past the node."""
+    wall = end_wall(grid, graph, node, grid.occupied())
+    if wall is not None:
+        return wall
+    n = graph.nodes[node]
+    ux, uy = outward(graph, node)
+    return (n.x + n.clearance * ux, n.y + n.clearance * uy)
+
+
 def seen_beyond(
     grid: OccupancyGrid,
     graph: JunctionGraph,

@@ -13,14 +13,15 @@ decision per control tick, in the map frame:
   behind the laser's view (``behind``);
 - a frontier reached counts as seen through: the laser shows on from there,
   and the next rebuild takes the frontier the map has moved to;
-- through a door it opened, it drives on ``door_push`` before it chooses again;
+- through a door it opened, it drives on ``door_push`` before it chooses again
+  (the paths: ``tasks.door_push``);
 - at a door candidate it faces the end wall, makes room, rings and waits
   for the door as the task manager does; once the door opens no other
   candidate is rung. With ``strategy.tremaux.ring = "passing"`` it rings on
   the way in, as soon as all of it is in reach of the end wall, and drives
-  on at once; the live scan watches the end wall (``tasks.door_ring``) and
-  a door seen open is driven back to and through; with no goal left PICO
-  goes back to look at the candidates not yet seen open or shut;
+  on at once; the live scan watches the end wall (``tasks.pass_watch``)
+  and a door seen open is driven back to and through; with no goal left
+  PICO goes back to look at the candidates not yet seen open or shut;
 - the finish is the task manager's (the exit watch, the run-out, the check
   for a big room);
 - while the localiser says it is lost, Pledge drives (the 2017 task manager,
@@ -41,20 +42,18 @@ import math
 from collections.abc import Callable
 from typing import Any
 
-import numpy as np
-
 from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell, RotateBy
 from pico.mapping.grid import OccupancyGrid
 from pico.skills.follow import follow, guarded
-from pico.strategy.beyond import end_wall, outward
+from pico.strategy.beyond import outward, ring_wall
 from pico.strategy.graph import JunctionGraph, NodeKind
 from pico.strategy.passes import PassMarks
 from pico.strategy.tremaux import Goal
+from pico.tasks.door_push import back_and_through, path_length, push_time, straight_on, towards_outside
 from pico.tasks.door_ring import (
     PassRing,
     Ring,
     RingEvent,
-    door_seen_open,
     in_ring_reach,
     pass_ring_step,
     ring_step,
@@ -64,16 +63,14 @@ from pico.tasks.finish import ExitWatch, RunOut, is_out
 from pico.tasks.goal_choice import GoalChoice
 from pico.tasks.headway import HeadwayWatch
 from pico.tasks.manager import Sight, TaskManager
+from pico.tasks.pass_watch import PassWatch
 from pico.tasks.pledge_spell import PledgeSpells
 from pico.tasks.walls_behind import scan_and_walls_behind
 from pico.tasks.way_watch import DOOR_AHEAD, WayWatch
-from pico.types import FloatArray, Odometry, Twist, wrap_angle
+from pico.types import FloatArray, Odometry, Twist
 from pico.way_notes import WayNotes
 
 log = logging.getLogger("pico.tasks.explore")
-
-_OUT_PAST = 1.0  # m driven past the opening the outside is seen through: the run-out takes over outside
-_LOOK_TIME = 2.0  # s PICO looks at a candidate rung on the pass at the least: turning to it takes 1-2 s
 
 
 class Mode(enum.Enum):
@@ -123,11 +120,9 @@ class Explorer:
         self._passing = p.tremaux.ring == "passing"
         self._goal_wall: tuple[float, float] | None = None  # a ring goal's end wall (ring on the pass)
         self._pass: PassRing | None = None  # the ring on the pass being made
-        # Rung on the pass, neither seen open nor seen shut since the door would have opened: the live
-        # scan watches each; with no other goal left PICO goes back to look.
-        self.unconfirmed: list[PassRing] = []
-        self._look: PassRing | None = None  # the one PICO stands looking at (Mode.LOOK)
-        self._look_until = -math.inf
+        # Rung on the pass, not yet seen open or shut: the live scan watches each; with no other goal
+        # left PICO goes back to look (``tasks.pass_watch``).
+        self.rung_on_pass = PassWatch(p)
         self._after_door = False  # pushing through a door opened on the pass: then out (_beyond_door)
         self._token = 0
         self._exit = ExitWatch(p.finish)
@@ -184,9 +179,9 @@ class Explorer:
             pass_intent = self._ring_on_pass(now, feedback)
             if pass_intent is not None:
                 return pass_intent
-        if self.unconfirmed and self._door_opened(now, sight, odom):
+        if self.rung_on_pass.unconfirmed and self._door_opened(now, sight, odom):
             return HALT
-        if self.mode is Mode.LOOK and self._look is not None:
+        if self.mode is Mode.LOOK and self.rung_on_pass.look is not None:
             return self._looking(now, odom)
         if self.wants_rebuild(now):
             self._rebuild(now, odom)
@@ -261,7 +256,7 @@ class Explorer:
             return
         if c.goal is not None:
             self.goal, self.goal_at, self.path = c.goal, c.at, c.path
-            self.mode, self._push, self._look = Mode.FOLLOW, None, None
+            self.mode, self._push, self.rung_on_pass.look = Mode.FOLLOW, None, None
             self._goal_wall = self._wall_of(c.graph, c.goal.node) if c.goal.ring and self._passing else None
             return
         if self._look_back(now, odom):
@@ -323,7 +318,7 @@ class Explorer:
         g, graph = self.goal, self.graph
         self.path = None
         self._next_build = -math.inf
-        if self._look is not None and g is None:
+        if self.rung_on_pass.look is not None and g is None:
             self._begin_look(now)
             return HALT
         if g is None or graph is None or g.node >= len(graph.nodes):
@@ -373,14 +368,7 @@ class Explorer:
     # -- the ring on the pass (ring = "passing") -------------------------------------------------------
 
     def _wall_of(self, graph: JunctionGraph, node: int) -> tuple[float, float]:
-        """The end wall of the candidate ``node``: its mapped face, else its clearance out past the node."""
-        grid = self._grid()
-        wall = end_wall(grid, graph, node, grid.occupied())
-        if wall is not None:
-            return wall
-        n = graph.nodes[node]
-        ux, uy = outward(graph, node)
-        return (n.x + n.clearance * ux, n.y + n.clearance * uy)
+        return ring_wall(self._grid(), graph, node)
 
     def _in_reach(self, odom: Odometry, wall: tuple[float, float]) -> bool:
         dp = self.p.drive
@@ -408,7 +396,7 @@ class Explorer:
         if intent is not None:
             return intent
         self.rung_at.append(r.node)
-        self.unconfirmed.append(r)
+        self.rung_on_pass.rung(r)
         self._pass, self.mode, self.path, self.goal, self.goal_at = None, Mode.FOLLOW, None, None, None
         self._next_build = -math.inf
         return None
@@ -416,48 +404,32 @@ class Explorer:
     def _face(self, now: float, odom: Odometry) -> float | None:
         """For ``door_watch`` after a ring on the pass: the heading that keeps the laser on its end wall
         while PICO drives on (the door opens 5 s after the request)."""
-        watched = [r for r in self.unconfirmed if now - r.since <= self.p.explore.door_watch]
-        if not watched or self.door_found:
-            return None
-        wall = watched[0].wall  # the earliest: its door opens first
-        return math.atan2(wall[1] - odom.y, wall[0] - odom.x)
+        return None if self.door_found else self.rung_on_pass.face(now, odom)
 
     def _door_opened(self, now: float, sight: Sight, odom: Odometry) -> bool:
         """Whether the live scan sees through a candidate rung on the pass: then the door is found, and
-        the way goes back to it and through. One seen shut ``tasks.door_wait`` after its request was no
-        door, and is watched no more."""
-        stamp, wait = sight.points.stamp, self.p.door.wait
-        still: list[PassRing] = []
-        for r in self.unconfirmed:
-            seen = door_seen_open(sight.points.local, odom, r.wall) if stamp > r.since else None
-            if seen is True:
-                self._go_through(now, odom, r)
-                return True
-            if seen is False and stamp >= r.since + wait:
-                log.info("%.2f s: the candidate rung at %.1f s is shut: no door", now, r.since)
-                continue
-            still.append(r)
-        self.unconfirmed = still
-        return False
+        the way goes back to it and through."""
+        r = self.rung_on_pass.seen_open(now, sight, odom)
+        if r is None:
+            return False
+        self._go_through(now, odom, r)
+        return True
 
     def _go_through(self, now: float, odom: Odometry, r: PassRing) -> None:
         """The door rung on the pass is open: back to it (planned), and ``door_push`` on through it."""
         log.info("%.2f s: the door rung %.1f s ago is open: back to it and through", now, now - r.since)
         self.door_found = True
-        self.unconfirmed, self._look = [], None
+        self.rung_on_pass.forget()
         start = now
         if self.watch is not None:
             self.watch.rang(self._grid(), r.node, r.facing, DOOR_AHEAD)
             self.watch.opened()
             self._linger_until = start = now + self.watch.cfg.linger
-        d = self.p.explore.door_push
-        beyond = (r.wall[0] + d * math.cos(r.facing), r.wall[1] + d * math.sin(r.facing))
         way = self.choice.way_to(self._grid(), odom, r.node)
-        path = np.vstack((way, [beyond])) if way is not None else np.array([[odom.x, odom.y], r.node, beyond])
+        path = back_and_through(way, odom, r, self.p.explore.door_push)
         self._push, self._after_door = path, True
         self.mode, self.path, self.goal, self.goal_at = Mode.PUSH, None, None, None
-        length = float(np.hypot(*np.diff(path, axis=0).T).sum())
-        self._push_until = start + 2.0 * length / self.p.follow.max_speed + 1.0
+        self._push_until = push_time(start, path_length(path), self.p.follow.max_speed)
 
     def _beyond_door(self, now: float, sight: Sight, odom: Odometry) -> None:
         """Through a door opened on the pass: towards the widest run of beams without a return (the
@@ -465,18 +437,14 @@ class Explorer:
         localiser has cleared it (docs/mapping.md): gen:1 reached a frontier there, saw nothing more
         and drove back into the maze for 70 s; Pledge, at the far wall of the cell, turned back."""
         self._after_door = False
-        runs = sight.voids
-        if len(runs):
-            mid, _, _, depth = runs[int(np.argmax(runs[:, 1]))]
-            reach = (1.5 if math.isnan(depth) else min(float(depth), 3.0)) + _OUT_PAST
-            a = odom.a + float(mid)
-            end = (odom.x + reach * math.cos(a), odom.y + reach * math.sin(a))
+        out = towards_outside(sight.voids, odom)
+        if out is not None:
+            self._push, reach, mid = out
             log.info(
                 "%.2f s: through the door: towards the outside seen %.0f deg off", now, math.degrees(mid)
             )
-            self._push = np.array([[odom.x, odom.y], end])
             self.mode = Mode.PUSH
-            self._push_until = now + 2.0 * reach / self.p.follow.max_speed + 1.0
+            self._push_until = push_time(now, reach, self.p.follow.max_speed)
             return
         self._trust_after = now + self.p.explore.blocked_time
         log.info("%.2f s: through the door: Pledge drives for %.0f s", now, self.p.explore.blocked_time)
@@ -484,15 +452,9 @@ class Explorer:
     def _look_back(self, now: float, odom: Odometry) -> bool:
         """No goal left: drive back to the candidate rung on the pass that can be told soonest (facing
         its end wall) to see whether it opened. Each is rung once; this only looks."""
-        if not self.unconfirmed:
+        r = self.rung_on_pass.soonest(now, odom)
+        if r is None:
             return False
-        # The one that can be told soonest: the drive there, or the wait until its door would be open.
-        wait, speed = self.p.door.wait, self.p.follow.max_speed
-        r = min(
-            self.unconfirmed,
-            key=lambda r: max(math.dist(r.node, (odom.x, odom.y)) / speed, r.since + wait - now),
-        )
-        self._look = r
         if math.dist(r.node, (odom.x, odom.y)) <= self.p.explore.arrive_radius:
             self._begin_look(now)
             return True
@@ -505,36 +467,25 @@ class Explorer:
         return True
 
     def _begin_look(self, now: float) -> None:
-        assert self._look is not None
         self.mode, self.path = Mode.LOOK, None
-        self._look_until = max(now + _LOOK_TIME, self._look.since + self.p.door.wait + 0.5)
+        self.rung_on_pass.begin_look(now)
 
     def _looking(self, now: float, odom: Odometry) -> Intent:
-        """Turn to the end wall and stand until the door would have opened; the watch says if it did.
-        Then the candidate counts shut and the goal is chosen again."""
-        r = self._look
-        assert r is not None
-        if now >= self._look_until or r not in self.unconfirmed:
-            if r in self.unconfirmed:
-                log.info("%.2f s: the candidate rung at %.1f s was not seen open", now, r.since)
-            self.unconfirmed = [u for u in self.unconfirmed if u is not r]
-            self._look, self.mode, self.path, self._next_build = None, Mode.FOLLOW, None, -math.inf
+        """Turn to the end wall and stand until the door would have opened, then choose the goal again."""
+        twist = self.rung_on_pass.looking(now, odom)
+        if twist is None:
+            self.mode, self.path, self._next_build = Mode.FOLLOW, None, -math.inf
             return HALT
-        err = wrap_angle(math.atan2(r.wall[1] - odom.y, r.wall[0] - odom.x) - odom.a)
-        rate = max(
-            -self.p.drive.max_turn_rate, min(self.p.drive.max_turn_rate, self.p.follow.turn_gain * err)
-        )
-        return Drive(Twist(0.0, 0.0, rate))
+        return Drive(twist)
 
     def _through(self, now: float, odom: Odometry, heading: float) -> None:
         """On through the door just opened, ``door_push`` straight on. The map still holds the door's
         cells for a few scans, so a rebuild at once found no way on (gen:4 handed to Pledge, which
         drove away from the open door and timed out)."""
         d = self.p.explore.door_push
-        end = (odom.x + d * math.cos(heading), odom.y + d * math.sin(heading))
-        self._push = np.array([[odom.x, odom.y], end])
+        self._push = straight_on(odom, heading, d)
         self.mode, self.path, self.goal, self.goal_at = Mode.PUSH, None, None, None
-        self._push_until = now + 2.0 * d / self.p.follow.max_speed + 1.0
+        self._push_until = push_time(now, d, self.p.follow.max_speed)
 
     def _finish(self, now: float, sight: Sight, odom: Odometry) -> Intent:
         assert self._run_out is not None

@@ -1,0 +1,98 @@
+"""The candidates rung on the pass (``strategy.tremaux.ring = "passing"``): watched, and looked back at.
+
+PICO rings at a door candidate's end wall and drives on at once; the door, if it was one, opens 5 s
+later. Until a candidate is seen open or shut the live scan watches its end wall (``door_watch``
+turns the laser back to it while PICO drives on); with no goal left PICO drives back to the one it
+can tell soonest and looks. What a door seen open means for the way on (back to it and through) is
+the explorer's. State, no IO, no clock: ``now`` comes with each call.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+
+from pico.tasks.door_ring import PassRing, door_seen_open
+from pico.tasks.explore_params import ExploreParams
+from pico.tasks.manager import Sight
+from pico.types import Odometry, Twist, wrap_angle
+
+log = logging.getLogger("pico.tasks.explore")
+
+_LOOK_TIME = 2.0  # s PICO looks at a candidate rung on the pass at the least: turning to it takes 1-2 s
+
+
+class PassWatch:
+    """The candidates rung on the pass, neither seen open nor seen shut since the door would have opened,
+    and the one PICO drives back to or stands looking at."""
+
+    def __init__(self, p: ExploreParams) -> None:
+        self.p = p
+        self.unconfirmed: list[PassRing] = []
+        self.look: PassRing | None = None
+        self.look_until = -math.inf
+
+    def rung(self, r: PassRing) -> None:
+        self.unconfirmed.append(r)
+
+    def forget(self) -> None:
+        """The door is found: no candidate is watched or looked at any more."""
+        self.unconfirmed, self.look = [], None
+
+    def face(self, now: float, odom: Odometry) -> float | None:
+        """The heading that keeps the laser on the earliest watched candidate's end wall (its door opens
+        first) for ``door_watch`` after its ring, while PICO drives on; None when none is watched."""
+        watched = [r for r in self.unconfirmed if now - r.since <= self.p.explore.door_watch]
+        if not watched:
+            return None
+        wall = watched[0].wall
+        return math.atan2(wall[1] - odom.y, wall[0] - odom.x)
+
+    def seen_open(self, now: float, sight: Sight, odom: Odometry) -> PassRing | None:
+        """The candidate the live scan sees through, if any. One seen shut ``tasks.door_wait`` after its
+        request was no door, and is watched no more."""
+        stamp, wait = sight.points.stamp, self.p.door.wait
+        still: list[PassRing] = []
+        for r in self.unconfirmed:
+            seen = door_seen_open(sight.points.local, odom, r.wall) if stamp > r.since else None
+            if seen is True:
+                return r
+            if seen is False and stamp >= r.since + wait:
+                log.info("%.2f s: the candidate rung at %.1f s is shut: no door", now, r.since)
+                continue
+            still.append(r)
+        self.unconfirmed = still
+        return None
+
+    def soonest(self, now: float, odom: Odometry) -> PassRing | None:
+        """No goal left: the candidate that can be told soonest, the drive there or the wait until its
+        door would be open, taken as the one to look at (None when none is left)."""
+        if not self.unconfirmed:
+            return None
+        wait, speed = self.p.door.wait, self.p.follow.max_speed
+        self.look = min(
+            self.unconfirmed,
+            key=lambda r: max(math.dist(r.node, (odom.x, odom.y)) / speed, r.since + wait - now),
+        )
+        return self.look
+
+    def begin_look(self, now: float) -> None:
+        assert self.look is not None
+        self.look_until = max(now + _LOOK_TIME, self.look.since + self.p.door.wait + 0.5)
+
+    def looking(self, now: float, odom: Odometry) -> Twist | None:
+        """Turn to the end wall and stand until the door would have opened; the watch says if it did.
+        Then the candidate counts shut, no longer looked at (None: choose the goal again)."""
+        r = self.look
+        assert r is not None
+        if now >= self.look_until or r not in self.unconfirmed:
+            if r in self.unconfirmed:
+                log.info("%.2f s: the candidate rung at %.1f s was not seen open", now, r.since)
+            self.unconfirmed = [u for u in self.unconfirmed if u is not r]
+            self.look = None
+            return None
+        err = wrap_angle(math.atan2(r.wall[1] - odom.y, r.wall[0] - odom.x) - odom.a)
+        rate = max(
+            -self.p.drive.max_turn_rate, min(self.p.drive.max_turn_rate, self.p.follow.turn_gain * err)
+        )
+        return Twist(0.0, 0.0, rate)
