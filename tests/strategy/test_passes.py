@@ -48,3 +48,4 @@ def test_rung_door_candidates_and_the_door_found_carry_over_by_position() -> Non
     g = corridor(0.0, 2.0, 4.0)
     m = marks_for(g, PassMarks(0.05, 0.25), [(4.1, 0.0)], 0.5, door_found=False)
     assert m.rung == frozenset({2}) and not m.door_found and m.walked == (0, 0)
+    assert m.rings == 1  # the ring counts, for the next candidate's price (ring_growth)

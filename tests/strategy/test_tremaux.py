@@ -271,6 +271,22 @@ def test_passing_a_door_candidate_is_a_goal_beside_the_frontiers_at_the_cost_of_
     assert [(names[x.node], x.ring) for x in rung] == [("f", False)]
 
 
+def test_each_ring_made_without_the_door_makes_the_next_candidate_dearer_than_a_frontier() -> None:
+    """``ring_growth``: the candidate 1 m away beats the frontier 6 m away while no ring was made;
+    after five rings without the door it costs 5 m more, and the frontier comes first."""
+    passing = dataclasses.replace(CFG, ring="passing", pass_cost=1.0, ring_growth=1.0)
+    g, names = graph_of(
+        {"a": node(J, 0, 0), "door": node(D, -1, 0, door_candidate=True), "f": node(F, 0, 6)},
+        [("a", "door"), ("a", "f")],
+    )
+    at = {names.index("a"): 0.0}
+    assert [names[x.node] for x in goals(g, Marks.none(g), at, passing)] == ["door", "f"]
+    after = dataclasses.replace(Marks.none(g), rings=5)
+    found = goals(g, after, at, passing)
+    assert [names[x.node] for x in found] == ["f", "door"]
+    assert found[1].cost == pytest.approx(1.0 + passing.boundary_weight * 1.0 + 1.0 + 5 * 1.0)
+
+
 def test_goals_keep_off_passages_walked_twice_while_another_way_leads_to_a_frontier() -> None:
     """A loop a-b-c: the short way a-b to the frontier beyond b was walked twice, the long way round
     a-c-b not: the way goes round. With the long way walked twice too, any way will do."""

@@ -27,6 +27,7 @@ class TremauxConfig:
     ring: Literal["last", "by_cost", "passing"]
     ring_cost: float = bounded(0.0, 100.0)
     pass_cost: float = bounded(0.0, 100.0)
+    ring_growth: float = bounded(0.0, 100.0)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

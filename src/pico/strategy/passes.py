@@ -98,10 +98,10 @@ def marks_for(
     door_found: bool,
 ) -> Marks:
     """The graph's ``Marks``: its edges' walks, the door candidates rung (within ``rung_radius`` of
-    where PICO rang), and whether the door was found."""
+    where PICO rang), whether the door was found, and how many rings were made (each of ``rung_at``)."""
     rung = frozenset(
         i
         for i, n in enumerate(graph.nodes)
         if any(math.hypot(n.x - x, n.y - y) <= rung_radius for x, y in rung_at)
     )
-    return Marks(walked=edge_walks(graph, passes), rung=rung, door_found=door_found)
+    return Marks(walked=edge_walks(graph, passes), rung=rung, door_found=door_found, rings=len(rung_at))

@@ -38,11 +38,13 @@ from pico.strategy.graph import JunctionGraph, NodeKind
 
 @dataclass(frozen=True, slots=True)
 class Marks:
-    """How often each edge (by index) was walked, which door candidates were rung, whether the door opened."""
+    """How often each edge (by index) was walked, which door candidates were rung, whether the door opened,
+    and how many rings were made so far without finding it."""
 
     walked: tuple[int, ...]
     rung: frozenset[int] = frozenset()
     door_found: bool = False
+    rings: int = 0
 
     @classmethod
     def none(cls, graph: JunctionGraph) -> Marks:
@@ -201,7 +203,9 @@ def goals(graph: JunctionGraph, marks: Marks, at: dict[int, float], cfg: Tremaux
       ``cfg.ring`` "last" only when no frontier is left (the issue's rule), with "by_cost" beside the
       frontiers, each ``ring_cost`` dearer (the stop, the ring and the door's wait, in metres of
       driving), with "passing" beside them, each ``pass_cost`` dearer (a ring on the pass: the stop
-      and the request, no wait), through any passage.
+      and the request, no wait), through any passage. Each ring made without finding the door adds
+      ``ring_growth`` to that: the maze may have no door (the micromouse escape set), and a detour
+      into a dead end that was no door is the more likely the more of them were not.
     - Closed dead ends are never a goal, nor a way through.
     """
 
@@ -222,7 +226,8 @@ def goals(graph: JunctionGraph, marks: Marks, at: dict[int, float], cfg: Tremaux
         return sorted(ends, key=lambda g: g.cost)
     # ``found`` is now every node reachable through any passage: the door candidates among them.
     anywhere = found if limit == math.inf else _reachable(graph, marks, at, math.inf)
-    extra = (cfg.pass_cost if cfg.ring == "passing" else cfg.ring_cost) if ends else 0.0
+    stop = cfg.pass_cost if cfg.ring == "passing" else cfg.ring_cost
+    extra = stop + cfg.ring_growth * marks.rings if ends else 0.0
     doors = [Goal(n, cost(n, d) + extra, ring=True) for n, d in anywhere.items() if ringable(graph, marks, n)]
     return sorted(ends + doors, key=lambda g: g.cost)
 
