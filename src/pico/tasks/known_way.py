@@ -221,6 +221,7 @@ class KnownWay:
                 log.info("%.2f s: held still at (%.2f, %.2f): planning again", now, odom.x, odom.y)
                 self._replans += 1
                 self._leg, self._rest, self._door_ahead, self._moving = None, None, False, now
+                self._door_centre = None  # the next plan names its own door, if any
                 return HALT
             elif now - self._moving > self.p.way.stall_time:
                 log.info("%.2f s: held still at (%.2f, %.2f): exploring", now, odom.x, odom.y)
@@ -235,6 +236,7 @@ class KnownWay:
         return self._explore(now, sight, odom, feedback)
 
     def _in_reach(self, odom: Odometry) -> bool:
+        """Whether every corner of PICO's outline is within ``ring_reach`` of the noted door ahead."""
         c, f = self._door_centre, self.p.follow
         return c is not None and in_ring_reach(odom, c, self.p.ring_reach, f.half_length, f.half_width)
 
