@@ -26,11 +26,11 @@ from the first scan):
   once more from where it stands, at the leaf, and then it is blocked);
 - held still ``stall_time`` by the follower: the way is planned again from
   there (twice at most);
-- a return on the way ahead where the map had free, before any ring, with
-  no door noted there: the world changes between attempts only by its door,
-  closed again on the restart, so attempt 1 saw through this door open (it
-  rang within 1.3 m of it at another candidate, gen:40) without noting it,
-  or noted it at that other candidate (gen:29: the note lay 1 m past). PICO
+- a return on the way ahead where the map had free, before any ring, a
+  door noted farther on or not: the world changes between attempts only by
+  its door, closed again on the restart, so attempt 1 saw through this door
+  open (it rang within 1.3 m of it at another candidate, gen:40) without
+  noting it, or noted it at that other candidate (gen:29: 1 m past). PICO
   drives on to ``ring_distance`` before the blocking face and rings there,
   as at a door noted, if it has not rung yet (the rules' one door; the
   door not opening: as below);
@@ -109,9 +109,8 @@ class KnownWay:
         self.rings = 0
         self._leg: FloatArray | None = None
         self._rest: FloatArray | None = None  # the way past the ring point
-        self._door_ahead = (
-            False  # a door (noted, or guessed where the way is shut) lies on the way, not yet open
-        )
+        # A door (noted, or guessed where the way is shut) lies on the way, not yet open.
+        self._door_ahead = False
         self._door_at = 0.0  # m along the leg being driven (past the ring point) to the door
         self._door_centre: tuple[float, float] | None = None  # the noted door ahead, until rung
         self._since = 0.0
@@ -245,8 +244,8 @@ class KnownWay:
         self._rest, self._door_at = way_on_from(leg, self._rest, self._door_at, odom.x, odom.y)
 
     def _guess_door(self, now: float, leg: FloatArray, hit: float, odom: Odometry) -> None:
-        """The way is blocked ``hit`` m along ``leg`` where the map had free and no door is noted: the
-        door, shut again. The leg ends ``ring_distance`` before its face (a blocking return lies up to
+        """The way is blocked ``hit`` m along ``leg`` where the map had free, before any ring: the
+        door, shut again (a door noted farther on was noted in the wrong place). The leg ends ``ring_distance`` before its face (a blocking return lies up to
         ``block_clearance`` past ``hit``), or here if PICO is nearer; the rest goes through it."""
         w = self.p.way
         here = progress(leg, odom.x, odom.y).along
