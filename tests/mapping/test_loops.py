@@ -127,10 +127,7 @@ def test_round_a_ring_the_closed_loop_keeps_the_second_lap_off_the_first_laps_dr
     it built is bent; the closed loop rebuilds the map and the second lap stays within 2 cm.
     After a closure the estimate is the closure's pose, on the rebuilt grid (when it moved the
     keyframes more than loop_rebuild_move), and matches fit."""
-    # The field rebuilt at every grid update, as when the drift below was measured: rebuilt every
-    # other one (the shipped schedule) the first lap drifts 2.6 cm, not enough to show the loop's work.
-    overrides = ["mapping.scan_matching=true", "mapping.loop_closure=true", "mapping.field_every=6"]
-    cfg = load_sim_run_config(overrides=overrides)
+    cfg = load_sim_run_config(overrides=["mapping.scan_matching=true", "mapping.loop_closure=true"])
     truth = _laps(1.9, 0.15)
     las = laser(_ring(), cfg.sim.laser, seed=2, dropout=0.02, outlier=0.01)
     loc = Localiser(localiser_params(cfg), cfg.occupancy, cfg.matching, HeadingAnchor(anchor_params(cfg)))
