@@ -61,7 +61,8 @@ def main() -> None:
         sys.exit(__doc__)
     rev = sys.argv[1]
     then = matcher_at(rev)
-    then_memo = then.NormalsMemo()
+    # The memo the revision's field takes: a FieldMemo since the transform was kept, a NormalsMemo before.
+    then_memo = then.FieldMemo() if hasattr(then, "FieldMemo") else then.NormalsMemo()
     spent = {"then": 0.0, "now": 0.0}
     builds, differing = 0, 0
     build_now = matcher.distance_field
