@@ -160,10 +160,9 @@ def _normals_kept(
     ny, nx = wall.shape
     if memo is None:
         return _normals(wall, ordinal, points, window)
-    at = np.zeros((ny * nx, 2))
-    at[cells] = points
     if memo.origin != origin or memo.wall.shape != wall.shape:
         normals = _normals(wall, ordinal, points, window)
+        memo.points, memo.normals = np.zeros((ny * nx, 2)), np.zeros((ny * nx, 2))
     else:
         # A wall cell that was one before has its old mean return in the memo; one that was not
         # differs in its wall state already: so only the wall cells' returns need comparing.
@@ -176,9 +175,11 @@ def _normals_kept(
         redo = ordinal[np.flatnonzero(near)]
         if redo.size:
             normals[redo] = _normals(wall, ordinal, points, window, np.flatnonzero(near))
-    memo.origin, memo.wall, memo.points = origin, wall, at
-    memo.normals = np.zeros((ny * nx, 2))
+    # Written in place: a cell's entry is read only while it stays a wall cell, and one that
+    # turns wall again differs in its wall state, so what a former wall cell left is never read.
+    memo.points[cells] = points
     memo.normals[cells] = normals
+    memo.origin, memo.wall = origin, wall
     return normals
 
 
