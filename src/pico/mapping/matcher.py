@@ -35,7 +35,7 @@ import numpy.typing as npt
 
 from pico.mapping.grid import QUADRANTS, BoolArray, IntArray, OccupancyGrid, quadrant, scan_points
 from pico.mapping.grid_params import MatchingConfig
-from pico.mapping.transform import TransformMemo, nearest_walls
+from pico.mapping.transform import IntArray32, TransformMemo, nearest_walls
 from pico.types import FloatArray, LaserScan, Pose2D, wrap_angle
 
 _T = TypeVar("_T", bound=np.generic)
@@ -90,6 +90,9 @@ class FieldMemo:
     distance: FloatArray = dataclasses.field(default_factory=lambda: np.zeros((0, 0)))
     nearest: IntArray = dataclasses.field(default_factory=lambda: np.zeros((0, 0), dtype=np.intp))
     score: FloatArray = dataclasses.field(default_factory=lambda: np.zeros((0, 0)))
+    # The transform's squared distances those were made from (a copy: the transform's memo
+    # is updated in place), so the next field computes distance and score only where they moved.
+    squared: IntArray32 = dataclasses.field(default_factory=lambda: np.zeros((0, 0), dtype=np.int32))
 
 
 def distance_field(grid: OccupancyGrid, cfg: MatchingConfig, memo: FieldMemo | None = None) -> DistanceField:
@@ -109,13 +112,24 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig, memo: FieldMemo | N
     if memo is not None and same:
         distance, nearest, score = memo.distance, memo.nearest, memo.score
     else:
-        within = best <= k * k
-        nearest = np.where(within, ordinal[best_at], -1)
-        distance = np.minimum(np.sqrt(best.astype(np.float64)) * r, cfg.field_reach)
-        score = np.zeros((ny + 2 * pad, nx + 2 * pad))
-        score[pad : pad + ny, pad : pad + nx] = np.exp(-0.5 * (distance / cfg.coarse_sigma) ** 2)
+        # Every wall cell's ordinal shifts when one turns wall or free: ``nearest`` is made whole.
+        nearest = np.where(best <= k * k, ordinal[best_at], -1)
+        if memo is not None and memo.key == key and memo.squared.shape == best.shape:
+            # Only where the transform changed (near the cells that did, a few hundred of
+            # tens of thousands): the same elementwise arithmetic on those cells alone.
+            moved = np.flatnonzero(best != memo.squared)
+            distance, score = memo.distance.copy(), memo.score.copy()  # the last field keeps its own
+            d = _distance(best.reshape(-1)[moved], r, cfg.field_reach)
+            distance.reshape(-1)[moved] = d
+            iy, ix = np.divmod(moved, nx)
+            score[pad + iy, pad + ix] = _score(d, cfg.coarse_sigma)
+        else:
+            distance = _distance(best, r, cfg.field_reach)
+            score = np.zeros((ny + 2 * pad, nx + 2 * pad))
+            score[pad : pad + ny, pad : pad + nx] = _score(distance, cfg.coarse_sigma)
         if memo is not None:
             memo.key, memo.distance, memo.nearest, memo.score = key, distance, nearest, score
+            memo.squared = best.copy()
     seen = grid.hit_scans.reshape(-1, QUADRANTS)[cells] > 0
     faces = grid.face_points(cells)
     normals = _normals_kept(
@@ -143,6 +157,18 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig, memo: FieldMemo | N
         grid.known(),
         grid.version,
     )
+
+
+def _distance(squared: IntArray32, resolution: float, reach: float) -> FloatArray:
+    """Metres from squared cell distances, capped at ``reach``."""
+    out: FloatArray = np.minimum(np.sqrt(squared.astype(np.float64)) * resolution, reach)
+    return out
+
+
+def _score(distance: FloatArray, sigma: float) -> FloatArray:
+    """The coarse search's score of a distance: exp(-d^2 / 2 sigma^2)."""
+    out: FloatArray = np.exp(-0.5 * (distance / sigma) ** 2)
+    return out
 
 
 def _normals_kept(
