@@ -97,3 +97,47 @@ def test_told_to_face_a_point_behind_it_turns_only_as_far_as_keeps_the_way_in_si
     held = follow(path, (0.0, 0.0, held_at), NONE, NONE, push=CALM, p=P, face=behind)
     assert held is not None and abs(held.va) < 1e-9
     assert math.hypot(held.vx, held.vy) == P.max_speed
+
+
+def test_it_does_not_turn_its_corner_into_a_wall_inside_the_margin_but_turns_away_at_the_limit() -> None:
+    """apec2011 and gen:34 (degraded) turned on into a wall beside the front corner until the margin
+    was half gone: the turning room's circle slowed the turn whichever way it went, never to a stop.
+    The turned outline decides: towards the wall PICO does not turn, away from it at the limit."""
+    gap = 0.75 * P.safety_margin  # a wall ahead on the left, inside the margin of the front-left corner
+    wall_x = np.linspace(0.0, 1.0, 41)
+    wall_y = np.full(wall_x.size, P.half_width + gap)
+    left = follow(np.array([[0.0, 0.0], [0.0, 5.0]]), (0.0, 0.0, 0.0), wall_x, wall_y, push=CALM, p=P)
+    right = follow(np.array([[0.0, 0.0], [0.0, -5.0]]), (0.0, 0.0, 0.0), wall_x, wall_y, push=CALM, p=P)
+    assert left is not None and right is not None
+    assert left.va == 0.0
+    assert right.va == -P.max_turn_rate
+
+
+def test_a_turn_towards_a_wall_outside_the_margin_slows_so_that_it_can_stop_before_it() -> None:
+    """Turning at the limit PICO needs ``max_turn_rate**2 / (2 alpha)`` to stop, its corners at the
+    safety deceleration: a wall that the turned corner would reach within the margin sooner slows
+    the turn, one farther away does not."""
+    wall_x = np.linspace(0.0, 1.0, 41)
+    near = np.full(wall_x.size, P.half_width + P.safety_margin + 0.005)
+    far = np.full(wall_x.size, P.half_width + P.safety_margin + 0.1)
+    path = np.array([[0.0, 0.0], [0.0, 5.0]])
+    slowed = follow(path, (0.0, 0.0, 0.0), wall_x, near, push=CALM, p=P)
+    free = follow(path, (0.0, 0.0, 0.0), wall_x, far, push=CALM, p=P)
+    assert slowed is not None and free is not None
+    assert 0.0 < slowed.va < 0.8 * P.max_turn_rate
+    assert free.va == P.max_turn_rate
+
+
+def test_the_outline_cap_leaves_room_for_the_control_period_before_pico_brakes() -> None:
+    """The next command comes a control period later: capped to stop just at the grown outline,
+    PICO went that period on at the capped speed and passed a wall's end at 0.108 m (gen:11). A wall
+    ahead as far as the braking distance from the limit is met short of the limit, so that one
+    period at that speed and the braking fit in front of the grown outline."""
+    a, dt = P.safety_deceleration, P.reaction_time
+    travel = P.max_speed**2 / (2.0 * a) + 0.001  # braking alone would allow the limit
+    wall_y = np.linspace(-1.0, 1.0, 41)
+    wall_x = np.full(wall_y.size, P.half_length + P.safety_margin + travel)
+    t = follow(np.array([[0.0, 0.0], [5.0, 0.0]]), (0.0, 0.0, 0.0), wall_x, wall_y, push=CALM, p=P)
+    assert t is not None
+    assert 0.6 * P.max_speed < t.vx < P.max_speed
+    assert t.vx * dt + t.vx**2 / (2.0 * a) <= travel + 1e-9
