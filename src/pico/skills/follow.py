@@ -211,6 +211,11 @@ def turn_capped(x: FloatArray, y: FloatArray, rate: float, p: FollowParams) -> f
     if x.size == 0 or rate == 0.0:
         return rate
     sweep = math.hypot(p.half_length, p.half_width)
+    # Turning keeps the outline inside the circle its corners sweep: farther returns never bind.
+    near = np.hypot(x, y) < sweep + p.safety_margin
+    if not near.any():
+        return rate
+    x, y = x[near], y[near]
     alpha = p.safety_deceleration / sweep  # rad/s^2: the corners' deceleration
     # rad PICO turns at the limit, for a control period and then braking
     stop = p.max_turn_rate * p.reaction_time + p.max_turn_rate**2 / (2.0 * alpha)
