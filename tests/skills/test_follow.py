@@ -141,3 +141,14 @@ def test_the_outline_cap_leaves_room_for_the_control_period_before_pico_brakes()
     assert t is not None
     assert 0.6 * P.max_speed < t.vx < P.max_speed
     assert t.vx * dt + t.vx**2 / (2.0 * a) <= travel + 1e-9
+
+
+def test_a_return_inside_pico_s_outline_does_not_free_the_turn_towards_a_wall() -> None:
+    """A return inside the outline is noise (the laser sits inside it; the degraded profile's
+    outliers read anything): with it the nearest return was always "no nearer", and PICO turned on
+    into the wall beside its front corner."""
+    wall_x = np.linspace(0.0, 1.0, 41)
+    wall_y = np.full(wall_x.size, P.half_width + 0.75 * P.safety_margin)
+    x, y = np.append(wall_x, 0.0), np.append(wall_y, 0.1)  # the last: a phantom inside PICO
+    t = follow(np.array([[0.0, 0.0], [0.0, 5.0]]), (0.0, 0.0, 0.0), x, y, push=CALM, p=P)
+    assert t is not None and t.va == 0.0

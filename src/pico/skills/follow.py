@@ -211,11 +211,16 @@ def turn_capped(x: FloatArray, y: FloatArray, rate: float, p: FollowParams) -> f
     if x.size == 0 or rate == 0.0:
         return rate
     sweep = math.hypot(p.half_length, p.half_width)
-    # Turning keeps the outline inside the circle its corners sweep: farther returns never bind.
+    # Turning keeps the outline inside the circle its corners sweep: farther returns never bind. A
+    # return inside the outline is noise (the laser sits inside it; the degraded profile's outliers)
+    # and would make ``now`` 0, so that no turn ever brought anything nearer.
     near = np.hypot(x, y) < sweep + p.safety_margin
-    if not near.any():
-        return rate
     x, y = x[near], y[near]
+    gap_now = _gap(x, y, p)
+    outside = gap_now > 0.0
+    if not outside.any():
+        return rate
+    x, y, now = x[outside], y[outside], float(gap_now[outside].min())
     alpha = p.safety_deceleration / sweep  # rad/s^2: the corners' deceleration
     # rad PICO turns at the limit, for a control period and then braking
     stop = p.max_turn_rate * p.reaction_time + p.max_turn_rate**2 / (2.0 * alpha)
@@ -223,7 +228,6 @@ def turn_capped(x: FloatArray, y: FloatArray, rate: float, p: FollowParams) -> f
     c, s = np.cos(phi)[:, None], np.sin(phi)[:, None]
     # The returns as seen from PICO turned by phi: rotated by -phi.
     nearest = _gap(c * x + s * y, -s * x + c * y, p).min(axis=1)
-    now = float(_gap(x, y, p).min())
     # Inside the margin a turn may go on while the nearest return gets no nearer (by each return's
     # own gap, the face beyond the corner, a hair nearer, blocked a turn away from the wall). Beside
     # a wall the middle of PICO's side comes d (1 - cos phi) nearer whichever way it turns (second
