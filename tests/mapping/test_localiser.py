@@ -178,28 +178,3 @@ def test_a_match_is_fused_by_its_information_across_a_corridor_and_odometry_keep
     # An exact seed (the start) does not move.
     pose, _ = fused(seed, np.zeros((2, 2)), _match_at(1.04, 2.0, np.diag([1e6, 1e6, 1e5])), pinned_only=False)
     assert abs(pose.x - 1.0) < 1e-6
-
-
-def test_the_scan_after_a_door_is_seen_opened_is_matched_without_the_beams_through_it() -> None:
-    # Driving through a door that just opened, its cells stay walls for 8 scans of clearing: judged
-    # with the rays through them, every one of those matches was poor and odometry carried the pose
-    # while PICO drove through (degraded gen:17 and gen:46: 3-4 cm lost in the last 3 s).
-    world = world_of(3, CFG)
-    poses = cell_centres(world, CFG)
-    grid = mapped(world, CFG, poses)  # mapped with the door closed
-    door = world.doors[0]
-    mx, my = 0.5 * (door.x0 + door.x1), 0.5 * (door.y0 + door.y1)
-    near = min(poses, key=lambda p: math.hypot(p.x - mx, p.y - my))
-    here = Pose2D(near.x, near.y, math.atan2(my - near.y, mx - near.x))  # facing the door
-    loc = Localiser(
-        localiser_params(CFG), CFG.occupancy, CFG.matching, HeadingAnchor(anchor_params(CFG)), grid
-    )
-    opened = laser(dataclasses.replace(world, doors=()), CFG.sim.laser, seed=4)
-    odom = Odometry(here.x, here.y, here.a, 0.0)
-    scan = scan_points(cleaned(opened.scan(here, 0.0)))
-    assert loc.update(scan, NO_AXES, odom) is Verdict.POOR  # the door seen opened: its cells get a miss
-    door_cells = _along_door(loc, door)
-    assert loc.grid.occupied()[door_cells[1], door_cells[0]].any()  # still walls on the map
-    # Judged on the beams that miss the door: used (facing the door, the rest pins it across only).
-    assert loc.update(scan, NO_AXES, odom) in (Verdict.ACCEPTED, Verdict.PARTIAL)
-    _near_truth(loc, odom)

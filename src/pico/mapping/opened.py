@@ -10,11 +10,7 @@ beams pass it: every match stayed poor, so the grid took no scan and the door
 never read free (docs/mapping.md, "An opened door"). The beams through a door
 being cleared are new ground, like beams past the map's edge: the match is
 judged without them, and the grid takes the whole scan as after any good
-match, which clears the door and maps what lies behind it. That holds from the
-scan after the door was seen opened, while its cells are still walls on the
-map: judged with the rays through them, the 8 scans their clearing takes were
-all poor, and odometry alone carried PICO through the door (degraded gen:17,
-gen:46: 3-4 cm lost before the exit).
+match, which clears the door and maps what lies behind it.
 
 Pure: no IO, no clock.
 """
@@ -45,19 +41,20 @@ class OpenedCells:
         self.x, self.y = x[first], y[first]
 
     def beams_through(self, grid: OccupancyGrid, local: FloatArray, pose: Pose2D) -> BoolArray:
-        """Which of a scan's beams (robot-frame ends, at ``pose``) run through a kept cell, wall or
-        not yet; cells that read free are dropped (the door is open on the map)."""
+        """Which of a scan's beams (robot-frame ends, at ``pose``) run through a kept cell that is no
+        longer a wall; cells that read free are dropped (the door is open on the map)."""
         through = np.zeros(len(local), dtype=np.bool_)
         if not len(self):
             return through
         ix, iy = grid.cells(self.x, self.y)
         ny, nx = grid.shape
         inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
-        free = np.zeros_like(inside)
+        free, wall = np.zeros_like(inside), np.ones_like(inside)
         free[inside] = grid.free()[iy[inside], ix[inside]]
+        wall[inside] = grid.occupied()[iy[inside], ix[inside]]
         keep = inside & ~free
         self.x, self.y = self.x[keep], self.y[keep]
-        opening = keep  # walls still on the map too: the door was seen opened (matcher.opened_walls)
+        opening = keep & ~wall  # still walls: their rays cross them and the match clears them
         if not opening.any() or not len(local):
             return through
         gap = np.zeros(grid.shape, dtype=np.bool_)
