@@ -28,6 +28,7 @@ class TremauxConfig:
     ring_cost: float = bounded(0.0, 100.0)
     pass_cost: float = bounded(0.0, 100.0)
     ring_growth: float = bounded(0.0, 100.0)
+    order: Literal["nearest", "hand"]
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

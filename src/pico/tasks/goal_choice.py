@@ -19,6 +19,7 @@ import numpy as np
 from pico.mapping.grid import OccupancyGrid
 from pico.strategy.beyond import plausible_doors
 from pico.strategy.graph import GraphNode, JunctionGraph, NodeKind, build_graph, mark_doors
+from pico.strategy.hand import hand_order
 from pico.strategy.passes import PassMarks, marks_for
 from pico.strategy.planner import CostMap, cost_map, plan
 from pico.strategy.tremaux import Goal, goals
@@ -44,6 +45,8 @@ class GoalChoice:
         self.p = p
         self.blocked: list[tuple[float, float, float]] = []  # goals left aside: x, y, until
         self.visited: list[tuple[float, float]] = []  # frontiers PICO drove on from: seen as far as they go
+        self._last: tuple[float, float] | None = None  # PICO's place at the last choice: its way of travel
+        self._heading = 0.0
 
     def leave_aside(self, at: tuple[float, float], until: float) -> None:
         self.blocked.append((at[0], at[1], until))
@@ -74,6 +77,7 @@ class GoalChoice:
         marks = marks_for(graph, passes, rung_at, self.p.door.revisit_radius, door_found)
         at = located(graph, odom.x, odom.y)
         found = goals(graph, marks, at, self.p.tremaux)
+        heading = self._travel(graph, odom)
         if not found and not door_found:
             # No frontier and no candidate perception saw: every dead end not rung may hold the door.
             every = JunctionGraph(
@@ -84,6 +88,8 @@ class GoalChoice:
                 every = plausible
             found = goals(every, marks, at, self.p.tremaux)
             graph = every
+        if self.p.tremaux.order == "hand":
+            found = hand_order(graph, marks, found, (odom.x, odom.y), heading)
         costs = cost_map(grid, self.p.planner)
         for g in self.ranked(graph, found, current) + self.stranded(graph, found, odom):
             node = graph.nodes[g.node]
@@ -106,6 +112,25 @@ class GoalChoice:
             f"{len(doors)} doors seen)"
         )
         return Choice(graph, None, None, None, why)
+
+    def _travel(self, graph: JunctionGraph, odom: Odometry) -> float:
+        """PICO's way of travel: the chord of its last ``arrive_radius`` of motion (its heading at
+        first), kept while it stands in a junction's crossing, where the hand's order is read
+        relative to the way it came in: turning there towards the first branch must not change
+        which branch is first (PICO swung between two goals for 20 s at the start of gen:3)."""
+        here = (odom.x, odom.y)
+        if self._last is None:
+            self._heading, self._last = odom.a, here
+        inside = any(
+            n.kind is NodeKind.JUNCTION and math.hypot(n.x - odom.x, n.y - odom.y) <= n.clearance
+            for n in graph.nodes
+        )
+        if inside:
+            self._last = here
+        elif math.dist(self._last, here) >= self.p.explore.arrive_radius:
+            self._heading = math.atan2(here[1] - self._last[1], here[0] - self._last[0])
+            self._last = here
+        return self._heading
 
     def way_to(self, grid: OccupancyGrid, odom: Odometry, at: tuple[float, float]) -> FloatArray | None:
         """The planner's way from PICO to ``at`` (or the nearest point with clearance), None if none."""
@@ -134,8 +159,20 @@ class GoalChoice:
         self, graph: JunctionGraph, found: list[Goal], current: tuple[float, float] | None
     ) -> list[Goal]:
         """The goals by cost, the current one's successor ``keep_bonus`` cheaper (PICO keeps to its goal
-        unless another is clearly cheaper), the blocked and the visited frontiers dropped."""
+        unless another is clearly cheaper), the blocked and the visited frontiers dropped. In the
+        hand's order (``order = "hand"``) the order is kept, but for the current goal first."""
         e = self.p.explore
+        if self.p.tremaux.order == "hand":
+            left = [g for g in found if not self._left_aside(graph.nodes[g.node], e.arrive_radius)]
+            # The goal driven to stays first while it is a goal: re-read from each new pose, the
+            # order swung between two goals on opposite sides (gen:3).
+            kept = [
+                g
+                for g in left
+                if current is not None
+                and math.dist(current, (graph.nodes[g.node].x, graph.nodes[g.node].y)) <= e.keep_radius
+            ]
+            return kept[:1] + [g for g in left if g not in kept[:1]]
         out = []
         for g in found:
             n = graph.nodes[g.node]
