@@ -88,8 +88,9 @@ def hand_order(
     graph: JunctionGraph, marks: Marks, found: list[Goal], at: tuple[float, float], heading: float
 ) -> list[Goal]:
     """``found`` (the goals of ``tremaux.goals``) reordered: first those the hand's depth-first walk
-    from PICO at ``at`` (moving along ``heading``) meets, in the order it meets them (through passages walked fewer than twice, never
-    through a closed dead end or past an end), then the rest by their cost."""
+    from PICO at ``at`` (moving along ``heading``) meets, in the order it meets them (through
+    passages walked fewer than twice, never through a closed dead end or past an end), then the
+    rest by their cost."""
     wanted = {g.node: g for g in found}
     seen: set[int] = set()
     order: list[Goal] = []

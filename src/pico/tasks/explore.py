@@ -259,9 +259,25 @@ class Explorer:
             self.mode, self._push, self.rung_on_pass.look = Mode.FOLLOW, None, None
             self._goal_wall = self._wall_of(c.graph, c.goal.node) if c.goal.ring and self._passing else None
             return
-        if self._look_back(now, odom):
+        if self._look_back(now, odom) or self._ring_again(now):
             return
         self._no_goal(now, c.why)
+
+    def _ring_again(self, now: float) -> bool:
+        """No goal left and the door not found, after rings on the pass: a ring on the pass measures
+        its reach to the end wall its ray out of the dead end meets, which is not always the door,
+        and a request made farther than 1.3 m from the door opens nothing (gen:40, gen:2: the door's
+        candidate seen shut, then 120-260 s of Pledge's spells). Once a run, the rings are forgotten
+        and every candidate is rung again standing at it, with the wait."""
+        if self.door_found or not self._passing or not self.rung_at:
+            return False
+        log.info(
+            "%.2f s: no goal left and no door found: ringing every candidate again, waiting at each", now
+        )
+        self._passing = False
+        self.rung_at.clear()
+        self._next_build = now
+        return True
 
     def _no_goal(self, now: float, why: str) -> None:
         if self.mode is not Mode.PLEDGE:

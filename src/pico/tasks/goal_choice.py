@@ -18,6 +18,7 @@ import numpy as np
 
 from pico.mapping.grid import OccupancyGrid
 from pico.strategy.beyond import plausible_doors
+from pico.strategy.door_spots import door_spots
 from pico.strategy.graph import GraphNode, JunctionGraph, NodeKind, build_graph, mark_doors
 from pico.strategy.hand import hand_order
 from pico.strategy.passes import PassMarks, marks_for
@@ -88,9 +89,15 @@ class GoalChoice:
                 every = plausible
             found = goals(every, marks, at, self.p.tremaux)
             graph = every
+        costs = cost_map(grid, self.p.planner)
+        if not found and not door_found and doors:
+            # Still none: the doors perception saw at no dead end (``strategy.door_spots``).
+            spots = door_spots(graph, doors, costs, self.p.graph.door_radius)
+            marks = marks_for(spots, passes, rung_at, self.p.door.revisit_radius, door_found)
+            found = goals(spots, marks, at, self.p.tremaux)
+            graph = spots
         if self.p.tremaux.order == "hand":
             found = hand_order(graph, marks, found, (odom.x, odom.y), heading)
-        costs = cost_map(grid, self.p.planner)
         for g in self.ranked(graph, found, current) + self.stranded(graph, found, odom):
             node = graph.nodes[g.node]
             here = math.hypot(node.x - odom.x, node.y - odom.y)
