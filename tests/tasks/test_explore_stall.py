@@ -116,14 +116,21 @@ def test_the_push_through_an_opened_door_is_not_cut_short_by_the_next_rebuild() 
 def test_with_no_goal_left_and_no_door_found_every_candidate_is_rung_again_once_with_the_wait() -> None:
     """A ring on the pass made out of the door's reach opens nothing, and its candidate was seen shut
     (gen:40: then 120 s of Pledge's spells). Once a run the rings are forgotten and the candidates
-    rung again standing at them; the second time no goal is left, Pledge drives."""
+    rung again standing at them, after a spell of Pledge found nothing either; the second time no
+    goal is left, Pledge drives."""
     e = explorer()
-    assert not e._ring_again(1.0)  # nothing rung yet: nothing to ring again
+    e._no_goal(1.0, "none")
+    assert not e._ring_again(21.0)  # nothing rung yet: nothing to ring again
     e.rung_at = [(1.0, 0.0), (2.0, 3.0)]
-    assert e._ring_again(2.0)
-    assert e.rung_at == [] and not e._passing and e._next_build == 2.0
+    fresh = explorer()
+    fresh.rung_at = list(e.rung_at)
+    assert not fresh._ring_again(21.0)  # no spell of Pledge yet: it may find the way out first
+    assert e._ring_again(21.0)
+    assert e.rung_at == [] and not e._passing and e._next_build == 21.0
     e.rung_at = [(1.0, 0.0)]
-    assert not e._ring_again(30.0)
+    e._no_goal(40.0, "none")
+    assert not e._ring_again(60.0)
     found = explorer()
     found.rung_at, found.door_found = [(1.0, 0.0)], True
-    assert not found._ring_again(2.0)
+    found._no_goal(1.0, "none")
+    assert not found._ring_again(21.0)

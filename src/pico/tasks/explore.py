@@ -128,6 +128,7 @@ class Explorer:
         self._exit = ExitWatch(p.finish)
         self._run_out: RunOut | None = None
         self._trust_after = -math.inf
+        self._no_goal_at = -math.inf  # when a rebuild last found no goal and Pledge took over
         self._was_lost = False
         self._nudge_wanted = False
         self._nudge: tuple[int, float] | None = None
@@ -268,8 +269,12 @@ class Explorer:
         its reach to the end wall its ray out of the dead end meets, which is not always the door,
         and a request made farther than 1.3 m from the door opens nothing (gen:40, gen:2: the door's
         candidate seen shut, then 120-260 s of Pledge's spells). Once a run, the rings are forgotten
-        and every candidate is rung again standing at it, with the wait."""
-        if self.door_found or not self._passing or not self.rung_at:
+        and every candidate is rung again standing at it, with the wait; but only after a spell of
+        Pledge found nothing either: the way out is often near by then (the default world: Pledge's
+        first spell out in 3.5 s, the round of rings instead 100 s)."""
+        e = self.p.explore
+        after_a_spell = now - self._no_goal_at <= 2.0 * e.blocked_time  # spells run 20-23 s apart
+        if self.door_found or not self._passing or not self.rung_at or not after_a_spell:
             return False
         log.info(
             "%.2f s: no goal left and no door found: ringing every candidate again, waiting at each", now
@@ -280,6 +285,7 @@ class Explorer:
         return True
 
     def _no_goal(self, now: float, why: str) -> None:
+        self._no_goal_at = now
         if self.mode is not Mode.PLEDGE:
             # Long enough for Pledge to get somewhere new (a spell of seconds restarted it every rebuild).
             log.info("%.2f s: %s: Pledge drives for %.0f s", now, why, self.p.explore.blocked_time)
