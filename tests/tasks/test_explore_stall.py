@@ -3,11 +3,12 @@ walls behind it, and offers the planner the frontiers the graph does not reach."
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 
-from pico.config import default_config
+from pico.config import Config, default_config
 from pico.mapping.grid import OccupancyGrid
 from pico.strategy.graph import GraphEdge, GraphNode, JunctionGraph, NodeKind
 from pico.strategy.pledge import Pledge
@@ -21,10 +22,10 @@ from pico.types import Odometry
 CFG = default_config()
 
 
-def explorer() -> Explorer:
-    grid = OccupancyGrid(CFG.occupancy)
+def explorer(cfg: Config = CFG) -> Explorer:
+    grid = OccupancyGrid(cfg.occupancy)
     return Explorer(
-        explore_params(CFG), lambda: grid, lambda: False, lambda: TaskManager(Pledge(), manager_params(CFG))
+        explore_params(cfg), lambda: grid, lambda: False, lambda: TaskManager(Pledge(), manager_params(cfg))
     )
 
 
@@ -118,11 +119,22 @@ def test_with_no_goal_left_and_no_door_found_every_candidate_is_rung_again_once_
     (gen:40: then 120 s of Pledge's spells). Once a run the rings are forgotten and the candidates
     rung again standing at them, after a spell of Pledge found nothing either; the second time no
     goal is left, Pledge drives."""
-    e = explorer()
+    again = dataclasses.replace(CFG.strategy.explore, ring_again=True)
+    cfg = dataclasses.replace(CFG, strategy=dataclasses.replace(CFG.strategy, explore=again))
+    off = explorer(
+        dataclasses.replace(
+            cfg,
+            strategy=dataclasses.replace(cfg.strategy, explore=dataclasses.replace(again, ring_again=False)),
+        )
+    )
+    off.rung_at = [(1.0, 0.0)]
+    off._no_goal(1.0, "none")
+    assert not off._ring_again(21.0)  # strategy.explore.ring_again off
+    e = explorer(cfg)
     e._no_goal(1.0, "none")
     assert not e._ring_again(21.0)  # nothing rung yet: nothing to ring again
     e.rung_at = [(1.0, 0.0), (2.0, 3.0)]
-    fresh = explorer()
+    fresh = explorer(cfg)
     fresh.rung_at = list(e.rung_at)
     assert not fresh._ring_again(21.0)  # no spell of Pledge yet: it may find the way out first
     assert e._ring_again(21.0)
@@ -130,7 +142,7 @@ def test_with_no_goal_left_and_no_door_found_every_candidate_is_rung_again_once_
     e.rung_at = [(1.0, 0.0)]
     e._no_goal(40.0, "none")
     assert not e._ring_again(60.0)
-    found = explorer()
+    found = explorer(cfg)
     found.rung_at, found.door_found = [(1.0, 0.0)], True
     found._no_goal(1.0, "none")
     assert not found._ring_again(21.0)

@@ -71,6 +71,7 @@ class ExploreConfig:
     door_push: float = bounded(0.1, 5.0)
     ring_reach: float = bounded(0.3, 1.3)
     door_watch: float = bounded(0.0, 30.0)
+    ring_again: bool
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

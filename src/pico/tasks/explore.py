@@ -274,7 +274,7 @@ class Explorer:
         first spell out in 3.5 s, the round of rings instead 100 s)."""
         e = self.p.explore
         after_a_spell = now - self._no_goal_at <= 2.0 * e.blocked_time  # spells run 20-23 s apart
-        if self.door_found or not self._passing or not self.rung_at or not after_a_spell:
+        if not e.ring_again or self.door_found or not self._passing or not self.rung_at or not after_a_spell:
             return False
         log.info(
             "%.2f s: no goal left and no door found: ringing every candidate again, waiting at each", now
