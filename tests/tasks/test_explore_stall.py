@@ -69,27 +69,10 @@ def test_the_walls_behind_pico_come_from_the_map_and_those_in_view_do_not() -> N
     grid.replace((-20, -20), logodds)
     beams = np.linspace(-2.0, 2.0, 81)
     x, y = behind(grid, np.cos(beams), np.sin(beams), Odometry(0.0, 0.0, 0.0, 0.0), 0.7)
-    assert x.size > 0 and np.all(x < -0.25 + r) and np.all(np.abs(np.arctan2(y, x)) > 2.0)
-    assert np.all(np.hypot(x, y) <= 0.7 - r)
+    assert x.size > 0 and np.all(x < -0.25) and np.all(np.abs(np.arctan2(y, x)) > 2.0)
+    assert np.all(np.hypot(x, y) <= 0.7)
     turned = behind(grid, np.cos(beams), np.sin(beams), Odometry(0.0, 0.0, math.pi, 0.0), 0.7)[0]
-    assert turned.size == x.size and np.all(turned < -0.25 + r)  # the same wall count, the other one now
-
-
-def test_a_wall_behind_pico_comes_a_cell_nearer_than_the_map_s_point_for_it() -> None:
-    """A mapped cell's point is the mean of its returns; the wall may lie anywhere in the cell, and a
-    wall's end a cell past it: a back corner swung to 0.091 m of a wall end mapped at 0.132 m
-    (apec2011). The follower gets each wall behind PICO a cell nearer, along the way to it."""
-    grid = OccupancyGrid(CFG.occupancy)
-    r = grid.resolution
-    logodds = np.zeros((40, 40), dtype=np.float32)
-    logodds[20 + round(0.2 / r), 20 - round(0.3 / r)] = CFG.occupancy.logodds_max  # one cell behind left
-    grid.replace((-20, -20), logodds)
-    (mapped,) = grid.wall_points(np.flatnonzero(grid.logodds.ravel() > 0))
-    beams = np.linspace(-2.0, 2.0, 81)
-    x, y = behind(grid, np.cos(beams), np.sin(beams), Odometry(0.0, 0.0, 0.0, 0.0), 0.7)
-    assert x.size == 1
-    assert math.isclose(math.hypot(x[0], y[0]), math.hypot(*mapped) - r, abs_tol=1e-9)
-    assert math.isclose(math.atan2(y[0], x[0]), math.atan2(mapped[1], mapped[0]), abs_tol=1e-9)
+    assert turned.size == x.size and np.all(turned < -0.25)  # the same wall count, the other one now
 
 
 def test_a_frontier_the_graph_does_not_reach_is_still_offered_to_the_planner() -> None:

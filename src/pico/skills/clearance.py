@@ -91,13 +91,3 @@ def freest_direction(
 def stopping_speed(distance: float, deceleration: float) -> float:
     """The highest speed from which PICO can still stop within ``distance`` (0 if none is left)."""
     return math.sqrt(2.0 * deceleration * distance) if distance > 0.0 else 0.0
-
-
-def reacting_speed(distance: float, deceleration: float, delay: float) -> float:
-    """The highest speed from which PICO, moving on for ``delay`` s before it brakes (the next
-    command comes a control period later), still stops within ``distance`` (0 if none is left):
-    v delay + v^2 / (2 deceleration) = distance."""
-    if distance <= 0.0:
-        return 0.0
-    ad = deceleration * delay
-    return math.sqrt(ad * ad + 2.0 * deceleration * distance) - ad

@@ -13,9 +13,8 @@ heading: it turns before it moves towards what the laser cannot see.
 
 The map may be off, so the live scan has the last word: the seed's
 repulsive field adds its push, and the swept outline caps the speed so
-that PICO can stop before its grown outline touches any return, braking a
-control period later; it turns only as far as its turned outline keeps that
-margin. Pure numpy per waypoint and per return; no IO, no clock.
+that PICO can stop before its grown outline touches any return. Pure
+numpy per waypoint and per return; no IO, no clock.
 """
 
 from __future__ import annotations
@@ -25,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pico.skills.clearance import free_travel, free_travels, reacting_speed, stopping_speed
+from pico.skills.clearance import free_travel, free_travels, stopping_speed
 from pico.skills.repulsion import Force
 from pico.types import FloatArray, Twist, wrap_angle
 
@@ -45,7 +44,6 @@ class FollowParams:
     half_width: float
     safety_margin: float  # m the outline is grown by for the swept-outline cap
     safety_deceleration: float  # m/s^2 the cap assumes
-    reaction_time: float  # s PICO moves on with a command before the next: one control period
 
 
 @dataclass(frozen=True, slots=True)
@@ -165,15 +163,15 @@ def follow(
     vy = -s * mx + c * my + p.repulsion_scale * push.fy
     vx, vy = _seen(vx, vy, p.see_angle)
     vx, vy = guarded(scan_x, scan_y, vx, vy, p)
-    # Face the way to the carrot: the laser must see where PICO goes. It turns only as far as its
-    # turned outline keeps the margin, and moves off a return inside the circle its corners sweep.
+    # Face the way to the carrot: the laser must see where PICO goes. Its corners sweep a circle
+    # as it turns, so it turns only as far as that circle is clear of the returns.
     want = math.atan2(dy, dx)
     if face is not None:
         slack = max(p.see_angle - _FADE - 0.05, 0.0)
         want += max(-slack, min(slack, wrap_angle(face - want)))
     rate = max(-p.max_turn_rate, min(p.max_turn_rate, p.turn_gain * wrap_angle(want - heading)))
-    rate = turn_capped(scan_x, scan_y, rate, p)
-    ex, ey = room_escape(scan_x, scan_y, p)
+    factor, ex, ey = turn_room(scan_x, scan_y, p)
+    rate *= factor
     vx, vy = vx + ex, vy + ey
     norm = math.hypot(vx, vy)
     if norm > p.max_speed:
@@ -181,71 +179,25 @@ def follow(
     return Twist(vx, vy, rate)
 
 
-def room_escape(x: FloatArray, y: FloatArray, p: FollowParams) -> tuple[float, float]:
-    """Which way to get room to turn: (vx, vy) in the robot frame, straight away from the nearest
-    return while it is inside ``safety_margin`` of the circle PICO's corners sweep, at most 0.1 m/s."""
+def turn_room(x: FloatArray, y: FloatArray, p: FollowParams) -> tuple[float, float, float]:
+    """How freely PICO may turn, and which way to get room: (factor, vx, vy) in the robot frame.
+
+    The factor is 1 while the circle PICO's corners sweep keeps ``safety_margin`` from every return,
+    0 when it comes within the rules' 0.1 m less a centimetre (between: in proportion). Inside the
+    margin (vx, vy) moves PICO straight away from the nearest return, at most 0.1 m/s.
+    """
     if x.size == 0:
-        return 0.0, 0.0
+        return 1.0, 0.0, 0.0
     sweep = math.hypot(p.half_length, p.half_width)
     d = np.hypot(x, y)
     k = int(np.argmin(d))
     room = float(d[k]) - sweep
+    floor = min(0.09, 0.5 * p.safety_margin)
+    factor = min(max((room - floor) / max(p.safety_margin - floor, 1e-3), 0.0), 1.0)
     if room >= p.safety_margin or d[k] < 1e-6:
-        return 0.0, 0.0
+        return factor, 0.0, 0.0
     speed = min(0.1, p.safety_margin - room)
-    return -speed * float(x[k] / d[k]), -speed * float(y[k] / d[k])
-
-
-_TURN_STEPS = 8  # angles sampled up to the stopping angle: 5 mm of corner travel apart
-
-
-def turn_capped(x: FloatArray, y: FloatArray, rate: float, p: FollowParams) -> float:
-    """``rate`` (rad/s) capped so that PICO can stop turning before a return comes within
-    ``safety_margin`` of its outline, the rectangle itself turned (the turning room's circle does
-    not know which way PICO turns). With a return already inside the margin, only a turn that brings
-    the nearest nearer is stopped; one turned away from is free. The corners decelerate at
-    ``safety_deceleration``, a control period after the command.
-
-    The circle's proportional slow-down let PICO turn on into a wall beside its front corner until
-    the margin was half gone (apec2011, gen:34 degraded: 0.103-0.109 m seen, at 0.3-0.9 rad/s)."""
-    if x.size == 0 or rate == 0.0:
-        return rate
-    sweep = math.hypot(p.half_length, p.half_width)
-    # Turning keeps the outline inside the circle its corners sweep: farther returns never bind. A
-    # return inside the outline is noise (the laser sits inside it; the degraded profile's outliers)
-    # and would make ``now`` 0, so that no turn ever brought anything nearer.
-    near = np.hypot(x, y) < sweep + p.safety_margin
-    x, y = x[near], y[near]
-    gap_now = _gap(x, y, p)
-    outside = gap_now > 0.0
-    if not outside.any():
-        return rate
-    x, y, now = x[outside], y[outside], float(gap_now[outside].min())
-    alpha = p.safety_deceleration / sweep  # rad/s^2: the corners' deceleration
-    # rad PICO turns at the limit, for a control period and then braking
-    stop = p.max_turn_rate * p.reaction_time + p.max_turn_rate**2 / (2.0 * alpha)
-    phi = math.copysign(1.0, rate) * stop * np.arange(1, _TURN_STEPS + 1) / _TURN_STEPS
-    c, s = np.cos(phi)[:, None], np.sin(phi)[:, None]
-    # The returns as seen from PICO turned by phi: rotated by -phi.
-    nearest = _gap(c * x + s * y, -s * x + c * y, p).min(axis=1)
-    # Inside the margin a turn may go on while the nearest return gets no nearer (by each return's
-    # own gap, the face beyond the corner, a hair nearer, blocked a turn away from the wall). Beside
-    # a wall the middle of PICO's side comes d (1 - cos phi) nearer whichever way it turns (second
-    # order: 1.9 mm at the stopping angle); that much is spared, a corner's approach is not.
-    spare = (sweep + p.safety_margin) * (1.0 - np.cos(phi))
-    binds = (nearest < p.safety_margin) & (nearest < now - spare)
-    if not binds.any():
-        return rate
-    free = float(abs(phi[int(np.argmax(binds))])) - stop / _TURN_STEPS  # the last angle still clear
-    return math.copysign(min(abs(rate), reacting_speed(free, alpha, p.reaction_time)), rate)
-
-
-def _gap(x: FloatArray, y: FloatArray, p: FollowParams) -> FloatArray:
-    """Distance (m) from PICO's outline to each return (0 inside it), any shape of arrays."""
-    gap: FloatArray = np.hypot(
-        np.maximum(np.abs(x) - p.half_length, 0.0), np.maximum(np.abs(y) - p.half_width, 0.0)
-    )
-    return gap
+    return factor, -speed * float(x[k] / d[k]), -speed * float(y[k] / d[k])
 
 
 _FADE = 0.3  # rad before ``see_angle`` over which translation fades out
@@ -279,8 +231,7 @@ def guarded(x: FloatArray, y: FloatArray, vx: float, vy: float, p: FollowParams)
     travel = free_travels(
         x, y, angles, half_length=p.half_length + p.safety_margin, half_width=p.half_width + p.safety_margin
     )
-    ad = p.safety_deceleration * p.reaction_time  # reacting_speed for all directions at once
-    speeds = np.minimum(speed, np.sqrt(ad * ad + 2.0 * p.safety_deceleration * np.maximum(travel, 0.0)) - ad)
+    speeds = np.minimum(speed, np.sqrt(2.0 * p.safety_deceleration * np.maximum(travel, 0.0)))
     headway = speeds * np.cos(angles - want)
     k = int(np.argmax(headway))
     if headway[k] <= math.hypot(cx, cy):
@@ -289,16 +240,14 @@ def guarded(x: FloatArray, y: FloatArray, vx: float, vy: float, p: FollowParams)
 
 
 def _capped(x: FloatArray, y: FloatArray, vx: float, vy: float, p: FollowParams) -> tuple[float, float]:
-    """(vx, vy) slowed, direction kept, so that PICO can stop before its grown outline touches a return,
-    braking only a control period later: with the stop alone the next tick came 1.3 cm late at
-    0.26 m/s, and PICO passed a wall's end at 0.108 m (gen:11)."""
+    """(vx, vy) slowed, direction kept, so that PICO can stop before its grown outline touches a return."""
     speed = math.hypot(vx, vy)
     if speed == 0.0:
         return vx, vy
     travel = free_travel(
         x, y, vx, vy, half_length=p.half_length + p.safety_margin, half_width=p.half_width + p.safety_margin
     )
-    cap = reacting_speed(travel, p.safety_deceleration, p.reaction_time)
+    cap = stopping_speed(travel, p.safety_deceleration)
     if speed <= cap:
         return vx, vy
     return vx * cap / speed, vy * cap / speed

@@ -139,7 +139,6 @@ def follow_params(cfg: Config) -> FollowParams:
         half_width=cfg.robot.half_width,
         safety_margin=f.safety_margin,
         safety_deceleration=t.safety_deceleration,
-        reaction_time=1.0 / cfg.runtime.control_hz,
     )
 
 

@@ -21,8 +21,7 @@ def behind(
     """The map's walls within ``reach`` of PICO outside the laser's field of view, in the robot frame:
     the follower's outline cap and turning room know what PICO passed. Turning round a wall's end,
     it swung its back corner into the end it could no longer see (gen:32: 0.024 m). Only outside
-    the view: in it the live scan has the last word (an opened door is still a wall on the map).
-    Each point is moved one cell nearer PICO, as far as the wall may lie from it."""
+    the view: in it the live scan has the last word (an opened door is still a wall on the map)."""
     if grid.logodds.size == 0 or scan_x.size == 0:
         return np.zeros(0), np.zeros(0)
     r = grid.resolution
@@ -42,13 +41,8 @@ def behind(
     c, s = math.cos(odom.a), math.sin(odom.a)
     x, y = c * dx + s * dy, -s * dx + c * dy
     sight = float(np.max(np.abs(np.arctan2(scan_y, scan_x))))
-    d = np.hypot(x, y)
-    keep = (d <= reach) & (np.abs(np.arctan2(y, x)) > sight)
-    # A cell's point is the mean of its returns: the face may lie anywhere in the cell, and a wall's
-    # end up to a cell past its last point. Each point comes a cell nearer PICO: a back corner swung
-    # to 0.091 m of a wall end mapped 0.132 m off (apec2011), 0.104 for 0.143 (gen:25 degraded).
-    near = np.maximum(d[keep] - r, 0.0) / np.maximum(d[keep], 1e-9)
-    return x[keep] * near, y[keep] * near
+    keep = (np.hypot(x, y) <= reach) & (np.abs(np.arctan2(y, x)) > sight)
+    return x[keep], y[keep]
 
 
 def scan_and_walls_behind(
