@@ -78,7 +78,6 @@ class GoalChoice:
         marks = marks_for(graph, passes, rung_at, self.p.door.revisit_radius, door_found)
         at = located(graph, odom.x, odom.y)
         found = goals(graph, marks, at, self.p.tremaux)
-        heading = self._travel(graph, odom)
         if not found and not door_found:
             # No frontier and no candidate perception saw: every dead end not rung may hold the door.
             every = JunctionGraph(
@@ -97,7 +96,7 @@ class GoalChoice:
             found = goals(spots, marks, at, self.p.tremaux)
             graph = spots
         if self.p.tremaux.order == "hand":
-            found = hand_order(graph, marks, found, (odom.x, odom.y), heading)
+            found = hand_order(graph, marks, found, (odom.x, odom.y), self._travel(graph, odom))
         for g in self.ranked(graph, found, current) + self.stranded(graph, found, odom):
             node = graph.nodes[g.node]
             here = math.hypot(node.x - odom.x, node.y - odom.y)
