@@ -37,6 +37,7 @@ import numpy.typing as npt
 from pico.maze import rectangle_edges
 from pico.types import FloatArray, LaserScan, Pose2D
 from sim.config import LaserConfig
+from sim.geometry import IntArray
 from sim.spatial import RectangleSet
 
 TWO_PI = 2.0 * math.pi
@@ -49,6 +50,11 @@ ON_LINE = 1e-9
 # against it, so that a beam through a corner shared by two edges cannot slip
 # between them through rounding.
 INTERVAL_SLACK = 1e-9
+# The turns an edge's interval is cast at, one row each (a column against the edges' row).
+SEAM_TURNS = np.array([[0.0], [-TWO_PI]])
+FULL_TURNS = np.array([[0.0], [-TWO_PI], [TWO_PI]])
+# A rectangle's four edge flags (bools, one byte each) read as one 32-bit word: all four set.
+ALL_FOUR = np.frombuffer(np.ones(4, dtype=np.bool_).tobytes(), dtype=np.uint32)[0]
 
 
 @dataclass(frozen=True, slots=True)
@@ -86,6 +92,8 @@ class RayCaster:
         # and offset, so that n . p - offset is p's signed distance to the line.
         self.nx, self.ny = dy / length, -dx / length
         self.offset = self.nx * self.ax + self.ny * self.ay
+        self._table_for: IntArray | None = None
+        self._table = np.empty((7, 0))
 
     def cast(self, pose: Pose2D, fan: BeamFan, range_max: float) -> FloatArray:
         """True distance along every beam from ``pose`` (the laser) to the nearest edge.
@@ -99,32 +107,37 @@ class RayCaster:
         rects = self.rects.near(px - range_max, py - range_max, px + range_max, py + range_max)
         if rects.size == 0:
             return out
-        edges = (4 * rects[:, None] + np.arange(4)).ravel()
-        nx, ny = self.nx[edges], self.ny[edges]
-        dist = nx * px + ny * py - self.offset[edges]  # signed, positive in front of the edge
+        table = self._edge_table(rects)
+        # signed, positive in front of the edge: (-n) . (-p) is n . p to the bit
+        dist = table[0] * -px + table[1] * -py - table[6]
         theta0 = pose.a + fan.angle_min
         beam_angle = theta0 + _beam_offsets(fan.increment, n)
-        cos_b, sin_b = np.cos(beam_angle), np.sin(beam_angle)
-        # The laser on or inside a rectangle touches it: rays into it read 0.
-        for r in np.flatnonzero((dist.reshape(-1, 4) <= ON_LINE).all(axis=1)):
+        cos_sin = np.empty((2, n))  # one row each, so that one gather serves both
+        cos_b, sin_b = np.cos(beam_angle, out=cos_sin[0]), np.sin(beam_angle, out=cos_sin[1])
+        # The laser on or inside a rectangle touches it: rays into it read 0. The four flags of a
+        # rectangle's edges are one 32-bit word, all set only there (one compare, not a reduction).
+        on_or_behind = dist <= ON_LINE
+        for r in np.flatnonzero(on_or_behind.view(np.uint32) == ALL_FOUR):
             edge = slice(4 * r, 4 * r + 4)
-            out[_entering(dist[edge], nx[edge], ny[edge], cos_b, sin_b)] = 0.0
+            out[_entering(dist[edge], -table[0, edge], -table[1, edge], cos_b, sin_b)] = 0.0
 
-        front = dist > ON_LINE
-        edges, dist, nx, ny = edges[front], dist[front], nx[front], ny[front]
+        front = ~on_or_behind
+        dist = dist[front]
+        rows = table[:6, front]  # one gather for the six rows
+        ax, ay, bx, by = rows[2:]
         # Seen from in front, a counter-clockwise edge a->b runs clockwise:
         # its rays span [angle(b), angle(b) + span] with 0 < span < pi.
-        angle_a = np.arctan2(self.ay[edges] - py, self.ax[edges] - px)
-        angle_b = np.arctan2(self.by[edges] - py, self.bx[edges] - px)
+        angle_a = np.arctan2(ay - py, ax - px)
+        angle_b = np.arctan2(by - py, bx - px)
         span = np.mod(angle_a - angle_b, TWO_PI)
         start = np.mod(angle_b - theta0, TWO_PI)  # relative to beam 0, in [0, 2 pi)
         # The interval may also cover beams one turn lower (it straddles the
-        # seam) and, for a full-circle fan, one turn higher.
-        turns = (0.0, -TWO_PI, TWO_PI) if fan.span >= TWO_PI - INTERVAL_SLACK else (0.0, -TWO_PI)
+        # seam) and, for a full-circle fan, one turn higher: one row per turn.
+        turns = FULL_TURNS if fan.span >= TWO_PI - INTERVAL_SLACK else SEAM_TURNS
         # A one-beam fan has no increment; any step works since only index 0 exists.
         inv = 1.0 / fan.increment if fan.increment > 0.0 else 1.0
-        first = np.concatenate([np.ceil((start + k - INTERVAL_SLACK) * inv) for k in turns])
-        last = np.concatenate([np.floor((start + span + k + INTERVAL_SLACK) * inv) for k in turns])
+        first = np.ceil((start + turns - INTERVAL_SLACK) * inv).ravel()
+        last = np.floor((start + span + turns + INTERVAL_SLACK) * inv).ravel()
         # np.clip's wrapper costs more than the two ufuncs it amounts to (no NaN here)
         np.minimum(np.maximum(first, 0, out=first), n, out=first)
         np.minimum(np.maximum(last, -1, out=last), n - 1, out=last)
@@ -132,19 +145,43 @@ class RayCaster:
         total = int(counts.sum())
         if total == 0:
             return out
-        interval_edge = np.arange(edges.size * len(turns)) % edges.size  # np.tile, cheaper
-        pair_edge = np.repeat(interval_edge, counts)
+        pair_edge = np.repeat(_interval_edges(dist.size, len(turns)), counts)
         run_start = np.cumsum(counts) - counts
         pair_beam = np.arange(total) + np.repeat(first.astype(np.intp) - run_start, counts)
 
         # Ray p + t d meets the line n . x = offset at t = dist / (-n . d); the
         # denominator is positive for every ray inside the interval, and the
         # floor only keeps rounding at the slack from giving a negative t.
-        approach = -(nx[pair_edge] * cos_b[pair_beam] + ny[pair_edge] * sin_b[pair_beam])
+        # The table holds -n: (-a) b + (-c) d is -(a b + c d) to the bit, one negation fewer.
+        terms = rows[:2].take(pair_edge, axis=1)
+        terms *= cos_sin.take(pair_beam, axis=1)
+        approach = np.add(terms[0], terms[1])
         np.maximum(approach, 1e-12, out=approach)
         t = dist[pair_edge] / approach
         np.minimum.at(out, pair_beam, t)
         return out
+
+    def _edge_table(self, rects: IntArray) -> FloatArray:
+        """Rows -nx, -ny, ax, ay, bx, by, offset of the edges of ``rects`` (read-only).
+
+        ``RectangleSet.near`` hands back the same array while PICO stays within its cells and no
+        door changes, so the gathered table is kept for it (one entry: the laser moves on).
+        """
+        if rects is not self._table_for:
+            edges = (4 * rects[:, None] + np.arange(4)).ravel()
+            cols = (-self.nx, -self.ny, self.ax, self.ay, self.bx, self.by, self.offset)
+            table = np.stack([col[edges] for col in cols])
+            table.flags.writeable = False
+            self._table_for, self._table = rects, table
+        return self._table
+
+
+@functools.lru_cache(maxsize=64)
+def _interval_edges(edges: int, turns: int) -> IntArray:
+    """The edge of each interval row by row (``np.tile`` of the edges, read-only)."""
+    index = np.arange(edges * turns) % edges
+    index.flags.writeable = False
+    return index
 
 
 @functools.lru_cache(maxsize=4)
