@@ -47,7 +47,7 @@ def main() -> None:
     costs: list[float] = []
     update = Localiser.update
 
-    def timed(self: Localiser, points: ScanPoints, axes: AxisSighting | None, odom: Odometry) -> Verdict:
+    def timed(self: Localiser, points: ScanPoints, axes: AxisSighting, odom: Odometry) -> Verdict:
         t = time.thread_time_ns()
         verdict = update(self, points, axes, odom)
         costs.append((time.thread_time_ns() - t) / 1e6)

@@ -87,25 +87,18 @@ class Brain(Generic[T]):
             self._rejects.rejected(cleaned.reason)
             return None
         self._rejects.accepted()
-        made: list[Lines] = []
-
-        def lines() -> Lines:  # fitted once, for the first of the anchor and the tasks to ask
-            if not made:
-                made.append(perceive_lines(cleaned, self.cfg.perception))  # no space beams: unread
-            return made[0]
+        lines = perceive_lines(cleaned, self.cfg.perception)  # no space beams: nothing reads them
 
         def scene() -> Scene:  # made when the tasks first read it: a third of the scans reach no tick
-            percept = walls_from_lines(lines(), self.cfg.perception)
+            percept = walls_from_lines(lines, self.cfg.perception)
             return Scene(
-                corridor_view(cleaned, heading_error(cleaned, percept.dominant_direction), self._view),
+                corridor_view(cleaned, heading_error(cleaned, lines.dominant_direction), self._view),
                 any(d.robot_in_area for d in percept.doors),
                 door_walls(percept),
                 void_runs(cleaned.valid, cleaned.angles, cleaned.ranges, self.cfg.strategy.way_out.min_beams),
             )
 
-        # With matching a scan that is neither matched nor read by a tick (a fifth of them) is never
-        # fitted: the anchor takes only the matched scans' axes (``Localiser.anchors_next``).
-        return Sight(lambda: axes_seen(lines(), self.cfg), scan_points(cleaned), scene)
+        return Sight(axes_seen(lines, self.cfg), scan_points(cleaned), scene)
 
     def localise(self, sight: Sight, odometry: Odometry | None) -> None:
         """Match one scan, once, right after its perception (the runtime calls it per scan, at 30 Hz,
@@ -114,7 +107,7 @@ class Brain(Generic[T]):
             self._history.add(odometry)
         then = self._history.pose_at(sight.points.stamp)
         if then is not None:
-            self.localiser.update(sight.points, sight.axes if self.localiser.anchors_next else None, then)
+            self.localiser.update(sight.points, sight.axes, then)
 
     def decide(self, inputs: Inputs[Sight]) -> Intent:
         if inputs.odometry is not None:

@@ -146,19 +146,9 @@ class Localiser:
         """1 while matches fit, falling with each poor match in a row to 0 when lost."""
         return max(0.0, 1.0 - self.poor_streak / self.p.lost_after)
 
-    @property
-    def anchors_next(self) -> bool:
-        """Whether the next scan's axes go to the heading anchor (``update``'s ``axes``): every
-        scan's without matching, where the anchor is the heading; with matching only a matched
-        scan's (the match then sets the heading; the anchor's gain is scaled to the matches' rate,
-        ``params.anchor_params``), so the other scans need no walls fitted for it."""
-        return not self.p.scan_matching or self.field is None or self._since_match + 1 >= self.p.match_every
-
-    def update(self, points: ScanPoints, axes: AxisSighting | None, odom: Odometry) -> Verdict:
-        """Take one scan, with ``odom`` the odometry pose at its time; what its match said.
-        ``axes`` None: the scan's axes are not fed to the anchor (``anchors_next`` was False)."""
-        if axes is not None:
-            self.anchor.observe(axes, odom)
+    def update(self, points: ScanPoints, axes: AxisSighting, odom: Odometry) -> Verdict:
+        """Take one scan, with ``odom`` the odometry pose at its time; what its match said."""
+        self.anchor.observe(axes, odom)
         if not self.p.scan_matching:
             return self.verdict  # NO_MAP: the heading is anchored, the position is odometry's
         self._travelled(odom)

@@ -11,13 +11,9 @@ from pico.mapping.loops import LoopParams
 
 
 def anchor_params(cfg: Config) -> AnchorParams:
-    """With scan matching the anchor sees only the matched scans (``Localiser.anchors_next``): one
-    innovation taken with gain ``1 - (1 - g)^k`` every k-th scan pulls as far as ``g`` on each of
-    the k, so the anchor keeps its time constant in seconds."""
     m = cfg.mapping
-    every = m.match_every if m.scan_matching else 1
     return AnchorParams(
-        gain=m.heading_gain if every == 1 else 1.0 - (1.0 - m.heading_gain) ** every,
+        gain=m.heading_gain,
         gate=m.heading_gate,
         min_support=m.heading_min_support,
         learn_scans=m.axis_learn_scans,

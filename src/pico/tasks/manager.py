@@ -75,32 +75,23 @@ class Sight:
     """What the task manager gets from one scan: the corridor view and whether a door is rung-able;
     the maze's axes and the returns, for localisation.
 
-    The perception stage makes a sight for every scan (30 Hz) and localisation reads its
-    returns at once, its axes only when it feeds them to the heading anchor (every scan without
-    matching, the matched ones with it); the control stage reads the newest sight at 20 Hz, so a
-    third of the sights reach no tick. Their corridor views, door checks and void runs were made
-    for nobody: the brain hands the sight recipes (``axes``, ``scene``, sharing one fit of the
-    walls), each run on its first reading, once, on the same immutable scan (the same values,
-    made later or not at all).
+    The perception stage makes a sight for every scan (30 Hz) and localisation reads its axes
+    and returns at once; the control stage reads the newest sight at 20 Hz, so a third of the
+    sights reach no tick. Their corridor views, door checks and void runs were made for nobody:
+    now the brain hands the sight a recipe (``scene``), run on the first reading, once, on the
+    same immutable scan and percept (the same values, made later or not at all).
     """
 
-    __slots__ = ("_axes", "_axes_recipe", "_points", "_recipe", "_scene")
+    __slots__ = ("_axes", "_points", "_recipe", "_scene")
 
-    def __init__(
-        self, axes: Callable[[], AxisSighting], points: ScanPoints, scene: Callable[[], Scene]
-    ) -> None:
-        self._axes_recipe: Callable[[], AxisSighting] | None = axes
-        self._axes: AxisSighting | None = None
+    def __init__(self, axes: AxisSighting, points: ScanPoints, scene: Callable[[], Scene]) -> None:
+        self._axes = axes
         self._points = points
         self._recipe: Callable[[], Scene] | None = scene
         self._scene: Scene | None = None
 
     @property
     def axes(self) -> AxisSighting:
-        """The maze's axes in this scan, fitted when first read (the anchor reads only some)."""
-        if self._axes is None:
-            assert self._axes_recipe is not None
-            self._axes, self._axes_recipe = self._axes_recipe(), None
         return self._axes
 
     @property
