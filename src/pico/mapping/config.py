@@ -38,3 +38,7 @@ class MappingConfig:
     loop_rebuild_move: float = bounded(0.0, 1.0)
     loop_min_inliers: float = bounded(0.0, 1.0)
     loop_min_conditioning: float = bounded(0.0, 1.0)
+    odometry_bias: bool
+    odometry_heading_drift: float = bounded(0.0001, 1.0)
+    odometry_bias_walk: float = bounded(0.0, 1.0)
+    odometry_bias_sigma: float = bounded(0.0, 1.0)

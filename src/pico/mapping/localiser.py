@@ -44,6 +44,7 @@ from pico.mapping.grid import OccupancyGrid
 from pico.mapping.grid_params import MatchingConfig, OccupancyConfig
 from pico.mapping.loops import Closure, LoopCloser, LoopParams
 from pico.mapping.matcher import DistanceField, FieldMemo, Match, distance_field, match_points, opened_walls
+from pico.mapping.odometry_bias import BiasParams, OdometryBias, body_increment, heading_information
 from pico.mapping.opened import OpenedCells
 from pico.perception.scan import CleanScan
 from pico.types import FloatArray, Odometry, Pose2D, wrap_angle
@@ -61,6 +62,9 @@ class LocaliserParams:
     lost_after: int  # poor matches in a row that make the estimate lost
     fusion_drift: float  # m/sqrt(m): odometry's position random walk, the prior each match is weighed against
     loops: LoopParams | None  # loop closure's, None when off
+    bias: (
+        BiasParams | None
+    )  # odometry's yaw bias learned and the heading fused by information; None: taken whole
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -131,6 +135,7 @@ class Localiser:
             LoopCloser(p.loops, occupancy, matching) if p.loops is not None and grid is None else None
         )
         self.closure: Closure | None = None  # the last loop closed
+        self.bias = OdometryBias(p.bias) if p.bias is not None else None
 
     @property
     def correction(self) -> MapFromOdom:
@@ -148,10 +153,23 @@ class Localiser:
 
     def update(self, points: ScanPoints, axes: AxisSighting, odom: Odometry) -> Verdict:
         """Take one scan, with ``odom`` the odometry pose at its time; what its match said."""
+        held = self.anchor.correction
         self.anchor.observe(axes, odom)
+        if self.bias is not None and self.verdict in (Verdict.ACCEPTED, Verdict.PARTIAL):
+            # The filter owns the heading while matches are fused: the axes' pull per view (0.15-0.3
+            # degrees of noise) would be taken for odometry's bias. Without matches (poor, unmapped,
+            # before the map) the axes hold it as before (docs/mapping.md, "The odometry bias").
+            self.anchor.correction = held
         if not self.p.scan_matching:
             return self.verdict  # NO_MAP: the heading is anchored, the position is odometry's
+        last = self._odom
         self._travelled(odom)
+        if self.bias is not None and last is not None:
+            # Odometry's increment corrected by the learned bias: the seed and the poses between
+            # matches turn with it, about where PICO is (docs/mapping.md, "The odometry bias").
+            here = self.correction.apply(odom)
+            turn = self.bias.turn(body_increment(last, odom))
+            self.anchor.correction = self.correction.turned_about(here.x, here.y, turn)
         self._since_grid += 1
         self._since_field += 1
         self._since_match += 1
@@ -175,10 +193,14 @@ class Localiser:
                 # covariance inflated by every poor match let the exit corridor's partial matches
                 # after a poor streak take their across shift whole (gen:2 2.9 -> 7.0 cm).
                 self.covariance = np.eye(2) * self.p.track_xy**2
+                if self.bias is not None:
+                    self.bias.doubt_heading(math.radians(self.p.track_angle) ** 2)
             if verdict in (Verdict.ACCEPTED, Verdict.PARTIAL):
                 pose, self.covariance = fused(
                     pose, self.covariance, m, pinned_only=verdict is Verdict.PARTIAL
                 )
+                if self.bias is not None:
+                    pose = Pose2D(pose.x, pose.y, self._fused_heading(seed_pose.a, m))
                 self.anchor.correction = correction_for(pose, odom)
             if verdict is Verdict.POOR and m.crossing_fraction > self._recover.max_crossing_fraction:
                 # Rays run through mapped walls. If the other beams fit at the estimate (odometry
@@ -209,6 +231,14 @@ class Localiser:
             self.grid = self.loops.rebuilt()  # the one map: the strategy, recorder and map file read it anew
             self.field = None
             self._memo = FieldMemo()
+
+    def _fused_heading(self, predicted: float, m: Match) -> float:
+        """The match's heading weighed against the bias-corrected prediction by their information."""
+        assert self.bias is not None
+        innovation = wrap_angle(m.pose.a - predicted)
+        return wrap_angle(
+            predicted + self.bias.fuse(innovation, heading_information(m.information)) * innovation
+        )
 
     def _travelled(self, odom: Odometry) -> None:
         """Grow the covariance by odometry's random walk over the travel since the last scan."""

@@ -8,6 +8,7 @@ from pico.config import Config
 from pico.mapping.anchor import AnchorParams
 from pico.mapping.localiser import LocaliserParams
 from pico.mapping.loops import LoopParams
+from pico.mapping.odometry_bias import BiasParams
 
 
 def anchor_params(cfg: Config) -> AnchorParams:
@@ -33,6 +34,16 @@ def localiser_params(cfg: Config) -> LocaliserParams:
         lost_after=m.lost_after,
         fusion_drift=m.fusion_drift,
         loops=loop_params(cfg) if m.loop_closure else None,
+        bias=bias_params(cfg) if m.odometry_bias else None,
+    )
+
+
+def bias_params(cfg: Config) -> BiasParams:
+    m = cfg.mapping
+    return BiasParams(
+        heading_drift=m.odometry_heading_drift,
+        bias_walk=m.odometry_bias_walk,
+        bias_sigma=m.odometry_bias_sigma,
     )
 
 
