@@ -25,8 +25,8 @@ def _drive(f: OdometryBias, rng: np.random.Generator, steps: int, *, match: bool
     every step when ``match``. The filter's heading error at the end (rad)."""
     error = 0.0  # the predicted heading minus the true one
     for k in range(steps):
-        u = np.array([0.05, 0.004 * math.sin(k / 7.0), 0.03 * math.sin(k / 5.0)])  # odometry's increment
-        error += f.turn(u) - TRUE_BIAS @ u  # the bias's turn against the true extra turn
+        u = (0.05, 0.004 * math.sin(k / 7.0), 0.03 * math.sin(k / 5.0))  # odometry's increment
+        error += f.turn(u) - float(TRUE_BIAS @ np.array(u))  # the bias's turn against the true extra turn
         if match:
             innovation = float(rng.normal(0.0, 0.001)) - error  # the match's heading minus the prediction
             error += f.fuse(innovation, 1.0 / 0.002**2) * innovation
@@ -45,7 +45,7 @@ def test_a_constant_yaw_bias_is_learned_from_the_matches_and_turns_the_predictio
 
 def test_the_heading_takes_a_match_by_its_information_against_the_predictions() -> None:
     f = OdometryBias(PARAMS)
-    f.turn(np.array([0.05, 0.0, 0.1]))  # a little travel: the prediction is sure to about a milliradian
+    f.turn((0.05, 0.0, 0.1))  # a little travel: the prediction is sure to about a milliradian
     predicted = math.sqrt(f.predicted_variance())
     assert 0.0005 < predicted < 0.005
     weak = f.fuse(0.01, 1.0 / 0.05**2)  # a match the walls hardly pin (3 degrees): a little of it

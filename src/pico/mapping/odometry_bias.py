@@ -37,11 +37,14 @@ class BiasParams:
     bias_sigma: float  # rad/m: the bias's spread at the start (the wheels' tolerance)
 
 
-def body_increment(last: Odometry, now: Odometry) -> FloatArray:
-    """Odometry's increment from ``last`` to ``now`` in ``last``'s body frame: (dx m, dy m, da rad)."""
+def body_increment(last: Odometry, now: Odometry) -> tuple[float, float, float]:
+    """Odometry's increment from ``last`` to ``now`` in ``last``'s body frame: (dx m, dy m, da rad).
+
+    Plain floats: it runs every scan, where a small numpy array costs more than the arithmetic.
+    """
     c, s = math.cos(last.a), math.sin(last.a)
     dx, dy = now.x - last.x, now.y - last.y
-    return np.array([c * dx + s * dy, -s * dx + c * dy, wrap_angle(now.a - last.a)])
+    return c * dx + s * dy, -s * dx + c * dy, wrap_angle(now.a - last.a)
 
 
 def heading_information(information: FloatArray) -> float:
@@ -60,19 +63,29 @@ class OdometryBias:
 
     def __init__(self, p: BiasParams) -> None:
         self.p = p
-        self.bias = np.zeros(3)  # rad/m along x, rad/m along y, rad/rad turned
+        self._bias = (0.0, 0.0, 0.0)  # rad/m along x, rad/m along y, rad/rad turned
         self.covariance = np.zeros((4, 4))  # (heading, bias): the start heading is exact
         self.covariance[1:, 1:] = np.eye(3) * p.bias_sigma**2
         # Odometry since the last fusion, applied to the covariance at the next one (the transition
         # is linear in the increments, so their sums are exact).
-        self._increments = np.zeros(3)
-        self._moved = np.zeros(3)  # |dx| m, |dy| m, |da| rad summed: each bias term walks with its own
+        self._increments = [0.0, 0.0, 0.0]
+        self._moved = [0.0, 0.0, 0.0]  # |dx| m, |dy| m, |da| rad summed: each bias term walks with its own
 
-    def turn(self, increment: FloatArray) -> float:
+    def turn(self, increment: tuple[float, float, float]) -> float:
         """The heading the bias adds to one odometry increment (rad); the increment is kept for ``fuse``."""
-        self._increments += increment
-        self._moved += np.abs(increment)
-        return float(self.bias @ increment)
+        for k, v in enumerate(increment):
+            self._increments[k] += v
+            self._moved[k] += abs(v)
+        return sum(b * v for b, v in zip(self._bias, increment, strict=True))
+
+    @property
+    def bias(self) -> FloatArray:
+        """b: rad per metre along x and along y, rad per rad turned."""
+        return np.array(self._bias)
+
+    @bias.setter
+    def bias(self, value: FloatArray) -> None:
+        self._bias = (float(value[0]), float(value[1]), float(value[2]))
 
     def predicted_variance(self) -> float:
         """The predicted heading's variance now (rad^2)."""
@@ -101,7 +114,7 @@ class OdometryBias:
 
     def _predict(self) -> None:
         """Carry the covariance over the odometry since the last call."""
-        moved = self._moved
+        moved = np.array(self._moved)
         if not moved.any():
             return
         f = np.eye(4)
@@ -109,5 +122,5 @@ class OdometryBias:
         # A term walks only with its own motion: one the motion does not excite cannot be seen to change.
         q = np.concatenate(([self.p.heading_drift**2 * moved[2]], self.p.bias_walk**2 * moved))
         self.covariance = f @ self.covariance @ f.T + np.diag(q)
-        self._increments = np.zeros(3)
-        self._moved = np.zeros(3)
+        self._increments = [0.0, 0.0, 0.0]
+        self._moved = [0.0, 0.0, 0.0]
