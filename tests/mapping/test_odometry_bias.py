@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -16,7 +17,7 @@ from pico.types import Odometry
 from sim.config import load_sim_run_config
 from tests.mapping.scenes import cell_centres, laser, mapped, world_of
 
-PARAMS = BiasParams(heading_drift=0.01, bias_walk=0.02, bias_sigma=0.03)
+PARAMS = BiasParams(heading_drift=0.01, bias_walk=0.02, bias_sigma=0.03, fuse_heading=True)
 TRUE_BIAS = np.array([0.03, -0.01, 0.005])  # rad/m along x and y, rad/rad turned: wheels within 1%
 
 
@@ -33,9 +34,12 @@ def _drive(f: OdometryBias, rng: np.random.Generator, steps: int, *, match: bool
     return error
 
 
-def test_a_constant_yaw_bias_is_learned_from_the_matches_and_turns_the_prediction_between_them() -> None:
+@pytest.mark.parametrize("fuse_heading", [True, False])
+def test_a_constant_yaw_bias_is_learned_from_the_matches_and_turns_the_prediction_between_them(
+    fuse_heading: bool,
+) -> None:
     rng = np.random.default_rng(0)
-    f = OdometryBias(PARAMS)
+    f = OdometryBias(dataclasses.replace(PARAMS, fuse_heading=fuse_heading))
     _drive(f, rng, 200, match=True)  # 10 m of matches
     assert abs(f.bias[0] - TRUE_BIAS[0]) < 0.005  # rad/m along the way PICO drives, within a sixth
     f.fuse(-_drive(f, rng, 0, match=False), 1e12)  # a match as good as the truth: the heading exact
@@ -52,6 +56,10 @@ def test_the_heading_takes_a_match_by_its_information_against_the_predictions() 
     assert 0.0 < weak < 0.01
     f.doubt_heading(0.035**2)  # the pose was in doubt: the next match, nearly whole
     assert f.fuse(0.01, 1.0 / 0.002**2) > 0.99
+    whole = OdometryBias(dataclasses.replace(PARAMS, fuse_heading=False))
+    whole.turn((0.05, 0.0, 0.1))
+    assert whole.fuse(0.01, 1.0 / 0.05**2) == 1.0  # taken whole however weak
+    assert whole.bias[0] > 0.0  # while the bias learns from it all the same
 
 
 def test_the_heading_information_is_the_headings_own_with_the_position_marginalised() -> None:

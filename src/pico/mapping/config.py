@@ -42,3 +42,4 @@ class MappingConfig:
     odometry_heading_drift: float = bounded(0.0001, 1.0)
     odometry_bias_walk: float = bounded(0.0, 1.0)
     odometry_bias_sigma: float = bounded(0.0, 1.0)
+    odometry_bias_fuse_heading: bool

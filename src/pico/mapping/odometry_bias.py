@@ -13,7 +13,8 @@ State: the heading's error against the prediction (kept in the localiser's
 correction, so here only its variance) and ``b``; covariance 4 x 4. Each
 scan's increment turns the prediction by ``b . u`` (``turn``); each accepted
 match is a measurement of the heading with the match's own heading
-information (``fuse``). Each term of ``b`` moves with a random walk of
+information (``fuse``; with ``fuse_heading`` off the heading takes the match
+whole and only ``b`` learns from it). Each term of ``b`` moves with a random walk of
 ``bias_walk``^2 per metre driven along its axis (per radian turned for the
 turning term): the wheels' errors change with the floor (the simulator
 redraws them every few seconds), and a term the motion does not excite
@@ -35,6 +36,7 @@ class BiasParams:
     heading_drift: float  # rad/sqrt(rad): odometry's heading random walk per radian turned
     bias_walk: float  # rad/m per sqrt(m): how fast the bias may change with travel
     bias_sigma: float  # rad/m: the bias's spread at the start (the wheels' tolerance)
+    fuse_heading: bool  # the heading weighs each match against the prediction; False: takes it whole
 
 
 def body_increment(last: Odometry, now: Odometry) -> tuple[float, float, float]:
@@ -103,11 +105,19 @@ class OdometryBias:
         gain = p[:, 0] / (p[0, 0] + 1.0 / information)
         self.bias = self.bias + gain[1:] * innovation
         self.covariance = p - np.outer(gain, p[0, :])
+        if not self.p.fuse_heading:
+            # The heading is the match's: the bias learns as above, the heading starts afresh from it.
+            self._heading_from(1.0 / information)
+            return 1.0
         return float(gain[0])
 
     def doubt_heading(self, variance: float) -> None:
         """The heading is in doubt (a lost streak ended): the next match is taken nearly whole."""
         self._predict()
+        self._heading_from(variance)
+
+    def _heading_from(self, variance: float) -> None:
+        """A heading of ``variance`` known apart from the bias (no correlation with it)."""
         self.covariance[0, :] = 0.0
         self.covariance[:, 0] = 0.0
         self.covariance[0, 0] = variance

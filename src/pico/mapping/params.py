@@ -44,6 +44,7 @@ def bias_params(cfg: Config) -> BiasParams:
         heading_drift=m.odometry_heading_drift,
         bias_walk=m.odometry_bias_walk,
         bias_sigma=m.odometry_bias_sigma,
+        fuse_heading=m.odometry_bias_fuse_heading,
     )
 
 
