@@ -42,7 +42,7 @@ import math
 from collections.abc import Callable
 from typing import Any
 
-from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell, RotateBy
+from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell
 from pico.mapping.grid import OccupancyGrid
 from pico.skills.follow import follow, guarded
 from pico.strategy.beyond import outward, ring_wall
@@ -63,6 +63,7 @@ from pico.tasks.finish import ExitWatch, RunOut, is_out
 from pico.tasks.goal_choice import GoalChoice
 from pico.tasks.headway import HeadwayWatch
 from pico.tasks.manager import Sight, TaskManager
+from pico.tasks.nudge import Nudge
 from pico.tasks.pass_watch import PassWatch
 from pico.tasks.pledge_spell import PledgeSpells
 from pico.tasks.walls_behind import scan_and_walls_behind
@@ -130,9 +131,7 @@ class Explorer:
         self._trust_after = -math.inf
         self._no_goal_at = -math.inf  # when a rebuild last found no goal and Pledge took over
         self._was_lost = False
-        self._nudge_wanted = False
-        self._nudge: tuple[int, float] | None = None
-        self._nudge_sign = 1.0
+        self._nudge = Nudge(p.nudge_angle)
         self._headway = HeadwayWatch(p.explore)
 
     # -- the task manager's interface, as the brain drives it -------------------------------------------
@@ -200,7 +199,7 @@ class Explorer:
         return now >= self._next_build or self.path is None
 
     def request_nudge(self) -> None:
-        self._nudge_wanted = True
+        self._nudge.request()
 
     def request_replan(self, until: float) -> None:
         """No progress on the way to the goal: leave it aside and choose again at the next tick."""
@@ -545,17 +544,11 @@ class Explorer:
         return intent
 
     def _nudging(self, feedback: ActuationFeedback) -> Intent | None:
-        if self._nudge is None and self._nudge_wanted:
-            self._nudge_wanted = False
-            self._nudge_sign = -self._nudge_sign
-            self._token += 1
-            self._nudge = (self._token, self._nudge_sign * self.p.nudge_angle)
-        if self._nudge is None:
-            return None
-        if feedback.completed_token == self._nudge[0]:
-            self._nudge = None
-            return None
-        return RotateBy(self._nudge[1], self._nudge[0])
+        return self._nudge.step(feedback, self._next_token)
+
+    def _next_token(self) -> int:
+        self._token += 1
+        return self._token
 
     def _note_doors(self, sight: Sight, odom: Odometry) -> None:
         """Keep the end walls of the doors this scan shows, in the map frame (once per 0.3 m)."""
