@@ -7,19 +7,27 @@ import dataclasses
 import math
 
 import numpy as np
+import pytest
 
 from pico.config import Config, default_config
+from pico.intent import HALT, ActuationFeedback
 from pico.mapping.grid import OccupancyGrid
 from pico.strategy.graph import GraphEdge, GraphNode, JunctionGraph, NodeKind
 from pico.strategy.pledge import Pledge
 from pico.strategy.tremaux import Marks, goals
-from pico.tasks.explore import Explorer
-from pico.tasks.manager import TaskManager
+from pico.tasks.explore import Explorer, Mode
+from pico.tasks.manager import Sight, TaskManager
 from pico.tasks.params import explore_params, manager_params
 from pico.tasks.walls_behind import behind
-from pico.types import Odometry
+from pico.types import Odometry, Pose2D
+from tests.tasks.test_door_ring import SIDES
+from tests.tasks.test_pass_watch import sight
 
 CFG = default_config()
+
+
+def still_sight() -> Sight:
+    return sight(SIDES, Pose2D(), 30.0)
 
 
 def explorer(cfg: Config = CFG) -> Explorer:
@@ -146,3 +154,22 @@ def test_with_no_goal_left_and_no_door_found_every_candidate_is_rung_again_once_
     found.rung_at, found.door_found = [(1.0, 0.0)], True
     found._no_goal(1.0, "none")
     assert not found._ring_again(21.0)
+
+
+def test_a_door_pledge_s_ring_opened_is_driven_through_at_once(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Left to its spell, Pledge turned away from the door its ring had opened and the map kept the
+    door's cells shut (gen:26, gen:47: 140-200 s of spells): the explorer takes over and pushes on
+    through it, the way PICO faces, as after its own ring."""
+    e = explorer()
+    pledge = TaskManager(Pledge(), manager_params(CFG))
+    monkeypatch.setattr(pledge, "tick", lambda *_: HALT)
+    e._spells.manager = pledge
+    odom = Odometry(1.0, 2.0, math.pi / 2, 30.0)
+    e._no_goal(30.0, "none")
+    e._pledge(30.0, still_sight(), odom, ActuationFeedback())
+    assert e.pledging and e.mode is Mode.PLEDGE and not e.door_found  # no door yet: Pledge drives on
+    pledge._door_opened = True
+    assert e._pledge(31.0, still_sight(), odom, ActuationFeedback()) == HALT
+    assert e.door_found and not e.pledging and e.mode is Mode.PUSH and e._push is not None
+    assert np.allclose(e._push[-1], (1.0, 2.0 + e.p.explore.door_push), atol=1e-9)
+    assert not e.wants_rebuild(31.5)

@@ -389,7 +389,7 @@ class Explorer:
     # -- the ring on the pass (ring = "passing") -------------------------------------------------------
 
     def _wall_of(self, graph: JunctionGraph, node: int) -> tuple[float, float]:
-        return ring_wall(self._grid(), graph, node)
+        return ring_wall(self._grid(), graph, node, self.doors, self.p.graph.door_radius)
 
     def _in_reach(self, odom: Odometry, wall: tuple[float, float]) -> bool:
         dp = self.p.drive
@@ -537,6 +537,16 @@ class Explorer:
             # Pledge's own ring opened the door: it stands where it rang, facing the door.
             self.watch.rang(self._grid(), (odom.x, odom.y), odom.a, DOOR_AHEAD)
             self.watch.opened()
+        if f.door_opened and not self.door_found and not self._lost():
+            # Pledge's own ring opened the door, PICO facing it: on through it at once, as after the
+            # explorer's ring. Left to its spell, Pledge turned away at the next junction and the map
+            # kept the door's cells shut: 140-200 s of spells followed (gen:26, gen:47).
+            log.info("%.2f s: Pledge's ring opened the door: through it", now)
+            self.door_found = True
+            self._spells.end()
+            self._trust_after = -math.inf
+            self._through(now, odom, odom.a)
+            return HALT
         self.door_found = self.door_found or f.door_opened
         if not self._lost() and now >= self._trust_after and self._spells.may_stop():
             self._spells.end()

@@ -20,6 +20,8 @@ from pico.types import Odometry, Twist, wrap_angle
 log = logging.getLogger("pico.tasks.explore")
 
 _LOOK_TIME = 2.0  # s PICO looks at a candidate rung on the pass at the least: turning to it takes 1-2 s
+_OPEN_SCANS = 2  # scans in a row that must see through a candidate for it to be open: one is a glimpse
+_IN_FRONT = 0.5  # cos of the widest angle off the candidate's axis PICO may see it open from (60 deg)
 
 
 class PassWatch:
@@ -49,14 +51,19 @@ class PassWatch:
         return math.atan2(wall[1] - odom.y, wall[0] - odom.x)
 
     def seen_open(self, now: float, sight: Sight, odom: Odometry) -> PassRing | None:
-        """The candidate the live scan sees through, if any. One seen shut ``tasks.door_wait`` after its
-        request was no door, and is watched no more."""
+        """The candidate the live scan sees through from in front (``in_front``) in ``_OPEN_SCANS`` scans
+        in a row, if any. One seen shut ``tasks.door_wait`` after its request was no door, and is
+        watched no more."""
         stamp, wait = sight.points.stamp, self.p.door.wait
         still: list[PassRing] = []
         for r in self.unconfirmed:
             seen = door_seen_open(sight.points.local, odom, r.wall) if stamp > r.since else None
-            if seen is True:
-                return r
+            if seen is True and in_front(r, odom) and stamp > r.last_stamp:
+                r.open_scans, r.last_stamp = r.open_scans + 1, stamp
+                if r.open_scans >= _OPEN_SCANS:
+                    return r
+            elif seen is not True:
+                r.open_scans = 0
             if seen is False and stamp >= r.since + wait:
                 log.info("%.2f s: the candidate rung at %.1f s is shut: no door", now, r.since)
                 continue
@@ -96,3 +103,15 @@ class PassWatch:
             -self.p.drive.max_turn_rate, min(self.p.drive.max_turn_rate, self.p.follow.turn_gain * err)
         )
         return Twist(0.0, 0.0, rate)
+
+
+def in_front(r: PassRing, odom: Odometry) -> bool:
+    """Whether PICO sees the candidate's end wall from the dead end's side, within 60 deg of its axis.
+    From beside or beyond the wall's line the beams towards its middle pass the wall's edge and run on:
+    gen:26 took a wall 4.4 m off, seen from past its line, for the door open, drove through the wall
+    that was there and handed 60 s to Pledge."""
+    dx, dy = odom.x - r.wall[0], odom.y - r.wall[1]
+    d = math.hypot(dx, dy)
+    if d < 1e-6:
+        return True
+    return -(dx * math.cos(r.facing) + dy * math.sin(r.facing)) / d >= _IN_FRONT

@@ -1,0 +1,70 @@
+"""The watch on the candidates rung on the pass: a door counts open only when seen through from in
+front of its end wall, in two scans in a row."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from pico.mapping.anchor import AxisSighting
+from pico.mapping.localiser import ScanPoints
+from pico.tasks.door_ring import PassRing
+from pico.tasks.manager import Scene, Sight
+from pico.tasks.pass_watch import PassWatch
+from pico.types import Odometry, Pose2D
+from tests.perception.scenes import cleaned
+from tests.synthetic import scan_from
+from tests.tasks.test_door_ring import SIDES, P
+
+Wall = tuple[float, float, float, float]
+
+
+def sight(walls: list[Wall], pose: Pose2D, stamp: float) -> Sight:
+    c = cleaned(scan_from(walls, pose, stamp=stamp))
+    points = ScanPoints(stamp, np.column_stack((c.x[c.valid], c.y[c.valid])), c.ranges[c.valid])
+
+    def no_scene() -> Scene:
+        raise AssertionError("the watch reads the returns only")
+
+    return Sight(AxisSighting(None, 0.0, stamp), points, no_scene)
+
+
+def rung(wall: tuple[float, float], facing: float) -> PassWatch:
+    w = PassWatch(P)
+    w.rung(PassRing(node=(wall[0] - 0.3, wall[1]), wall=wall, facing=facing, token=1, since=0.0, asked=True))
+    return w
+
+
+def test_a_door_seen_through_from_in_front_is_open_at_the_second_scan_not_the_first() -> None:
+    w = rung((2.0, 0.0), 0.0)  # the corridor's end at x = 2, rung facing +x; it opened
+    at = Odometry(0.0, 0.0, 0.0, 0.0)
+    assert w.seen_open(1.0, sight(SIDES, Pose2D(), 1.0), at) is None  # one glimpse
+    assert w.seen_open(1.02, sight(SIDES, Pose2D(), 1.0), at) is None  # the same scan again
+    assert w.seen_open(1.05, sight(SIDES, Pose2D(), 1.05), at) is w.unconfirmed[0]
+
+
+def test_a_glimpse_between_two_shut_views_is_no_door() -> None:
+    w = rung((2.0, 0.0), 0.0)
+    at = Odometry(0.0, 0.0, 0.0, 0.0)
+    shut = [*SIDES, (2.0, -0.5, 2.0, 0.5)]
+    assert w.seen_open(1.0, sight(SIDES, Pose2D(), 1.0), at) is None
+    assert w.seen_open(1.05, sight(shut, Pose2D(), 1.05), at) is None
+    assert w.seen_open(1.1, sight(SIDES, Pose2D(), 1.1), at) is None
+    assert w.unconfirmed  # still watched: neither open nor (before the door's wait) shut
+
+
+def test_an_end_wall_seen_from_past_its_line_is_never_open() -> None:
+    # The end wall's mapped face at (2, 0), the candidate's way out +x; PICO stands past that line and
+    # beside it, where the beams towards its middle run on to a far wall (gen:26, 4.4 m off).
+    w = rung((2.0, 0.0), 0.0)
+    a = math.atan2(-1.5, -1.0)  # facing the wall's face
+    past, pose = Odometry(3.0, 1.5, a, 0.0), Pose2D(3.0, 1.5, a)
+    far = [(-5.0, -3.0, 5.0, -3.0)]
+    for k in range(4):
+        t = 1.0 + 0.05 * k
+        assert w.seen_open(t, sight(far, pose, t), past) is None
+    # From in front, the same view through it is the door open.
+    ahead = Odometry(1.0, 0.0, 0.0, 0.0)
+    assert w.seen_open(2.0, sight(SIDES, Pose2D(1.0, 0.0, 0.0), 2.0), ahead) is None
+    assert w.seen_open(2.05, sight(SIDES, Pose2D(1.0, 0.0, 0.0), 2.05), ahead) is w.unconfirmed[0]
