@@ -6,7 +6,7 @@ import numpy as np
 
 from pico.config import default_config
 from pico.mapping.grid import OccupancyGrid
-from pico.strategy.beyond import plausible_doors, ring_wall
+from pico.strategy.beyond import plausible_doors
 from pico.strategy.graph import GraphEdge, GraphNode, JunctionGraph, NodeKind
 
 OCC = default_config().occupancy
@@ -38,15 +38,3 @@ def test_a_candidate_with_seen_ground_behind_its_end_wall_is_dropped_one_with_no
     dropped = plausible_doors(*dead_end(seen_behind=True), depth)
     assert kept.nodes[1].door_candidate and not dropped.nodes[1].door_candidate
     assert dropped.nodes[1].kind is NodeKind.DEAD_END
-
-
-def test_the_ring_wall_is_the_door_perception_saw_near_the_candidate_else_the_face_on_its_ray() -> None:
-    graph, grid = dead_end(seen_behind=False)
-    radius = default_config().strategy.graph.door_radius
-    # The ray out of the end meets the end wall's face at x = 1.3 m.
-    face = ring_wall(grid, graph, 1, [], radius)
-    assert abs(face[0] - 1.3) < grid.resolution and abs(face[1]) < 1e-9
-    # A door seen at the side of a square dead end, 0.6 m off that face (gen:49): the ring measures to it;
-    # a door seen farther than the radius from the candidate is another dead end's.
-    assert ring_wall(grid, graph, 1, [(1.0, 0.6), (3.0, 0.0)], radius) == (1.0, 0.6)
-    assert ring_wall(grid, graph, 1, [(1.0, 0.6 + radius)], radius) == face

@@ -68,3 +68,13 @@ def test_an_end_wall_seen_from_past_its_line_is_never_open() -> None:
     ahead = Odometry(1.0, 0.0, 0.0, 0.0)
     assert w.seen_open(2.0, sight(SIDES, Pose2D(1.0, 0.0, 0.0), 2.0), ahead) is None
     assert w.seen_open(2.05, sight(SIDES, Pose2D(1.0, 0.0, 0.0), 2.05), ahead) is w.unconfirmed[0]
+
+
+def test_a_scan_that_says_nothing_of_the_door_does_not_break_the_two_in_a_row() -> None:
+    # Driving on, the laser holds the end wall at the edge of its field: views that tell nothing
+    # (None) come between those that see through it.
+    w = rung((2.0, 0.0), 0.0)
+    at, back = Odometry(0.0, 0.0, 0.0, 0.0), Odometry(0.0, 0.0, math.pi, 0.0)
+    assert w.seen_open(1.0, sight(SIDES, Pose2D(), 1.0), at) is None
+    assert w.seen_open(1.05, sight(SIDES, Pose2D(0.0, 0.0, math.pi), 1.05), back) is None  # behind PICO
+    assert w.seen_open(1.1, sight(SIDES, Pose2D(), 1.1), at) is w.unconfirmed[0]

@@ -62,26 +62,13 @@ def end_wall(
     return (n.x + d * ux, n.y + d * uy)
 
 
-def ring_wall(
-    grid: OccupancyGrid,
-    graph: JunctionGraph,
-    node: int,
-    doors: list[tuple[float, float]],
-    radius: float,
-) -> tuple[float, float]:
-    """The end wall of the door candidate ``node``, where a ring on the pass measures its reach to and
-    the live scan looks through: the nearest door perception saw within ``radius`` of the node (its end
-    wall's midpoint), else the mapped face the ray out of the end meets, else its clearance out past
-    the node. The ray follows the skeleton's last half metre, which in a square dead end may point at
-    a side wall: gen:49 and gen:13 measured to walls 0.5-0.6 m from the door, gen:40 1.1 m, and the
-    watch looked at a wall that stayed shut while the door beside it opened."""
-    n = graph.nodes[node]
-    near = [d for d in doors if math.hypot(d[0] - n.x, d[1] - n.y) <= radius]
-    if near:
-        return min(near, key=lambda d: math.hypot(d[0] - n.x, d[1] - n.y))
+def ring_wall(grid: OccupancyGrid, graph: JunctionGraph, node: int) -> tuple[float, float]:
+    """The end wall of the door candidate ``node``, where a ring on the pass measures its reach to: its
+    mapped face, else its clearance out past the node."""
     wall = end_wall(grid, graph, node, grid.occupied())
     if wall is not None:
         return wall
+    n = graph.nodes[node]
     ux, uy = outward(graph, node)
     return (n.x + n.clearance * ux, n.y + n.clearance * uy)
 

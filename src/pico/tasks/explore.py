@@ -389,7 +389,7 @@ class Explorer:
     # -- the ring on the pass (ring = "passing") -------------------------------------------------------
 
     def _wall_of(self, graph: JunctionGraph, node: int) -> tuple[float, float]:
-        return ring_wall(self._grid(), graph, node, self.doors, self.p.graph.door_radius)
+        return ring_wall(self._grid(), graph, node)
 
     def _in_reach(self, odom: Odometry, wall: tuple[float, float]) -> bool:
         dp = self.p.drive

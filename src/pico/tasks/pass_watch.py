@@ -21,7 +21,7 @@ log = logging.getLogger("pico.tasks.explore")
 
 _LOOK_TIME = 2.0  # s PICO looks at a candidate rung on the pass at the least: turning to it takes 1-2 s
 _OPEN_SCANS = 2  # scans in a row that must see through a candidate for it to be open: one is a glimpse
-_IN_FRONT = 0.5  # cos of the widest angle off the candidate's axis PICO may see it open from (60 deg)
+_IN_FRONT = 0.0  # cos of the widest angle off the candidate's axis PICO may see it open from: not past its line
 
 
 class PassWatch:
@@ -62,8 +62,8 @@ class PassWatch:
                 r.open_scans, r.last_stamp = r.open_scans + 1, stamp
                 if r.open_scans >= _OPEN_SCANS:
                     return r
-            elif seen is not True:
-                r.open_scans = 0
+            elif seen is False:
+                r.open_scans = 0  # seen shut: a glimpse before was none (no verdict leaves the count)
             if seen is False and stamp >= r.since + wait:
                 log.info("%.2f s: the candidate rung at %.1f s is shut: no door", now, r.since)
                 continue
@@ -106,7 +106,7 @@ class PassWatch:
 
 
 def in_front(r: PassRing, odom: Odometry) -> bool:
-    """Whether PICO sees the candidate's end wall from the dead end's side, within 60 deg of its axis.
+    """Whether PICO sees the candidate's end wall from the dead end's side of the wall's line.
     From beside or beyond the wall's line the beams towards its middle pass the wall's edge and run on:
     gen:26 took a wall 4.4 m off, seen from past its line, for the door open, drove through the wall
     that was there and handed 60 s to Pledge."""
