@@ -21,7 +21,7 @@ log = logging.getLogger("pico.tasks.explore")
 
 _LOOK_TIME = 2.0  # s PICO looks at a candidate rung on the pass at the least: turning to it takes 1-2 s
 _OPEN_SCANS = 2  # scans in a row that must see through a candidate for it to be open: one is a glimpse
-_IN_FRONT = 0.0  # cos of the widest angle off the candidate's axis PICO may see it open from: not past its line
+_IN_FRONT = 0.0  # cos of the widest angle off the candidate's axis it may be seen open from: its line
 
 
 class PassWatch:
