@@ -172,4 +172,4 @@ def test_a_door_pledge_s_ring_opened_is_driven_through_at_once(monkeypatch: pyte
     assert e._pledge(31.0, still_sight(), odom, ActuationFeedback()) == HALT
     assert e.door_found and not e.pledging and e.mode is Mode.PUSH and e._push is not None
     assert np.allclose(e._push[-1], (1.0, 2.0 + e.p.explore.door_push), atol=1e-9)
-    assert not e.wants_rebuild(31.5)
+    assert not e.wants_rebuild(31.5) and e._after_door  # then towards the outside seen, else Pledge

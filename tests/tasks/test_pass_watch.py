@@ -1,5 +1,5 @@
-"""The watch on the candidates rung on the pass: a door counts open only when seen through from in
-front of its end wall, in two scans in a row."""
+"""The watch on the candidates rung on the pass: a door counts open only when seen through from the
+dead end's side of its end wall's line."""
 
 from __future__ import annotations
 
@@ -36,22 +36,10 @@ def rung(wall: tuple[float, float], facing: float) -> PassWatch:
     return w
 
 
-def test_a_door_seen_through_from_in_front_is_open_at_the_second_scan_not_the_first() -> None:
+def test_a_door_seen_through_from_in_front_is_open() -> None:
     w = rung((2.0, 0.0), 0.0)  # the corridor's end at x = 2, rung facing +x; it opened
     at = Odometry(0.0, 0.0, 0.0, 0.0)
-    assert w.seen_open(1.0, sight(SIDES, Pose2D(), 1.0), at) is None  # one glimpse
-    assert w.seen_open(1.02, sight(SIDES, Pose2D(), 1.0), at) is None  # the same scan again
-    assert w.seen_open(1.05, sight(SIDES, Pose2D(), 1.05), at) is w.unconfirmed[0]
-
-
-def test_a_glimpse_between_two_shut_views_is_no_door() -> None:
-    w = rung((2.0, 0.0), 0.0)
-    at = Odometry(0.0, 0.0, 0.0, 0.0)
-    shut = [*SIDES, (2.0, -0.5, 2.0, 0.5)]
-    assert w.seen_open(1.0, sight(SIDES, Pose2D(), 1.0), at) is None
-    assert w.seen_open(1.05, sight(shut, Pose2D(), 1.05), at) is None
-    assert w.seen_open(1.1, sight(SIDES, Pose2D(), 1.1), at) is None
-    assert w.unconfirmed  # still watched: neither open nor (before the door's wait) shut
+    assert w.seen_open(1.0, sight(SIDES, Pose2D(), 1.0), at) is w.unconfirmed[0]
 
 
 def test_an_end_wall_seen_from_past_its_line_is_never_open() -> None:
@@ -66,15 +54,4 @@ def test_an_end_wall_seen_from_past_its_line_is_never_open() -> None:
         assert w.seen_open(t, sight(far, pose, t), past) is None
     # From in front, the same view through it is the door open.
     ahead = Odometry(1.0, 0.0, 0.0, 0.0)
-    assert w.seen_open(2.0, sight(SIDES, Pose2D(1.0, 0.0, 0.0), 2.0), ahead) is None
-    assert w.seen_open(2.05, sight(SIDES, Pose2D(1.0, 0.0, 0.0), 2.05), ahead) is w.unconfirmed[0]
-
-
-def test_a_scan_that_says_nothing_of_the_door_does_not_break_the_two_in_a_row() -> None:
-    # Driving on, the laser holds the end wall at the edge of its field: views that tell nothing
-    # (None) come between those that see through it.
-    w = rung((2.0, 0.0), 0.0)
-    at, back = Odometry(0.0, 0.0, 0.0, 0.0), Odometry(0.0, 0.0, math.pi, 0.0)
-    assert w.seen_open(1.0, sight(SIDES, Pose2D(), 1.0), at) is None
-    assert w.seen_open(1.05, sight(SIDES, Pose2D(0.0, 0.0, math.pi), 1.05), back) is None  # behind PICO
-    assert w.seen_open(1.1, sight(SIDES, Pose2D(), 1.1), at) is w.unconfirmed[0]
+    assert w.seen_open(2.0, sight(SIDES, Pose2D(1.0, 0.0, 0.0), 2.0), ahead) is w.unconfirmed[0]

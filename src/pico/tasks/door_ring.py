@@ -106,8 +106,6 @@ class PassRing:
     token: int
     since: float  # when the ring began; after the request, when it was made
     asked: bool = False  # the base stood still and the request went out
-    open_scans: int = 0  # scans in a row that saw through it from in front (``pass_watch``)
-    last_stamp: float = -1.0  # the last of those scans
 
 
 def in_ring_reach(

@@ -546,6 +546,10 @@ class Explorer:
             self._spells.end()
             self._trust_after = -math.inf
             self._through(now, odom, odom.a)
+            # Then as through a door opened on the pass (``_beyond_door``): the map behind it is empty
+            # until the localiser clears it, and the frontier there, reached at once, sent gen:43 back
+            # into the maze (237 s -> out of time at 420 s).
+            self._after_door = True
             return HALT
         self.door_found = self.door_found or f.door_opened
         if not self._lost() and now >= self._trust_after and self._spells.may_stop():

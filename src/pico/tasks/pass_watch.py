@@ -20,7 +20,6 @@ from pico.types import Odometry, Twist, wrap_angle
 log = logging.getLogger("pico.tasks.explore")
 
 _LOOK_TIME = 2.0  # s PICO looks at a candidate rung on the pass at the least: turning to it takes 1-2 s
-_OPEN_SCANS = 2  # scans in a row that must see through a candidate for it to be open: one is a glimpse
 _IN_FRONT = 0.0  # cos of the widest angle off the candidate's axis it may be seen open from: its line
 
 
@@ -51,19 +50,14 @@ class PassWatch:
         return math.atan2(wall[1] - odom.y, wall[0] - odom.x)
 
     def seen_open(self, now: float, sight: Sight, odom: Odometry) -> PassRing | None:
-        """The candidate the live scan sees through from in front (``in_front``) in ``_OPEN_SCANS`` scans
-        in a row, if any. One seen shut ``tasks.door_wait`` after its request was no door, and is
-        watched no more."""
+        """The candidate the live scan sees through from in front (``in_front``), if any. One seen shut
+        ``tasks.door_wait`` after its request was no door, and is watched no more."""
         stamp, wait = sight.points.stamp, self.p.door.wait
         still: list[PassRing] = []
         for r in self.unconfirmed:
             seen = door_seen_open(sight.points.local, odom, r.wall) if stamp > r.since else None
-            if seen is True and in_front(r, odom) and stamp > r.last_stamp:
-                r.open_scans, r.last_stamp = r.open_scans + 1, stamp
-                if r.open_scans >= _OPEN_SCANS:
-                    return r
-            elif seen is False:
-                r.open_scans = 0  # seen shut: a glimpse before was none (no verdict leaves the count)
+            if seen is True and in_front(r, odom):
+                return r
             if seen is False and stamp >= r.since + wait:
                 log.info("%.2f s: the candidate rung at %.1f s is shut: no door", now, r.since)
                 continue
