@@ -20,6 +20,7 @@ from pico.types import Odometry, Twist, wrap_angle
 log = logging.getLogger("pico.tasks.explore")
 
 _LOOK_TIME = 2.0  # s PICO looks at a candidate rung on the pass at the least: turning to it takes 1-2 s
+_IN_FRONT = 0.0  # cos of the widest angle off the candidate's axis it may be seen open from: its line
 
 
 class PassWatch:
@@ -49,13 +50,13 @@ class PassWatch:
         return math.atan2(wall[1] - odom.y, wall[0] - odom.x)
 
     def seen_open(self, now: float, sight: Sight, odom: Odometry) -> PassRing | None:
-        """The candidate the live scan sees through, if any. One seen shut ``tasks.door_wait`` after its
-        request was no door, and is watched no more."""
+        """The candidate the live scan sees through from in front (``in_front``), if any. One seen shut
+        ``tasks.door_wait`` after its request was no door, and is watched no more."""
         stamp, wait = sight.points.stamp, self.p.door.wait
         still: list[PassRing] = []
         for r in self.unconfirmed:
             seen = door_seen_open(sight.points.local, odom, r.wall) if stamp > r.since else None
-            if seen is True:
+            if seen is True and in_front(r, odom):
                 return r
             if seen is False and stamp >= r.since + wait:
                 log.info("%.2f s: the candidate rung at %.1f s is shut: no door", now, r.since)
@@ -96,3 +97,15 @@ class PassWatch:
             -self.p.drive.max_turn_rate, min(self.p.drive.max_turn_rate, self.p.follow.turn_gain * err)
         )
         return Twist(0.0, 0.0, rate)
+
+
+def in_front(r: PassRing, odom: Odometry) -> bool:
+    """Whether PICO sees the candidate's end wall from the dead end's side of the wall's line.
+    From beside or beyond the wall's line the beams towards its middle pass the wall's edge and run on:
+    gen:26 took a wall 4.4 m off, seen from past its line, for the door open, drove through the wall
+    that was there and handed 60 s to Pledge."""
+    dx, dy = odom.x - r.wall[0], odom.y - r.wall[1]
+    d = math.hypot(dx, dy)
+    if d < 1e-6:
+        return True
+    return -(dx * math.cos(r.facing) + dy * math.sin(r.facing)) / d >= _IN_FRONT
