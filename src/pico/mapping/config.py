@@ -18,6 +18,8 @@ class MappingConfig:
     track_search_xy: float = bounded(0.0, 2.0)
     track_search_angle: float = bounded(0.0, 45.0)
     match_heading_sigma: float = bounded(0.001, 1.0)
+    axes_sigma_min: float = bounded(0.0001, 1.0)
+    axes_spread_factor: float = bounded(0.0, 1000.0)
     match_every: int = bounded(1, 1000)
     grid_every: int = bounded(1, 1000)
     field_every: int = bounded(1, 1000)

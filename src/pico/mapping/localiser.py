@@ -55,6 +55,8 @@ class LocaliserParams:
     track_xy: float  # m: half-width of the coarse translation window while tracking
     track_angle: float  # deg: half-width of the coarse heading window while tracking
     heading_sigma: float  # rad: the anchored heading's weight in the refinement
+    axes_sigma_min: float  # rad: the least spread the scan's own axes get as the heading prior
+    axes_spread_factor: float  # the scan's axes' prior spread, in units of its walls' scatter
     match_every: int  # scans between matches: odometry carries the pose in between
     grid_every: int  # scans between grid updates (taken on matched scans only)
     field_every: int  # scans between distance-field rebuilds (when the grid changed)
@@ -166,7 +168,8 @@ class Localiser:
             window = self._search if self.poor_streak else self._track
             # The beams through a door being cleared see ground the map has not: judged without them.
             local = points.local[~self.opened.beams_through(self.grid, points.local, seed_pose)]
-            m = match_points(field, local, pose, window, (pose.a, self.p.heading_sigma))
+            prior = self._heading_prior(pose.a, axes)
+            m = match_points(field, local, pose, window, prior)
             self.last = m
             was_lost = self.lost
             verdict = self._judge(m)
@@ -196,6 +199,23 @@ class Localiser:
             if self.loops is not None:
                 self._close_loops(points, pose, odom)
         return verdict
+
+    def _heading_prior(self, anchored: float, axes: AxisSighting) -> tuple[float, float]:
+        """The refinement's heading prior: the heading this scan's axes gave, as sure as its walls
+        agree with each other; the anchored heading when the anchor did not use the axes.
+
+        The matched heading is the map's, and the map is written at the matched headings: left to
+        the walls alone its heading walks (japan11: 0.2 -> 0.8 degrees in half a second of a turn,
+        then 1-1.8 degrees for the rest of the run, 30 cm at 10 m; docs/mapping.md). The axes hold
+        the maze's own heading, to what the scatter of the walls they come from says: 0.04 degrees
+        (median) in a micromouse maze, whose walls are exact, 0.3 on a generated maze's jittered
+        walls, where the prior, ``axes_spread_factor`` times that, weighs little against the beams.
+        """
+        sighted = self.anchor.sighted
+        if sighted is None:
+            return anchored, self.p.heading_sigma
+        spread = self.p.axes_spread_factor * axes.spread
+        return sighted, min(self.p.heading_sigma, max(self.p.axes_sigma_min, spread))
 
     def _close_loops(self, points: ScanPoints, pose: Pose2D, odom: Odometry) -> None:
         """Hand the mapped scan to the loop closer; after a closure, the pose and the grid it corrected."""

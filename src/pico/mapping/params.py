@@ -27,6 +27,8 @@ def localiser_params(cfg: Config) -> LocaliserParams:
         track_xy=m.track_search_xy,
         track_angle=m.track_search_angle,
         heading_sigma=m.match_heading_sigma,
+        axes_sigma_min=m.axes_sigma_min,
+        axes_spread_factor=m.axes_spread_factor,
         match_every=m.match_every,
         grid_every=m.grid_every,
         field_every=m.field_every,
