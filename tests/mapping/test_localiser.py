@@ -195,13 +195,18 @@ def _mapped_turned(world: object, cfg: object, poses: list[Pose2D], turn: float)
     return grid
 
 
-@pytest.mark.parametrize(("spread", "follows"), [(0.0002, "axes"), (0.005, "walls")])
+@pytest.mark.parametrize(
+    ("scatters", "follows"),
+    [([0.0005] * 10, "axes"), ([0.012] * 10, "walls"), ([0.012] * 30 + [0.0005] * 10, "walls")],
+    ids=["exact", "jittered", "jittered-then-a-few-agreeing"],
+)
 def test_the_scan_s_axes_hold_the_heading_against_a_turned_map_as_sure_as_their_walls_agree(
-    spread: float, follows: str
+    scatters: list[float], follows: str
 ) -> None:
     # A map turned 1 degree (the heading error the walls alone let japan11's map take). A micromouse
-    # view's exact walls (their scatter 0.01 degrees) hold the heading near the truth; a jittered
-    # maze's (0.3 degrees) leave it to the map's walls, as before.
+    # view's exact walls (their scatter 0.03 degrees) hold the heading near the truth; a jittered
+    # maze's (0.7 degrees) leave it to the map's walls, as before, also when a few views' walls
+    # then agree by chance (gen:4 at 50 s: three walls within 0.05 degrees, the axes 0.6 off).
     world = world_of(3, CFG)
     poses = cell_centres(world, CFG)
     turn = math.radians(1.0)
@@ -215,8 +220,8 @@ def test_the_scan_s_axes_hold_the_heading_against_a_turned_map_as_sure_as_their_
     on_map = Pose2D(c * here.x - s * here.y, s * here.x + c * here.y, here.a)  # where the map has it
     odom = Odometry(on_map.x, on_map.y, here.a, 0.0)
     own = laser(world, CFG.sim.laser, seed=3)
-    for _ in range(10):
-        axes = AxisSighting(wrap_angle(anchor.axis - here.a), 5.0, 0.0, spread)  # the true heading's
+    for scatter in scatters:
+        axes = AxisSighting(wrap_angle(anchor.axis - here.a), 5.0, 0.0, scatter, 6.0)  # the true heading's
         assert loc.update(scan_points(cleaned(own.scan(here, 0.0))), axes, odom) is Verdict.ACCEPTED
     off = math.degrees(wrap_angle(loc.correction.apply(odom).a - here.a))
     if follows == "axes":

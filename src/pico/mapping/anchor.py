@@ -49,7 +49,8 @@ class AxisSighting:
     direction: float | None  # the maze's axes in the robot frame, rad in [-pi/4, pi/4)
     support: float  # m of wall along that direction
     stamp: float  # s: the scan's time
-    spread: float = math.inf  # rad: how sure the direction is, by its walls' scatter (``axis_spread``)
+    scatter: float = math.inf  # rad: its walls' length-weighted RMS about the axes (``axis_scatter``)
+    walls: float = 0.0  # their effective number (by length)
 
 
 def axis_support(
@@ -62,26 +63,25 @@ def axis_support(
     return float(np.asarray(lengths, dtype=np.float64)[np.abs(off) <= window].sum())
 
 
-def axis_spread(
+def axis_scatter(
     angles: Sequence[float], lengths: Sequence[float], direction: float | None, window: float
-) -> float:
-    """How sure ``direction`` is (rad): the length-weighted RMS of the walls within ``window`` of
-    the axes about them, over the square root of their effective number; inf for fewer than two.
+) -> tuple[float, float]:
+    """The walls within ``window`` of the axes at ``direction``: their length-weighted RMS about
+    the axes (rad) and their effective number, (sum w)^2 / sum w^2; (inf, 0) for fewer than two.
 
     Exact walls scatter by their fit's noise alone, jittered ones by the jitter: the figure says
-    which maze the axes come from, scan by scan, without the map (docs/mapping.md).
+    which kind of maze the axes come from, without the map (docs/mapping.md).
     """
     if direction is None or len(angles) < 2:
-        return math.inf
+        return math.inf, 0.0
     off = fold(np.asarray(angles, dtype=np.float64) - direction)
     w = np.asarray(lengths, dtype=np.float64)
     near = np.abs(off) <= window
     w, off = w[near], off[near]
     if w.size < 2 or w.sum() <= 0.0:
-        return math.inf
+        return math.inf, 0.0
     rms = math.sqrt(float(w @ (off * off)) / float(w.sum()))
-    effective = float(w.sum()) ** 2 / float(w @ w)
-    return rms / math.sqrt(effective)
+    return rms, float(w.sum()) ** 2 / float(w @ w)
 
 
 def fold(a: np.ndarray | float) -> np.ndarray:

@@ -20,6 +20,7 @@ class MappingConfig:
     match_heading_sigma: float = bounded(0.001, 1.0)
     axes_sigma_min: float = bounded(0.0001, 1.0)
     axes_spread_factor: float = bounded(0.0, 1000.0)
+    axes_scatter_scans: int = bounded(1, 100000)
     match_every: int = bounded(1, 1000)
     grid_every: int = bounded(1, 1000)
     field_every: int = bounded(1, 1000)

@@ -56,7 +56,8 @@ class LocaliserParams:
     track_angle: float  # deg: half-width of the coarse heading window while tracking
     heading_sigma: float  # rad: the anchored heading's weight in the refinement
     axes_sigma_min: float  # rad: the least spread the scan's own axes get as the heading prior
-    axes_spread_factor: float  # the scan's axes' prior spread, in units of its walls' scatter
+    axes_spread_factor: float  # the scan's axes' prior spread, in units of its walls' scatter's
+    axes_scatter_scans: int  # scans the walls' scatter about the axes is averaged over
     match_every: int  # scans between matches: odometry carries the pose in between
     grid_every: int  # scans between grid updates (taken on matched scans only)
     field_every: int  # scans between distance-field rebuilds (when the grid changed)
@@ -133,6 +134,10 @@ class Localiser:
             LoopCloser(p.loops, occupancy, matching) if p.loops is not None and grid is None else None
         )
         self.closure: Closure | None = None  # the last loop closed
+        # The walls' scatter about the axes, squared, averaged over scans (rad^2): how straight
+        # this part of the maze is. One scan's few walls can agree by chance (gen:4 at 50 s: three,
+        # 0.05-0.2 degrees, while the axes were 0.6 off), the maze's walls do not.
+        self.scatter2: float | None = None
 
     @property
     def correction(self) -> MapFromOdom:
@@ -151,6 +156,13 @@ class Localiser:
     def update(self, points: ScanPoints, axes: AxisSighting, odom: Odometry) -> Verdict:
         """Take one scan, with ``odom`` the odometry pose at its time; what its match said."""
         self.anchor.observe(axes, odom)
+        if math.isfinite(axes.scatter):
+            s2 = axes.scatter**2
+            self.scatter2 = (
+                s2
+                if self.scatter2 is None
+                else self.scatter2 + (s2 - self.scatter2) / self.p.axes_scatter_scans
+            )
         if not self.p.scan_matching:
             return self.verdict  # NO_MAP: the heading is anchored, the position is odometry's
         self._travelled(odom)
@@ -201,20 +213,21 @@ class Localiser:
         return verdict
 
     def _heading_prior(self, anchored: float, axes: AxisSighting) -> tuple[float, float]:
-        """The refinement's heading prior: the heading this scan's axes gave, as sure as its walls
-        agree with each other; the anchored heading when the anchor did not use the axes.
+        """The refinement's heading prior: the heading this scan's axes gave, as sure as the maze's
+        walls agree with each other; the anchored heading when the anchor did not use the axes.
 
         The matched heading is the map's, and the map is written at the matched headings: left to
         the walls alone its heading walks (japan11: 0.2 -> 0.8 degrees in half a second of a turn,
         then 1-1.8 degrees for the rest of the run, 30 cm at 10 m; docs/mapping.md). The axes hold
-        the maze's own heading, to what the scatter of the walls they come from says: 0.04 degrees
-        (median) in a micromouse maze, whose walls are exact, 0.3 on a generated maze's jittered
-        walls, where the prior, ``axes_spread_factor`` times that, weighs little against the beams.
+        the maze's own heading, to what the scatter of the walls says (averaged over scans, over
+        the root of this scan's number of walls): 0.08 degrees (median) a wall in a micromouse
+        maze, whose walls are exact, 0.5-0.7 on a generated maze's jittered ones, where the prior,
+        ``axes_spread_factor`` times that, weighs little against the beams.
         """
         sighted = self.anchor.sighted
-        if sighted is None:
+        if sighted is None or self.scatter2 is None or axes.walls <= 0.0:
             return anchored, self.p.heading_sigma
-        spread = self.p.axes_spread_factor * axes.spread
+        spread = self.p.axes_spread_factor * math.sqrt(self.scatter2 / axes.walls)
         return sighted, min(self.p.heading_sigma, max(self.p.axes_sigma_min, spread))
 
     def _close_loops(self, points: ScanPoints, pose: Pose2D, odom: Odometry) -> None:

@@ -29,6 +29,7 @@ def localiser_params(cfg: Config) -> LocaliserParams:
         heading_sigma=m.match_heading_sigma,
         axes_sigma_min=m.axes_sigma_min,
         axes_spread_factor=m.axes_spread_factor,
+        axes_scatter_scans=m.axes_scatter_scans,
         match_every=m.match_every,
         grid_every=m.grid_every,
         field_every=m.field_every,
