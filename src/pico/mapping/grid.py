@@ -78,6 +78,12 @@ class OccupancyGrid:
         # of a 5 cm wall often share a cell but are never hit from the same quadrant.
         self.hit_offset = np.zeros((0, 0, QUADRANTS, 2), dtype=np.float16)
         self.hit_scans = np.zeros((0, 0, QUADRANTS), dtype=np.uint16)
+        # Where the laser stood when a cell was first hit (map frame, NaN: never hit), and
+        # whether it has been hit since from ``wall_baseline`` away: only such walls are
+        # matched against (``matchable``), so a view is not pinned to walls written at the
+        # very estimate it is correcting (docs/mapping.md, "New walls held back").
+        self.first_seen = np.full((0, 0, 2), np.nan, dtype=np.float32)
+        self.confirmed = np.zeros((0, 0), dtype=np.bool_)
         self.version = 0  # bumped by every change, so a matcher can reuse its distance field until then
 
     # --- views --------------------------------------------------------------------------------------
@@ -108,6 +114,21 @@ class OccupancyGrid:
         mask: BoolArray = self.logodds < logodds_of(self.cfg.free_probability)
         return mask
 
+    def matchable(self) -> BoolArray:
+        """The wall cells a scan is matched against: with ``wall_baseline`` > 0 only those hit
+        from two laser positions that far apart (or loaded from a map file)."""
+        wall = self.occupied()
+        if self.cfg.wall_baseline > 0.0:
+            wall &= self.confirmed
+        return wall
+
+    def held_back(self) -> IntArray:
+        """Flat indices of the wall cells ``matchable`` leaves out (seen from one place so far)."""
+        if self.cfg.wall_baseline <= 0.0:
+            return np.zeros(0, dtype=np.intp)
+        cells: IntArray = np.flatnonzero(self.occupied() & ~self.confirmed)
+        return cells
+
     def known(self) -> BoolArray:
         mask: BoolArray = self.logodds != 0.0
         return mask
@@ -130,6 +151,9 @@ class OccupancyGrid:
         self.logodds = np.clip(logodds.astype(np.float32), self.cfg.logodds_min, self.cfg.logodds_max)
         self.hit_offset = np.full((*logodds.shape, QUADRANTS, 2), 0.5 * self.resolution, dtype=np.float16)
         self.hit_scans = np.zeros((*logodds.shape, QUADRANTS), dtype=np.uint16)
+        # A loaded map's walls were mapped in an earlier attempt: matched against from the start.
+        self.first_seen = np.full((*logodds.shape, 2), np.nan, dtype=np.float32)
+        self.confirmed = np.ones(logodds.shape, dtype=np.bool_)
         self.version += 1
 
     def face_points(self, cells: IntArray) -> FloatArray:
@@ -189,6 +213,8 @@ class OccupancyGrid:
         free, _ = self._flat(pose.x + t * dx[beam], pose.y + t * dy[beam])
         hit, inside = self._flat(ex, ey)
         self._add_hit_positions(hit, ex[inside], ey[inside], quadrant(dx[inside], dy[inside]))
+        if self.cfg.wall_baseline > 0.0:
+            self._confirm(hit, pose)
         flat = self.logodds.reshape(-1)
         # One scan is one observation of a cell, not forty: each cell its samples fall
         # in once (a mask of the grid, where the samples are some 20 per cell).
@@ -266,6 +292,17 @@ class OccupancyGrid:
         offset[keys, 1] = old[:, 1] + gain * (my - old[:, 1])
         scans[keys] = np.minimum(seen + 1.0, self.cfg.hit_memory).astype(np.uint16)
 
+    def _confirm(self, hit: IntArray, pose: Pose2D) -> None:
+        """Note where the laser stands for cells hit the first time; confirm the cells hit
+        before from at least ``wall_baseline`` away (per hit cell, nothing over the grid)."""
+        cells = np.unique(hit)
+        first = self.first_seen.reshape(-1, 2)
+        new = np.isnan(first[cells, 0])
+        first[cells[new]] = (pose.x, pose.y)
+        old = cells[~new]
+        apart = np.hypot(first[old, 0] - pose.x, first[old, 1] - pose.y) >= self.cfg.wall_baseline
+        self.confirmed.reshape(-1)[old[apart]] = True
+
     def _grow(self, xmin: float, ymin: float, xmax: float, ymax: float) -> None:
         """Extend the box by whole chunks to hold [xmin, xmax] x [ymin, ymax], within max_side."""
         r, cc = self.resolution, self.chunk_cells
@@ -299,10 +336,15 @@ class OccupancyGrid:
         logodds = np.zeros(shape, dtype=np.float32)
         offset = np.zeros((*shape, QUADRANTS, 2), dtype=np.float16)
         scans = np.zeros((*shape, QUADRANTS), dtype=np.uint16)
+        first = np.full((*shape, 2), np.nan, dtype=np.float32)
+        confirmed = np.zeros(shape, dtype=np.bool_)
         if nx:
             x0, y0 = have_lo[0] - lo[0], have_lo[1] - lo[1]
             logodds[y0 : y0 + ny, x0 : x0 + nx] = self.logodds
             offset[y0 : y0 + ny, x0 : x0 + nx] = self.hit_offset
             scans[y0 : y0 + ny, x0 : x0 + nx] = self.hit_scans
+            first[y0 : y0 + ny, x0 : x0 + nx] = self.first_seen
+            confirmed[y0 : y0 + ny, x0 : x0 + nx] = self.confirmed
         self.cell0 = (lo[0], lo[1])
         self.logodds, self.hit_offset, self.hit_scans = logodds, offset, scans
+        self.first_seen, self.confirmed = first, confirmed

@@ -26,6 +26,7 @@ class OccupancyConfig:
     grow_support: int = bounded(1, 10000)
     grow_block: float = bounded(0.01, 10.0)
     max_side: float = bounded(1.0, 200.0)
+    wall_baseline: float = bounded(0.0, 10.0)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

@@ -222,7 +222,7 @@ class Localiser:
         f = self.field
         due = self._since_field >= self.p.field_every or self.poor_streak > 0  # a cleared door shows at once
         stale = f is not None and f.version != self.grid.version and due
-        if (f is None and self.grid.occupied().any()) or stale:
+        if (f is None and self.grid.matchable().any()) or stale:
             self.field = distance_field(self.grid, self._recover, self._memo)
             self._since_field = 0
         return self.field

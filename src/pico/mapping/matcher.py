@@ -62,6 +62,11 @@ class DistanceField:
     pad: int
     known: BoolArray  # (ny, nx) cells the grid has seen
     version: int  # the grid's version it was built from
+    # (ny, nx) on or next to a wall cell held back from the field (seen from one place so
+    # far, ``OccupancyGrid.matchable``): a beam ending there is new ground, not a misfit, and
+    # pairs with no wall (the older wall within reach would pull it, as a stale field did).
+    # None when nothing is held back.
+    held: BoolArray | None = None
 
 
 @dataclass(slots=True)
@@ -100,7 +105,7 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig, memo: FieldMemo | N
     the transform and the wall normals are made again only near cells that changed since."""
     r = grid.resolution
     k = max(1, math.ceil(cfg.field_reach / r))
-    wall = grid.occupied()
+    wall = grid.matchable()
     ny, nx = wall.shape
     pad = 2 * math.ceil(cfg.search_xy / r) + 1  # the corner's window, +-search, stays in the border
     key = (r, cfg.field_reach, cfg.coarse_sigma, float(pad))
@@ -156,7 +161,22 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig, memo: FieldMemo | N
         pad,
         grid.known(),
         grid.version,
+        _held(grid.held_back(), wall.shape),
     )
+
+
+def _held(cells: IntArray, shape: tuple[int, int]) -> BoolArray | None:
+    """The held-back wall cells and their eight neighbours (a return's noise puts it a cell
+    off), as a mask; made from those cells alone. None when there are none."""
+    if cells.size == 0:
+        return None
+    ny, nx = shape
+    iy, ix = np.divmod(cells, nx)
+    mask = np.zeros(shape, dtype=np.bool_)
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            mask[np.clip(iy + dy, 0, ny - 1), np.clip(ix + dx, 0, nx - 1)] = True
+    return mask
 
 
 def _distance(squared: IntArray32, resolution: float, reach: float) -> FloatArray:
@@ -299,7 +319,7 @@ def match_points(
     if len(local) == 0 or field.distance.size == 0:
         return _rejected(guess, "no valid beams" if len(local) == 0 else "empty map")
     seed = guess if heading_prior is None else Pose2D(guess.x, guess.y, heading_prior[0])
-    coarse = _coarse(field, local, seed, cfg)
+    coarse = _coarse(field, _off_held(field, local, seed), seed, cfg)
     pose, info = _refine(field, _evenly(local, cfg.refine_beams), coarse, cfg, heading_prior)
     return _verdict(field, local, pose, info, cfg, moved=math.hypot(pose.x - guess.x, pose.y - guess.y))
 
@@ -310,6 +330,21 @@ def _evenly(points: npt.NDArray[_T], count: int) -> npt.NDArray[_T]:
         return points
     picked: npt.NDArray[_T] = points[np.linspace(0, len(points) - 1, count).astype(np.intp)]
     return picked
+
+
+def _off_held(field: DistanceField, local: FloatArray, pose: Pose2D) -> FloatArray:
+    """The beams that do not end on a held-back wall at ``pose``: the coarse score has no
+    such walls, so those beams would shift the search onto an older wall within reach."""
+    if field.held is None:
+        return local
+    c, s = math.cos(pose.a), math.sin(pose.a)
+    ix = np.floor((pose.x + c * local[:, 0] - s * local[:, 1] - field.origin[0]) / field.resolution)
+    iy = np.floor((pose.y + s * local[:, 0] + c * local[:, 1] - field.origin[1]) / field.resolution)
+    ny, nx = field.held.shape
+    inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+    on = np.zeros(len(local), dtype=np.bool_)
+    on[inside] = field.held[iy[inside].astype(np.intp), ix[inside].astype(np.intp)]
+    return local if on.all() else local[~on]
 
 
 def _coarse(field: DistanceField, local: FloatArray, seed: Pose2D, cfg: MatchingConfig) -> Pose2D:
@@ -371,7 +406,10 @@ def _lines(
     iy = np.floor((y - field.origin[1]) / r).astype(np.intp)
     inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
     w = np.full(x.shape, -1, dtype=np.intp)
-    w[inside] = field.nearest.reshape(-1)[iy[inside] * nx + ix[inside]]
+    flat = iy[inside] * nx + ix[inside]
+    w[inside] = field.nearest.reshape(-1)[flat]
+    if field.held is not None:
+        w[inside] = np.where(field.held.reshape(-1)[flat], -1, w[inside])  # new ground: no pair
     found = w >= 0
     w = np.maximum(w, 0)
     normal = field.normals[w]
@@ -457,6 +495,8 @@ def _verdict(
     mapped[inside] = field.known[iy[inside], ix[inside]] | (
         field.distance[iy[inside], ix[inside]] < field.reach
     )
+    if field.held is not None:
+        mapped[inside] &= ~field.held[iy[inside], ix[inside]]  # walls seen from one place: new ground
     n_mapped = int(mapped.sum())
     judged = _evenly(np.flatnonzero(mapped), cfg.refine_beams)
     xj, yj = x[judged], y[judged]
