@@ -178,3 +178,39 @@ def test_a_match_is_fused_by_its_information_across_a_corridor_and_odometry_keep
     # An exact seed (the start) does not move.
     pose, _ = fused(seed, np.zeros((2, 2)), _match_at(1.04, 2.0, np.diag([1e6, 1e6, 1e5])), pinned_only=False)
     assert abs(pose.x - 1.0) < 1e-6
+
+
+@pytest.mark.parametrize("at_match", [True, False])
+def test_an_accepted_scan_is_mapped_at_the_match_not_at_the_fused_estimate_when_asked(
+    at_match: bool, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    cfg = load_sim_run_config(
+        overrides=[
+            "mapping.scan_matching=true",
+            "mapping.match_every=1",
+            f"mapping.write_at_match={str(at_match).lower()}",
+        ]
+    )
+    world = world_of(3, cfg)
+    poses = cell_centres(world, cfg)
+    loc = Localiser(
+        localiser_params(cfg),
+        cfg.occupancy,
+        cfg.matching,
+        HeadingAnchor(anchor_params(cfg)),
+        mapped(world, cfg, poses),
+    )
+    here = poses[len(poses) // 2]
+    odom = Odometry(here.x + 0.03, here.y - 0.02, here.a, 0.0)  # odometry 3.6 cm off
+    # As in a run (docs/mapping.md): the fusion keeps about half of odometry's pose.
+    loc.covariance = np.eye(2) * 0.003**2
+    written: list[Pose2D] = []
+    monkeypatch.setattr(loc.grid, "integrate_points", lambda local, ranges, pose: written.append(pose))
+    own = laser(world, cfg.sim.laser, seed=3)
+    assert loc.update(scan_points(cleaned(own.scan(here, 0.0))), NO_AXES, odom) is Verdict.ACCEPTED
+    assert loc.last is not None and len(written) == 1
+    matched, estimate = loc.last.pose, loc.correction.apply(odom)
+    assert math.hypot(matched.x - estimate.x, matched.y - estimate.y) > 0.005  # the fusion kept some
+    want = matched if at_match else estimate
+    assert math.hypot(written[0].x - want.x, written[0].y - want.y) < 1e-9
+    assert math.hypot(written[0].x - here.x, written[0].y - here.y) < (0.005 if at_match else 0.04)

@@ -38,3 +38,4 @@ class MappingConfig:
     loop_rebuild_move: float = bounded(0.0, 1.0)
     loop_min_inliers: float = bounded(0.0, 1.0)
     loop_min_conditioning: float = bounded(0.0, 1.0)
+    write_at_match: bool

@@ -61,6 +61,7 @@ class LocaliserParams:
     lost_after: int  # poor matches in a row that make the estimate lost
     fusion_drift: float  # m/sqrt(m): odometry's position random walk, the prior each match is weighed against
     loops: LoopParams | None  # loop closure's, None when off
+    write_at_match: bool  # an accepted match's scan enters the grid at the match's pose, not the fused one
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -191,7 +192,12 @@ class Localiser:
         self.verdict = verdict
         self.counts[verdict] += 1
         if verdict is not Verdict.POOR and self._since_grid >= self.p.grid_every and len(points.local):
-            self.grid.integrate_points(points.local, points.ranges, pose)
+            # The fused pose keeps part of odometry's step (its drift with it); the accepted match's
+            # pose is where the map itself puts the scan, so new walls join the old ones without it.
+            at = pose
+            if verdict is Verdict.ACCEPTED and self.p.write_at_match and self.last is not None:
+                at = self.last.pose
+            self.grid.integrate_points(points.local, points.ranges, at)
             self._since_grid = 0
             if self.loops is not None:
                 self._close_loops(points, pose, odom)

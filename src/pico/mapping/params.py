@@ -33,6 +33,7 @@ def localiser_params(cfg: Config) -> LocaliserParams:
         lost_after=m.lost_after,
         fusion_drift=m.fusion_drift,
         loops=loop_params(cfg) if m.loop_closure else None,
+        write_at_match=m.write_at_match,
     )
 
 
