@@ -33,10 +33,13 @@ def look_round(grid: OccupancyGrid, walls: np.ndarray, x: float, seed: int) -> N
 def test_a_wall_is_matched_against_only_once_seen_from_two_places_apart() -> None:
     grid = OccupancyGrid(HELD)
     look_round(grid, ROOM, 0.0, seed=1)
+    # Hit but not yet walls (one return: below the wall threshold) are held back too.
+    assert ((grid.logodds > 0) & ~grid.occupied()).any()
+    assert grid.held_back().size == (grid.logodds > 0).sum()
     look_round(grid, ROOM, 0.0, seed=2)
     assert grid.occupied().sum() > 200
     assert not grid.matchable().any()  # walls, but all seen from one place
-    assert grid.held_back().size == grid.occupied().sum()
+    assert grid.held_back().size == (grid.logodds > 0).sum()
     look_round(grid, ROOM, 0.2, seed=3)  # 20 cm on: under the baseline
     assert not grid.matchable().any()
     look_round(grid, ROOM, 0.5, seed=4)  # 50 cm from the first place

@@ -123,10 +123,12 @@ class OccupancyGrid:
         return wall
 
     def held_back(self) -> IntArray:
-        """Flat indices of the wall cells ``matchable`` leaves out (seen from one place so far)."""
+        """Flat indices of the cells with a wall's evidence that ``matchable`` leaves out: walls
+        seen from one place so far, and cells hit but not yet walls (one return: a beam ending
+        there would pair with an older wall within the field's reach, a stale field's pull)."""
         if self.cfg.wall_baseline <= 0.0:
             return np.zeros(0, dtype=np.intp)
-        cells: IntArray = np.flatnonzero(self.occupied() & ~self.confirmed)
+        cells: IntArray = np.flatnonzero((self.logodds > 0.0) & ~self.matchable())
         return cells
 
     def known(self) -> BoolArray:
