@@ -68,6 +68,7 @@ class LocaliserParams:
     bias: (
         BiasParams | None
     )  # odometry's yaw bias learned and the heading fused by information; None: taken whole
+    write_at_match: bool  # an accepted match's scan enters the grid at the match's pose, not the fused one
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -228,7 +229,12 @@ class Localiser:
         self.verdict = verdict
         self.counts[verdict] += 1
         if verdict is not Verdict.POOR and self._since_grid >= self.p.grid_every and len(points.local):
-            self.grid.integrate_points(points.local, points.ranges, pose)
+            # The fused pose keeps part of odometry's step (its drift with it); the accepted match's
+            # pose is where the map itself puts the scan, so new walls join the old ones without it.
+            at = pose
+            if verdict is Verdict.ACCEPTED and self.p.write_at_match and self.last is not None:
+                at = self.last.pose
+            self.grid.integrate_points(points.local, points.ranges, at)
             self._since_grid = 0
             if self.loops is not None:
                 self._close_loops(points, pose, odom)
@@ -285,7 +291,7 @@ class Localiser:
         f = self.field
         due = self._since_field >= self.p.field_every or self.poor_streak > 0  # a cleared door shows at once
         stale = f is not None and f.version != self.grid.version and due
-        if (f is None and self.grid.occupied().any()) or stale:
+        if (f is None and self.grid.matchable().any()) or stale:
             self.field = distance_field(self.grid, self._recover, self._memo)
             self._since_field = 0
         return self.field

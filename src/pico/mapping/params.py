@@ -38,6 +38,7 @@ def localiser_params(cfg: Config) -> LocaliserParams:
         fusion_drift=m.fusion_drift,
         loops=loop_params(cfg) if m.loop_closure else None,
         bias=bias_params(cfg) if m.odometry_bias else None,
+        write_at_match=m.write_at_match,
     )
 
 
