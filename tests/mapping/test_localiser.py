@@ -10,12 +10,11 @@ import pytest
 
 from pico.mapping.anchor import AxisSighting, HeadingAnchor
 from pico.mapping.frame import MapFromOdom
-from pico.mapping.grid import OccupancyGrid
 from pico.mapping.localiser import Localiser, Verdict, fused, scan_points
 from pico.mapping.matcher import Match
 from pico.mapping.params import anchor_params, localiser_params
 from pico.perception.scan import CleanScan, clean_scan
-from pico.types import Odometry, Pose2D, wrap_angle
+from pico.types import Odometry, Pose2D
 from sim.config import load_sim_run_config
 from tests.mapping.scenes import cell_centres, laser, mapped, world_of
 
@@ -179,55 +178,6 @@ def test_a_match_is_fused_by_its_information_across_a_corridor_and_odometry_keep
     # An exact seed (the start) does not move.
     pose, _ = fused(seed, np.zeros((2, 2)), _match_at(1.04, 2.0, np.diag([1e6, 1e6, 1e5])), pinned_only=False)
     assert abs(pose.x - 1.0) < 1e-6
-
-
-def _mapped_turned(world: object, cfg: object, poses: list[Pose2D], turn: float) -> OccupancyGrid:
-    """A grid of clean scans at the true poses written as if the map had turned ``turn`` rad about
-    the map frame's origin: the map a heading error written into it makes."""
-    grid = OccupancyGrid(CFG.occupancy)
-    las = laser(world, CFG.sim.laser, 0)  # type: ignore[arg-type]
-    c, s = math.cos(turn), math.sin(turn)
-    for p in poses:
-        for k in range(4):
-            pose = Pose2D(p.x, p.y, p.a + k * math.pi / 2)
-            written = Pose2D(c * p.x - s * p.y, s * p.x + c * p.y, pose.a + turn)
-            grid.integrate(las.scan(pose, 0.0), written)
-    return grid
-
-
-@pytest.mark.parametrize(
-    ("scatters", "follows"),
-    [([0.0005] * 10, "axes"), ([0.012] * 10, "walls"), ([0.012] * 30 + [0.0005] * 10, "walls")],
-    ids=["exact", "jittered", "jittered-then-a-few-agreeing"],
-)
-def test_the_scan_s_axes_hold_the_heading_against_a_turned_map_as_sure_as_their_walls_agree(
-    scatters: list[float], follows: str
-) -> None:
-    # A map turned 1 degree (the heading error the walls alone let japan11's map take). A micromouse
-    # view's exact walls (their scatter 0.03 degrees) hold the heading near the truth; a jittered
-    # maze's (0.7 degrees) leave it to the map's walls, as before, also when a few views' walls
-    # then agree by chance (gen:4 at 50 s: three walls within 0.05 degrees, the axes 0.6 off).
-    world = world_of(3, CFG)
-    poses = cell_centres(world, CFG)
-    turn = math.radians(1.0)
-    anchor = HeadingAnchor(anchor_params(CFG))
-    anchor.axis = 0.0  # the maze's axes learned right: the generated maze is laid out along x and y
-    loc = Localiser(
-        localiser_params(CFG), CFG.occupancy, CFG.matching, anchor, _mapped_turned(world, CFG, poses, turn)
-    )
-    here = poses[len(poses) // 2]
-    c, s = math.cos(turn), math.sin(turn)
-    on_map = Pose2D(c * here.x - s * here.y, s * here.x + c * here.y, here.a)  # where the map has it
-    odom = Odometry(on_map.x, on_map.y, here.a, 0.0)
-    own = laser(world, CFG.sim.laser, seed=3)
-    for scatter in scatters:
-        axes = AxisSighting(wrap_angle(anchor.axis - here.a), 5.0, 0.0, scatter, 6.0)  # the true heading's
-        assert loc.update(scan_points(cleaned(own.scan(here, 0.0))), axes, odom) is Verdict.ACCEPTED
-    off = math.degrees(wrap_angle(loc.correction.apply(odom).a - here.a))
-    if follows == "axes":
-        assert abs(off) < 0.4  # the walls' 1 degree mostly refused
-    else:
-        assert abs(off - 1.0) < 0.2  # the map's heading, the axes weighing little
 
 
 @pytest.mark.parametrize("at_match", [True, False])

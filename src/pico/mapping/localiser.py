@@ -56,9 +56,6 @@ class LocaliserParams:
     track_xy: float  # m: half-width of the coarse translation window while tracking
     track_angle: float  # deg: half-width of the coarse heading window while tracking
     heading_sigma: float  # rad: the anchored heading's weight in the refinement
-    axes_sigma_min: float  # rad: the least spread the scan's own axes get as the heading prior
-    axes_spread_factor: float  # the scan's axes' prior spread, in units of its walls' scatter's
-    axes_scatter_scans: int  # scans the walls' scatter about the axes is averaged over
     match_every: int  # scans between matches: odometry carries the pose in between
     grid_every: int  # scans between grid updates (taken on matched scans only)
     field_every: int  # scans between distance-field rebuilds (when the grid changed)
@@ -140,10 +137,6 @@ class Localiser:
         )
         self.closure: Closure | None = None  # the last loop closed
         self.bias = OdometryBias(p.bias) if p.bias is not None else None
-        # The walls' scatter about the axes, squared, averaged over scans (rad^2): how straight
-        # this part of the maze is. One scan's few walls can agree by chance (gen:4 at 50 s: three,
-        # 0.05-0.2 degrees, while the axes were 0.6 off), the maze's walls do not.
-        self.scatter2: float | None = None
 
     @property
     def correction(self) -> MapFromOdom:
@@ -168,13 +161,6 @@ class Localiser:
             # degrees of noise) would be taken for odometry's bias. Without matches (poor, unmapped,
             # before the map) the axes hold it as before (docs/mapping.md, "The odometry bias").
             self.anchor.correction = held
-        if math.isfinite(axes.scatter):
-            s2 = axes.scatter**2
-            self.scatter2 = (
-                s2
-                if self.scatter2 is None
-                else self.scatter2 + (s2 - self.scatter2) / self.p.axes_scatter_scans
-            )
         if not self.p.scan_matching:
             return self.verdict  # NO_MAP: the heading is anchored, the position is odometry's
         last = self._odom
@@ -199,8 +185,7 @@ class Localiser:
             window = self._search if self.poor_streak else self._track
             # The beams through a door being cleared see ground the map has not: judged without them.
             local = points.local[~self.opened.beams_through(self.grid, points.local, seed_pose)]
-            prior = self._heading_prior(pose.a, axes)
-            m = match_points(field, local, pose, window, prior)
+            m = match_points(field, local, pose, window, (pose.a, self.p.heading_sigma))
             self.last = m
             was_lost = self.lost
             verdict = self._judge(m)
@@ -239,24 +224,6 @@ class Localiser:
             if self.loops is not None:
                 self._close_loops(points, pose, odom)
         return verdict
-
-    def _heading_prior(self, anchored: float, axes: AxisSighting) -> tuple[float, float]:
-        """The refinement's heading prior: the heading this scan's axes gave, as sure as the maze's
-        walls agree with each other; the anchored heading when the anchor did not use the axes.
-
-        The matched heading is the map's, and the map is written at the matched headings: left to
-        the walls alone its heading walks (japan11: 0.2 -> 0.8 degrees in half a second of a turn,
-        then 1-1.8 degrees for the rest of the run, 30 cm at 10 m; docs/mapping.md). The axes hold
-        the maze's own heading, to what the scatter of the walls says (averaged over scans, over
-        the root of this scan's number of walls): 0.08 degrees (median) a wall in a micromouse
-        maze, whose walls are exact, 0.5-0.7 on a generated maze's jittered ones, where the prior,
-        ``axes_spread_factor`` times that, weighs little against the beams.
-        """
-        sighted = self.anchor.sighted
-        if sighted is None or self.scatter2 is None or axes.walls <= 0.0:
-            return anchored, self.p.heading_sigma
-        spread = self.p.axes_spread_factor * math.sqrt(self.scatter2 / axes.walls)
-        return sighted, min(self.p.heading_sigma, max(self.p.axes_sigma_min, spread))
 
     def _close_loops(self, points: ScanPoints, pose: Pose2D, odom: Odometry) -> None:
         """Hand the mapped scan to the loop closer; after a closure, the pose and the grid it corrected."""

@@ -502,17 +502,7 @@ def _verdict(
     xj, yj = x[judged], y[judged]
     m, _, found = _lines(field, xj, yj, *_sides(xj - pose.x, yj - pose.y))
     fits = found & (np.hypot(xj - m[:, 0], yj - m[:, 1]) < cfg.inlier_distance)
-    # A beam ending by a wall cell through which no line fits (a post's, a corner's) has no face to
-    # be judged by: left out of the share, as a beam past the map is (the refinement leaves it out
-    # too). Seen close in a micromouse dead end they were an eighth of the scan, every match there
-    # failed at the true pose and, the grid taking no poor scan, PICO drove on unmapped and lost
-    # (docs/mapping.md). A beam ending in the open, or by a face, still counts.
-    ends = iy[judged] * nx + ix[judged]
-    near = field.nearest.reshape(-1)[ends]
-    faceless = (near >= 0) & ~field.lined[np.maximum(near, 0)]
-    faceless &= field.distance.reshape(-1)[ends] < cfg.inlier_distance
-    counted = judged.size - int(faceless.sum())
-    fraction = float(fits.sum()) / counted if counted else 0.0
+    fraction = float(fits.sum()) / judged.size if judged.size else 0.0
     eig = np.linalg.eigvalsh(info[:2, :2])
     conditioning = float(eig[0] / eig[1]) if eig[1] > 0.0 else 0.0
     crossing = _crossing_fraction(field, local, pose, cfg)
