@@ -7,7 +7,10 @@ import math
 
 import numpy as np
 
+from pico.mapping.anchor import HeadingAnchor
 from pico.mapping.grid import OccupancyGrid
+from pico.mapping.localiser import Localiser
+from pico.mapping.params import anchor_params, localiser_params
 from pico.maze import World, door_rows, wall_rectangles
 from pico.types import LaserScan, Pose2D
 from sim.config import LaserConfig, SimRunConfig, default_sim_run_config
@@ -55,6 +58,13 @@ def mapped(world: World, cfg: SimRunConfig, poses: list[Pose2D], seed: int = 0) 
             pose = Pose2D(p.x, p.y, p.a + k * math.pi / 2)
             grid.integrate(las.scan(pose, 0.0), pose)
     return grid
+
+
+def localiser_on(cfg: SimRunConfig, grid: OccupancyGrid | None = None) -> Localiser:
+    """The localiser as ``cfg`` builds it, with a fresh heading anchor, matching against ``grid``."""
+    return Localiser(
+        localiser_params(cfg), cfg.occupancy, cfg.matching, HeadingAnchor(anchor_params(cfg)), grid
+    )
 
 
 def scan_at(las: Laser, pose: Pose2D) -> LaserScan:

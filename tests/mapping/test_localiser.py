@@ -8,15 +8,14 @@ import math
 import numpy as np
 import pytest
 
-from pico.mapping.anchor import AxisSighting, HeadingAnchor
+from pico.mapping.anchor import AxisSighting
 from pico.mapping.frame import MapFromOdom
 from pico.mapping.localiser import Localiser, Verdict, fused, scan_points
 from pico.mapping.matcher import Match
-from pico.mapping.params import anchor_params, localiser_params
 from pico.perception.scan import CleanScan, clean_scan
 from pico.types import Odometry, Pose2D
 from sim.config import load_sim_run_config
-from tests.mapping.scenes import cell_centres, laser, mapped, world_of
+from tests.mapping.scenes import cell_centres, laser, localiser_on, mapped, world_of
 
 # The localiser as it runs when on, but matching every scan: these tests judge each scan's verdict.
 CFG = load_sim_run_config(overrides=["mapping.scan_matching=true", "mapping.match_every=1"])
@@ -33,13 +32,7 @@ def cleaned(scan: object) -> CleanScan:
 def test_poor_matches_leave_the_estimate_alone_lower_the_confidence_and_end_lost_until_one_fits() -> None:
     world = world_of(3, CFG)
     poses = cell_centres(world, CFG)
-    loc = Localiser(
-        localiser_params(CFG),
-        CFG.occupancy,
-        CFG.matching,
-        HeadingAnchor(anchor_params(CFG)),
-        mapped(world, CFG, poses),
-    )
+    loc = localiser_on(CFG, mapped(world, CFG, poses))
     here = poses[len(poses) // 2]
     odom = Odometry(here.x + 0.05, here.y - 0.04, here.a + math.radians(0.3), 0.0)  # 6 cm off
     other = laser(world_of(11, CFG), CFG.sim.laser, seed=2)  # another maze: a view that fits nowhere here
@@ -65,13 +58,7 @@ def test_only_every_match_every_th_scan_is_matched_and_the_others_keep_the_last_
     poses = cell_centres(world, SHIPPED)
     every = SHIPPED.mapping.match_every
     assert every > 1
-    loc = Localiser(
-        localiser_params(SHIPPED),
-        SHIPPED.occupancy,
-        SHIPPED.matching,
-        HeadingAnchor(anchor_params(SHIPPED)),
-        mapped(world, SHIPPED, poses),
-    )
+    loc = localiser_on(SHIPPED, mapped(world, SHIPPED, poses))
     here = poses[len(poses) // 2]
     odom = Odometry(here.x, here.y, here.a, 0.0)
     own = laser(world, SHIPPED.sim.laser, seed=3)
@@ -93,9 +80,7 @@ def test_an_opened_door_is_cleared_from_the_map_without_moving_the_estimate() ->
     here = Pose2D(near.x, near.y, math.atan2(my - near.y, mx - near.x))  # facing the door
     door_cell = grid.cells(np.array([mx]), np.array([my]))
     assert grid.occupied()[door_cell[1][0], door_cell[0][0]]
-    loc = Localiser(
-        localiser_params(CFG), CFG.occupancy, CFG.matching, HeadingAnchor(anchor_params(CFG)), grid
-    )
+    loc = localiser_on(CFG, grid)
     opened = laser(dataclasses.replace(world, doors=()), CFG.sim.laser, seed=4)
     odom = Odometry(here.x, here.y, here.a, 0.0)
     scan = scan_points(cleaned(opened.scan(here, 0.0)))
@@ -121,13 +106,7 @@ def test_standing_in_an_opened_door_the_localiser_alone_frees_its_cells_and_matc
     near = min(poses, key=lambda p: math.hypot(p.x - mx, p.y - my))
     facing = math.atan2(my - near.y, mx - near.x)
     here = Pose2D(near.x, near.y, facing)
-    loc = Localiser(
-        localiser_params(SHIPPED),
-        SHIPPED.occupancy,
-        SHIPPED.matching,
-        HeadingAnchor(anchor_params(SHIPPED)),
-        grid,
-    )
+    loc = localiser_on(SHIPPED, grid)
     opened = laser(dataclasses.replace(world, doors=()), SHIPPED.sim.laser, seed=4)
     odom = Odometry(here.x, here.y, here.a, 0.0)
     scan = scan_points(cleaned(opened.scan(here, 0.0)))
@@ -193,13 +172,7 @@ def test_an_accepted_scan_is_mapped_at_the_match_not_at_the_fused_estimate_when_
     )
     world = world_of(3, cfg)
     poses = cell_centres(world, cfg)
-    loc = Localiser(
-        localiser_params(cfg),
-        cfg.occupancy,
-        cfg.matching,
-        HeadingAnchor(anchor_params(cfg)),
-        mapped(world, cfg, poses),
-    )
+    loc = localiser_on(cfg, mapped(world, cfg, poses))
     here = poses[len(poses) // 2]
     odom = Odometry(here.x + 0.03, here.y - 0.02, here.a, 0.0)  # odometry 3.6 cm off
     # As in a run (docs/mapping.md): the fusion keeps about half of odometry's pose.

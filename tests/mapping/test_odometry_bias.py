@@ -8,14 +8,13 @@ import math
 import numpy as np
 import pytest
 
-from pico.mapping.anchor import AxisSighting, HeadingAnchor
-from pico.mapping.localiser import Localiser, Verdict, scan_points
+from pico.mapping.anchor import AxisSighting
+from pico.mapping.localiser import Verdict, scan_points
 from pico.mapping.odometry_bias import BiasParams, OdometryBias, body_increment, heading_information
-from pico.mapping.params import anchor_params, localiser_params
 from pico.perception.scan import CleanScan, clean_scan
 from pico.types import Odometry
 from sim.config import load_sim_run_config
-from tests.mapping.scenes import cell_centres, laser, mapped, world_of
+from tests.mapping.scenes import cell_centres, laser, localiser_on, mapped, world_of
 
 PARAMS = BiasParams(heading_drift=0.01, bias_walk=0.02, bias_sigma=0.03, fuse_heading=True)
 TRUE_BIAS = np.array([0.03, -0.01, 0.005])  # rad/m along x and y, rad/rad turned: wheels within 1%
@@ -89,13 +88,7 @@ def test_between_matches_the_localiser_turns_odometry_by_the_learned_bias_and_th
     here = poses[len(poses) // 2]
     own = laser(world, CFG.sim.laser, seed=3)
     scan = scan_points(_cleaned(own.scan(here, 0.0)))
-    loc = Localiser(
-        localiser_params(CFG),
-        CFG.occupancy,
-        CFG.matching,
-        HeadingAnchor(anchor_params(CFG)),
-        mapped(world, CFG, poses),
-    )
+    loc = localiser_on(CFG, mapped(world, CFG, poses))
     assert loc.bias is not None
     loc.bias.bias = np.array([0.03, 0.0, 0.0])
     c, s = math.cos(here.a), math.sin(here.a)
