@@ -10,18 +10,17 @@ from __future__ import annotations
 
 import argparse
 import json
-import multiprocessing
 import os
 import signal
 import sys
 import threading
 import time
-from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from pathlib import Path
 from typing import Any
 
 from pico.bench.jobs import ERROR, INVALID, Job, failure_row, job_key, make_jobs, run_job
 from pico.bench.journal import Journal
+from pico.bench.pool import WorkerDied, WorkerPool
 from pico.bench.table import format_table, summarise
 from pico.errors import UserError
 from pico.progress import Progress
@@ -30,14 +29,13 @@ _STOP_POLL = 0.2  # [s] how soon a stop request is seen while every worker is bu
 
 
 def _run(jobs: list[Job], workers: int, journal: Journal | None) -> list[dict[str, Any]]:
-    """Run the jobs on a pool of ``workers`` processes; each finished one goes into the journal at once.
+    """Run the jobs on ``workers`` processes; each finished one goes into the journal at once.
 
     On Ctrl-C or SIGTERM the workers are killed rather than waited for (a run
     can take a minute): what finished is in the journal, the rest runs next time.
     SIGTERM matters because a bench started in the background ignores SIGINT.
-    The signal handler only sets a flag, and the loop raises KeyboardInterrupt at
-    a point of its own: raised from the handler, it could land inside the pool's
-    locks and come out as "release unlocked lock" with a traceback.
+    The signal handler only sets a flag, which the pool sees within ``_STOP_POLL``:
+    raised from the handler, the interrupt could land anywhere in the parent.
     """
     rows: list[dict[str, Any]] = []
     if not jobs:
@@ -47,18 +45,14 @@ def _run(jobs: list[Job], workers: int, journal: Journal | None) -> list[dict[st
     previous = {
         s: signal.signal(s, lambda signum, frame: stop.set()) for s in (signal.SIGINT, signal.SIGTERM)
     }
-    pool = ProcessPoolExecutor(max_workers=workers, initializer=_leave_signals_to_parent)
     try:
-        pending: dict[Future[list[dict[str, Any]]], Job] = {pool.submit(run_job, job): job for job in jobs}
-        while pending and not stop.is_set():
-            done, _ = wait(pending, timeout=_STOP_POLL, return_when=FIRST_COMPLETED)
-            for fut in done:
-                job = pending.pop(fut)
-                try:
-                    new = fut.result()
-                except Exception as exc:  # the worker process itself died
-                    new = [failure_row(job, ERROR, f"worker died: {exc}")]
+        with WorkerPool(run_job, workers) as pool:
+            for job, result in pool.results(jobs, stop, _STOP_POLL):
+                if isinstance(result, WorkerDied):  # the worker process itself died
+                    new = [failure_row(job, ERROR, f"worker died (exit code {result.exitcode})")]
                     new[0] |= {"world_set": job.world_set, "world_spec": job.world}
+                else:
+                    new = result
                 if journal is not None:
                     journal.record(job_key(job), new)
                 rows.extend(new)
@@ -66,9 +60,6 @@ def _run(jobs: list[Job], workers: int, journal: Journal | None) -> list[dict[st
                     1, f"{Path(job.world).name} {job.strategy} seed {job.seed}: {new[-1]['result']}"
                 )
         if stop.is_set():
-            pool.shutdown(wait=False, cancel_futures=True)
-            for child in multiprocessing.active_children():
-                child.terminate()
             if journal is not None:
                 print(
                     f"\n{len(journal)} finished runs are in {journal.path}: run the same command to go on",
@@ -78,15 +69,8 @@ def _run(jobs: list[Job], workers: int, journal: Journal | None) -> list[dict[st
     finally:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
-    pool.shutdown()
     progress.close()
     return rows
-
-
-def _leave_signals_to_parent() -> None:
-    """Workers ignore Ctrl-C and die on SIGTERM: the parent stops them, with no traceback from each."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not the parent's handler, inherited through fork
 
 
 def bench_command(args: argparse.Namespace) -> int:
