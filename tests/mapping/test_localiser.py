@@ -14,11 +14,14 @@ from pico.mapping.localiser import Localiser, Verdict, fused, scan_points
 from pico.mapping.matcher import Match
 from pico.perception.scan import CleanScan, clean_scan
 from pico.types import Odometry, Pose2D
-from sim.config import load_sim_run_config
+from sim.config import SimRunConfig, load_sim_run_config
 from tests.mapping.scenes import cell_centres, laser, localiser_on, mapped, world_of
 
-# The localiser as it runs when on, but matching every scan: these tests judge each scan's verdict.
-CFG = load_sim_run_config(overrides=["mapping.scan_matching=true", "mapping.match_every=1"])
+# The localiser as it runs when on, but matching every scan (standing or not): these tests judge each
+# scan's verdict.
+CFG = load_sim_run_config(
+    overrides=["mapping.scan_matching=true", "mapping.match_every=1", "mapping.match_travel=0"]
+)
 SHIPPED = load_sim_run_config(overrides=["mapping.scan_matching=true"])
 NO_AXES = AxisSighting(None, 0.0, 0.0)  # the anchor stays out of it: only the matcher speaks
 
@@ -53,21 +56,72 @@ def test_poor_matches_leave_the_estimate_alone_lower_the_confidence_and_end_lost
     assert abs(fixed.a - here.a) < math.radians(0.5)
 
 
-def test_only_every_match_every_th_scan_is_matched_and_the_others_keep_the_last_verdict() -> None:
+@pytest.mark.parametrize("rate", [0.0, 0.3, 1.2])
+def test_matches_and_grid_updates_come_as_pico_turns_or_the_clock_runs_never_more_often_than_the_scan_count(
+    rate: float,
+) -> None:
+    m = SHIPPED.mapping
+    matched, written = _turning_on_the_spot(SHIPPED, rate)
+    if rate == 0.0:  # standing: on the clock alone
+        assert matched == every(round(m.match_period * 30)) and written == every(round(m.grid_period * 30))
+    else:  # the turn since the last one, in scans; no sooner than the scan count
+        match_gap = max(m.match_every, math.ceil(math.radians(m.match_turn) / (rate / 30) - 1e-9))
+        grid_turn = math.ceil(math.radians(m.grid_turn) / (rate / 30) - 1e-9)
+        grid_gap = match_gap * max(math.ceil(m.grid_every / match_gap), math.ceil(grid_turn / match_gap))
+        assert matched == every(match_gap) and written == every(grid_gap)
+    assert (rate, len(matched), len(written)) in [(0.0, 5, 3), (0.3, 7, 4), (1.2, 21, 11)]  # the figures
+
+
+def test_standing_after_a_poor_match_matches_come_on_the_scan_count_so_lost_takes_as_long_as_driving() -> (
+    None
+):
     world = world_of(3, SHIPPED)
     poses = cell_centres(world, SHIPPED)
-    every = SHIPPED.mapping.match_every
-    assert every > 1
     loc = localiser_on(SHIPPED, mapped(world, SHIPPED, poses))
     here = poses[len(poses) // 2]
     odom = Odometry(here.x, here.y, here.a, 0.0)
-    own = laser(world, SHIPPED.sim.laser, seed=3)
-    matched = []
-    for _ in range(2 * every + 1):
-        before = sum(loc.counts.values())
-        assert loc.update(scan_points(cleaned(own.scan(here, 0.0))), NO_AXES, odom) is Verdict.ACCEPTED
-        matched.append(sum(loc.counts.values()) - before)
-    assert matched == ([1] + [0] * (every - 1)) * 2 + [1]
+    other = laser(world_of(11, SHIPPED), SHIPPED.sim.laser, seed=2)  # a view that fits nowhere here
+    m = SHIPPED.mapping
+    scans = 1 + (m.lost_after - 1) * m.match_every  # 28 scans, under a second: not the clock's 5 s
+    for k in range(scans):
+        assert not loc.lost
+        loc.update(scan_points(cleaned(other.scan(here, k / 30.0))), NO_AXES, odom)
+    assert loc.lost and loc.counts[Verdict.POOR] == m.lost_after
+
+
+def test_however_fast_pico_turns_no_match_comes_sooner_than_match_every_scans() -> None:
+    cfg = load_sim_run_config(overrides=["mapping.scan_matching=true", "mapping.match_turn=0.5"])
+    matched, _ = _turning_on_the_spot(cfg, 1.2)  # 2.3 deg a scan: every scan would be due
+    assert matched == every(cfg.mapping.match_every)
+
+
+def _turning_on_the_spot(cfg: SimRunConfig, rate: float) -> tuple[list[int], list[int]]:
+    """Two seconds turning on the spot at ``rate`` rad/s, a scan every 1/30 s: the scans matched and
+    those mapped."""
+    world = world_of(3, cfg)
+    poses = cell_centres(world, cfg)
+    loc = localiser_on(cfg, mapped(world, cfg, poses))
+    here = poses[len(poses) // 2]
+    own = laser(world, cfg.sim.laser, seed=3)
+    matched, written = [], []
+    for k in range(61):
+        t = k / 30.0
+        pose = Pose2D(here.x, here.y, here.a + rate * t)
+        before, version = sum(loc.counts.values()), loc.grid.version
+        verdict = loc.update(
+            scan_points(cleaned(own.scan(pose, t))), NO_AXES, Odometry(pose.x, pose.y, pose.a, t)
+        )
+        assert verdict is Verdict.ACCEPTED
+        if sum(loc.counts.values()) > before:
+            matched.append(k)
+        if loc.grid.version != version:
+            written.append(k)
+    return matched, written
+
+
+def every(gap: int) -> list[int]:
+    """The scans of those two seconds, one in ``gap``."""
+    return list(range(0, 61, gap))
 
 
 def test_an_opened_door_is_cleared_from_the_map_without_moving_the_estimate() -> None:
@@ -110,8 +164,8 @@ def test_standing_in_an_opened_door_the_localiser_alone_frees_its_cells_and_matc
     opened = laser(dataclasses.replace(world, doors=()), SHIPPED.sim.laser, seed=4)
     odom = Odometry(here.x, here.y, here.a, 0.0)
     scan = scan_points(cleaned(opened.scan(here, 0.0)))
-    for _ in range(90):  # 3 s at 30 Hz
-        loc.update(scan, NO_AXES, odom)
+    for k in range(90):  # 3 s at 30 Hz: standing, the schedule matches and maps on the clock
+        loc.update(dataclasses.replace(scan, stamp=k / 30.0), NO_AXES, odom)
     door_cells = _along_door(loc, door)
     assert loc.grid.free()[door_cells[1], door_cells[0]].all()  # free, not just under the wall threshold
     assert loc.verdict is Verdict.ACCEPTED  # matching again, with the door open on the map
@@ -167,6 +221,7 @@ def test_an_accepted_scan_is_mapped_at_the_match_not_at_the_fused_estimate_when_
         overrides=[
             "mapping.scan_matching=true",
             "mapping.match_every=1",
+            "mapping.match_travel=0",
             f"mapping.write_at_match={str(at_match).lower()}",
         ]
     )

@@ -7,7 +7,8 @@ odometry pose at the scan's time:
 
 1. the heading anchor fuses the scan's maze axes into the map -> odom
    correction (heading only);
-2. the scan is matched against the field, seeded by the corrected odometry
+2. once PICO moved or turned enough since the last match (or waited long
+   enough, ``schedule.py``), the scan is matched against the field, seeded by the corrected odometry
    pose, with the anchored heading as the heading prior; the tracking window
    is narrow, the full ``[matching]`` window is used after a poor match;
 3. the verdict decides what the correction takes:
@@ -20,9 +21,10 @@ odometry pose at the scan's time:
      exit): nothing, odometry carries the pose;
    - a poor fit (beams off the walls or through them): nothing, and it
      counts towards ``lost``;
-4. every ``grid_every`` scans the grid takes the scan at the corrected pose,
-   except after a poor fit (the pose is in doubt: it would smear the map);
-   the field is rebuilt every ``field_every`` scans when the grid changed;
+4. the grid takes a matched scan at the corrected pose once PICO moved or
+   turned enough since the last write (or waited long enough), except after
+   a poor fit (the pose is in doubt: it would smear the map); the field is
+   rebuilt every ``field_every`` scans when the grid changed;
 5. with loop closure on, each mapped scan also goes to the ``LoopCloser``: a
    closed loop sets the pose and may replace the grid (``loops.py``).
 
@@ -46,6 +48,7 @@ from pico.mapping.loops import Closure, LoopCloser, LoopParams
 from pico.mapping.matcher import DistanceField, FieldMemo, Match, distance_field, match_points, opened_walls
 from pico.mapping.odometry_bias import BiasParams, OdometryBias, body_increment, heading_information
 from pico.mapping.opened import OpenedCells
+from pico.mapping.schedule import MotionGate, SinceLast
 from pico.perception.scan import CleanScan
 from pico.types import FloatArray, Odometry, Pose2D, wrap_angle
 
@@ -56,8 +59,10 @@ class LocaliserParams:
     track_xy: float  # m: half-width of the coarse translation window while tracking
     track_angle: float  # deg: half-width of the coarse heading window while tracking
     heading_sigma: float  # rad: the anchored heading's weight in the refinement
-    match_every: int  # scans between matches: odometry carries the pose in between
-    grid_every: int  # scans between grid updates (taken on matched scans only)
+    match_every: int  # scans between matches at least: odometry carries the pose in between
+    match_gate: MotionGate  # ... and the motion (or time) since the last match that makes the next due
+    grid_every: int  # scans between grid updates at least (taken on matched scans only)
+    grid_gate: MotionGate  # ... and the motion (or time) since the last update that makes the next due
     field_every: int  # scans between distance-field rebuilds (when the grid changed)
     lost_after: int  # poor matches in a row that make the estimate lost
     fusion_drift: float  # m/sqrt(m): odometry's position random walk, the prior each match is weighed against
@@ -123,6 +128,8 @@ class Localiser:
         self._since_grid = p.grid_every  # the first scan builds the map
         self._since_field = 0
         self._since_match = p.match_every  # the first scan with a field is matched
+        self._moved_match = SinceLast(p.match_gate)  # none yet: the first match is due
+        self._moved_grid = SinceLast(p.grid_gate)  # none yet: the first scan builds the map
         # The position estimate's covariance (m^2, map frame): grows with odometry's travel,
         # shrinks with each fused match. The start pose is exact.
         self.covariance = np.zeros((2, 2))
@@ -174,9 +181,10 @@ class Localiser:
         self._since_grid += 1
         self._since_field += 1
         self._since_match += 1
-        if self._since_match < self.p.match_every and self.field is not None:
+        if self.field is not None and not self._match_due(points.stamp):
             return self.verdict  # odometry carries the last match's correction until the next one
         self._since_match = 0
+        self._moved_match.mark(points.stamp)
         seed = self.correction.apply(odom)
         pose = seed_pose = Pose2D(seed.x, seed.y, seed.a)
         field = self._field_now()
@@ -213,7 +221,7 @@ class Localiser:
                 self.opened.add(*cleared)
         self.verdict = verdict
         self.counts[verdict] += 1
-        if verdict is not Verdict.POOR and self._since_grid >= self.p.grid_every and len(points.local):
+        if verdict is not Verdict.POOR and self._grid_due(points.stamp) and len(points.local):
             # The fused pose keeps part of odometry's step (its drift with it); the accepted match's
             # pose is where the map itself puts the scan, so new walls join the old ones without it.
             at = pose
@@ -221,9 +229,28 @@ class Localiser:
                 at = self.last.pose
             self.grid.integrate_points(points.local, points.ranges, at)
             self._since_grid = 0
+            self._moved_grid.mark(points.stamp)
             if self.loops is not None:
                 self._close_loops(points, pose, odom)
         return verdict
+
+    def _match_due(self, stamp: float) -> bool:
+        """A match on this scan: ``match_every`` scans since the last, and PICO moved, turned or
+        waited enough since; after a poor match, and while an opened door is being cleared, on
+        the scan count alone: ``lost_after`` poor matches in a row take the same time standing
+        or driving, and the door's cells read free in the 3 s tremaux's restart stands in it."""
+        if self._since_match < self.p.match_every:
+            return False
+        return self.poor_streak > 0 or len(self.opened) > 0 or self._moved_match.due(stamp)
+
+    def _grid_due(self, stamp: float) -> bool:
+        """The grid takes this (matched) scan: ``grid_every`` scans since the last, and PICO
+        moved, turned or waited enough since: standing, the same view adds only time. Until the
+        first field, and while an opened door is being cleared, on the scan count alone: the map
+        must get its walls to match against, and the door's misses to read free."""
+        if self._since_grid < self.p.grid_every:
+            return False
+        return self.field is None or len(self.opened) > 0 or self._moved_grid.due(stamp)
 
     def _close_loops(self, points: ScanPoints, pose: Pose2D, odom: Odometry) -> None:
         """Hand the mapped scan to the loop closer; after a closure, the pose and the grid it corrected."""
@@ -247,11 +274,15 @@ class Localiser:
         )
 
     def _travelled(self, odom: Odometry) -> None:
-        """Grow the covariance by odometry's random walk over the travel since the last scan."""
+        """Grow the covariance by odometry's random walk over the travel since the last scan;
+        count the travel and turning towards the schedule."""
         last, self._odom = self._odom, odom
         if last is not None:
             travel = math.hypot(odom.x - last.x, odom.y - last.y)
             self.covariance += np.eye(2) * (self.p.fusion_drift**2 * travel)
+            turn = wrap_angle(odom.a - last.a)
+            self._moved_match.move(travel, turn)
+            self._moved_grid.move(travel, turn)
 
     def _field_now(self) -> DistanceField | None:
         """The field to match against, rebuilt on the schedule (at once while there is none)."""

@@ -9,6 +9,7 @@ from pico.mapping.anchor import AnchorParams
 from pico.mapping.localiser import LocaliserParams
 from pico.mapping.loops import LoopParams
 from pico.mapping.odometry_bias import BiasParams
+from pico.mapping.schedule import MotionGate
 
 
 def anchor_params(cfg: Config) -> AnchorParams:
@@ -29,7 +30,9 @@ def localiser_params(cfg: Config) -> LocaliserParams:
         track_angle=m.track_search_angle,
         heading_sigma=m.match_heading_sigma,
         match_every=m.match_every,
+        match_gate=MotionGate(m.match_travel, math.radians(m.match_turn), m.match_period),
         grid_every=m.grid_every,
+        grid_gate=MotionGate(m.grid_travel, math.radians(m.grid_turn), m.grid_period),
         field_every=m.field_every,
         lost_after=m.lost_after,
         fusion_drift=m.fusion_drift,
