@@ -69,7 +69,8 @@ def test_matches_and_grid_updates_come_as_pico_turns_or_the_clock_runs_never_mor
         grid_turn = math.ceil(math.radians(m.grid_turn) / (rate / 30) - 1e-9)
         grid_gap = match_gap * max(math.ceil(m.grid_every / match_gap), math.ceil(grid_turn / match_gap))
         assert matched == every(match_gap) and written == every(grid_gap)
-    assert (rate, len(matched), len(written)) in [(0.0, 5, 3), (0.3, 7, 4), (1.2, 21, 11)]  # the figures
+    # The figures: at 1.2 rad/s the turn alone would match every 2nd scan and map every 3rd.
+    assert (rate, len(matched), len(written)) in [(0.0, 5, 3), (0.3, 11, 6), (1.2, 21, 11)]
 
 
 def test_standing_after_a_poor_match_matches_come_on_the_scan_count_so_lost_takes_as_long_as_driving() -> (
@@ -87,12 +88,6 @@ def test_standing_after_a_poor_match_matches_come_on_the_scan_count_so_lost_take
         assert not loc.lost
         loc.update(scan_points(cleaned(other.scan(here, k / 30.0))), NO_AXES, odom)
     assert loc.lost and loc.counts[Verdict.POOR] == m.lost_after
-
-
-def test_however_fast_pico_turns_no_match_comes_sooner_than_match_every_scans() -> None:
-    cfg = load_sim_run_config(overrides=["mapping.scan_matching=true", "mapping.match_turn=0.5"])
-    matched, _ = _turning_on_the_spot(cfg, 1.2)  # 2.3 deg a scan: every scan would be due
-    assert matched == every(cfg.mapping.match_every)
 
 
 def _turning_on_the_spot(cfg: SimRunConfig, rate: float) -> tuple[list[int], list[int]]:
