@@ -23,6 +23,19 @@ CFG = load_sim_run_config(
     overrides=["mapping.scan_matching=true", "mapping.match_every=1", "mapping.match_travel=0"]
 )
 SHIPPED = load_sim_run_config(overrides=["mapping.scan_matching=true"])
+# The motion schedule as measured at rtf13d (off in config.toml): a match per 2.5 cm, 3 deg or 0.5 s,
+# a grid update per 5 cm, 6 deg or 1 s, no sooner than match_every / grid_every scans.
+MOTION = load_sim_run_config(
+    overrides=[
+        "mapping.scan_matching=true",
+        "mapping.match_travel=0.025",
+        "mapping.match_turn=3",
+        "mapping.match_period=0.5",
+        "mapping.grid_travel=0.05",
+        "mapping.grid_turn=6",
+        "mapping.grid_period=1",
+    ]
+)
 NO_AXES = AxisSighting(None, 0.0, 0.0)  # the anchor stays out of it: only the matcher speaks
 
 
@@ -60,8 +73,8 @@ def test_poor_matches_leave_the_estimate_alone_lower_the_confidence_and_end_lost
 def test_matches_and_grid_updates_come_as_pico_turns_or_the_clock_runs_never_more_often_than_the_scan_count(
     rate: float,
 ) -> None:
-    m = SHIPPED.mapping
-    matched, written = _turning_on_the_spot(SHIPPED, rate)
+    m = MOTION.mapping
+    matched, written = _turning_on_the_spot(MOTION, rate)
     if rate == 0.0:  # standing: on the clock alone
         assert matched == every(round(m.match_period * 30)) and written == every(round(m.grid_period * 30))
     else:  # the turn since the last one, in scans; no sooner than the scan count
@@ -76,13 +89,13 @@ def test_matches_and_grid_updates_come_as_pico_turns_or_the_clock_runs_never_mor
 def test_standing_after_a_poor_match_matches_come_on_the_scan_count_so_lost_takes_as_long_as_driving() -> (
     None
 ):
-    world = world_of(3, SHIPPED)
-    poses = cell_centres(world, SHIPPED)
-    loc = localiser_on(SHIPPED, mapped(world, SHIPPED, poses))
+    world = world_of(3, MOTION)
+    poses = cell_centres(world, MOTION)
+    loc = localiser_on(MOTION, mapped(world, MOTION, poses))
     here = poses[len(poses) // 2]
     odom = Odometry(here.x, here.y, here.a, 0.0)
-    other = laser(world_of(11, SHIPPED), SHIPPED.sim.laser, seed=2)  # a view that fits nowhere here
-    m = SHIPPED.mapping
+    other = laser(world_of(11, MOTION), MOTION.sim.laser, seed=2)  # a view that fits nowhere here
+    m = MOTION.mapping
     scans = 1 + (m.lost_after - 1) * m.match_every  # 28 scans, under a second: not the clock's 5 s
     for k in range(scans):
         assert not loc.lost
@@ -142,21 +155,24 @@ def test_an_opened_door_is_cleared_from_the_map_without_moving_the_estimate() ->
     assert loc.last.crossing_fraction <= CFG.matching.max_crossing_fraction  # the field shows the door open
 
 
-def test_standing_in_an_opened_door_the_localiser_alone_frees_its_cells_and_matches_again() -> None:
+@pytest.mark.parametrize("cfg", [SHIPPED, MOTION], ids=["shipped", "motion schedule"])
+def test_standing_in_an_opened_door_the_localiser_alone_frees_its_cells_and_matches_again(
+    cfg: SimRunConfig,
+) -> None:
     # The shipped schedule, for the 3 s tremaux's restart stands in a door it opened: the door's cells
     # must read free in the map saved at the end of attempt 1, or attempt 2 plans no way through it.
     # Nothing but the localiser writes the grid here. Before the beams through the door were left out
     # of the verdict, every match stayed poor (the ground behind misfits) and the door never read free.
-    world = world_of(3, SHIPPED)
-    poses = cell_centres(world, SHIPPED)
-    grid = mapped(world, SHIPPED, poses)  # mapped with the door closed
+    world = world_of(3, cfg)
+    poses = cell_centres(world, cfg)
+    grid = mapped(world, cfg, poses)  # mapped with the door closed
     door = world.doors[0]
     mx, my = 0.5 * (door.x0 + door.x1), 0.5 * (door.y0 + door.y1)
     near = min(poses, key=lambda p: math.hypot(p.x - mx, p.y - my))
     facing = math.atan2(my - near.y, mx - near.x)
     here = Pose2D(near.x, near.y, facing)
-    loc = localiser_on(SHIPPED, grid)
-    opened = laser(dataclasses.replace(world, doors=()), SHIPPED.sim.laser, seed=4)
+    loc = localiser_on(cfg, grid)
+    opened = laser(dataclasses.replace(world, doors=()), cfg.sim.laser, seed=4)
     odom = Odometry(here.x, here.y, here.a, 0.0)
     scan = scan_points(cleaned(opened.scan(here, 0.0)))
     for k in range(90):  # 3 s at 30 Hz: standing, the schedule matches and maps on the clock

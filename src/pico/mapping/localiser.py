@@ -7,8 +7,9 @@ odometry pose at the scan's time:
 
 1. the heading anchor fuses the scan's maze axes into the map -> odom
    correction (heading only);
-2. once PICO moved or turned enough since the last match (or waited long
-   enough, ``schedule.py``), the scan is matched against the field, seeded by the corrected odometry
+2. every ``match_every``-th scan (with the motion schedule on, ``schedule.py``: once
+   PICO also drove, turned or waited enough since the last match) is matched
+   against the field, seeded by the corrected odometry
    pose, with the anchored heading as the heading prior; the tracking window
    is narrow, the full ``[matching]`` window is used after a poor match;
 3. the verdict decides what the correction takes:
@@ -21,10 +22,11 @@ odometry pose at the scan's time:
      exit): nothing, odometry carries the pose;
    - a poor fit (beams off the walls or through them): nothing, and it
      counts towards ``lost``;
-4. the grid takes a matched scan at the corrected pose once PICO moved or
-   turned enough since the last write (or waited long enough), except after
-   a poor fit (the pose is in doubt: it would smear the map); the field is
-   rebuilt every ``field_every`` scans when the grid changed;
+4. every ``grid_every`` scans (with the motion schedule on: once PICO also
+   drove, turned or waited enough since the last update) the grid takes a
+   matched scan at the corrected pose, except after a poor fit (the pose is
+   in doubt: it would smear the map); the field is rebuilt every
+   ``field_every`` scans when the grid changed;
 5. with loop closure on, each mapped scan also goes to the ``LoopCloser``: a
    closed loop sets the pose and may replace the grid (``loops.py``).
 
