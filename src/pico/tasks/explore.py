@@ -49,6 +49,7 @@ from pico.strategy.beyond import outward, ring_wall
 from pico.strategy.graph import JunctionGraph, NodeKind
 from pico.strategy.passes import PassMarks
 from pico.strategy.tremaux import Goal
+from pico.tasks.door_notes import note_doors
 from pico.tasks.door_push import back_and_through, path_length, push_time, straight_on, towards_outside
 from pico.tasks.door_ring import (
     PassRing,
@@ -142,7 +143,7 @@ class Explorer:
         if sight is None or odom is None:
             return HALT
         self.passes.visit(odom.x, odom.y)
-        self._note_doors(sight, odom)
+        note_doors(self.doors, sight.doors, odom)
         if self.watch is not None and self._way_known(now, sight, odom):
             return HALT
         if now < self._linger_until:
@@ -563,16 +564,6 @@ class Explorer:
     def _next_token(self) -> int:
         self._token += 1
         return self._token
-
-    def _note_doors(self, sight: Sight, odom: Odometry) -> None:
-        """Keep the end walls of the doors this scan shows, in the map frame (once per 0.3 m)."""
-        if not len(sight.doors):
-            return
-        c, s = math.cos(odom.a), math.sin(odom.a)
-        for x, y in sight.doors:
-            mx, my = odom.x + c * x - s * y, odom.y + s * x + c * y
-            if all(math.hypot(mx - a, my - b) > 0.3 for a, b in self.doors):
-                self.doors.append((mx, my))
 
     @property
     def pledging(self) -> bool:
