@@ -15,6 +15,7 @@ from pico.mapping.grid import OccupancyGrid
 from pico.strategy.graph import GraphEdge, GraphNode, JunctionGraph, NodeKind
 from pico.strategy.pledge import Pledge
 from pico.strategy.tremaux import Marks, goals
+from pico.tasks.door_ring import PassRing
 from pico.tasks.explore import Explorer, Mode
 from pico.tasks.manager import Sight, TaskManager
 from pico.tasks.params import explore_params, manager_params
@@ -173,3 +174,29 @@ def test_a_door_pledge_s_ring_opened_is_driven_through_at_once(monkeypatch: pyte
     assert e.door_found and not e.pledging and e.mode is Mode.PUSH and e._push is not None
     assert np.allclose(e._push[-1], (1.0, 2.0 + e.p.explore.door_push), atol=1e-9)
     assert not e.wants_rebuild(31.5) and e._after_door  # then towards the outside seen, else Pledge
+
+
+def test_a_candidate_rung_on_the_pass_and_never_seen_open_or_shut_is_looked_at_before_any_other_goal() -> (
+    None
+):
+    """The door rung on the pass opened out of view while PICO drove on; looked at only once no goal
+    was left, it cost 58-75 s of exploring (gen:3, 4, 41). Once its watch has run out the next rebuild
+    goes back to it, not on to the goals; while it is watched, or with ``look_overdue`` off, not."""
+
+    def rung_explorer(cfg: Config) -> Explorer:
+        e = explorer(cfg)
+        e.rung_on_pass.rung(PassRing(node=(1.0, 0.0), wall=(1.6, 0.0), facing=0.0, token=1, since=0.0))
+        return e
+
+    at = Odometry(0.0, 0.0, 0.0, 0.0)
+    watch = CFG.strategy.explore.door_watch
+    e = rung_explorer(CFG)
+    e._rebuild(watch - 0.5, at)
+    assert e.rung_on_pass.look is None  # still watched: the goals as usual
+    e._rebuild(watch + 0.5, at)
+    assert e.rung_on_pass.look is e.rung_on_pass.unconfirmed[0]
+    assert e.mode is Mode.LOOK or e.goal_at == (1.0, 0.0)
+    off = dataclasses.replace(CFG.strategy.explore, look_overdue=False)
+    late = rung_explorer(dataclasses.replace(CFG, strategy=dataclasses.replace(CFG.strategy, explore=off)))
+    late._rebuild(watch + 0.5, at)
+    assert late.rung_on_pass.look is None  # only once no goal is left

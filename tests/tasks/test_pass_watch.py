@@ -55,3 +55,17 @@ def test_an_end_wall_seen_from_past_its_line_is_never_open() -> None:
     # From in front, the same view through it is the door open.
     ahead = Odometry(1.0, 0.0, 0.0, 0.0)
     assert w.seen_open(2.0, sight(SIDES, Pose2D(1.0, 0.0, 0.0), 2.0), ahead) is w.unconfirmed[0]
+
+
+def test_a_candidate_is_overdue_once_its_watch_ran_out_without_a_verdict() -> None:
+    """gen:3, 4, 41: the door rung on the pass opened out of the laser's view while PICO drove on,
+    and was looked at only once no goal was left, 58-75 s later."""
+    w = rung((2.0, 0.0), 0.0)
+    watch = P.explore.door_watch
+    assert w.overdue(watch) == []  # still watched
+    assert w.overdue(watch + 0.1) == w.unconfirmed
+    # Seen shut after the door's wait: no door, nothing to look back at.
+    shut = [*SIDES, (2.0, -1.0, 2.0, 1.0)]
+    t = P.door.wait + 0.1
+    assert w.seen_open(t, sight(shut, Pose2D(), t), Odometry(0.0, 0.0, 0.0, t)) is None
+    assert w.overdue(watch + 0.1) == []

@@ -72,6 +72,7 @@ class ExploreConfig:
     ring_reach: float = bounded(0.3, 1.3)
     door_watch: float = bounded(0.0, 30.0)
     ring_again: bool
+    look_overdue: bool
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

@@ -238,6 +238,9 @@ class Explorer:
 
     def _rebuild(self, now: float, odom: Odometry) -> None:
         self._next_build = now + self.p.explore.rebuild_period
+        overdue = self.rung_on_pass.overdue(now) if self.p.explore.look_overdue else []
+        if overdue and self._look_back(now, odom, overdue):
+            return  # before any other goal: exploring on, the door opened behind PICO for 60-75 s
         c = self.choice.choose(
             now,
             self._grid(),
@@ -471,10 +474,12 @@ class Explorer:
         self._trust_after = now + self.p.explore.blocked_time
         log.info("%.2f s: through the door: Pledge drives for %.0f s", now, self.p.explore.blocked_time)
 
-    def _look_back(self, now: float, odom: Odometry) -> bool:
-        """No goal left: drive back to the candidate rung on the pass that can be told soonest (facing
-        its end wall) to see whether it opened. Each is rung once; this only looks."""
-        r = self.rung_on_pass.soonest(now, odom)
+    def _look_back(self, now: float, odom: Odometry, among: list[PassRing] | None = None) -> bool:
+        """No goal left, or ``among`` the candidates whose watch ran out without a verdict: drive back
+        to the one that can be told soonest (facing its end wall) to see whether it opened. Each is
+        rung once; this only looks."""
+        before = self.rung_on_pass.look
+        r = self.rung_on_pass.soonest(now, odom, among)
         if r is None:
             return False
         if math.dist(r.node, (odom.x, odom.y)) <= self.p.explore.arrive_radius:
@@ -484,8 +489,11 @@ class Explorer:
         if way is None:
             self._begin_look(now)  # look from here, then give it up
             return True
-        log.info("%.2f s: no goal left: back to look at the candidate rung at %.1f s", now, r.since)
+        if r is not before:  # the way is planned afresh at each rebuild; said once
+            why = "no goal left" if among is None else "not seen open or shut"
+            log.info("%.2f s: %s: back to look at the candidate rung at %.1f s", now, why, r.since)
         self.mode, self.path, self.goal, self.goal_at = Mode.FOLLOW, way, None, r.node
+        self._goal_wall = None  # no ring on the way: the goal given up may have been a candidate
         return True
 
     def _begin_look(self, now: float) -> None:

@@ -3,7 +3,8 @@
 PICO rings at a door candidate's end wall and drives on at once; the door, if it was one, opens 5 s
 later. Until a candidate is seen open or shut the live scan watches its end wall (``door_watch``
 turns the laser back to it while PICO drives on); with no goal left PICO drives back to the one it
-can tell soonest and looks. What a door seen open means for the way on (back to it and through) is
+can tell soonest and looks, and (``look_overdue``) so it does at once for one whose watch ran out
+without a verdict. What a door seen open means for the way on (back to it and through) is
 the explorer's. State, no IO, no clock: ``now`` comes with each call.
 """
 
@@ -65,14 +66,21 @@ class PassWatch:
         self.unconfirmed = still
         return None
 
-    def soonest(self, now: float, odom: Odometry) -> PassRing | None:
-        """No goal left: the candidate that can be told soonest, the drive there or the wait until its
-        door would be open, taken as the one to look at (None when none is left)."""
-        if not self.unconfirmed:
+    def overdue(self, now: float) -> list[PassRing]:
+        """The candidates watched their whole ``door_watch`` and seen neither open nor shut: the door, if
+        one of them was it, opened out of the laser's view while PICO drove on."""
+        return [r for r in self.unconfirmed if now - r.since > self.p.explore.door_watch]
+
+    def soonest(self, now: float, odom: Odometry, among: list[PassRing] | None = None) -> PassRing | None:
+        """The candidate (of ``among``, else of all not confirmed) that can be told soonest, the drive
+        there or the wait until its door would be open, taken as the one to look at (None when none is
+        left)."""
+        left = self.unconfirmed if among is None else among
+        if not left:
             return None
         wait, speed = self.p.door.wait, self.p.follow.max_speed
         self.look = min(
-            self.unconfirmed,
+            left,
             key=lambda r: max(math.dist(r.node, (odom.x, odom.y)) / speed, r.since + wait - now),
         )
         return self.look
