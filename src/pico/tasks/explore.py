@@ -20,8 +20,10 @@ decision per control tick, in the map frame:
   candidate is rung. With ``strategy.tremaux.ring = "passing"`` it rings on
   the way in, as soon as all of it is in reach of the end wall, and drives
   on at once; the live scan watches the end wall (``tasks.pass_watch``)
-  and a door seen open is driven back to and through; with no goal left
-  PICO goes back to look at the candidates not yet seen open or shut;
+  and a door seen open is driven back to and through; PICO goes back to
+  look at a candidate its watch saw neither open nor shut before any other
+  goal (``look_overdue``), and with no goal left at those not yet seen open
+  or shut;
 - the finish is the task manager's (the exit watch, the run-out, the check
   for a big room);
 - while the localiser says it is lost, Pledge drives (the 2017 task manager,
