@@ -190,13 +190,14 @@ def test_a_candidate_rung_on_the_pass_and_never_seen_open_or_shut_is_looked_at_b
 
     at = Odometry(0.0, 0.0, 0.0, 0.0)
     watch = CFG.strategy.explore.door_watch
-    e = rung_explorer(CFG)
+    on = dataclasses.replace(CFG.strategy.explore, look_overdue=True)
+    e = rung_explorer(dataclasses.replace(CFG, strategy=dataclasses.replace(CFG.strategy, explore=on)))
     e._rebuild(watch - 0.5, at)
     assert e.rung_on_pass.look is None  # still watched: the goals as usual
     e._rebuild(watch + 0.5, at)
     assert e.rung_on_pass.look is e.rung_on_pass.unconfirmed[0]
     assert e.mode is Mode.LOOK or e.goal_at == (1.0, 0.0)
-    off = dataclasses.replace(CFG.strategy.explore, look_overdue=False)
+    off = dataclasses.replace(on, look_overdue=False)
     late = rung_explorer(dataclasses.replace(CFG, strategy=dataclasses.replace(CFG.strategy, explore=off)))
     late._rebuild(watch + 0.5, at)
     assert late.rung_on_pass.look is None  # only once no goal is left

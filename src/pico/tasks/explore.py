@@ -22,8 +22,8 @@ decision per control tick, in the map frame:
   on at once; the live scan watches the end wall (``tasks.pass_watch``)
   and a door seen open is driven back to and through; PICO goes back to
   look at a candidate its watch saw neither open nor shut before any other
-  goal (``look_overdue``), and with no goal left at those not yet seen open
-  or shut;
+  goal with ``look_overdue`` (off: measured no gain), and with no goal left
+  at those not yet seen open or shut;
 - the finish is the task manager's (the exit watch, the run-out, the check
   for a big room);
 - while the localiser says it is lost, Pledge drives (the 2017 task manager,
@@ -495,7 +495,8 @@ class Explorer:
             why = "no goal left" if among is None else "not seen open or shut"
             log.info("%.2f s: %s: back to look at the candidate rung at %.1f s", now, why, r.since)
         self.mode, self.path, self.goal, self.goal_at = Mode.FOLLOW, way, None, r.node
-        self._goal_wall = None  # no ring on the way: the goal given up may have been a candidate
+        if among is not None:
+            self._goal_wall = None  # no ring on the way: the goal given up may have been a candidate
         return True
 
     def _begin_look(self, now: float) -> None:
