@@ -20,8 +20,10 @@ decision per control tick, in the map frame:
   candidate is rung. With ``strategy.tremaux.ring = "passing"`` it rings on
   the way in, as soon as all of it is in reach of the end wall, and drives
   on at once; the live scan watches the end wall (``tasks.pass_watch``)
-  and a door seen open is driven back to and through; with no goal left
-  PICO goes back to look at the candidates not yet seen open or shut;
+  and a door seen open is driven back to and through; PICO goes back to
+  look at a candidate its watch saw neither open nor shut before any other
+  goal with ``look_overdue`` (off: measured no gain), and with no goal left
+  at those not yet seen open or shut;
 - the finish is the task manager's (the exit watch, the run-out, the check
   for a big room);
 - while the localiser says it is lost, Pledge drives (the 2017 task manager,
@@ -49,6 +51,7 @@ from pico.strategy.beyond import outward, ring_wall
 from pico.strategy.graph import JunctionGraph, NodeKind
 from pico.strategy.passes import PassMarks
 from pico.strategy.tremaux import Goal
+from pico.tasks.door_notes import note_doors
 from pico.tasks.door_push import back_and_through, path_length, push_time, straight_on, towards_outside
 from pico.tasks.door_ring import (
     PassRing,
@@ -142,7 +145,7 @@ class Explorer:
         if sight is None or odom is None:
             return HALT
         self.passes.visit(odom.x, odom.y)
-        self._note_doors(sight, odom)
+        note_doors(self.doors, sight.doors, odom)
         if self.watch is not None and self._way_known(now, sight, odom):
             return HALT
         if now < self._linger_until:
@@ -237,6 +240,9 @@ class Explorer:
 
     def _rebuild(self, now: float, odom: Odometry) -> None:
         self._next_build = now + self.p.explore.rebuild_period
+        overdue = self.rung_on_pass.overdue(now) if self.p.explore.look_overdue else []
+        if overdue and self._look_back(now, odom, overdue):
+            return  # before any other goal: exploring on, the door opened behind PICO for 60-75 s
         c = self.choice.choose(
             now,
             self._grid(),
@@ -470,10 +476,12 @@ class Explorer:
         self._trust_after = now + self.p.explore.blocked_time
         log.info("%.2f s: through the door: Pledge drives for %.0f s", now, self.p.explore.blocked_time)
 
-    def _look_back(self, now: float, odom: Odometry) -> bool:
-        """No goal left: drive back to the candidate rung on the pass that can be told soonest (facing
-        its end wall) to see whether it opened. Each is rung once; this only looks."""
-        r = self.rung_on_pass.soonest(now, odom)
+    def _look_back(self, now: float, odom: Odometry, among: list[PassRing] | None = None) -> bool:
+        """No goal left, or ``among`` the candidates whose watch ran out without a verdict: drive back
+        to the one that can be told soonest (facing its end wall) to see whether it opened. Each is
+        rung once; this only looks."""
+        before = self.rung_on_pass.look
+        r = self.rung_on_pass.soonest(now, odom, among)
         if r is None:
             return False
         if math.dist(r.node, (odom.x, odom.y)) <= self.p.explore.arrive_radius:
@@ -483,8 +491,12 @@ class Explorer:
         if way is None:
             self._begin_look(now)  # look from here, then give it up
             return True
-        log.info("%.2f s: no goal left: back to look at the candidate rung at %.1f s", now, r.since)
+        if r is not before:  # the way is planned afresh at each rebuild; said once
+            why = "no goal left" if among is None else "not seen open or shut"
+            log.info("%.2f s: %s: back to look at the candidate rung at %.1f s", now, why, r.since)
         self.mode, self.path, self.goal, self.goal_at = Mode.FOLLOW, way, None, r.node
+        if among is not None:
+            self._goal_wall = None  # no ring on the way: the goal given up may have been a candidate
         return True
 
     def _begin_look(self, now: float) -> None:
@@ -563,16 +575,6 @@ class Explorer:
     def _next_token(self) -> int:
         self._token += 1
         return self._token
-
-    def _note_doors(self, sight: Sight, odom: Odometry) -> None:
-        """Keep the end walls of the doors this scan shows, in the map frame (once per 0.3 m)."""
-        if not len(sight.doors):
-            return
-        c, s = math.cos(odom.a), math.sin(odom.a)
-        for x, y in sight.doors:
-            mx, my = odom.x + c * x - s * y, odom.y + s * x + c * y
-            if all(math.hypot(mx - a, my - b) > 0.3 for a, b in self.doors):
-                self.doors.append((mx, my))
 
     @property
     def pledging(self) -> bool:
