@@ -176,9 +176,16 @@ def side_lanes(reach: FloatArray, beams: Beams, heading_error: float, p: LanePar
     seen_bad = visible & ~free
     # Per column, the bad samples down to the open and the roomy depth, and whether each far
     # row is unseen: (2 counts, 2 depths, 2 sides, C) summed over each lane's width at once.
-    rows = list(g.last_rows)
-    counts = np.stack((np.cumsum(seen_bad, axis=1)[:, rows, :], ~visible[:, rows, :]), axis=0)
-    in_lane = _window_sum(counts.transpose(0, 2, 1, 3).astype(np.int64), 2 * g.half + 1)
+    # The roomy rows are the open ones' first part: their sum is summed once, and only the two
+    # far rows are counted (a cumulative sum over every row cost a fifth of the call).
+    open_row, roomy_row = g.last_rows
+    counts = np.empty((2, 2, 2, g.cell_x.size), dtype=np.int64)
+    np.add.reduce(seen_bad[:, : roomy_row + 1, :], axis=1, out=counts[0, 1])
+    np.add.reduce(seen_bad[:, roomy_row + 1 : open_row + 1, :], axis=1, out=counts[0, 0])
+    counts[0, 0] += counts[0, 1]
+    np.logical_not(visible[:, open_row, :], out=counts[1, 0], casting="unsafe")
+    np.logical_not(visible[:, roomy_row, :], out=counts[1, 1], casting="unsafe")
+    in_lane = _window_sum(counts, 2 * g.half + 1)
     bad, unseen = in_lane
     free_lane = (bad == 0) & (unseen == 0)
     return SideLanes(g.columns, free_lane[0], free_lane[1], bad[0] > 0)
@@ -186,7 +193,9 @@ def side_lanes(reach: FloatArray, beams: Beams, heading_error: float, p: LanePar
 
 def _window_sum(a: npt.NDArray[np.int64], width: int) -> npt.NDArray[np.int64]:
     """Sums of ``width`` consecutive entries along the last axis (valid part only)."""
-    c = np.concatenate([np.zeros((*a.shape[:-1], 1), dtype=np.int64), np.cumsum(a, axis=-1)], axis=-1)
+    c = np.empty((*a.shape[:-1], a.shape[-1] + 1), dtype=np.int64)
+    c[..., 0] = 0
+    np.cumsum(a, axis=-1, out=c[..., 1:])  # written behind the leading zero: no concatenation
     result: npt.NDArray[np.int64] = c[..., width:] - c[..., :-width]
     return result
 
