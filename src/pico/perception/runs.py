@@ -89,14 +89,17 @@ def _cuts(beam: IntArray, x: FloatArray, y: FloatArray, params: PerceptionConfig
     """cut[k]: points k and k+1 belong to different surfaces."""
     if beam.size < 2:
         return np.zeros(0, dtype=bool)
-    missing = beam[1:] - beam[:-1] - 1 > params.max_dropout_gap
+    missing = beam[1:] - beam[:-1] > params.max_dropout_gap + 1  # beams skipped (int: exact)
     gap = np.hypot(x[1:] - x[:-1], y[1:] - y[:-1])
     jump = gap > params.jump_distance
     # A grazing wall's gap is at most GRAZING_GROWTH times its neighbour's: test only those.
-    step = np.zeros_like(gap)
-    step[:-1] = gap[1:]
-    step[1:] = np.maximum(step[1:], gap[:-1])
-    candidates = np.flatnonzero(jump & ~missing & (gap <= GRAZING_GROWTH * step)).tolist()
+    # Jumps are a few a scan, so their neighbours are read one by one, not as whole-scan arrays.
+    last_gap = gap.size - 1
+    candidates = [
+        k
+        for k in np.flatnonzero(jump & ~missing).tolist()
+        if gap[k] <= GRAZING_GROWTH * max(gap[k + 1] if k < last_gap else 0.0, gap[k - 1] if k else 0.0)
+    ]
     if candidates:
         # Each candidate looks at the points up to the nearest stretch of no return.
         holes = np.flatnonzero(missing).tolist()
