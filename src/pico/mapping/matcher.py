@@ -35,6 +35,7 @@ import numpy.typing as npt
 
 from pico.mapping.grid import QUADRANTS, BoolArray, IntArray, OccupancyGrid, quadrant, scan_points
 from pico.mapping.grid_params import MatchingConfig
+from pico.mapping.lines import line_faces
 from pico.mapping.transform import IntArray32, TransformMemo, nearest_walls
 from pico.types import FloatArray, LaserScan, Pose2D, wrap_angle
 
@@ -146,6 +147,19 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig, memo: FieldMemo | N
         points=grid.wall_points(cells, faces),
         window=cfg.normal_window,
     )
+    if grid.cfg.line_window > 0:
+        counts = grid.hit_scans.reshape(-1, QUADRANTS)[cells].astype(np.float64)
+        faces = line_faces(
+            faces,
+            counts,
+            normals,
+            cells=cells,
+            ordinal=ordinal,
+            shape=wall.shape,
+            age=grid.cell_ages(cells),
+            window=grid.cfg.line_window,
+            full_age=grid.cfg.line_age,
+        )
     return DistanceField(
         r,
         grid.origin,
