@@ -9,7 +9,10 @@ across its wall onto the line fitted through the faces of that wall's cells
 within ``line_window`` cells along it, each weighed by its age (grid writes
 since the cell was first hit, up to ``line_age``, to the fourth power): the older,
 well-seen stretch sets the line, and a new stretch collinear with it lands on
-it instead of where the estimate put it. Along the wall nothing moves.
+it instead of where the estimate put it. A face moves by the share of the way
+its cell is short of ``line_age`` (a new cell all the way, an old one not at
+all: an old face is the better where the wall bends at a post). Along the wall
+nothing moves.
 
 Pure numpy over the field's wall cells: one gather of ``3 (2 window + 1)``
 neighbours per cell, no loop over cells.
@@ -100,8 +103,12 @@ def line_faces(
         cxy = (w * q[..., 0] * q[..., 1]).sum(axis=1)
         direction = 0.5 * np.arctan2(2.0 * cxy, cxx - cyy)  # the weighted principal axis: the wall's line
         nu = np.column_stack((-np.sin(direction), np.cos(direction)))
-        shift = -nu * ((own - centre) * nu).sum(axis=1)[:, None]  # (F, 2): across the line only
         which = np.flatnonzero(fit)
+        # Across the line only, and the less the older the cell: a wall is straight between its
+        # posts but bends a little at each (a generated maze's posts jitter by 2 cm), where a
+        # mapped cell's own face is better than the line's; the new stretch is what drifts.
+        young = 1.0 - np.minimum(age[which], full_age) / full_age
+        shift = -nu * (young * ((own - centre) * nu).sum(axis=1))[:, None]  # (F, 2)
         for k in (0, 1):
             qk = quads[which, s, k]
             moved = counts[which, qk] > 0
