@@ -54,7 +54,7 @@ class DistanceField:
     nearest: (
         IntArray  # (ny, nx) which wall cell is nearest within reach (its row in the arrays below), -1 beyond
     )
-    faces: FloatArray  # (W, 4, 2) per wall cell, the mean return per beam quadrant (map frame)
+    faces: FloatArray  # (W, 4, 2) per wall cell, the mean return per beam quadrant (map frame); on its wall's line with ``line_window`` (lines.py)
     face_seen: BoolArray  # (W, 4) which quadrants have returns
     normals: FloatArray  # (W, 2) unit normal of the wall through each wall cell; 0 where it is no line
     lined: BoolArray  # (W,) whether the cell has a normal
