@@ -14,8 +14,9 @@ its cell is short of ``line_age`` (a new cell all the way, an old one not at
 all: an old face is the better where the wall bends at a post). Along the wall
 nothing moves.
 
-Pure numpy over the field's wall cells: one gather of ``3 (2 window + 1)``
-neighbours per cell, no loop over cells.
+Pure numpy over the field's wall cells younger than ``line_age`` (the others
+keep their faces): one gather of ``3 (2 window + 1)`` neighbours per such
+cell, no loop over cells.
 """
 
 from __future__ import annotations
@@ -68,47 +69,49 @@ def line_faces(
     total = n_side.sum(axis=2)
     point = (faces[rows, quads] * n_side[..., None]).sum(axis=2) / np.maximum(total, 1.0)[..., None]
     seen = total > 0
+    # Only the cells younger than full_age move (an old one keeps its face): theirs alone are fitted.
+    t = np.flatnonzero(lined & (age < full_age))
+    if t.size == 0:
+        return out
     # Neighbours: 2 window + 1 cells along the wall, one cell either side across it (a wall off
     # the axes by a post's jitter leaves its row of cells).
     steps = np.arange(-window, window + 1)
     along = np.tile(steps, 3)
     across = np.repeat(np.array([-1, 0, 1]), steps.size)
-    iy, ix = np.divmod(cells, nx)
-    ny_ = iy[:, None] + np.where(along_y[:, None], along[None, :], across[None, :])
-    nx_ = ix[:, None] + np.where(along_y[:, None], across[None, :], along[None, :])
+    iy, ix = np.divmod(cells[t], nx)
+    runs_y = along_y[t, None]
+    ny_ = iy[:, None] + np.where(runs_y, along[None, :], across[None, :])
+    nx_ = ix[:, None] + np.where(runs_y, across[None, :], along[None, :])
     inside = (ny_ >= 0) & (ny_ < ny) & (nx_ >= 0) & (nx_ < nx)
-    nb = ordinal[np.clip(ny_, 0, ny - 1) * nx + np.clip(nx_, 0, nx - 1)]
+    nb = ordinal[np.clip(ny_, 0, ny - 1) * nx + np.clip(nx_, 0, nx - 1)]  # (T, K)
     valid = inside & (nb >= 0)
     nb = np.maximum(nb, 0)
-    same = np.abs((normals[nb] * normals[:, None, :]).sum(axis=2)) > _SAME_WALL
-    valid &= lined[nb] & (along_y[nb] == along_y[:, None]) & same & lined[:, None]
-    weight = (
-        np.minimum(age[nb], full_age) + 1.0
-    ) ** 4  # (W, K): steep, so a new stretch cannot tilt the old line
+    same = np.abs((normals[nb] * normals[t, None, :]).sum(axis=2)) > _SAME_WALL
+    valid &= lined[nb] & (along_y[nb] == runs_y) & same
+    # Steep, so a new stretch cannot tilt the old line (squared, a 2 cm step did: the test).
+    weight = (np.minimum(age[nb], full_age) + 1.0) ** 4  # (T, K)
+    # Across the line only, and the less the older the cell: a wall is straight between its
+    # posts but bends a little at each (a generated maze's posts jitter by 2 cm), where a
+    # mapped cell's own face is better than the line's; the new stretch is what drifts.
+    young = 1.0 - age[t] / full_age
     for s in (0, 1):
-        p = point[nb, s]  # (W, K, 2)
-        own = point[:, s]
-        off = ((p - own[:, None, :]) * normals[:, None, :]).sum(axis=2)
-        use = valid & seen[nb, s] & (np.abs(off) < _GATE) & seen[:, s, None]
-        w = weight * use
-        total_w = w.sum(axis=1)
+        p = point[nb, s]  # (T, K, 2)
+        own = point[t, s]
+        off = ((p - own[:, None, :]) * normals[t, None, :]).sum(axis=2)
+        use = valid & seen[nb, s] & (np.abs(off) < _GATE) & seen[t, s, None]
         fit = use.sum(axis=1) >= window + 1
         if not fit.any():
             continue
-        w, p, own, total_w = w[fit], p[fit], own[fit], total_w[fit]
-        centre = (p * w[..., None]).sum(axis=1) / total_w[:, None]
+        w, p, own = (weight * use)[fit], p[fit], own[fit]
+        centre = (p * w[..., None]).sum(axis=1) / w.sum(axis=1)[:, None]
         q = p - centre[:, None, :]
         cxx = (w * q[..., 0] ** 2).sum(axis=1)
         cyy = (w * q[..., 1] ** 2).sum(axis=1)
         cxy = (w * q[..., 0] * q[..., 1]).sum(axis=1)
         direction = 0.5 * np.arctan2(2.0 * cxy, cxx - cyy)  # the weighted principal axis: the wall's line
         nu = np.column_stack((-np.sin(direction), np.cos(direction)))
-        which = np.flatnonzero(fit)
-        # Across the line only, and the less the older the cell: a wall is straight between its
-        # posts but bends a little at each (a generated maze's posts jitter by 2 cm), where a
-        # mapped cell's own face is better than the line's; the new stretch is what drifts.
-        young = 1.0 - np.minimum(age[which], full_age) / full_age
-        shift = -nu * (young * ((own - centre) * nu).sum(axis=1))[:, None]  # (F, 2)
+        which = t[fit]
+        shift = -nu * (young[fit] * ((own - centre) * nu).sum(axis=1))[:, None]  # (F, 2)
         for k in (0, 1):
             qk = quads[which, s, k]
             moved = counts[which, qk] > 0
