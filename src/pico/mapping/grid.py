@@ -84,10 +84,6 @@ class OccupancyGrid:
         # very estimate it is correcting (docs/mapping.md, "New walls held back").
         self.first_seen = np.full((0, 0, 2), np.nan, dtype=np.float32)
         self.confirmed = np.zeros((0, 0), dtype=np.bool_)
-        # When each cell was first hit, in grid writes (``writes`` counts them; -1: never): the
-        # age that weighs a face in its wall's line (``lines.py``, ``line_window``).
-        self.first_hit = np.full((0, 0), -1, dtype=np.int32)
-        self.writes = 0
         self.version = 0  # bumped by every change, so a matcher can reuse its distance field until then
 
     # --- views --------------------------------------------------------------------------------------
@@ -160,7 +156,6 @@ class OccupancyGrid:
         # A loaded map's walls were mapped in an earlier attempt: matched against from the start.
         self.first_seen = np.full((*logodds.shape, 2), np.nan, dtype=np.float32)
         self.confirmed = np.ones(logodds.shape, dtype=np.bool_)
-        self.first_hit = np.full(logodds.shape, -1, dtype=np.int32)  # -1: as old as any (``cell_ages``)
         self.version += 1
 
     def face_points(self, cells: IntArray) -> FloatArray:
@@ -176,13 +171,6 @@ class OccupancyGrid:
         pts[..., 0] += (ox + r * (cells % nx))[:, None]
         pts[..., 1] += (oy + r * (cells // nx))[:, None]
         return pts
-
-    def cell_ages(self, cells: IntArray) -> FloatArray:
-        """Grid writes since each of the given cells (flat indices) was first hit; a cell never hit
-        (a loaded map's) counts as older than any."""
-        first = self.first_hit.reshape(-1)[cells]
-        age: FloatArray = np.where(first < 0, np.inf, self.writes - first.astype(np.float64))
-        return age
 
     def wall_points(self, cells: IntArray, faces: FloatArray | None = None) -> FloatArray:
         """Map-frame mean return over all quadrants of the given cells, (W, 2); the centre where none.
@@ -229,9 +217,6 @@ class OccupancyGrid:
         self._add_hit_positions(hit, ex[inside], ey[inside], quadrant(dx[inside], dy[inside]))
         if self.cfg.wall_baseline > 0.0:
             self._confirm(hit, pose)
-        first = self.first_hit.reshape(-1)
-        first[hit[first[hit] < 0]] = self.writes
-        self.writes += 1
         flat = self.logodds.reshape(-1)
         # One scan is one observation of a cell, not forty: each cell its samples fall
         # in once (a mask of the grid, where the samples are some 20 per cell).
@@ -355,7 +340,6 @@ class OccupancyGrid:
         scans = np.zeros((*shape, QUADRANTS), dtype=np.uint16)
         first = np.full((*shape, 2), np.nan, dtype=np.float32)
         confirmed = np.zeros(shape, dtype=np.bool_)
-        first_hit = np.full(shape, -1, dtype=np.int32)
         if nx:
             x0, y0 = have_lo[0] - lo[0], have_lo[1] - lo[1]
             logodds[y0 : y0 + ny, x0 : x0 + nx] = self.logodds
@@ -363,7 +347,6 @@ class OccupancyGrid:
             scans[y0 : y0 + ny, x0 : x0 + nx] = self.hit_scans
             first[y0 : y0 + ny, x0 : x0 + nx] = self.first_seen
             confirmed[y0 : y0 + ny, x0 : x0 + nx] = self.confirmed
-            first_hit[y0 : y0 + ny, x0 : x0 + nx] = self.first_hit
         self.cell0 = (lo[0], lo[1])
         self.logodds, self.hit_offset, self.hit_scans = logodds, offset, scans
-        self.first_seen, self.confirmed, self.first_hit = first, confirmed, first_hit
+        self.first_seen, self.confirmed = first, confirmed

@@ -27,8 +27,6 @@ class OccupancyConfig:
     grow_block: float = bounded(0.01, 10.0)
     max_side: float = bounded(1.0, 200.0)
     wall_baseline: float = bounded(0.0, 10.0)
-    line_window: int = bounded(0, 20)
-    line_age: float = bounded(1.0, 100000.0)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

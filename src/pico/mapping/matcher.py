@@ -35,7 +35,6 @@ import numpy.typing as npt
 
 from pico.mapping.grid import QUADRANTS, BoolArray, IntArray, OccupancyGrid, quadrant, scan_points
 from pico.mapping.grid_params import MatchingConfig
-from pico.mapping.lines import line_faces
 from pico.mapping.transform import IntArray32, TransformMemo, nearest_walls
 from pico.types import FloatArray, LaserScan, Pose2D, wrap_angle
 
@@ -54,7 +53,7 @@ class DistanceField:
     nearest: (
         IntArray  # (ny, nx) which wall cell is nearest within reach (its row in the arrays below), -1 beyond
     )
-    faces: FloatArray  # (W, 4, 2) per wall cell, the mean return per beam quadrant (map frame); on its wall's line with ``line_window`` (lines.py)
+    faces: FloatArray  # (W, 4, 2) per wall cell, the mean return per beam quadrant (map frame)
     face_seen: BoolArray  # (W, 4) which quadrants have returns
     normals: FloatArray  # (W, 2) unit normal of the wall through each wall cell; 0 where it is no line
     lined: BoolArray  # (W,) whether the cell has a normal
@@ -147,19 +146,6 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig, memo: FieldMemo | N
         points=grid.wall_points(cells, faces),
         window=cfg.normal_window,
     )
-    if grid.cfg.line_window > 0:
-        counts = grid.hit_scans.reshape(-1, QUADRANTS)[cells].astype(np.float64)
-        faces = line_faces(
-            faces,
-            counts,
-            normals,
-            cells=cells,
-            ordinal=ordinal,
-            shape=wall.shape,
-            age=grid.cell_ages(cells),
-            window=grid.cfg.line_window,
-            full_age=grid.cfg.line_age,
-        )
     return DistanceField(
         r,
         grid.origin,
