@@ -16,7 +16,7 @@ from pico.config import Config
 from pico.controller import Inputs, Outcome
 from pico.errors import UserError
 from pico.intent import ActuationFeedback, Intent
-from pico.mapping.anchor import AxisSighting, HeadingAnchor, axis_support
+from pico.mapping.anchor import AxisSighting, HeadingAnchor, axis_scatter, axis_support
 from pico.mapping.grid import OccupancyGrid
 from pico.mapping.history import OdometryHistory
 from pico.mapping.localiser import Localiser, scan_points
@@ -172,13 +172,10 @@ def axes_seen(percept: Percept | Walls | Lines, cfg: Config) -> AxisSighting:
     """The maze's axes in this scan, with the wall length that supports them."""
     d = percept.dominant_direction
     segments = percept.segments
-    support = axis_support(
-        [g.angle for g in segments],
-        [g.length for g in segments],
-        d,
-        math.radians(cfg.perception.snap_tolerance),
-    )
-    return AxisSighting(d, support, percept.timestamp)
+    angles, lengths = [g.angle for g in segments], [g.length for g in segments]
+    window = math.radians(cfg.perception.snap_tolerance)
+    support = axis_support(angles, lengths, d, window)
+    return AxisSighting(d, support, percept.timestamp, *axis_scatter(angles, lengths, d, window))
 
 
 def door_walls(percept: Walls) -> FloatArray:

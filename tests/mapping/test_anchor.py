@@ -9,7 +9,7 @@ import numpy as np
 
 from pico.brain import axes_seen
 from pico.config import default_config
-from pico.mapping.anchor import AxisSighting, HeadingAnchor
+from pico.mapping.anchor import AxisSighting, HeadingAnchor, axis_scatter
 from pico.mapping.params import anchor_params
 from pico.perception.pipeline import perceive
 from pico.types import Odometry, Pose2D, wrap_angle
@@ -150,3 +150,27 @@ def test_a_correction_does_not_move_pico() -> None:
     here = anchor.correction.apply(odom)
     assert math.isclose(here.x, 3.0) and math.isclose(here.y, -1.0)
     assert abs(here.a) < 1e-12
+
+
+def test_the_axes_scatter_tells_exact_walls_from_jittered_ones() -> None:
+    window = math.radians(CFG.perception.snap_tolerance)
+    lengths = [1.0, 1.0, 2.0, 1.0, 0.5, 1.0]
+    exact = [0.0, math.pi / 2, 0.0005, -math.pi / 2 - 0.0005, math.pi, 0.0]
+    jittered = [0.01, math.pi / 2 - 0.008, -0.012, 0.006, math.pi + 0.015, -0.004]
+    sure, walls = axis_scatter(exact, lengths, 0.0, window)
+    loose, _ = axis_scatter(jittered, lengths, 0.0, window)
+    assert sure < math.radians(0.03) < math.radians(0.3) < loose < math.radians(1.0)
+    assert math.isclose(walls, 6.5**2 / 8.25)  # by length: the long wall counts more, the short less
+    # A wall off the axes by more than the window (a diagonal, clutter) is not the axes' scatter.
+    assert axis_scatter([*exact, 0.5], [*lengths, 3.0], 0.0, window) == (sure, walls)
+    assert axis_scatter([0.0], [1.0], 0.0, window) == (math.inf, 0.0)  # one wall: no scatter
+    assert axis_scatter(exact, lengths, None, window) == (math.inf, 0.0)
+
+
+def test_the_anchor_says_the_heading_the_scan_s_axes_gave() -> None:
+    anchor = learned()
+    odom = Odometry(0.0, 0.0, math.radians(30.0), 0.0)
+    assert anchor.observe(AxisSighting(math.radians(-30.5), 5.0, 0.0), odom)
+    assert anchor.sighted is not None and math.isclose(math.degrees(anchor.sighted), 30.5, abs_tol=1e-9)
+    assert not anchor.observe(AxisSighting(None, 5.0, 0.0), odom)
+    assert anchor.sighted is None

@@ -10,10 +10,11 @@ import pytest
 
 from pico.mapping.anchor import AxisSighting
 from pico.mapping.frame import MapFromOdom
+from pico.mapping.grid import OccupancyGrid
 from pico.mapping.localiser import Localiser, Verdict, fused, scan_points
 from pico.mapping.matcher import Match
 from pico.perception.scan import CleanScan, clean_scan
-from pico.types import Odometry, Pose2D
+from pico.types import Odometry, Pose2D, wrap_angle
 from sim.config import load_sim_run_config
 from tests.mapping.scenes import cell_centres, laser, localiser_on, mapped, world_of
 
@@ -157,6 +158,64 @@ def test_a_match_is_fused_by_its_information_across_a_corridor_and_odometry_keep
     # An exact seed (the start) does not move.
     pose, _ = fused(seed, np.zeros((2, 2)), _match_at(1.04, 2.0, np.diag([1e6, 1e6, 1e5])), pinned_only=False)
     assert abs(pose.x - 1.0) < 1e-6
+
+
+def _mapped_turned(world: object, cfg: object, poses: list[Pose2D], turn: float) -> OccupancyGrid:
+    """A grid of clean scans at the true poses written as if the map had turned ``turn`` rad about
+    the map frame's origin: the map a heading error written into it makes."""
+    grid = OccupancyGrid(CFG.occupancy)
+    las = laser(world, CFG.sim.laser, 0)  # type: ignore[arg-type]
+    c, s = math.cos(turn), math.sin(turn)
+    for p in poses:
+        for k in range(4):
+            pose = Pose2D(p.x, p.y, p.a + k * math.pi / 2)
+            written = Pose2D(c * p.x - s * p.y, s * p.x + c * p.y, pose.a + turn)
+            grid.integrate(las.scan(pose, 0.0), written)
+    return grid
+
+
+def _heading_against_a_turned_map(scatter_deg: float) -> tuple[float, Odometry]:
+    """The localiser's heading error (deg) after views whose walls scatter ``scatter_deg`` about
+    the true axes (inf: too few walls to say), on a map turned 1 degree; its pose."""
+    cfg = load_sim_run_config(
+        overrides=[
+            "mapping.scan_matching=true",
+            "mapping.match_every=1",
+            "mapping.axes_scatter_scans=10",  # a stretch of 10 views, not 300: the test stays quick
+        ]
+    )
+    world = world_of(3, cfg)
+    poses = cell_centres(world, cfg)
+    turn = math.radians(1.0)
+    loc = localiser_on(cfg, _mapped_turned(world, cfg, poses, turn))
+    loc.anchor.axis = 0.0  # the maze's axes learned right: the generated maze is laid out along x and y
+    here = poses[len(poses) // 2]
+    c, s = math.cos(turn), math.sin(turn)
+    on_map = Pose2D(c * here.x - s * here.y, s * here.x + c * here.y, here.a)  # where the map has it
+    odom = Odometry(on_map.x, on_map.y, here.a, 0.0)
+    own = laser(world, cfg.sim.laser, seed=3)
+    for _ in range(12):
+        # The true heading's axes, their walls scattering scatter_deg, six of them.
+        axes = AxisSighting(wrap_angle(-here.a), 5.0, 0.0, math.radians(scatter_deg), 6.0)
+        assert loc.update(scan_points(cleaned(own.scan(here, 0.0))), axes, odom) is Verdict.ACCEPTED
+    pose = loc.correction.apply(odom)
+    return math.degrees(wrap_angle(pose.a - here.a)), pose
+
+
+@pytest.mark.parametrize("scatter_deg", [0.03, 0.5], ids=["exact-grid", "0.5-deg-off"])
+def test_the_scan_s_axes_hold_the_heading_against_a_turned_map_only_where_the_walls_share_them(
+    scatter_deg: float,
+) -> None:
+    # A map turned 1 degree (the heading error the walls alone let japan11's map take). Views whose
+    # walls share the axes (a micromouse maze's, 0.03 degrees) hold the heading near the truth;
+    # views whose walls are 0.5-1 degree off them (a generated maze's) leave it to the map's walls,
+    # to the bit as views that show too few walls to open the gate.
+    off, pose = _heading_against_a_turned_map(scatter_deg)
+    if scatter_deg < SHIPPED.mapping.axes_exact_scatter:
+        assert abs(off) < 0.4  # the walls' 1 degree mostly refused
+    else:
+        assert abs(off - 1.0) < 0.2  # the map's heading, the axes left out
+        assert (off, pose) == _heading_against_a_turned_map(math.inf)
 
 
 @pytest.mark.parametrize("at_match", [True, False])

@@ -222,3 +222,32 @@ def test_a_field_made_from_the_last_ones_memo_is_the_field_made_afresh_to_the_bi
                 assert np.array_equal(getattr(kept, name), getattr(fresh, name)), name
             refits += int(memo.normals.wall.shape == grid.shape)
     assert refits > 10  # most fields were made from the memo, not afresh
+
+
+def test_beams_on_posts_no_line_fits_through_are_left_out_of_the_fit() -> None:
+    # A room with a post every 0.7 m: a post's cells hold no line, so a beam ending on one has no
+    # face to be judged by. Counted as misfits they failed the true pose here (0.55-0.59 of the
+    # beams fit, against 0.8), as in japan11's dead end at 74 s (an eighth of the beams), where the
+    # grid then took no scan and PICO drove on unmapped ground, lost. Left out, the fit is judged on
+    # the walls' beams, and a pose 15 cm off still fails. Only on an exact grid (``faceless_out``,
+    # pico.mapping.axes_prior): elsewhere they count as before.
+    t = 0.05
+    room = [(-3, -3, 3, -3), (3, -3, 3, 3), (3, 3, -3, 3), (-3, 3, -3, -3)]
+    lattice = np.arange(-2.5, 2.51, 0.7)
+    posts = [(x - 0.025, y, x + 0.025, y) for x in lattice for y in lattice]
+    world = make_world(np.array([(*w, t) for w in room + posts], dtype=np.float64))
+    cells = np.arange(-1.15, 1.0, 0.7)  # between the posts, 5 cm off their midlines
+    centres = [Pose2D(x, y, 0.0) for x in cells for y in cells]
+    field = distance_field(mapped(world, CFG, centres[::2]), CFG.matching)
+    assert not field.lined.all()
+    las = laser(world, CFG.sim.laser, seed=5)
+    for c in centres[1:12:2]:
+        here = Pose2D(c.x + 0.03, c.y - 0.02, 0.3)
+        m = match(field, las.scan(here, 0.0), here, CFG.matching, faceless_out=True)
+        assert m.accepted, m.reason
+        assert m.inlier_fraction > 0.85 and errors(m.pose, here)[0] < 0.01
+        counted = match(field, las.scan(here, 0.0), here, CFG.matching)
+        assert counted.inlier_fraction < 0.7 and not counted.accepted  # the posts' beams as misfits
+        off = Pose2D(here.x + 0.15, here.y, here.a)  # judged where the seed is, the window shut
+        shut = dataclasses.replace(CFG.matching, search_xy=0.0, search_angle=0.0, refine_iterations=0)
+        assert not match(field, las.scan(here, 0.0), off, shut, faceless_out=True).accepted

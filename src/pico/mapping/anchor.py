@@ -49,6 +49,8 @@ class AxisSighting:
     direction: float | None  # the maze's axes in the robot frame, rad in [-pi/4, pi/4)
     support: float  # m of wall along that direction
     stamp: float  # s: the scan's time
+    scatter: float = math.inf  # rad: its walls' length-weighted RMS about the axes (``axis_scatter``)
+    walls: float = 0.0  # their effective number (by length)
 
 
 def axis_support(
@@ -59,6 +61,27 @@ def axis_support(
         return 0.0
     off = fold(np.asarray(angles, dtype=np.float64) - direction)
     return float(np.asarray(lengths, dtype=np.float64)[np.abs(off) <= window].sum())
+
+
+def axis_scatter(
+    angles: Sequence[float], lengths: Sequence[float], direction: float | None, window: float
+) -> tuple[float, float]:
+    """The walls within ``window`` of the axes at ``direction``: their length-weighted RMS about
+    the axes (rad) and their effective number, (sum w)^2 / sum w^2; (inf, 0) for fewer than two.
+
+    Exact walls scatter by their fit's noise alone, jittered ones by the jitter: the figure says
+    which kind of maze the axes come from, without the map (docs/mapping.md).
+    """
+    if direction is None or len(angles) < 2:
+        return math.inf, 0.0
+    off = fold(np.asarray(angles, dtype=np.float64) - direction)
+    w = np.asarray(lengths, dtype=np.float64)
+    near = np.abs(off) <= window
+    w, off = w[near], off[near]
+    if w.size < 2 or w.sum() <= 0.0:
+        return math.inf, 0.0
+    rms = math.sqrt(float(w @ (off * off)) / float(w.sum()))
+    return rms, float(w.sum()) ** 2 / float(w @ w)
 
 
 def fold(a: np.ndarray | float) -> np.ndarray:
@@ -77,10 +100,12 @@ class HeadingAnchor:
         self.rejected = 0
         self._learn = np.zeros(2)  # support-weighted sum of (cos, sin) of 4 x axis: the four axes coincide
         self._learned = 0
+        self.sighted: float | None = None  # rad: the heading the last scan's axes gave, None if not used
 
     def observe(self, sighting: AxisSighting, odom: Odometry) -> bool:
         """Fuse one scan, with ``odom`` the odometry pose at its time; True when it was used."""
         d = sighting.direction
+        self.sighted = None
         if d is None or sighting.support < self.p.min_support or not math.isfinite(d):
             self.rejected += 1
             return False
@@ -93,6 +118,7 @@ class HeadingAnchor:
         if abs(innovation) > self.p.gate:
             self.rejected += 1
             return False
+        self.sighted = predicted + innovation
         here = self.correction.apply(odom)
         self.correction = self.correction.turned_about(here.x, here.y, self.p.gain * innovation)
         self.accepted += 1

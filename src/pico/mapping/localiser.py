@@ -39,6 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pico.mapping.anchor import AxisSighting, HeadingAnchor
+from pico.mapping.axes_prior import AxesPrior, AxesPriorParams
 from pico.mapping.frame import MapFromOdom
 from pico.mapping.grid import OccupancyGrid
 from pico.mapping.grid_params import MatchingConfig, OccupancyConfig
@@ -56,6 +57,7 @@ class LocaliserParams:
     track_xy: float  # m: half-width of the coarse translation window while tracking
     track_angle: float  # deg: half-width of the coarse heading window while tracking
     heading_sigma: float  # rad: the anchored heading's weight in the refinement
+    axes: AxesPriorParams  # the scan's axes as the heading prior, where the walls share them
     match_every: int  # scans between matches: odometry carries the pose in between
     grid_every: int  # scans between grid updates (taken on matched scans only)
     field_every: int  # scans between distance-field rebuilds (when the grid changed)
@@ -137,6 +139,7 @@ class Localiser:
         )
         self.closure: Closure | None = None  # the last loop closed
         self.bias = OdometryBias(p.bias) if p.bias is not None else None
+        self.axes_prior = AxesPrior(p.axes)
 
     @property
     def correction(self) -> MapFromOdom:
@@ -161,6 +164,7 @@ class Localiser:
             # degrees of noise) would be taken for odometry's bias. Without matches (poor, unmapped,
             # before the map) the axes hold it as before (docs/mapping.md, "The odometry bias").
             self.anchor.correction = held
+        self.axes_prior.observe(axes)
         if not self.p.scan_matching:
             return self.verdict  # NO_MAP: the heading is anchored, the position is odometry's
         last = self._odom
@@ -185,7 +189,9 @@ class Localiser:
             window = self._search if self.poor_streak else self._track
             # The beams through a door being cleared see ground the map has not: judged without them.
             local = points.local[~self.opened.beams_through(self.grid, points.local, seed_pose)]
-            m = match_points(field, local, pose, window, (pose.a, self.p.heading_sigma))
+            prior = self.axes_prior.prior(pose.a, self.anchor.sighted, axes)
+            # On an exact grid a post's or a corner's beams have no face to be judged by (mmloc14).
+            m = match_points(field, local, pose, window, prior, faceless_out=self.axes_prior.exact)
             self.last = m
             was_lost = self.lost
             verdict = self._judge(m)

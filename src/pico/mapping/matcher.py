@@ -298,6 +298,8 @@ def match(
     guess: Pose2D,
     cfg: MatchingConfig,
     heading_prior: tuple[float, float] | None = None,
+    *,
+    faceless_out: bool = False,
 ) -> Match:
     """Align ``scan`` (laser at ``guess``, map frame) to the field's walls.
 
@@ -305,7 +307,7 @@ def match(
     heading search is centred on it and the refinement is pulled towards it.
     """
     local, _ = scan_points(scan)
-    return match_points(field, local, guess, cfg, heading_prior)
+    return match_points(field, local, guess, cfg, heading_prior, faceless_out=faceless_out)
 
 
 def match_points(
@@ -314,14 +316,21 @@ def match_points(
     guess: Pose2D,
     cfg: MatchingConfig,
     heading_prior: tuple[float, float] | None = None,
+    *,
+    faceless_out: bool = False,
 ) -> Match:
-    """``match`` on a scan's return points, (N, 2) in the robot frame (a cleaned scan's, in the controller)."""
+    """``match`` on a scan's return points, (N, 2) in the robot frame (a cleaned scan's, in the controller).
+
+    ``faceless_out``: the beams ending by a wall cell no line fits through (a post's, a corner's)
+    are left out of the verdict's fit, as on an exact grid (``pico.mapping.axes_prior``).
+    """
     if len(local) == 0 or field.distance.size == 0:
         return _rejected(guess, "no valid beams" if len(local) == 0 else "empty map")
     seed = guess if heading_prior is None else Pose2D(guess.x, guess.y, heading_prior[0])
     coarse = _coarse(field, _off_held(field, local, seed), seed, cfg)
     pose, info = _refine(field, _evenly(local, cfg.refine_beams), coarse, cfg, heading_prior)
-    return _verdict(field, local, pose, info, cfg, moved=math.hypot(pose.x - guess.x, pose.y - guess.y))
+    moved = math.hypot(pose.x - guess.x, pose.y - guess.y)
+    return _verdict(field, local, pose, info, cfg, moved=moved, faceless_out=faceless_out)
 
 
 def _evenly(points: npt.NDArray[_T], count: int) -> npt.NDArray[_T]:
@@ -479,6 +488,7 @@ def _verdict(
     cfg: MatchingConfig,
     *,
     moved: float,
+    faceless_out: bool,
 ) -> Match:
     """The match's figures: beams on mapped cells counted over the whole scan (two lookups a
     beam), the fit judged on the refinement's evenly picked beams (the wall lookup is the
@@ -502,7 +512,19 @@ def _verdict(
     xj, yj = x[judged], y[judged]
     m, _, found = _lines(field, xj, yj, *_sides(xj - pose.x, yj - pose.y))
     fits = found & (np.hypot(xj - m[:, 0], yj - m[:, 1]) < cfg.inlier_distance)
-    fraction = float(fits.sum()) / judged.size if judged.size else 0.0
+    counted = judged.size
+    if faceless_out:
+        # A beam ending by a wall cell through which no line fits (a post's, a corner's) has no
+        # face to be judged by: left out of the share, as a beam past the map is (the refinement
+        # leaves it out too). Seen close in a micromouse dead end they were an eighth of the scan,
+        # every match there failed at the true pose and, the grid taking no poor scan, PICO drove
+        # on unmapped and lost (docs/mapping.md). A beam ending in the open, or by a face, counts.
+        ends = iy[judged] * nx + ix[judged]
+        near = field.nearest.reshape(-1)[ends]
+        faceless = (near >= 0) & ~field.lined[np.maximum(near, 0)]
+        faceless &= field.distance.reshape(-1)[ends] < cfg.inlier_distance
+        counted -= int(faceless.sum())
+    fraction = float(fits.sum()) / counted if counted else 0.0
     eig = np.linalg.eigvalsh(info[:2, :2])
     conditioning = float(eig[0] / eig[1]) if eig[1] > 0.0 else 0.0
     crossing = _crossing_fraction(field, local, pose, cfg)

@@ -6,6 +6,7 @@ import math
 
 from pico.config import Config
 from pico.mapping.anchor import AnchorParams
+from pico.mapping.axes_prior import AxesPriorParams
 from pico.mapping.localiser import LocaliserParams
 from pico.mapping.loops import LoopParams
 from pico.mapping.odometry_bias import BiasParams
@@ -28,6 +29,14 @@ def localiser_params(cfg: Config) -> LocaliserParams:
         track_xy=m.track_search_xy,
         track_angle=m.track_search_angle,
         heading_sigma=m.match_heading_sigma,
+        axes=AxesPriorParams(
+            heading_sigma=m.match_heading_sigma,
+            sigma_min=m.axes_sigma_min,
+            spread_factor=m.axes_spread_factor,
+            scatter_scans=m.axes_scatter_scans,
+            exact_scatter=math.radians(m.axes_exact_scatter),
+            loose_scatter=math.radians(m.axes_loose_scatter),
+        ),
         match_every=m.match_every,
         grid_every=m.grid_every,
         field_every=m.field_every,
