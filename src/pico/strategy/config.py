@@ -58,6 +58,7 @@ class ExploreConfig:
 
     rebuild_period: float = bounded(0.1, 10.0)
     arrive_radius: float = bounded(0.05, 2.0)
+    look_on_time: float = bounded(0.0, 5.0)
     blocked_time: float = bounded(1.0, 420.0)
     mark_radius: float = bounded(0.05, 1.0)
     keep_bonus: float = bounded(0.0, 10.0)

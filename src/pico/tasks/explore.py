@@ -133,6 +133,8 @@ class Explorer:
         self._run_out: RunOut | None = None
         self._trust_after = -math.inf
         self._no_goal_at = -math.inf  # when a rebuild last found no goal and Pledge took over
+        self._look_on_until = -math.inf  # standing at a reached frontier, choosing again after this
+        self._looked_on = False  # the last rebuild without a goal already stood for a second look
         self._was_lost = False
         self._nudge = Nudge(p.nudge_angle)
         self._headway = HeadwayWatch(p.explore)
@@ -199,6 +201,8 @@ class Explorer:
         at once, so a rebuild meanwhile took another goal on the next tick and no push lasted 0.1 s."""
         if self.mode is Mode.PUSH and self._push is not None:
             return False
+        if now < self._look_on_until:  # standing at the frontier it reached, for the map to catch up
+            return False
         return now >= self._next_build or self.path is None
 
     def request_nudge(self) -> None:
@@ -261,13 +265,28 @@ class Explorer:
             self.path = None
             return
         if c.goal is not None:
+            self._looked_on = False
             self.goal, self.goal_at, self.path = c.goal, c.at, c.path
             self.mode, self._push, self.rung_on_pass.look = Mode.FOLLOW, None, None
             self._goal_wall = self._wall_of(c.graph, c.goal.node) if c.goal.ring and self._passing else None
             return
-        if self._look_back(now, odom) or self._ring_again(now):
+        if self._look_on(now, c.reached_frontier) or self._look_back(now, odom) or self._ring_again(now):
             return
         self._no_goal(now, c.why)
+
+    def _look_on(self, now: float, reached_frontier: bool) -> bool:
+        """PICO reached the frontier that was its last goal: what the laser sees on from there (a
+        dead end beside it, a corridor on) reaches the map within a grid update or two, so it
+        stands ``look_on_time`` and chooses again, once, before handing Pledge a spell of
+        ``blocked_time`` (degraded legacy maze: a spell at 43 s, the dead end there a goal a scan on)."""
+        wait = self.p.explore.look_on_time
+        if not reached_frontier or self._looked_on or wait <= 0.0 or self.mode is Mode.PLEDGE:
+            return False
+        log.debug("%.2f s: at the frontier it drove to: looking on for %.1f s", now, wait)
+        self._looked_on = True
+        self._look_on_until = now + wait
+        self.path, self._push = None, None
+        return True
 
     def _ring_again(self, now: float) -> bool:
         """No goal left and the door not found, after rings on the pass: a ring on the pass measures

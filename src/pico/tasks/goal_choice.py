@@ -39,6 +39,7 @@ class Choice:
     at: tuple[float, float] | None  # the goal node's place (map frame)
     path: FloatArray | None
     why: str  # with no goal: what the graph held, for the log
+    reached_frontier: bool = False  # a frontier PICO stands at was counted seen through in this choice
 
 
 class GoalChoice:
@@ -97,6 +98,7 @@ class GoalChoice:
             graph = spots
         if self.p.tremaux.order == "hand":
             found = hand_order(graph, marks, found, (odom.x, odom.y), self._travel(graph, odom))
+        seen = len(self.visited)
         for g in self.ranked(graph, found, current) + self.stranded(graph, found, odom):
             node = graph.nodes[g.node]
             here = math.hypot(node.x - odom.x, node.y - odom.y)
@@ -117,7 +119,7 @@ class GoalChoice:
             f"ends, {len(found)} goals, {len(self.blocked)} left aside, {len(self.visited)} visited, "
             f"{len(doors)} doors seen)"
         )
-        return Choice(graph, None, None, None, why)
+        return Choice(graph, None, None, None, why, reached_frontier=len(self.visited) > seen)
 
     def _travel(self, graph: JunctionGraph, odom: Odometry) -> float:
         """PICO's way of travel: the chord of its last ``arrive_radius`` of motion (its heading at
