@@ -201,3 +201,24 @@ def test_a_candidate_rung_on_the_pass_and_never_seen_open_or_shut_is_looked_at_b
     late = rung_explorer(dataclasses.replace(CFG, strategy=dataclasses.replace(CFG.strategy, explore=off)))
     late._rebuild(watch + 0.5, at)
     assert late.rung_on_pass.look is None  # only once no goal is left
+
+
+def test_reaching_the_last_frontier_looks_on_once_before_pledge_takes_a_spell(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Degraded legacy maze: PICO reached the frontier that was its last goal and Pledge drove for
+    20 s, though a scan later the dead end beside it was a goal. PICO first stands
+    ``look_on_time`` and chooses again; only a second rebuild without a goal hands over to Pledge."""
+    from pico.tasks import goal_choice
+
+    e, x = explorer(), CFG.strategy.explore
+    empty = JunctionGraph((GraphNode(NodeKind.FRONTIER, 0.0, 0.0, 0.5, False, False, 1.0),), ())
+    no_goal = goal_choice.Choice(empty, None, None, None, "no goal in reach", reached_frontier=True)
+    monkeypatch.setattr(e.choice, "choose", lambda *a, **k: no_goal)
+    odom = Odometry(0.0, 0.0, 0.0, 10.0)
+    e._rebuild(10.0, odom)
+    assert e.mode is not Mode.PLEDGE and e.path is None
+    assert not e.wants_rebuild(10.0 + 0.9 * x.look_on_time)
+    assert e.wants_rebuild(10.0 + x.look_on_time)
+    e._rebuild(10.0 + x.look_on_time, odom)
+    assert e.mode is Mode.PLEDGE
