@@ -217,7 +217,8 @@ def test_reaching_the_last_frontier_looks_on_once_before_pledge_takes_a_spell(
     monkeypatch.setattr(e.choice, "choose", lambda *a, **k: no_goal)
     odom = Odometry(0.0, 0.0, 0.0, 10.0)
     e._rebuild(10.0, odom)
-    assert e.mode is not Mode.PLEDGE and e.path is None
+    first = e.mode
+    assert first is not Mode.PLEDGE and e.path is None
     assert not e.wants_rebuild(10.0 + 0.9 * x.look_on_time)
     assert e.wants_rebuild(10.0 + x.look_on_time)
     e._rebuild(10.0 + x.look_on_time, odom)
