@@ -13,10 +13,10 @@ from pico.mapping.frame import MapFromOdom
 from pico.mapping.grid import OccupancyGrid
 from pico.mapping.localiser import Localiser, Verdict, fused, scan_points
 from pico.mapping.matcher import Match
-from pico.perception.scan import CleanScan, clean_scan
 from pico.types import Odometry, Pose2D, wrap_angle
 from sim.config import SimRunConfig, load_sim_run_config
 from tests.mapping.scenes import cell_centres, laser, localiser_on, mapped, world_of
+from tests.perception.scenes import cleaned
 
 # The localiser as it runs when on, but matching every scan (standing or not): these tests judge each
 # scan's verdict.
@@ -38,12 +38,6 @@ MOTION = load_sim_run_config(
     ]
 )
 NO_AXES = AxisSighting(None, 0.0, 0.0)  # the anchor stays out of it: only the matcher speaks
-
-
-def cleaned(scan: object) -> CleanScan:
-    c = clean_scan(scan, CFG.perception.range_step)  # type: ignore[arg-type]
-    assert isinstance(c, CleanScan)
-    return c
 
 
 def test_poor_matches_leave_the_estimate_alone_lower_the_confidence_and_end_lost_until_one_fits() -> None:

@@ -11,10 +11,10 @@ import pytest
 from pico.mapping.anchor import AxisSighting
 from pico.mapping.localiser import Verdict, scan_points
 from pico.mapping.odometry_bias import BiasParams, OdometryBias, body_increment, heading_information
-from pico.perception.scan import CleanScan, clean_scan
 from pico.types import Odometry
 from sim.config import load_sim_run_config
 from tests.mapping.scenes import cell_centres, laser, localiser_on, mapped, world_of
+from tests.perception.scenes import cleaned
 
 PARAMS = BiasParams(heading_drift=0.01, bias_walk=0.02, bias_sigma=0.03, fuse_heading=True)
 TRUE_BIAS = np.array([0.03, -0.01, 0.005])  # rad/m along x and y, rad/rad turned: wheels within 1%
@@ -76,18 +76,12 @@ CFG = load_sim_run_config(overrides=["mapping.scan_matching=true", "mapping.odom
 NO_AXES = AxisSighting(None, 0.0, 0.0)
 
 
-def _cleaned(scan: object) -> CleanScan:
-    c = clean_scan(scan, CFG.perception.range_step)  # type: ignore[arg-type]
-    assert isinstance(c, CleanScan)
-    return c
-
-
 def test_between_matches_the_localiser_turns_odometry_by_the_learned_bias_and_the_axes_wait() -> None:
     world = world_of(3, CFG)
     poses = cell_centres(world, CFG)
     here = poses[len(poses) // 2]
     own = laser(world, CFG.sim.laser, seed=3)
-    scan = scan_points(_cleaned(own.scan(here, 0.0)))
+    scan = scan_points(cleaned(own.scan(here, 0.0)))
     loc = localiser_on(CFG, mapped(world, CFG, poses))
     assert loc.bias is not None
     loc.bias.bias = np.array([0.03, 0.0, 0.0])
