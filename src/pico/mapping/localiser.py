@@ -173,9 +173,9 @@ class Localiser:
             # degrees of noise) would be taken for odometry's bias. Without matches (poor, unmapped,
             # before the map) the axes hold it as before (docs/mapping.md, "The odometry bias").
             self.anchor.correction = held
-        self.axes_prior.observe(axes)
         if not self.p.scan_matching:
             return self.verdict  # NO_MAP: the heading is anchored, the position is odometry's
+        self.axes_prior.observe(axes)  # only a match reads its gate: without matching, no median a scan
         last = self._odom
         self._travelled(odom)
         if self.bias is not None and last is not None:

@@ -275,10 +275,11 @@ class Explorer:
         self._no_goal(now, c.why)
 
     def _look_on(self, now: float, reached_frontier: bool) -> bool:
-        """PICO reached the frontier that was its last goal: what the laser sees on from there (a
-        dead end beside it, a corridor on) reaches the map within a grid update or two, so it
-        stands ``look_on_time`` and chooses again, once, before handing Pledge a spell of
-        ``blocked_time`` (degraded legacy maze: a spell at 43 s, the dead end there a goal a scan on)."""
+        """The rebuild found no goal just as it counted a frontier PICO stands at seen through: what
+        the laser sees on from there (a dead end beside it, a corridor on) reaches the map within a
+        grid update or two, so PICO stands ``look_on_time`` and chooses again, once (until a goal is
+        found), before handing Pledge a spell of ``blocked_time`` (degraded legacy maze: a spell at
+        43 s, the dead end there a goal a scan on)."""
         wait = self.p.explore.look_on_time
         if not reached_frontier or self._looked_on or wait <= 0.0 or self.mode is Mode.PLEDGE:
             return False
