@@ -107,3 +107,19 @@ def test_the_gate_opens_on_an_exact_grid_s_views_and_not_where_the_walls_are_off
         prior.observe(axes_seen(perceive(scan, cfg.perception), cfg))
     assert prior.seen == p.scatter_scans
     assert prior.exact is not jittered, math.degrees(prior.scatter)
+
+
+@pytest.mark.parametrize("scans", [7, 8])
+def test_the_gate_s_median_is_numpy_s_median_of_the_last_views_to_the_bit(scans: int) -> None:
+    # The ring is kept sorted beside (one value out, one in per view); the median read off its
+    # middle must be np.median's of the same views, odd and even counts, repeats included.
+    rng = np.random.default_rng(3)
+    p = dataclasses.replace(SHIPPED, scatter_scans=scans)
+    prior = AxesPrior(p)
+    fed: list[float] = []
+    for s in [*np.round(rng.uniform(0.0, 0.02, 60), 3).tolist(), math.nan, math.inf]:
+        prior.observe(AxisSighting(0.0, 5.0, 0.0, s, 6.0))
+        if math.isfinite(s):
+            fed.append(s)
+        if len(fed) >= scans:
+            assert prior.scatter == float(np.median(fed[-scans:]))

@@ -14,6 +14,7 @@ without this module, to the bit (docs/mapping.md, "mmloc14b").
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 
@@ -38,6 +39,9 @@ class AxesPrior:
     def __init__(self, p: AxesPriorParams) -> None:
         self.p = p
         self._scatters = np.zeros(p.scatter_scans)  # rad: the last scans' walls' scatter, a ring
+        # The ring's values kept sorted as well (one out, one in per scan): the median is read off
+        # its middle, the same value np.median gives, for a bisection instead of a partition.
+        self._sorted = [0.0] * p.scatter_scans
         self.seen = 0  # scans with a scatter (two walls or more on the axes)
         self.scatter = math.inf  # rad: their median, once the ring is full
         self.exact = False  # whether the walls over the stretch share the maze's axes (an exact grid)
@@ -46,14 +50,17 @@ class AxesPrior:
         """Take one scan's walls (a scan with fewer than two on the axes leaves the gate as it is)."""
         if not math.isfinite(axes.scatter):
             return
-        self._scatters[self.seen % self.p.scatter_scans] = axes.scatter
+        slot = self.seen % self.p.scatter_scans
+        del self._sorted[bisect.bisect_left(self._sorted, float(self._scatters[slot]))]
+        bisect.insort(self._sorted, float(axes.scatter))
+        self._scatters[slot] = axes.scatter
         self.seen += 1
         if self.seen < self.p.scatter_scans:
             return
         # The median, not the mean: a micromouse view's walls agree to their fit's noise, but one
         # view in ten catches a short or cut segment a degree off (japan11: RMS 0.2 degrees over
         # 5 s against a median of 0.09, a generated maze's least 0.18 against its 0.6).
-        self.scatter = float(np.median(self._scatters))
+        self.scatter = _median(self._sorted)
         if self.scatter < self.p.exact_scatter:
             self.exact = True
         elif self.scatter > self.p.loose_scatter:
@@ -68,3 +75,12 @@ class AxesPrior:
             return anchored, self.p.heading_sigma
         spread = self.p.spread_factor * self.scatter / math.sqrt(axes.walls)
         return sighted, min(self.p.heading_sigma, max(self.p.sigma_min, spread))
+
+
+def _median(ordered: list[float]) -> float:
+    """The median of sorted values, as ``np.median`` makes it: the middle one, or the two middle
+    ones' sum halved (its mean of two)."""
+    half = len(ordered) // 2
+    if len(ordered) % 2:
+        return ordered[half]
+    return (ordered[half - 1] + ordered[half]) / 2.0
