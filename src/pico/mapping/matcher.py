@@ -26,6 +26,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from dataclasses import dataclass
 from typing import TypeVar
@@ -39,6 +40,7 @@ from pico.mapping.transform import IntArray32, TransformMemo, nearest_walls
 from pico.types import FloatArray, LaserScan, Pose2D, wrap_angle
 
 _T = TypeVar("_T", bound=np.generic)
+_EYE3 = np.eye(3)
 STEEP = 0.5  # |cos| between a ray and a wall's normal above which the ray crosses the wall (30 degrees off the face)
 
 
@@ -337,8 +339,17 @@ def _evenly(points: npt.NDArray[_T], count: int) -> npt.NDArray[_T]:
     """At most ``count`` of the points, evenly spread over the scan."""
     if len(points) <= count:
         return points
-    picked: npt.NDArray[_T] = points[np.linspace(0, len(points) - 1, count).astype(np.intp)]
+    picked: npt.NDArray[_T] = points[_picks(len(points), count)]
     return picked
+
+
+@functools.lru_cache(maxsize=256)
+def _picks(n: int, count: int) -> IntArray:
+    """The indices ``_evenly`` takes of ``n`` points (read-only): a scan's valid beams number a
+    few hundred values over a run, and linspace costs more than the lookup it feeds."""
+    picks = np.linspace(0, n - 1, count).astype(np.intp)
+    picks.setflags(write=False)
+    return picks
 
 
 def _off_held(field: DistanceField, local: FloatArray, pose: Pose2D) -> FloatArray:
@@ -362,32 +373,55 @@ def _coarse(field: DistanceField, local: FloatArray, seed: Pose2D, cfg: Matching
     r, pad = field.resolution, field.pad
     m = min(round(cfg.search_xy / r), pad - 1)  # the field's border was sized for its own config's window
     n_ang = round(cfg.search_angle / cfg.angle_step)
-    d_ang = np.radians(cfg.angle_step) * np.arange(-n_ang, n_ang + 1)
+    rows, cols = field.score.shape
+    d_ang, offsets, dyx, near = _window(
+        m,
+        cols,
+        r,
+        n_ang=n_ang,
+        angle_step=cfg.angle_step,
+        search_xy=cfg.search_xy,
+        search_angle=cfg.search_angle,
+    )
     ang = seed.a + d_ang
     c, s = np.cos(ang)[:, None], np.sin(ang)[:, None]
     qx = seed.x + c * pts[:, 0] - s * pts[:, 1]  # (A, N)
     qy = seed.y + s * pts[:, 0] + c * pts[:, 1]
-    rows, cols = field.score.shape
     ix = np.floor((qx - field.origin[0]) / r).astype(np.intp) + pad
     iy = np.floor((qy - field.origin[1]) / r).astype(np.intp) + pad
     off_grid = (ix < pad) | (ix >= cols - pad) | (iy < pad) | (iy >= rows - pad)
     # A beam end off the grid looks up the corner, whose whole window lies in the zero border.
     base = np.where(off_grid, m * cols + m, iy * cols + ix)
-    shift = np.arange(-m, m + 1)
-    offsets = (shift[:, None] * cols + shift[None, :]).reshape(-1)  # (T,): row-major (dy, dx)
     totals = field.score.reshape(-1)[base[:, None, :] + offsets[None, :, None]].sum(axis=2)  # (A, T)
-    dyx = np.stack(np.meshgrid(shift, shift, indexing="ij"), axis=-1).reshape(-1, 2) * r
-    # A flat score (a corridor's length) has many near-equal peaks: a penalty of 2% of the
-    # beams at the window's edge (0.06% one cell from the seed) picks the one nearest the
-    # seed instead of an arbitrary one; a true peak beats the seed by far more.
-    span = max(cfg.search_xy, r) ** 2
-    near = (dyx**2).sum(axis=1)[None, :] / span + (
-        d_ang[:, None] / max(np.radians(cfg.search_angle), 1e-9)
-    ) ** 2
     a_best, t_best = np.unravel_index(int(np.argmax(totals - 0.02 * len(pts) * near)), totals.shape)
     return Pose2D(
         seed.x + float(dyx[t_best, 1]), seed.y + float(dyx[t_best, 0]), wrap_angle(float(ang[a_best]))
     )
+
+
+@functools.lru_cache(maxsize=16)
+def _window(
+    m: int, cols: int, r: float, *, n_ang: int, angle_step: float, search_xy: float, search_angle: float
+) -> tuple[FloatArray, IntArray, FloatArray, FloatArray]:
+    """The coarse search's hypotheses, which depend on the window and the score's width alone
+    (made once, not per match; read-only): the heading offsets (A,), the cell offsets in the
+    flat score (T,), their (dy, dx) in m (T, 2) and the nearness to the seed (A, T)."""
+    d_ang: FloatArray = np.radians(angle_step) * np.arange(-n_ang, n_ang + 1)
+    shift = np.arange(-m, m + 1)
+    offsets: IntArray = (shift[:, None] * cols + shift[None, :]).reshape(-1)  # (T,): row-major (dy, dx)
+    dyx: FloatArray = np.asarray(
+        np.stack(np.meshgrid(shift, shift, indexing="ij"), axis=-1).reshape(-1, 2) * r, np.float64
+    )
+    # A flat score (a corridor's length) has many near-equal peaks: a penalty of 2% of the
+    # beams at the window's edge (0.06% one cell from the seed) picks the one nearest the
+    # seed instead of an arbitrary one; a true peak beats the seed by far more.
+    span = max(search_xy, r) ** 2
+    near: FloatArray = (dyx**2).sum(axis=1)[None, :] / span + (
+        d_ang[:, None] / max(np.radians(search_angle), 1e-9)
+    ) ** 2
+    for a in (d_ang, offsets, dyx, near):
+        a.setflags(write=False)
+    return d_ang, offsets, dyx, near
 
 
 def _sides(dx: FloatArray, dy: FloatArray) -> tuple[IntArray, IntArray]:
@@ -413,20 +447,29 @@ def _lines(
     ny, nx = field.distance.shape
     ix = np.floor((x - field.origin[0]) / r).astype(np.intp)
     iy = np.floor((y - field.origin[1]) / r).astype(np.intp)
-    inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
-    w = np.full(x.shape, -1, dtype=np.intp)
-    flat = iy[inside] * nx + ix[inside]
-    w[inside] = field.nearest.reshape(-1)[flat]
-    if field.held is not None:
-        w[inside] = np.where(field.held.reshape(-1)[flat], -1, w[inside])  # new ground: no pair
+    if ix.size and ix.min() >= 0 and ix.max() < nx and iy.min() >= 0 and iy.max() < ny:
+        # Nearly always so (the refinement's and the verdict's beams end on the map): four
+        # reductions instead of four comparisons, two selections and a masked write.
+        flat = iy * nx + ix
+        w = field.nearest.reshape(-1)[flat]
+        if field.held is not None:
+            w[field.held.reshape(-1)[flat]] = -1  # new ground: no pair
+    else:
+        inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+        w = np.full(x.shape, -1, dtype=np.intp)
+        flat = iy[inside] * nx + ix[inside]
+        w[inside] = field.nearest.reshape(-1)[flat]
+        if field.held is not None:
+            w[inside] = np.where(field.held.reshape(-1)[flat], -1, w[inside])  # new ground: no pair
     found = w >= 0
     w = np.maximum(w, 0)
     normal = field.normals[w]
     seen = field.face_seen.reshape(-1)
-    own, near = seen[w * QUADRANTS + q], seen[w * QUADRANTS + side]
+    face = w * QUADRANTS
+    own, near = seen[face + q], seen[face + side]
     pick = np.where(own | ~near, q, side)
     found &= field.lined[w] & (own | near | ~field.any_seen[w])
-    return field.faces.reshape(-1, 2)[w * QUADRANTS + pick], normal, found
+    return field.faces.reshape(-1, 2)[face + pick], normal, found
 
 
 def _refine(
@@ -450,18 +493,21 @@ def _refine(
     # 1 / scale2 a prior of 2 degrees weighed as much as 500 beams, and the matched heading
     # followed odometry's drift instead of the walls (docs/mapping.md).
     prior_weight = 0.0 if heading_prior is None else 1.0 / heading_prior[1] ** 2
+    lx, ly = np.ascontiguousarray(local[:, 0]), np.ascontiguousarray(local[:, 1])
     c, s = math.cos(a), math.sin(a)
     # A beam's quadrant, taken once: the refinement turns it by a degree or two at most.
-    q, side = _sides(c * local[:, 0] - s * local[:, 1], s * local[:, 0] + c * local[:, 1])
+    q, side = _sides(c * lx - s * ly, s * lx + c * ly)
     for it in range(cfg.refine_iterations + 1):
         c, s = math.cos(a), math.sin(a)
-        rx = c * local[:, 0] - s * local[:, 1]
-        ry = s * local[:, 0] + c * local[:, 1]
+        rx = c * lx - s * ly
+        ry = s * lx + c * ly
         m, n, found = _lines(field, x + rx, y + ry, q, side)
         m, n, rx, ry = m[found], n[found], rx[found], ry[found]
-        d = n[:, 0] * (x + rx - m[:, 0]) + n[:, 1] * (y + ry - m[:, 1])
+        nx_, ny_ = n[:, 0], n[:, 1]
+        d = nx_ * (x + rx - m[:, 0]) + ny_ * (y + ry - m[:, 1])
         w = 1.0 / (1.0 + d * d / scale2)
-        jac = np.column_stack((n[:, 0], n[:, 1], -ry * n[:, 0] + rx * n[:, 1]))  # d(residual) / d(x, y, a)
+        jac = np.empty((d.size, 3))  # d(residual) / d(x, y, a), a row a beam
+        jac[:, 0], jac[:, 1], jac[:, 2] = nx_, ny_, -ry * nx_ + rx * ny_
         info = (jac * (w / scale2)[:, None]).T @ jac
         if it == cfg.refine_iterations or d.size < 3:
             break
@@ -472,7 +518,7 @@ def _refine(
             g[2] += prior_weight * wrap_angle(a - heading_prior[0])
         # Levenberg damping at 0.1% of the information: a direction the scan does not pin
         # (a corridor's length, 1e-5 of it) stays where it is; the others slow by under 5%.
-        h += np.eye(3) * (1e-3 * np.trace(h) + 1e-12)
+        h += _EYE3 * (1e-3 * np.trace(h) + 1e-12)
         step = np.linalg.solve(h, -g)
         x, y, a = x + float(step[0]), y + float(step[1]), wrap_angle(a + float(step[2]))
         if abs(step[0]) + abs(step[1]) < 1e-4 and abs(step[2]) < 1e-5:
@@ -502,11 +548,10 @@ def _verdict(
     iy = np.floor((y - field.origin[1]) / r).astype(np.intp)
     inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
     mapped = np.zeros(len(local), dtype=np.bool_)
-    mapped[inside] = field.known[iy[inside], ix[inside]] | (
-        field.distance[iy[inside], ix[inside]] < field.reach
-    )
+    cell = iy[inside] * nx + ix[inside]
+    mapped[inside] = field.known.reshape(-1)[cell] | (field.distance.reshape(-1)[cell] < field.reach)
     if field.held is not None:
-        mapped[inside] &= ~field.held[iy[inside], ix[inside]]  # walls seen from one place: new ground
+        mapped[inside] &= ~field.held.reshape(-1)[cell]  # walls seen from one place: new ground
     n_mapped = int(mapped.sum())
     judged = _evenly(np.flatnonzero(mapped), cfg.refine_beams)
     xj, yj = x[judged], y[judged]
