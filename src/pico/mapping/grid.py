@@ -158,13 +158,14 @@ class OccupancyGrid:
         self.confirmed = np.ones(logodds.shape, dtype=np.bool_)
         self.version += 1
 
-    def face_points(self, cells: IntArray) -> FloatArray:
+    def face_points(self, cells: IntArray, scans: npt.NDArray[np.uint16] | None = None) -> FloatArray:
         """Map-frame mean return per quadrant of the given cells (flat indices), (W, 4, 2);
-        the cell's centre for a quadrant without returns."""
+        the cell's centre for a quadrant without returns. ``scans``: their ``hit_scans`` rows,
+        (W, 4), if the caller has them already."""
         r = self.resolution
         ox, oy = self.origin
         nx = self.shape[1]
-        seen = self.hit_scans.reshape(-1, QUADRANTS)[cells] > 0
+        seen = (self.hit_scans.reshape(-1, QUADRANTS)[cells] if scans is None else scans) > 0
         pts = np.where(
             seen[..., None], self.hit_offset.reshape(-1, QUADRANTS, 2)[cells].astype(np.float64), 0.5 * r
         )
@@ -172,11 +173,15 @@ class OccupancyGrid:
         pts[..., 1] += (oy + r * (cells // nx))[:, None]
         return pts
 
-    def wall_points(self, cells: IntArray, faces: FloatArray | None = None) -> FloatArray:
+    def wall_points(
+        self, cells: IntArray, faces: FloatArray | None = None, scans: npt.NDArray[np.uint16] | None = None
+    ) -> FloatArray:
         """Map-frame mean return over all quadrants of the given cells, (W, 2); the centre where none.
-        ``faces``: their ``face_points`` if the caller has them already."""
-        w = self.hit_scans.reshape(-1, QUADRANTS)[cells].astype(np.float64)
-        pts = self.face_points(cells) if faces is None else faces
+        ``faces``, ``scans``: their ``face_points`` and ``hit_scans`` rows if the caller has them already."""
+        if scans is None:
+            scans = self.hit_scans.reshape(-1, QUADRANTS)[cells]
+        w = scans.astype(np.float64)
+        pts = self.face_points(cells, scans) if faces is None else faces
         total = w.sum(axis=1)
         mean = (pts * w[..., None]).sum(axis=1) / np.maximum(total, 1.0)[:, None]
         out: FloatArray = np.where(total[:, None] > 0, mean, pts[:, 0, :])

@@ -137,15 +137,16 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig, memo: FieldMemo | N
         if memo is not None:
             memo.key, memo.distance, memo.nearest, memo.score = key, distance, nearest, score
             memo.squared = best.copy()
-    seen = grid.hit_scans.reshape(-1, QUADRANTS)[cells] > 0
-    faces = grid.face_points(cells)
+    scans = grid.hit_scans.reshape(-1, QUADRANTS)[cells]  # gathered once for the three below
+    seen = scans > 0
+    faces = grid.face_points(cells, scans)
     normals = _normals_kept(
         None if memo is None else memo.normals,
         grid.origin,
         wall,
         ordinal,
         cells=cells,
-        points=grid.wall_points(cells, faces),
+        points=grid.wall_points(cells, faces, scans),
         window=cfg.normal_window,
     )
     return DistanceField(
@@ -653,10 +654,15 @@ def _crossings(
     # In cell units from the grid's corner: a sample k cells along the beam is k (dx, dy) from the laser.
     ix = np.floor((pose.x - field.origin[0]) / r + k * dx).astype(np.intp)
     iy = np.floor((pose.y - field.origin[1]) / r + k * dy).astype(np.intp)
-    inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
-    flat = iy[inside] * nx + ix[inside]
-    on_wall = field.distance.reshape(-1)[flat] == 0.0
-    at = np.flatnonzero(inside)[on_wall]  # the samples in wall cells: the only ones whose normal matters
+    if ix.size and ix.min() >= 0 and ix.max() < nx and iy.min() >= 0 and iy.max() < ny:
+        flat = iy * nx + ix  # nearly always (the rays run inside the map): no masks
+        on_wall = field.distance.reshape(-1)[flat] == 0.0
+        at = np.flatnonzero(on_wall)
+    else:
+        inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+        flat = iy[inside] * nx + ix[inside]
+        on_wall = field.distance.reshape(-1)[flat] == 0.0
+        at = np.flatnonzero(inside)[on_wall]  # the samples in wall cells: the only ones whose normal matters
     walls = flat[on_wall]
     normal = field.normals[field.nearest.reshape(-1)[walls]]
     steep = np.abs(normal[:, 0] * dx[at] + normal[:, 1] * dy[at]) > STEEP
