@@ -214,10 +214,12 @@ class OccupancyGrid:
         step = self.resolution
         counts = np.maximum(np.floor((ranges - step) / step), 0.0).astype(np.intp)
         total = int(counts.sum())
-        beam = np.repeat(np.arange(ranges.size), counts)
         k = np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
         t = k * step
-        free, _ = self._flat(pose.x + t * dx[beam], pose.y + t * dy[beam])
+        # Each beam's direction repeated over its samples (a copy per run, not a gather per sample).
+        along_x: FloatArray = np.repeat(dx, counts)
+        along_y: FloatArray = np.repeat(dy, counts)
+        free, _ = self._flat(pose.x + t * along_x, pose.y + t * along_y)
         hit, inside = self._flat(ex, ey)
         self._add_hit_positions(hit, ex[inside], ey[inside], quadrant(dx[inside], dy[inside]))
         if self.cfg.wall_baseline > 0.0:

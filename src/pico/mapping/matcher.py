@@ -158,8 +158,8 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig, memo: FieldMemo | N
         faces,
         seen,
         normals,
-        np.any(normals != 0.0, axis=1),
-        np.any(seen, axis=1),
+        (normals[:, 0] != 0.0) | (normals[:, 1] != 0.0),  # as np.any over the rows, in fewer calls
+        seen[:, 0] | seen[:, 1] | seen[:, 2] | seen[:, 3],
         score,
         pad,
         grid.known(),
@@ -219,11 +219,10 @@ def _normals_kept(
         moved = cells[(before[:, 0] != points[:, 0]) | (before[:, 1] != points[:, 1])]
         changed = wall != memo.wall
         changed.reshape(-1)[moved] = True
-        near = _grown(changed, window) & wall
+        near = np.flatnonzero(_grown(changed, window) & wall)
         normals = memo.normals[cells]
-        redo = ordinal[np.flatnonzero(near)]
-        if redo.size:
-            normals[redo] = _normals(wall, ordinal, points, window, np.flatnonzero(near))
+        if near.size:
+            normals[ordinal[near]] = _normals(wall, ordinal, points, window, near)
     # Written in place: a cell's entry is read only while it stays a wall cell, and one that
     # turns wall again differs in its wall state, so what a former wall cell left is never read.
     memo.points[cells] = points
@@ -255,7 +254,7 @@ def _normals(
     """
     ny, nx = wall.shape
     if targets is None:
-        iy, ix = np.nonzero(wall)
+        iy, ix = np.divmod(np.flatnonzero(wall), nx)  # np.nonzero's, row-major, in a tenth of the time
     else:
         iy, ix = np.divmod(targets, nx)
     normals = np.zeros((iy.size, 2))

@@ -88,7 +88,8 @@ def _update(wall: BoolArray, changed: BoolArray, k: int, squared: IntArray32, at
     of ``4k + 1`` cells (its reach and theirs), all windows in one stack; cells past the grid's
     edge are no walls, as none are there in a full pass. Many changes at once: all afresh."""
     ny, nx = wall.shape
-    ys, xs = np.nonzero(changed)
+    # Row-major, as np.nonzero gives them; its 2-D form costs 100 us on this grid, this 8.
+    ys, xs = np.divmod(np.flatnonzero(changed), nx)
     side = 4 * k + 1
     if ys.size * side * side * REDO_SHARE > wall.size:
         squared[...], at[...] = _transform(wall, np.arange(wall.size, dtype=np.int32).reshape(wall.shape), k)
@@ -97,7 +98,10 @@ def _update(wall: BoolArray, changed: BoolArray, k: int, squared: IntArray32, at
     wy = ys[:, None, None] + off[None, :, None]
     wx = xs[:, None, None] + off[None, None, :]
     inside = (wy >= 0) & (wy < ny) & (wx >= 0) & (wx < nx)
-    cy, cx = np.clip(wy, 0, ny - 1), np.clip(wx, 0, nx - 1)
+    cy, cx = (
+        np.minimum(np.maximum(wy, 0), ny - 1),
+        np.minimum(np.maximum(wx, 0), nx - 1),
+    )  # np.clip's, cheaper
     best, best_at = _transform(wall[cy, cx] & inside, (cy * nx + cx).astype(np.int32), k)
     core = slice(k, 3 * k + 1)  # the cells within k of the changed one
     keep = np.broadcast_to(inside, best.shape)[:, core, core]
