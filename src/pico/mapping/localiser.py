@@ -55,6 +55,9 @@ from pico.mapping.schedule import MotionGate, SinceLast
 from pico.perception.scan import CleanScan
 from pico.types import FloatArray, Odometry, Pose2D, wrap_angle
 
+_EYE2 = np.eye(2)  # made once: np.eye costs more than the 2 x 2 arithmetic it feeds, every scan
+_TINY = _EYE2 * 1e-12  # m^2: keeps an exact seed's covariance invertible
+
 
 @dataclass(frozen=True, slots=True)
 class LocaliserParams:
@@ -287,7 +290,7 @@ class Localiser:
         last, self._odom = self._odom, odom
         if last is not None:
             travel = math.hypot(odom.x - last.x, odom.y - last.y)
-            self.covariance += np.eye(2) * (self.p.fusion_drift**2 * travel)
+            self.covariance += _EYE2 * (self.p.fusion_drift**2 * travel)
             turn = wrap_angle(odom.a - last.a)
             self._moved_match.move(travel, turn)
             self._moved_grid.move(travel, turn)
@@ -340,7 +343,7 @@ def fused(seed: Pose2D, covariance: FloatArray, m: Match, *, pinned_only: bool) 
     if pinned_only:
         values, vectors = np.linalg.eigh(match_info)
         match_info = values[1] * np.outer(vectors[:, 1], vectors[:, 1])  # across the corridor
-    after = np.asarray(np.linalg.inv(np.linalg.inv(covariance + np.eye(2) * 1e-12) + match_info), np.float64)
+    after = np.asarray(np.linalg.inv(np.linalg.inv(covariance + _TINY) + match_info), np.float64)
     shift = after @ match_info @ np.array([m.pose.x - seed.x, m.pose.y - seed.y])
     return Pose2D(seed.x + float(shift[0]), seed.y + float(shift[1]), m.pose.a), after
 
