@@ -201,7 +201,9 @@ class Localiser:
         if field is not None and len(points.local):
             window = self._search if self.poor_streak else self._track
             # The beams through a door being cleared see ground the map has not: judged without them.
-            local = points.local[~self.opened.beams_through(self.grid, points.local, seed_pose)]
+            local = points.local
+            if len(self.opened):  # nearly never: without a door being cleared, no mask and no copy
+                local = local[~self.opened.beams_through(self.grid, local, seed_pose)]
             prior = self.axes_prior.prior(pose.a, self.anchor.sighted, axes)
             # On an exact grid a post's or a corner's beams have no face to be judged by (mmloc14).
             m = match_points(field, local, pose, window, prior, faceless_out=self.axes_prior.exact)
