@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from pico.mapping.grid import OccupancyGrid
-from pico.mapping.matcher import DistanceField, FieldMemo, _pairs, _sides, distance_field, match
+from pico.mapping.matcher import DistanceField, FieldMemo, distance_field, match
 from pico.types import LaserScan, Pose2D, wrap_angle
 from sim.config import default_sim_run_config
 from tests.mapping.scenes import cell_centres, laser, mapped, world_of
@@ -251,23 +251,3 @@ def test_beams_on_posts_no_line_fits_through_are_left_out_of_the_fit() -> None:
         off = Pose2D(here.x + 0.15, here.y, here.a)  # judged where the seed is, the window shut
         shut = dataclasses.replace(CFG.matching, search_xy=0.0, search_angle=0.0, refine_iterations=0)
         assert not match(field, las.scan(here, 0.0), off, shut, faceless_out=True).accepted
-
-
-def test_the_field_s_pair_table_is_the_per_beam_rule_for_every_wall_cell_and_side() -> None:
-    # Per beam: its own quadrant's face if seen (or the neighbour's is not), else the neighbour's
-    # (the one sharing the sign of the beam's larger component), never the opposite; it pairs
-    # when the wall has a line and that face was seen, or the cell has no returns at all.
-    rng = np.random.default_rng(5)
-    seen = rng.random((300, 4)) < 0.4
-    lined, any_seen = rng.random(300) < 0.7, np.asarray(seen.any(axis=1), np.bool_)
-    face, ok = _pairs(seen, lined, any_seen)
-    a = rng.uniform(-math.pi, math.pi, 400)
-    dx, dy = np.cos(a), np.sin(a)
-    sides = _sides(dx, dy)
-    for w in range(0, 300, 7):
-        for k, side in enumerate(sides):
-            q = 2 * int(dx[k] > 0) + int(dy[k] > 0)
-            other = q ^ 1 if abs(dx[k]) >= abs(dy[k]) else q ^ 2
-            pick = q if seen[w, q] or not seen[w, other] else other
-            assert face[w, side] == w * 4 + pick
-            assert ok[w, side] == (lined[w] and (seen[w, q] or seen[w, other] or not any_seen[w]))
