@@ -64,11 +64,6 @@ class DistanceField:
     pad: int
     known: BoolArray  # (ny, nx) cells the grid has seen
     version: int  # the grid's version it was built from
-    # (W, SIDES) per wall cell and beam side (``_sides``): the row in ``faces.reshape(-1, 2)`` a
-    # beam from that side pairs with, and whether it pairs at all (``_lines``): made once per
-    # field, so each of a match's lookups is two gathers instead of a dozen calls.
-    pair_face: IntArray
-    pair_ok: BoolArray
     # (ny, nx) on or next to a wall cell held back from the field (seen from one place so
     # far, ``OccupancyGrid.matchable``): a beam ending there is new ground, not a misfit, and
     # pairs with no wall (the older wall within reach would pull it, as a stale field did).
@@ -154,9 +149,6 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig, memo: FieldMemo | N
         points=grid.wall_points(cells, faces, scans),
         window=cfg.normal_window,
     )
-    lined = (normals[:, 0] != 0.0) | (normals[:, 1] != 0.0)  # as np.any over the rows, in fewer calls
-    any_seen = seen[:, 0] | seen[:, 1] | seen[:, 2] | seen[:, 3]
-    pair_face, pair_ok = _pairs(seen, lined, any_seen)
     return DistanceField(
         r,
         grid.origin,
@@ -166,31 +158,14 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig, memo: FieldMemo | N
         faces,
         seen,
         normals,
-        lined,
-        any_seen,
+        (normals[:, 0] != 0.0) | (normals[:, 1] != 0.0),  # as np.any over the rows, in fewer calls
+        seen[:, 0] | seen[:, 1] | seen[:, 2] | seen[:, 3],
         score,
         pad,
         grid.known(),
         grid.version,
-        pair_face,
-        pair_ok,
         _held(grid.held_back(), wall.shape),
     )
-
-
-SIDES = 2 * QUADRANTS  # a beam's side: its quadrant, and which neighbour shares its dominant sign
-_OWN = np.arange(SIDES) // 2  # per side code: the beam's own quadrant ...
-_NEAR = _OWN ^ (1 + np.arange(SIDES) % 2)  # ... and the neighbouring one (q ^ 1 or q ^ 2)
-
-
-def _pairs(seen: BoolArray, lined: BoolArray, any_seen: BoolArray) -> tuple[IntArray, BoolArray]:
-    """Per wall cell and side code, the face a beam pairs with and whether it pairs (``_lines``):
-    its own quadrant's mean return, else the neighbouring quadrant's, never the opposite one."""
-    own, near = seen[:, _OWN], seen[:, _NEAR]
-    pick = np.where(own | ~near, _OWN, _NEAR)
-    face: IntArray = np.arange(len(seen))[:, None] * QUADRANTS + pick
-    ok: BoolArray = lined[:, None] & (own | near | ~any_seen[:, None])
-    return face, ok
 
 
 def _held(cells: IntArray, shape: tuple[int, int]) -> BoolArray | None:
@@ -449,25 +424,24 @@ def _window(
     return d_ang, offsets, dyx, near
 
 
-def _sides(dx: FloatArray, dy: FloatArray) -> IntArray:
-    """Per beam along (dx, dy): its side code (``SIDES``), 2 q + n for its quadrant q and the
-    neighbouring quadrant q ^ (1 + n) that shares the sign of its dominant component (the
-    same face, approached from a little further round)."""
+def _sides(dx: FloatArray, dy: FloatArray) -> tuple[IntArray, IntArray]:
+    """Per beam along (dx, dy): its quadrant, and the neighbouring quadrant that shares the
+    sign of its dominant component (the same face, approached from a little further round)."""
     q = quadrant(dx, dy)
-    side: IntArray = 2 * q + (np.abs(dx) < np.abs(dy))
-    return side
+    side: IntArray = np.where(np.abs(dx) >= np.abs(dy), q ^ 1, q ^ 2)
+    return q, side
 
 
 def _lines(
-    field: DistanceField, x: FloatArray, y: FloatArray, side: IntArray
+    field: DistanceField, x: FloatArray, y: FloatArray, q: IntArray, side: IntArray
 ) -> tuple[FloatArray, FloatArray, BoolArray]:
-    """For beam ends (x, y) of beams from ``side`` (``_sides``): the nearest wall's mean return
-    as seen from the beam's side, its normal, and whether there is one (in reach, a line, that
-    side seen).
+    """For beam ends (x, y) of beams in quadrants ``q`` (``_sides``): the nearest wall's mean
+    return as seen from the beam's side, its normal, and whether there is one (in reach, a
+    line, that side seen).
 
     The side: the mean of the beam's own quadrant, else of the neighbouring quadrant; never
     the opposite quadrant, which is the wall's other face. A cell with no returns at all (a
-    loaded map file) gives its centre. (``_pairs`` has them per wall cell and side.)
+    loaded map file) gives its centre.
     """
     r = field.resolution
     ny, nx = field.distance.shape
@@ -489,9 +463,13 @@ def _lines(
             w[inside] = np.where(field.held.reshape(-1)[flat], -1, w[inside])  # new ground: no pair
     found = w >= 0
     w = np.maximum(w, 0)
-    key = w * SIDES + side
-    found &= field.pair_ok.reshape(-1)[key]
-    return field.faces.reshape(-1, 2)[field.pair_face.reshape(-1)[key]], field.normals[w], found
+    normal = field.normals[w]
+    seen = field.face_seen.reshape(-1)
+    face = w * QUADRANTS
+    own, near = seen[face + q], seen[face + side]
+    pick = np.where(own | ~near, q, side)
+    found &= field.lined[w] & (own | near | ~field.any_seen[w])
+    return field.faces.reshape(-1, 2)[face + pick], normal, found
 
 
 def _refine(
@@ -518,12 +496,12 @@ def _refine(
     lx, ly = np.ascontiguousarray(local[:, 0]), np.ascontiguousarray(local[:, 1])
     c, s = math.cos(a), math.sin(a)
     # A beam's quadrant, taken once: the refinement turns it by a degree or two at most.
-    side = _sides(c * lx - s * ly, s * lx + c * ly)
+    q, side = _sides(c * lx - s * ly, s * lx + c * ly)
     for it in range(cfg.refine_iterations + 1):
         c, s = math.cos(a), math.sin(a)
         rx = c * lx - s * ly
         ry = s * lx + c * ly
-        m, n, found = _lines(field, x + rx, y + ry, side)
+        m, n, found = _lines(field, x + rx, y + ry, q, side)
         m, n, rx, ry = m[found], n[found], rx[found], ry[found]
         nx_, ny_ = n[:, 0], n[:, 1]
         d = nx_ * (x + rx - m[:, 0]) + ny_ * (y + ry - m[:, 1])
@@ -577,7 +555,7 @@ def _verdict(
     n_mapped = int(mapped.sum())
     judged = _evenly(np.flatnonzero(mapped), cfg.refine_beams)
     xj, yj = x[judged], y[judged]
-    m, _, found = _lines(field, xj, yj, _sides(xj - pose.x, yj - pose.y))
+    m, _, found = _lines(field, xj, yj, *_sides(xj - pose.x, yj - pose.y))
     fits = found & (np.hypot(xj - m[:, 0], yj - m[:, 1]) < cfg.inlier_distance)
     counted = judged.size
     if faceless_out:
@@ -640,7 +618,7 @@ def opened_walls(
     rest = _evenly(local[~through], cfg.refine_beams)
     x = pose.x + c * rest[:, 0] - s * rest[:, 1]
     y = pose.y + s * rest[:, 0] + c * rest[:, 1]
-    m, _, found = _lines(field, x, y, _sides(x - pose.x, y - pose.y))
+    m, _, found = _lines(field, x, y, *_sides(x - pose.x, y - pose.y))
     # Judged on the beams that end by a mapped wall's line (the door's posts are corners: no line).
     fits = np.hypot(x - m[:, 0], y - m[:, 1])[found] < cfg.inlier_distance
     if flat.size == 0 or fits.size < cfg.min_known_beams or fits.mean() < cfg.min_inlier_fraction:
