@@ -306,3 +306,43 @@ def test_an_accepted_scan_is_mapped_at_the_match_not_at_the_fused_estimate_when_
     want = matched if at_match else estimate
     assert math.hypot(written[0].x - want.x, written[0].y - want.y) < 1e-9
     assert math.hypot(written[0].x - here.x, written[0].y - here.y) < (0.005 if at_match else 0.04)
+
+
+@pytest.mark.parametrize("at_once", [False, True])
+def test_a_door_found_open_is_cleared_at_once_when_asked_so_the_next_match_fits(at_once: bool) -> None:
+    # One miss a poor match takes eight matches from the clamp under the wall threshold, odometry
+    # alone carrying PICO meanwhile; at once, the next match fits and the grid maps through the door.
+    cfg = load_sim_run_config(
+        overrides=[
+            "mapping.scan_matching=true",
+            "mapping.match_every=1",
+            "mapping.match_travel=0",
+            f"mapping.door_cleared_at_once={str(at_once).lower()}",
+        ]
+    )
+    world = world_of(3, cfg)
+    poses = cell_centres(world, cfg)
+    grid = mapped(world, cfg, poses)  # mapped with the door closed
+    door = world.doors[0]
+    mx, my = 0.5 * (door.x0 + door.x1), 0.5 * (door.y0 + door.y1)
+    near = min(poses, key=lambda p: math.hypot(p.x - mx, p.y - my))
+    here = Pose2D(near.x, near.y, math.atan2(my - near.y, mx - near.x))  # facing the door
+    loc = localiser_on(cfg, grid)
+    opened = laser(dataclasses.replace(world, doors=()), cfg.sim.laser, seed=4)
+    odom = Odometry(here.x, here.y, here.a, 0.0)
+    scan = scan_points(cleaned(opened.scan(here, 0.0)))
+    assert loc.update(scan, NO_AXES, odom) is Verdict.POOR  # the rays through the mapped door
+    door_cells = _along_door(loc, door)
+    still = loc.grid.occupied()[door_cells[1], door_cells[0]]
+    later = [loc.update(scan, NO_AXES, odom) for _ in range(3)]
+    if not at_once:
+        assert still.all() and later == [Verdict.POOR] * 3  # more poor matches to go
+        return
+    assert not still.any() and Verdict.POOR not in later  # matched on the rest from the next scan
+    # Unseen, not free: were they free at once, the beams through them would count again and end on
+    # the ground behind, which the map has not seen, and every match would stay poor.
+    assert not loc.grid.free()[door_cells[1], door_cells[0]].all()
+    for _ in range(40):
+        loc.update(scan, NO_AXES, odom)
+    assert loc.grid.free()[door_cells[1], door_cells[0]].all()  # the grid's own rays freed them
+    _near_truth(loc, odom)

@@ -242,6 +242,14 @@ class OccupancyGrid:
         )
         self.version += 1
 
+    def forget(self, x: FloatArray, y: FloatArray) -> None:
+        """The cells holding the map-frame points back to unseen (log-odds 0): neither wall nor free."""
+        flat, _ = self._flat(x, y)
+        if flat.size == 0:
+            return
+        self.logodds.reshape(-1)[flat] = 0.0
+        self.version += 1
+
     def _supported(self, x: FloatArray, y: FloatArray) -> tuple[FloatArray, FloatArray]:
         """The returns the grid may grow for: those inside it, and those outside it in a
         ``grow_block``-sized block that holds at least ``grow_support`` of this scan's returns.
