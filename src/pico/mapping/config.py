@@ -55,5 +55,4 @@ class MappingConfig:
     odometry_bias_sigma: float = bounded(0.0, 1.0)
     odometry_bias_fuse_heading: bool
     write_at_match: bool
-    firm_cells: bool
     door_cleared_at_once: bool

@@ -45,7 +45,7 @@ import numpy as np
 from pico.mapping.anchor import AxisSighting, HeadingAnchor
 from pico.mapping.axes_prior import AxesPrior, AxesPriorParams
 from pico.mapping.frame import MapFromOdom
-from pico.mapping.grid import BoolArray, OccupancyGrid
+from pico.mapping.grid import OccupancyGrid
 from pico.mapping.grid_params import MatchingConfig, OccupancyConfig
 from pico.mapping.loops import Closure, LoopCloser, LoopParams
 from pico.mapping.matcher import DistanceField, FieldMemo, Match, distance_field, match_points, opened_walls
@@ -75,7 +75,6 @@ class LocaliserParams:
         BiasParams | None
     )  # odometry's yaw bias learned and the heading fused by information; None: taken whole
     write_at_match: bool  # an accepted match's scan enters the grid at the match's pose, not the fused one
-    firm_cells: bool  # only cells firmly walls or free (or near a wall) count as mapped in a match's verdict
     door_at_once: bool  # an opened door's cells go back to unseen when found, not a miss a poor match
 
 
@@ -307,8 +306,6 @@ class Localiser:
         stale = f is not None and f.version != self.grid.version and due
         if (f is None and self.grid.matchable().any()) or stale:
             self.field = distance_field(self.grid, self._recover, self._memo)
-            if self.p.firm_cells:
-                self.field = dataclasses.replace(self.field, known=firm(self.grid))
             self._since_field = 0
         return self.field
 
@@ -353,20 +350,6 @@ def fused(seed: Pose2D, covariance: FloatArray, m: Match, *, pinned_only: bool) 
     after = np.asarray(np.linalg.inv(np.linalg.inv(covariance + np.eye(2) * 1e-12) + match_info), np.float64)
     shift = after @ match_info @ np.array([m.pose.x - seed.x, m.pose.y - seed.y])
     return Pose2D(seed.x + float(shift[0]), seed.y + float(shift[1]), m.pose.a), after
-
-
-def firm(grid: OccupancyGrid) -> BoolArray:
-    """The cells the map says something firm about: walls, and cells free by several misses.
-
-    A cell one ray grazed (one miss) or one return hit (not yet a wall) is still new ground: no
-    beam ending there can fit (it has no wall), so counted as mapped it fails the match. Past
-    an opened door the exit cell's ground is seen thus, through the door's gaps, before PICO
-    enters it; every match there was poor, and a poor match maps nothing, so those cells never
-    became walls (degraded gen:17: 0.7 -> 5.5 cm over its last 4 s, docs/mapping.md, "exit24").
-    Cells near a wall count through the field's reach in the verdict, as before.
-    """
-    mask: BoolArray = grid.occupied() | grid.free()
-    return mask
 
 
 def correction_for(pose: Pose2D, odom: Odometry) -> MapFromOdom:

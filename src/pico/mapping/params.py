@@ -48,7 +48,6 @@ def localiser_params(cfg: Config) -> LocaliserParams:
         loops=loop_params(cfg) if m.loop_closure else None,
         bias=bias_params(cfg) if m.odometry_bias else None,
         write_at_match=m.write_at_match,
-        firm_cells=m.firm_cells,
         door_at_once=m.door_cleared_at_once,
     )
 
