@@ -78,6 +78,7 @@ class LocaliserParams:
         BiasParams | None
     )  # odometry's yaw bias learned and the heading fused by information; None: taken whole
     write_at_match: bool  # an accepted match's scan enters the grid at the match's pose, not the fused one
+    door_at_once: bool  # an opened door's cells go back to unseen when found, not a miss a poor match
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -230,7 +231,13 @@ class Localiser:
                 # gone (an opened door): only the cells those rays pass lose a miss; the rest of
                 # the scan stays out of the map, as its pose is not vouched for.
                 cleared = opened_walls(field, points.local, seed_pose, self._recover)
-                self.grid.pass_through(*cleared)
+                if self.p.door_at_once:
+                    # Eight poor matches (0.8 s) take a wall from the clamp under the threshold, while
+                    # odometry alone carries PICO through the door. Unseen, not free: the beams through
+                    # them are left out (``OpenedCells``) until the grid's own rays free them.
+                    self.grid.forget(*cleared)
+                else:
+                    self.grid.pass_through(*cleared)
                 self.opened.add(*cleared)
         self.verdict = verdict
         self.counts[verdict] += 1

@@ -48,6 +48,7 @@ def localiser_params(cfg: Config) -> LocaliserParams:
         loops=loop_params(cfg) if m.loop_closure else None,
         bias=bias_params(cfg) if m.odometry_bias else None,
         write_at_match=m.write_at_match,
+        door_at_once=m.door_cleared_at_once,
     )
 
 
