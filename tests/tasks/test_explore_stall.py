@@ -16,7 +16,8 @@ from pico.strategy.graph import GraphEdge, GraphNode, JunctionGraph, NodeKind
 from pico.strategy.pledge import Pledge
 from pico.strategy.tremaux import Marks, goals
 from pico.tasks.door_ring import PassRing
-from pico.tasks.explore import Explorer, Mode
+from pico.tasks.explore import Explorer
+from pico.tasks.explore_mode import Mode
 from pico.tasks.manager import Sight, TaskManager
 from pico.tasks.params import explore_params, manager_params
 from pico.tasks.walls_behind import behind

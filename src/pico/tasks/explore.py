@@ -38,7 +38,6 @@ left aside for ``blocked_time``; with no goal at all Pledge drives for
 
 from __future__ import annotations
 
-import enum
 import logging
 import math
 from collections.abc import Callable
@@ -61,6 +60,7 @@ from pico.tasks.door_ring import (
     pass_ring_step,
     ring_step,
 )
+from pico.tasks.explore_mode import Mode
 from pico.tasks.explore_params import ExploreParams
 from pico.tasks.finish import ExitWatch, RunOut, is_out
 from pico.tasks.goal_choice import GoalChoice
@@ -75,16 +75,6 @@ from pico.types import FloatArray, Odometry, Twist
 from pico.way_notes import WayNotes
 
 log = logging.getLogger("pico.tasks.explore")
-
-
-class Mode(enum.Enum):
-    FOLLOW = "follow"  # along the plan to the goal
-    PUSH = "push"  # from a frontier towards the unseen
-    RING = "ring"  # at a door candidate: face, make room, ring, wait
-    PASS = "pass"  # ring on the pass at a door candidate: stand, ask, drive on (ring = "passing")
-    LOOK = "look"  # no goal left: back at a candidate rung on the pass, looking whether it opened
-    FINISH = "finish"  # out: the run-out
-    PLEDGE = "pledge"  # lost, or no goal: the 2017 task manager drives
 
 
 class Explorer:
