@@ -204,6 +204,33 @@ def test_a_candidate_rung_on_the_pass_and_never_seen_open_or_shut_is_looked_at_b
     assert late.rung_on_pass.look is None  # only once no goal is left
 
 
+def test_a_dead_end_a_ring_may_have_opened_is_looked_into_when_the_way_there_is_short() -> None:
+    """gen:21, 40, 49: the ring opened the door of the dead end beside its candidate, out of view.
+    The next rebuild drives to look into it (``tasks.door_beside``) when its way is at most
+    ``beside_look``; farther, or with ``beside_look`` 0, it is only watched."""
+
+    grid = OccupancyGrid(CFG.occupancy)
+    grid.replace((-40, -40), np.full((80, 80), CFG.occupancy.logodds_min, dtype=np.float32))  # free: 4 x 4 m
+
+    def beside_explorer(look: float) -> Explorer:
+        x = dataclasses.replace(CFG.strategy.explore, beside_look=look)
+        p = explore_params(dataclasses.replace(CFG, strategy=dataclasses.replace(CFG.strategy, explore=x)))
+        e = Explorer(p, lambda: grid, lambda: False, lambda: TaskManager(Pledge(), manager_params(CFG)))
+        e.rung_on_pass.rung(PassRing(node=(1.0, 0.0), wall=(1.6, 0.0), facing=0.0, token=-1, since=0.0), True)
+        return e
+
+    at = Odometry(0.0, 0.0, 0.0, 0.0)
+    e = beside_explorer(4.0)
+    e._rebuild(1.0, at)
+    assert e.rung_on_pass.look is e.rung_on_pass.unconfirmed[0]
+    assert e.goal_at == (1.0, 0.0) and e.mode is Mode.FOLLOW
+    for look in (0.0, 0.5):  # off; the way (1 m) longer than that
+        e = beside_explorer(look)
+        e._rebuild(1.0, at)
+        assert e.rung_on_pass.look is None and e.rung_on_pass.unconfirmed  # watched, no look
+    assert e.rung_on_pass.beside_due() == []  # given up: looked at only with no goal left
+
+
 def test_reaching_the_last_frontier_looks_on_once_before_pledge_takes_a_spell(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:

@@ -74,6 +74,8 @@ class ExploreConfig:
     door_watch: float = bounded(0.0, 30.0)
     ring_again: bool
     look_overdue: bool
+    beside_reach: float = bounded(0.0, 3.0)
+    beside_look: float = bounded(0.0, 20.0)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

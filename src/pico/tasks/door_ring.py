@@ -113,13 +113,21 @@ def in_ring_reach(
 ) -> bool:
     """Whether every corner of PICO's outline at ``odom`` lies within ``reach`` of ``wall`` (map frame).
     The rules measure to the door's centre line; the distance to its centre is never less."""
+    return all(
+        math.hypot(x - wall[0], y - wall[1]) <= reach for x, y in corners(odom, half_length, half_width)
+    )
+
+
+def corners(odom: Odometry, half_length: float, half_width: float) -> list[tuple[float, float]]:
+    """The four corners of PICO's outline at ``odom`` (map frame)."""
     c, s = math.cos(odom.a), math.sin(odom.a)
-    for sx, sy in ((1, 1), (1, -1), (-1, 1), (-1, -1)):
-        x = odom.x + c * sx * half_length - s * sy * half_width
-        y = odom.y + s * sx * half_length + c * sy * half_width
-        if math.hypot(x - wall[0], y - wall[1]) > reach:
-            return False
-    return True
+    return [
+        (
+            odom.x + c * sx * half_length - s * sy * half_width,
+            odom.y + s * sx * half_length + c * sy * half_width,
+        )
+        for sx, sy in ((1, 1), (1, -1), (-1, 1), (-1, -1))
+    ]
 
 
 def door_seen_open(local: FloatArray, odom: Odometry, wall: tuple[float, float]) -> bool | None:

@@ -50,6 +50,7 @@ from pico.strategy.beyond import outward, ring_wall
 from pico.strategy.graph import JunctionGraph, NodeKind
 from pico.strategy.passes import PassMarks
 from pico.strategy.tremaux import Goal
+from pico.tasks.door_beside import BesideRings
 from pico.tasks.door_notes import note_doors
 from pico.tasks.door_push import back_and_through, path_length, push_time, straight_on, towards_outside
 from pico.tasks.door_ring import (
@@ -117,6 +118,9 @@ class Explorer:
         # Rung on the pass, not yet seen open or shut: the live scan watches each; with no other goal
         # left PICO goes back to look (``tasks.pass_watch``).
         self.rung_on_pass = PassWatch(p)
+        self._beside = BesideRings(
+            p.explore.beside_reach, p.door.revisit_radius
+        )  # and what they may have opened
         self._after_door = False  # pushing through a door opened on the pass: then out (_beyond_door)
         self._token = 0
         self._exit = ExitWatch(p.finish)
@@ -171,7 +175,7 @@ class Explorer:
         if self.mode is Mode.RING and self._ring is not None:
             return self._ringing(now, sight, odom, feedback)
         if self.mode is Mode.PASS and self._pass is not None:
-            pass_intent = self._ring_on_pass(now, feedback)
+            pass_intent = self._ring_on_pass(now, odom, feedback)
             if pass_intent is not None:
                 return pass_intent
         if self.rung_on_pass.unconfirmed and self._door_opened(now, sight, odom):
@@ -234,6 +238,10 @@ class Explorer:
 
     def _rebuild(self, now: float, odom: Odometry) -> None:
         self._next_build = now + self.p.explore.rebuild_period
+        self._opened_maybe(now)
+        beside = self.rung_on_pass.beside_due() if self.p.explore.beside_look > 0.0 else []
+        if beside and self._look_back(now, odom, beside, longest=self.p.explore.beside_look):
+            return  # the door a ring may have opened beside its candidate, out of view: 75-170 s on
         overdue = self.rung_on_pass.overdue(now) if self.p.explore.look_overdue else []
         if overdue and self._look_back(now, odom, overdue):
             return  # before any other goal: exploring on, the door opened behind PICO for 60-75 s
@@ -424,7 +432,7 @@ class Explorer:
         )
         return RingBell(self._token)
 
-    def _ring_on_pass(self, now: float, feedback: ActuationFeedback) -> Intent | None:
+    def _ring_on_pass(self, now: float, odom: Odometry, feedback: ActuationFeedback) -> Intent | None:
         """The request until the base has made it; then the candidate counts rung, the laser watches
         its end wall, and the goal is chosen afresh at once (None: drive on this tick)."""
         r = self._pass
@@ -434,9 +442,24 @@ class Explorer:
             return intent
         self.rung_at.append(r.node)
         self.rung_on_pass.rung(r)
+        self._beside.rang(r.since, odom, self.p.drive.half_length, self.p.drive.half_width)
+        self._opened_maybe(now)
         self._pass, self.mode, self.path, self.goal, self.goal_at = None, Mode.FOLLOW, None, None, None
         self._next_build = -math.inf
         return None
+
+    def _opened_maybe(self, now: float) -> None:
+        """The dead ends on the graph a ring made may have opened (``tasks.door_beside``): watched."""
+        if self.graph is None or self.door_found:
+            return
+        for r in self._beside.opened_maybe(self.graph, self._grid(), self.rung_at):
+            log.info(
+                "%.2f s: the ring at %.1f s may have opened the dead end at (%.2f, %.2f) too",
+                now,
+                r.since,
+                *r.node,
+            )
+            self.rung_on_pass.rung(r, beside=True)
 
     def _face(self, now: float, odom: Odometry) -> float | None:
         """For ``door_watch`` after a ring on the pass: the heading that keeps the laser on its end wall
@@ -486,10 +509,12 @@ class Explorer:
         self._trust_after = now + self.p.explore.blocked_time
         log.info("%.2f s: through the door: Pledge drives for %.0f s", now, self.p.explore.blocked_time)
 
-    def _look_back(self, now: float, odom: Odometry, among: list[PassRing] | None = None) -> bool:
-        """No goal left, or ``among`` the candidates whose watch ran out without a verdict: drive back
-        to the one that can be told soonest (facing its end wall) to see whether it opened. Each is
-        rung once; this only looks."""
+    def _look_back(
+        self, now: float, odom: Odometry, among: list[PassRing] | None = None, longest: float = math.inf
+    ) -> bool:
+        """No goal left, or ``among`` the candidates whose watch ran out without a verdict (or the dead
+        ends beside a ring, with a way at most ``longest``): drive back to the one that can be told
+        soonest (facing its end wall) to see whether it opened. Each is rung once; this only looks."""
         before = self.rung_on_pass.look
         r = self.rung_on_pass.soonest(now, odom, among)
         if r is None:
@@ -498,6 +523,10 @@ class Explorer:
             self._begin_look(now)
             return True
         way = self.choice.way_to(self._grid(), odom, r.node)
+        if longest < math.inf and (way is None or path_length(way) > longest):  # out of view from here
+            self.rung_on_pass.skip_beside()
+            self.rung_on_pass.look = before
+            return False
         if way is None:
             self._begin_look(now)  # look from here, then give it up
             return True

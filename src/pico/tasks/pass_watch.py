@@ -33,13 +33,30 @@ class PassWatch:
         self.unconfirmed: list[PassRing] = []
         self.look: PassRing | None = None
         self.look_until = -math.inf
+        self.beside: list[
+            PassRing
+        ] = []  # dead ends the ring may have opened besides its candidate, not yet looked at
 
-    def rung(self, r: PassRing) -> None:
+    def rung(self, r: PassRing, beside: bool = False) -> None:
+        """``r`` rung; ``beside``: a dead end a ring may have opened besides its candidate
+        (``tasks.door_beside``), watched as a candidate is and looked into when the way there is short
+        (``beside_due``)."""
         self.unconfirmed.append(r)
+        if beside:
+            self.beside.append(r)
+
+    def beside_due(self) -> list[PassRing]:
+        """The dead ends beside a ring not yet told open or shut, nor looked into or given up."""
+        self.beside = [r for r in self.beside if r in self.unconfirmed]
+        return self.beside
+
+    def skip_beside(self) -> None:
+        """The way to look into them is long: they are only watched, and looked at with no goal left."""
+        self.beside = []
 
     def forget(self) -> None:
         """The door is found: no candidate is watched or looked at any more."""
-        self.unconfirmed, self.look = [], None
+        self.unconfirmed, self.look, self.beside = [], None, []
 
     def face(self, now: float, odom: Odometry) -> float | None:
         """The heading that keeps the laser on the earliest watched candidate's end wall (its door opens
