@@ -18,7 +18,7 @@ import math
 import numpy as np
 
 from pico.mapping.grid import OccupancyGrid
-from pico.strategy.beyond import outward, ring_wall
+from pico.strategy.beyond import end_wall, outward
 from pico.strategy.graph import JunctionGraph, NodeKind
 from pico.tasks.door_ring import PassRing, corners
 from pico.types import FloatArray, Odometry
@@ -39,20 +39,25 @@ class BesideRings:
     def opened_maybe(
         self, graph: JunctionGraph, grid: OccupancyGrid, rung_at: list[tuple[float, float]]
     ) -> list[PassRing]:
-        """The dead ends of ``graph`` not rung (within ``rung_radius`` of ``rung_at``) nor taken before
-        whose end wall's segment (the mapped face, the node's clearance either side, square to the way
+        """The dead ends of ``graph`` not rung (within ``rung_radius`` of ``rung_at``) nor taken before,
+        with an end wall mapped, whose end wall's segment (the mapped face, the node's clearance either side, square to the way
         out) has every corner of PICO at one of the rings within ``reach``: each as a ring on the pass
         made at that ring's moment (watched, and looked into, as the candidate rung there is)."""
         out: list[PassRing] = []
         if not self.rings or self.reach <= 0.0:
             return out
+        occupied = grid.occupied()
         for i, n in enumerate(graph.nodes):
             at = (n.x, n.y)
             if n.kind is not NodeKind.DEAD_END:
                 continue
             if any(math.dist(at, p) <= self.rung_radius for p in (*rung_at, *self.taken)):
                 continue
-            wall = ring_wall(grid, graph, i)
+            wall = end_wall(grid, graph, i, occupied)
+            if (
+                wall is None
+            ):  # no wall mapped at its end: no shut door either (gen:11: the start's back, unseen)
+                continue
             ux, uy = outward(graph, i)
             since = [t for t, pts in self.rings if _farthest(pts, wall, (-uy, ux), n.clearance) <= self.reach]
             if since:
