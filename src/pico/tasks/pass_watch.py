@@ -5,7 +5,7 @@ later. Until a candidate is seen open or shut the live scan watches its end wall
 turns the laser back to it while PICO drives on); with no goal left PICO drives back to the one it
 can tell soonest and looks, and (``look_overdue``) so it does at once for one whose watch ran out
 without a verdict. The dead ends a ring may have opened besides its candidate (``tasks.door_beside``)
-are kept the same way, and looked into at once when the way there is short. What a door seen open means for the way on (back to it and through) is
+are kept the same way (with ``beside_look`` also looked into at once when the way there is short). What a door seen open means for the way on (back to it and through) is
 the explorer's. State, no IO, no clock: ``now`` comes with each call.
 """
 
