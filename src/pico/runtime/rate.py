@@ -39,8 +39,9 @@ async def sleep_until(loop: asyncio.AbstractEventLoop, deadline: float) -> None:
     handle = loop.call_at(deadline, _resolve, fut)
     try:
         await fut
-    finally:
+    except BaseException:  # cancelled while waiting: the timer must not fire; once it has, nothing to undo
         handle.cancel()
+        raise
 
 
 def _resolve(fut: asyncio.Future[None]) -> None:
@@ -78,4 +79,11 @@ async def run_at_rate(step: StepFn, stats: StageStats, log_interval: float = 5.0
                     late * 1e3,
                     stats.overruns,
                 )
-        await sleep_until(loop, start + k * period)
+        # sleep_until, inlined: a coroutine and a frame fewer on each of ~260 ticks per second
+        fut = loop.create_future()
+        handle = loop.call_at(start + k * period, _resolve, fut)
+        try:
+            await fut
+        except BaseException:
+            handle.cancel()
+            raise
