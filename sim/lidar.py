@@ -103,7 +103,8 @@ class RayCaster:
         an edge beyond it: callers treat every reading above range_max as a miss.
         """
         n = fan.count
-        out = np.full(n, np.inf)
+        out = np.empty(n)
+        out.fill(np.inf)  # np.full's wrapper costs more than the fill
         px, py = pose.x, pose.y
         rects = self.rects.near(px - range_max, py - range_max, px + range_max, py + range_max)
         if rects.size == 0:
@@ -118,7 +119,7 @@ class RayCaster:
         # The laser on or inside a rectangle touches it: rays into it read 0. The four flags of a
         # rectangle's edges are one 32-bit word, all set only there (one compare, not a reduction).
         on_or_behind = dist <= ON_LINE
-        for r in np.flatnonzero(on_or_behind.view(np.uint32) == ALL_FOUR):
+        for r in (on_or_behind.view(np.uint32) == ALL_FOUR).nonzero()[0]:
             edge = slice(4 * r, 4 * r + 4)
             out[_entering(dist[edge], -table[0, edge], -table[1, edge], cos_b, sin_b)] = 0.0
 
@@ -146,9 +147,9 @@ class RayCaster:
         total = int(counts.sum())
         if total == 0:
             return out
-        pair_edge = np.repeat(_interval_edges(dist.size, len(turns)), counts)
-        run_start = np.cumsum(counts) - counts
-        pair_beam = np.arange(total) + np.repeat(first.astype(np.intp) - run_start, counts)
+        pair_edge = _interval_edges(dist.size, len(turns)).repeat(counts)
+        run_start = counts.cumsum() - counts
+        pair_beam = np.arange(total) + (first.astype(np.intp) - run_start).repeat(counts)
 
         # Ray p + t d meets the line n . x = offset at t = dist / (-n . d); the
         # denominator is positive for every ray inside the interval, and the
@@ -186,7 +187,7 @@ def _nearest_per_beam(out: FloatArray, beam: IntArray, t: FloatArray) -> None:
     """
     order = np.argsort(beam, kind="stable")
     beams, values = beam[order], t[order]
-    heads = np.flatnonzero(beams[1:] != beams[:-1]) + 1
+    heads = (beams[1:] != beams[:-1]).nonzero()[0] + 1
     heads = np.concatenate(([0], heads))
     hit = beams[heads]
     out[hit] = np.minimum(out[hit], np.minimum.reduceat(values, heads))
@@ -217,7 +218,7 @@ def _entering(
     pointing inwards across every edge it lies on.
     """
     enters = np.ones(cos_b.size, dtype=np.bool_)
-    for k in np.flatnonzero(np.abs(dist) <= ON_LINE):
+    for k in (np.abs(dist) <= ON_LINE).nonzero()[0]:
         enters &= nx[k] * cos_b + ny[k] * sin_b < 0.0
     return enters
 

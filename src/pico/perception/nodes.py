@@ -190,7 +190,7 @@ def nodes_from_beams(points: CleanScan, runs: Runs, params: PerceptionConfig) ->
     corner_at, cosines, concave = right_angle_test(
         runs, params.right_angle_distance, params.right_angle_tolerance
     )
-    corners = iter(np.flatnonzero(corner_at))
+    corners = iter(corner_at.nonzero()[0])
     nxt = next(corners, None)
     for run in range(runs.start.size):
         s, e = int(runs.start[run]), int(runs.end[run])
@@ -248,11 +248,11 @@ def right_angle_test(
     best = np.zeros(m, dtype=bool)
     if passing.any():
         # One corner per stretch of passing points: the one nearest 90 degrees.
-        at = np.flatnonzero(passing)
+        at = passing.nonzero()[0]
         new = np.concatenate(([True], (np.diff(at) > 1) | (run_id[at][1:] != run_id[at][:-1])))
         group = np.cumsum(new) - 1
         score = np.abs(cos[at])
-        low = np.minimum.reduceat(score, np.flatnonzero(new))
+        low = np.minimum.reduceat(score, new.nonzero()[0])
         hit = at[score == low[group]]
         hit_group = group[np.searchsorted(at, hit)]
         best[hit[np.concatenate(([True], hit_group[1:] != hit_group[:-1]))]] = True

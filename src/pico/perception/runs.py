@@ -68,7 +68,7 @@ class Runs:
 
 def find_runs(points: CleanScan, params: PerceptionConfig) -> Runs:
     """Cut the valid points into continuous surfaces."""
-    beam = np.flatnonzero(points.valid)
+    beam = points.valid.nonzero()[0]
     x, y, r = points.x[beam], points.y[beam], points.ranges[beam]
     cut = _cuts(beam, x, y, params)
     if params.clutter_points > 0 and beam.size:
@@ -76,7 +76,7 @@ def find_runs(points: CleanScan, params: PerceptionConfig) -> Runs:
         if not keep.all():
             beam, x, y, r = beam[keep], x[keep], y[keep], r[keep]
             cut = _cuts(beam, x, y, params)
-    at = np.flatnonzero(cut)
+    at = cut.nonzero()[0]
     start = np.concatenate(([0], at + 1)).astype(np.intp) if beam.size else np.zeros(0, np.intp)
     end = np.concatenate((at, [beam.size - 1])).astype(np.intp) if beam.size else np.zeros(0, np.intp)
     start_kind, end_kind = _run_end_kinds(
@@ -97,12 +97,12 @@ def _cuts(beam: IntArray, x: FloatArray, y: FloatArray, params: PerceptionConfig
     last_gap = gap.size - 1
     candidates = [
         k
-        for k in np.flatnonzero(jump & ~missing).tolist()
+        for k in (jump & ~missing).nonzero()[0].tolist()
         if gap[k] <= GRAZING_GROWTH * max(gap[k + 1] if k < last_gap else 0.0, gap[k - 1] if k else 0.0)
     ]
     if candidates:
         # Each candidate looks at the points up to the nearest stretch of no return.
-        holes = np.flatnonzero(missing).tolist()
+        holes = missing.nonzero()[0].tolist()
         last = beam.size - 1
         for k in candidates:
             h = bisect.bisect_left(holes, k)
@@ -152,7 +152,7 @@ def _bridgeable_clutter(
     interrupt one wall; dropping them keeps the wall one run.
     """
     drop = np.zeros(beam.size, dtype=bool)
-    at = np.flatnonzero(cut).tolist()
+    at = cut.nonzero()[0].tolist()
     limit = params.clutter_points
     for i in range(len(at) - 1):  # the stretch after cut i: interior runs only
         first = at[i] + 1
@@ -174,20 +174,24 @@ def _run_end_kinds(
 ) -> tuple[list[EndKind], list[EndKind]]:
     starts: list[EndKind] = []
     ends: list[EndKind] = []
+    # A scan has a handful of runs: their ends' beams and ranges as Python ints and floats
+    # (the same values and comparisons) cost fewer numpy scalar reads.
+    b0, b1 = beam[start].tolist(), beam[end].tolist()
+    r0, r1 = r[start].tolist(), r[end].tolist()
+    last = start.size - 1
     for i in range(start.size):
-        s, e = int(start[i]), int(end[i])
         if i == 0:
-            starts.append(EndKind.SCAN_EDGE if beam[s] <= max_gap else EndKind.NO_RETURN)
+            starts.append(EndKind.SCAN_EDGE if b0[i] <= max_gap else EndKind.NO_RETURN)
         else:
-            starts.append(_boundary_kind(beam, r, s, int(end[i - 1]), max_gap))
-        if i == start.size - 1:
-            ends.append(EndKind.SCAN_EDGE if beams - 1 - beam[e] <= max_gap else EndKind.NO_RETURN)
+            starts.append(_boundary_kind(b0[i], r0[i], b1[i - 1], r1[i - 1], max_gap))
+        if i == last:
+            ends.append(EndKind.SCAN_EDGE if beams - 1 - b1[i] <= max_gap else EndKind.NO_RETURN)
         else:
-            ends.append(_boundary_kind(beam, r, e, int(start[i + 1]), max_gap))
+            ends.append(_boundary_kind(b1[i], r1[i], b0[i + 1], r0[i + 1], max_gap))
     return starts, ends
 
 
-def _boundary_kind(beam: IntArray, r: FloatArray, here: int, other: int, max_gap: int) -> EndKind:
-    if abs(int(beam[other]) - int(beam[here])) - 1 > max_gap:
+def _boundary_kind(here_beam: int, here_r: float, other_beam: int, other_r: float, max_gap: int) -> EndKind:
+    if abs(other_beam - here_beam) - 1 > max_gap:
         return EndKind.NO_RETURN
-    return EndKind.JUMP_NEAR if r[here] < r[other] else EndKind.JUMP_FAR
+    return EndKind.JUMP_NEAR if here_r < other_r else EndKind.JUMP_FAR

@@ -122,16 +122,16 @@ def extract_segments(runs: Runs, params: PerceptionConfig) -> tuple[Segment, ...
     starts = split_pieces(x, y, runs.start, params.split_tolerance)
     table = _moment_table(x, y)
     moments = np.add.reduceat(table, starts, axis=1)
-    run_of = np.searchsorted(runs.start, starts, side="right") - 1
+    run_of = runs.start.searchsorted(starts, side="right") - 1
     fits = fit_lines(moments)
     keep = _not_merged(moments, fits, run_of, params)
     if not keep.all():
-        starts, moments = starts[keep], np.add.reduceat(moments, np.flatnonzero(keep), axis=1)
+        starts, moments = starts[keep], np.add.reduceat(moments, keep.nonzero()[0], axis=1)
         run_of, fits = run_of[keep], fit_lines(moments)
     dissolved = _dissolve_chamfers(x, y, starts, fits, run_of=run_of, params=params)
     if dissolved.size != starts.size:
         starts, moments = dissolved, np.add.reduceat(table, dissolved, axis=1)
-        run_of = np.searchsorted(runs.start, starts, side="right") - 1
+        run_of = runs.start.searchsorted(starts, side="right") - 1
         fits = fit_lines(moments)
     return _build(runs, starts, fits, run_of, params)
 
@@ -168,7 +168,7 @@ def _dissolve_chamfers(
     k_count = starts.size
     if k_count < 3:
         return starts
-    ends = np.append(starts[1:] - 1, x.size - 1)
+    ends = np.concatenate((starts[1:] - 1, [x.size - 1]))
     chord = np.hypot(x[ends] - x[starts], y[ends] - y[starts])
     turn = np.abs(_wrap_half_turn(fits.angle[2:] - fits.angle[:-2]))
     middle = np.arange(1, k_count - 1)
@@ -230,7 +230,7 @@ def _build(
     runs: Runs, starts: IntArray, fits: LineFits, run_of: IntArray, params: PerceptionConfig
 ) -> tuple[Segment, ...]:
     x, y, m = runs.x, runs.y, runs.x.size
-    ends = np.append(starts[1:] - 1, m - 1)
+    ends = np.concatenate((starts[1:] - 1, [m - 1]))
     # A scan has a handful of pieces: the arithmetic per piece runs on Python floats (the same
     # IEEE operations as numpy's, so the same bits), the trigonometry stays in numpy.
     s_l, e_l, run_l = starts.tolist(), ends.tolist(), run_of.tolist()

@@ -211,7 +211,8 @@ def openings(lanes: SideLanes, side_row: int, p: LaneParams) -> list[Opening]:
     blocked = lanes.blocked[side_row]
     x = lanes.columns
     half = 0.5 * p.lane_width
-    edges = np.flatnonzero(np.diff(np.concatenate([[0], is_open.astype(np.int8), [0]])))
+    padded = np.concatenate([[0], is_open.astype(np.int8), [0]])
+    edges = (padded[1:] != padded[:-1]).nonzero()[0].tolist()  # where the lane opens or closes
     result: list[Opening] = []
     for first, stop in zip(edges[::2], edges[1::2], strict=True):
         if first == 0 or not blocked[first - 1]:
@@ -233,12 +234,12 @@ def refine_edges(opening: Opening, ax: FloatArray, ay: FloatArray, side: int, p:
     depth = side * ay
     beside = (depth > 0.5 * p.lane_width - p.step) & (depth <= p.open_depth)
     before = beside & (ax <= opening.near + p.step)
-    near = float(np.max(ax[before])) if np.any(before) else opening.near
+    near = float(ax[before].max()) if before.any() else opening.near
     far = opening.far
     if math.isfinite(far):
         after = beside & (ax >= far - p.step) & (ax > near)
-        if np.any(after):
-            far = float(np.min(ax[after]))
+        if after.any():
+            far = float(ax[after].min())
     return Opening(near, far)
 
 
@@ -265,6 +266,6 @@ def side_distances(ax: FloatArray, ay: FloatArray, band: float) -> tuple[float, 
     left = beside & (ay > 0.0)
     # -ay is RIGHT * ay to the bit: a sign flip is exact
     return (
-        float(np.min(-ay[right])) if np.any(right) else math.inf,
-        float(np.min(ay[left])) if np.any(left) else math.inf,
+        float((-ay[right]).min()) if right.any() else math.inf,
+        float(ay[left].min()) if left.any() else math.inf,
     )

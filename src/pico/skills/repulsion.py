@@ -51,8 +51,8 @@ def repulsion(far: FloatArray, beams: Beams, p: RepulsionParams) -> Force:
     gap = np.maximum(far - p.width_correction * extent, p.min_gap)
     push = np.where(gap < p.influence, p.gain / (beams.n * gap * gap), 0.0)
     front = _front(beams, p.front_half_angle)
-    fx = -float(np.sum(np.where(front, push * beams.cos, 0.0)))
-    fy = -float(np.sum(np.where(front, 0.0, push * beams.sin)))
+    fx = -float(np.where(front, push * beams.cos, 0.0).sum())
+    fy = -float(np.where(front, 0.0, push * beams.sin).sum())
     return Force(fx, fy)
 
 

@@ -108,8 +108,8 @@ def corridor_view(scan: CleanScan, heading_error: float, p: ViewParams) -> Corri
         # a share as count / n: the same float np.mean gives, without its dispatch
         open_fraction=np.count_nonzero(~has_return | (far > p.open_range)) / n if n else 1.0,
         void_fraction=1.0 - x.size / n if n else 1.0,
-        nearest_gap=float(np.min(returned - extent)) if n else math.inf,
-        nearest_range=float(np.min(returned)) if n else math.inf,
+        nearest_gap=float((returned - extent).min()) if n else math.inf,
+        nearest_range=float(returned.min()) if n else math.inf,
         x=x,
         y=y,
         lanes=lanes,
