@@ -19,7 +19,7 @@ import pytest
 from pico.config import Config, WatchdogConfig, default_config
 from pico.intent import Drive, Intent
 from pico.runtime.clock import VirtualClockLoop
-from pico.runtime.rate import StepFn
+from pico.runtime.rate import StageStats, StepFn, run_at_rate
 from pico.runtime.runner import EndReason, RunResult, Runtime
 from pico.runtime.watchdog import Standstill, StandstillMonitor
 from pico.types import Odometry, Twist
@@ -332,3 +332,19 @@ async def test_commands_above_the_limits_are_scaled(cfg: Config) -> None:
         assert math.hypot(tw.vx, tw.vy) == pytest.approx(0.5)
         assert tw.vy / tw.vx == pytest.approx(4.0 / 3.0)
         assert tw.va == -1.2
+
+
+def test_a_stage_cancelled_while_it_waits_leaves_no_live_timer() -> None:
+    # run_at_rate waits on its own timer; cancelled in that wait it must cancel the timer too,
+    # or the loop would keep a dead stage's wake-up (and its future) scheduled.
+    loop = VirtualClockLoop()
+    try:
+        stage = loop.create_task(run_at_rate(lambda now: None, StageStats("s", 10.0)))
+        loop.run_until_complete(asyncio.sleep(0.25))
+        stage.cancel()
+        loop.run_until_complete(asyncio.gather(stage, return_exceptions=True))
+        live = [h for h in loop._scheduled if not h.cancelled()]  # type: ignore[attr-defined]
+        assert live == []
+        assert stage.cancelled()
+    finally:
+        loop.close()
