@@ -32,10 +32,11 @@ def dominant_direction(angles: Sequence[float], lengths: Sequence[float], window
         return None
     folded = _fold(a)
     inside = np.abs(_fold(folded[:, None] - folded[None, :])) <= math.radians(window_deg)
-    near = inside[int(np.argmax(inside @ w))]
+    near = inside[int((inside @ w).argmax())]
     # Circular mean in the four-fold domain, where all four axes coincide.
-    s = float(w[near] @ np.sin(4.0 * a[near]))
-    c = float(w[near] @ np.cos(4.0 * a[near]))
+    w_near, a4 = w[near], 4.0 * a[near]
+    s = float(w_near @ np.sin(a4))
+    c = float(w_near @ np.cos(a4))
     return _fold_float(math.atan2(s, c) / 4.0)
 
 

@@ -108,10 +108,24 @@ def fit_lines(moments: FloatArray) -> LineFits:
     n, sx, sy, sxx, syy, sxy = moments
     cx, cy = sx / n, sy / n
     vxx, vyy, vxy = sxx - n * cx * cx, syy - n * cy * cy, sxy - n * cx * cy
-    angle = 0.5 * np.arctan2(2.0 * vxy, vxx - vyy)
-    spread = np.hypot(0.5 * (vxx - vyy), vxy)
+    unequal = vxx - vyy
+    angle = 0.5 * np.arctan2(2.0 * vxy, unequal)
+    return LineFits(n, cx, cy, angle, _rms(n, vxx, vyy, vxy, unequal))
+
+
+def _rms(n: FloatArray, vxx: FloatArray, vyy: FloatArray, vxy: FloatArray, unequal: FloatArray) -> FloatArray:
+    """Root-mean-square distance from the line: the smaller principal spread, per point."""
+    spread = np.hypot(0.5 * unequal, vxy)
     least = np.maximum(0.5 * (vxx + vyy) - spread, 0.0)
-    return LineFits(n, cx, cy, angle, np.sqrt(least / n))
+    return np.sqrt(least / n)
+
+
+def _union_rms(moments: FloatArray) -> FloatArray:
+    """``fit_lines(moments).rms`` without the angles (the merge test reads only the spread)."""
+    n, sx, sy, sxx, syy, sxy = moments
+    cx, cy = sx / n, sy / n
+    vxx, vyy, vxy = sxx - n * cx * cx, syy - n * cy * cy, sxy - n * cx * cy
+    return _rms(n, vxx, vyy, vxy, vxx - vyy)
 
 
 def extract_segments(runs: Runs, params: PerceptionConfig) -> tuple[Segment, ...]:
@@ -214,9 +228,9 @@ def _not_merged(moments: FloatArray, fits: LineFits, run_of: IntArray, params: P
         return keep
     same_run = run_of[1:] == run_of[:-1]
     turn = np.abs(_wrap_half_turn(fits.angle[1:] - fits.angle[:-1]))
-    union = fit_lines(moments[:, 1:] + moments[:, :-1])
+    union_rms = _union_rms(moments[:, 1:] + moments[:, :-1])
     keep[1:] = ~(
-        same_run & (turn < math.radians(params.merge_angle)) & (union.rms < 0.5 * params.split_tolerance)
+        same_run & (turn < math.radians(params.merge_angle)) & (union_rms < 0.5 * params.split_tolerance)
     )
     return keep
 
