@@ -14,9 +14,9 @@ How a scan is cast, so that its cost stays flat as worlds grow:
    when it straddles the +-pi seam of the beam angles).
 4. The runs are expanded into (beam, edge) pairs with ``np.repeat`` and the
    ray-to-line distance is computed for those pairs only.
-5. The nearest hit per beam is the minimum over each beam's pairs: a stable sort by beam (the
-   pairs are a few ascending runs) and one ``np.minimum.reduceat``, 2.4x faster than
-   ``np.minimum.at`` on a default-world scan's ~1500 pairs (60 -> 25 us).
+5. The nearest hit per beam is ``np.minimum.at`` over the pairs (fast since
+   numpy 1.25; measured 2-3x faster here than sorting the pairs, and in a whole run
+   8 us against 67 us for a stable sort and ``np.minimum.reduceat``).
 
 The grid query bounds the work by what lies within ``range_max`` of the
 laser, and the pairs by how many edges a beam crosses within that range, so
@@ -160,7 +160,7 @@ class RayCaster:
         approach = np.add(terms[0], terms[1])
         np.maximum(approach, 1e-12, out=approach)
         t = dist[pair_edge] / approach
-        _nearest_per_beam(out, pair_beam, t)
+        np.minimum.at(out, pair_beam, t)
         return out
 
     def _edge_table(self, rects: IntArray) -> FloatArray:
@@ -176,21 +176,6 @@ class RayCaster:
             table.flags.writeable = False
             self._table_for, self._table = rects, table
         return self._table
-
-
-def _nearest_per_beam(out: FloatArray, beam: IntArray, t: FloatArray) -> None:
-    """``np.minimum.at(out, beam, t)``, for about a third of its cost on a scan's pairs.
-
-    The pairs come as one ascending run of beams per interval, so a stable sort by beam is cheap
-    (few, long runs), and each beam's minimum is then one ``reduceat`` over its group. A minimum is
-    exact, so the result is the same to the bit in any order.
-    """
-    order = np.argsort(beam, kind="stable")
-    beams, values = beam[order], t[order]
-    heads = (beams[1:] != beams[:-1]).nonzero()[0] + 1
-    heads = np.concatenate(([0], heads))
-    hit = beams[heads]
-    out[hit] = np.minimum(out[hit], np.minimum.reduceat(values, heads))
 
 
 @functools.lru_cache(maxsize=64)

@@ -9,7 +9,7 @@ import pytest
 
 from pico.maze import wall_rectangles
 from pico.types import FloatArray, Pose2D
-from sim.lidar import BeamFan, Laser, RayCaster, _nearest_per_beam
+from sim.lidar import BeamFan, Laser, RayCaster
 from sim.spatial import RectangleSet
 from tests.sim.sim_builders import grid_maze, room_walls, sim_config
 
@@ -180,21 +180,3 @@ def test_outliers_are_uniform_in_the_valid_range() -> None:
     scan = Laser(caster(room_walls(2.0, 1.5)), cfg, np.random.default_rng(1)).scan(Pose2D(), 0.0)
     assert np.all(scan.valid())
     assert float(np.mean(scan.ranges)) == pytest.approx(0.5 * (cfg.range_min + cfg.range_max), rel=0.1)
-
-
-def test_the_nearest_hit_per_beam_is_what_minimum_at_gives() -> None:
-    # Pairs as the cast makes them: one ascending run of beams per interval, runs overlapping;
-    # some beams already read 0 (the laser on a wall), which a farther hit must not overwrite.
-    rng = np.random.default_rng(3)
-    runs = [
-        np.arange(s, s + k) for s, k in zip(rng.integers(0, 90, 40), rng.integers(1, 12, 40), strict=True)
-    ]
-    beam = np.concatenate(runs).astype(np.intp)
-    t = rng.uniform(0.1, 5.0, beam.size)
-    before = np.full(100, np.inf)
-    before[rng.integers(0, 100, 10)] = 0.0
-    expected = before.copy()
-    np.minimum.at(expected, beam, t)
-    out = before.copy()
-    _nearest_per_beam(out, beam, t)
-    assert out.tobytes() == expected.tobytes()
