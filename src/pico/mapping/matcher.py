@@ -260,15 +260,22 @@ def _normals(
     normals = np.zeros((iy.size, 2))
     if iy.size == 0:
         return normals
-    off = np.arange(-window, window + 1)
-    ny_, nx_ = iy[:, None] + np.repeat(off, off.size)[None, :], ix[:, None] + np.tile(off, off.size)[None, :]
-    inside = (ny_ >= 0) & (ny_ < ny) & (nx_ >= 0) & (nx_ < nx)
-    flat = np.clip(ny_, 0, ny - 1) * nx + np.clip(nx_, 0, nx - 1)
-    use = inside & wall.reshape(-1)[flat]
+    dy, dx = _square(window)
+    if iy.min() >= window and iy.max() < ny - window and ix.min() >= window and ix.max() < nx - window:
+        # Nearly always so (the grid grows by whole chunks round the walls): the squares' flat
+        # indices in one addition, without the masks and clips (the same cells, in the same order).
+        flat = (iy * nx + ix)[:, None] + (dy * nx + dx)[None, :]
+        use = wall.reshape(-1)[flat]
+    else:
+        ny_, nx_ = iy[:, None] + dy[None, :], ix[:, None] + dx[None, :]
+        inside = (ny_ >= 0) & (ny_ < ny) & (nx_ >= 0) & (nx_ < nx)
+        flat = np.clip(ny_, 0, ny - 1) * nx + np.clip(nx_, 0, nx - 1)
+        use = inside & wall.reshape(-1)[flat]
     p = points[np.maximum(ordinal[flat], 0)]  # (W, K, 2)
     n = use.sum(axis=1)
-    mean = (p * use[..., None]).sum(axis=1) / n[:, None]
-    q = (p - mean[:, None, :]) * use[..., None]
+    weight = use.astype(np.float64)[..., None]  # cast once: each product below cast the mask anew
+    mean = (p * weight).sum(axis=1) / n[:, None]
+    q = (p - mean[:, None, :]) * weight
     cxx, cyy, cxy = (q[..., 0] ** 2).sum(1), (q[..., 1] ** 2).sum(1), (q[..., 0] * q[..., 1]).sum(1)
     along = 0.5 * np.arctan2(2.0 * cxy, cxx - cyy)  # the principal axis: the wall's direction
     # Fewer than three returns, or a blob as wide as long (a corner, clutter), is no line.
@@ -277,6 +284,16 @@ def _normals(
     normals[line, 0] = -np.sin(along[line])
     normals[line, 1] = np.cos(along[line])
     return normals
+
+
+@functools.lru_cache(maxsize=4)
+def _square(window: int) -> tuple[IntArray, IntArray]:
+    """The (dy, dx) cell offsets of a (2 window + 1) square, row-major (made once; read-only)."""
+    off = np.arange(-window, window + 1)
+    dy, dx = np.repeat(off, off.size), np.tile(off, off.size)
+    dy.setflags(write=False)
+    dx.setflags(write=False)
+    return dy, dx
 
 
 @dataclass(frozen=True, slots=True)
