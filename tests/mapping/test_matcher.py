@@ -202,7 +202,17 @@ def test_the_coarse_search_alone_lands_within_a_cell_and_a_step(
     assert dist <= 0.05 * math.sqrt(2) and ang <= CFG.matching.angle_step
 
 
-FIELD_ARRAYS = ("distance", "nearest", "faces", "face_seen", "normals", "lined", "any_seen", "score")
+FIELD_ARRAYS = (
+    "distance",
+    "nearest_cell",
+    "wall_row",
+    "faces",
+    "face_seen",
+    "normals",
+    "lined",
+    "any_seen",
+    "score",
+)
 
 
 def test_a_field_made_from_the_last_ones_memo_is_the_field_made_afresh_to_the_bit() -> None:

@@ -53,6 +53,10 @@ def test_random_edits_updated_near_the_changes_give_the_fresh_transform_to_the_b
             for _ in range(int(rng.integers(1, 4))):
                 y, x = rng.integers(0, shape[0]), rng.integers(0, shape[1])
                 wall[y, x] = ~wall[y, x]
+        before = memo.squared.copy(), memo.at.copy()
         kept = nearest_walls(wall, 6, memo)
         fresh = nearest_walls(wall, 6)
         assert np.array_equal(kept[0], fresh[0]) and np.array_equal(kept[1], fresh[1]), step
+        # The memo names every cell that moved (the distance field redoes only those).
+        moved = np.flatnonzero((kept[0] != before[0]) | (kept[1] != before[1]))
+        assert memo.redone is None or np.isin(moved, memo.redone).all(), step

@@ -52,9 +52,11 @@ class DistanceField:
     origin: tuple[float, float]
     reach: float
     distance: FloatArray  # (ny, nx) m between cell centres, capped at reach
-    nearest: (
-        IntArray  # (ny, nx) which wall cell is nearest within reach (its row in the arrays below), -1 beyond
-    )
+    # (ny, nx) the flat index of the nearest wall cell within reach, -1 beyond; its row in the
+    # wall arrays below is ``wall_row`` of it (``nearest_wall``). Kept as the cell, not the row:
+    # one cell turning wall or free shifts every row after it, and the cells change only near it.
+    nearest_cell: IntArray32
+    wall_row: IntArray  # (ny * nx + 1,) a wall cell's row in the arrays below, -1 elsewhere and last
     faces: FloatArray  # (W, 4, 2) per wall cell, the mean return per beam quadrant (map frame)
     face_seen: BoolArray  # (W, 4) which quadrants have returns
     normals: FloatArray  # (W, 2) unit normal of the wall through each wall cell; 0 where it is no line
@@ -69,6 +71,11 @@ class DistanceField:
     # pairs with no wall (the older wall within reach would pull it, as a stale field did).
     # None when nothing is held back.
     held: BoolArray | None = None
+
+    def nearest_wall(self, flat: IntArray) -> IntArray:
+        """The row of the nearest wall cell within reach of each cell (flat indices), -1 beyond."""
+        rows: IntArray = self.wall_row[self.nearest_cell.reshape(-1)[flat]]  # -1 reads the last: -1
+        return rows
 
 
 @dataclass(slots=True)
@@ -94,12 +101,10 @@ class FieldMemo:
     # The last field's arrays that depend only on the wall mask (and the settings in ``key``):
     # most grid updates move returns but turn no cell wall or free, and then they are the same.
     key: tuple[float, ...] = ()
+    # The next field computes them again only on the cells the transform redid (``TransformMemo.redone``).
     distance: FloatArray = dataclasses.field(default_factory=lambda: np.zeros((0, 0)))
-    nearest: IntArray = dataclasses.field(default_factory=lambda: np.zeros((0, 0), dtype=np.intp))
+    nearest_cell: IntArray32 = dataclasses.field(default_factory=lambda: np.zeros((0, 0), dtype=np.int32))
     score: FloatArray = dataclasses.field(default_factory=lambda: np.zeros((0, 0)))
-    # The transform's squared distances those were made from (a copy: the transform's memo
-    # is updated in place), so the next field computes distance and score only where they moved.
-    squared: IntArray32 = dataclasses.field(default_factory=lambda: np.zeros((0, 0), dtype=np.int32))
 
 
 def distance_field(grid: OccupancyGrid, cfg: MatchingConfig, memo: FieldMemo | None = None) -> DistanceField:
@@ -111,32 +116,32 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig, memo: FieldMemo | N
     ny, nx = wall.shape
     pad = 2 * math.ceil(cfg.search_xy / r) + 1  # the corner's window, +-search, stays in the border
     key = (r, cfg.field_reach, cfg.coarse_sigma, float(pad))
-    same = memo is not None and memo.key == key and np.array_equal(memo.transform.wall, wall)
     best, best_at = nearest_walls(wall, k, None if memo is None else memo.transform)
     cells = np.flatnonzero(wall)
-    ordinal = np.full(ny * nx, -1, dtype=np.intp)
-    ordinal[cells] = np.arange(cells.size)
-    if memo is not None and same:
-        distance, nearest, score = memo.distance, memo.nearest, memo.score
-    else:
-        # Every wall cell's ordinal shifts when one turns wall or free: ``nearest`` is made whole.
-        nearest = np.where(best <= k * k, ordinal[best_at], -1)
-        if memo is not None and memo.key == key and memo.squared.shape == best.shape:
-            # Only where the transform changed (near the cells that did, a few hundred of
-            # tens of thousands): the same elementwise arithmetic on those cells alone.
-            moved = np.flatnonzero(best != memo.squared)
-            distance, score = memo.distance.copy(), memo.score.copy()  # the last field keeps its own
-            d = _distance(best.reshape(-1)[moved], r, cfg.field_reach)
-            distance.reshape(-1)[moved] = d
-            iy, ix = np.divmod(moved, nx)
-            score[pad + iy, pad + ix] = _score(d, cfg.coarse_sigma)
+    wall_row = np.full(ny * nx + 1, -1, dtype=np.intp)
+    wall_row[cells] = np.arange(cells.size)
+    redone = None if memo is None or memo.key != key else memo.transform.redone
+    if memo is not None and redone is not None and memo.distance.shape == best.shape:
+        if redone.size == 0:  # no cell turned wall or free: the last field's arrays hold
+            distance, nearest_cell, score = memo.distance, memo.nearest_cell, memo.score
         else:
-            distance = _distance(best, r, cfg.field_reach)
-            score = np.zeros((ny + 2 * pad, nx + 2 * pad))
-            score[pad : pad + ny, pad : pad + nx] = _score(distance, cfg.coarse_sigma)
-        if memo is not None:
-            memo.key, memo.distance, memo.nearest, memo.score = key, distance, nearest, score
-            memo.squared = best.copy()
+            # Only where the transform was computed again (near the cells that changed, a few
+            # thousand of tens of thousands): the same elementwise arithmetic on those alone.
+            distance, score = memo.distance.copy(), memo.score.copy()  # the last field keeps its own
+            nearest_cell = memo.nearest_cell.copy()
+            squared = best.reshape(-1)[redone]
+            d = _distance(squared, r, cfg.field_reach)
+            distance.reshape(-1)[redone] = d
+            iy, ix = np.divmod(redone, nx)
+            score[pad + iy, pad + ix] = _score(d, cfg.coarse_sigma)
+            nearest_cell.reshape(-1)[redone] = np.where(squared <= k * k, best_at.reshape(-1)[redone], -1)
+    else:
+        distance = _distance(best, r, cfg.field_reach)
+        score = np.zeros((ny + 2 * pad, nx + 2 * pad))
+        score[pad : pad + ny, pad : pad + nx] = _score(distance, cfg.coarse_sigma)
+        nearest_cell = np.where(best <= k * k, best_at, np.int32(-1))
+    if memo is not None:
+        memo.key, memo.distance, memo.nearest_cell, memo.score = key, distance, nearest_cell, score
     scans = grid.hit_scans.reshape(-1, QUADRANTS)[cells]  # gathered once for the three below
     seen = scans > 0
     faces = grid.face_points(cells, scans)
@@ -144,7 +149,7 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig, memo: FieldMemo | N
         None if memo is None else memo.normals,
         grid.origin,
         wall,
-        ordinal,
+        wall_row,
         cells=cells,
         points=grid.wall_points(cells, faces, scans),
         window=cfg.normal_window,
@@ -154,7 +159,8 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig, memo: FieldMemo | N
         grid.origin,
         cfg.field_reach,
         distance,
-        nearest,
+        nearest_cell,
+        wall_row,
         faces,
         seen,
         normals,
@@ -468,14 +474,14 @@ def _lines(
         # Nearly always so (the refinement's and the verdict's beams end on the map): four
         # reductions instead of four comparisons, two selections and a masked write.
         flat = iy * nx + ix
-        w = field.nearest.reshape(-1)[flat]
+        w = field.nearest_wall(flat)
         if field.held is not None:
             w[field.held.reshape(-1)[flat]] = -1  # new ground: no pair
     else:
         inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
         w = np.full(x.shape, -1, dtype=np.intp)
         flat = iy[inside] * nx + ix[inside]
-        w[inside] = field.nearest.reshape(-1)[flat]
+        w[inside] = field.nearest_wall(flat)
         if field.held is not None:
             w[inside] = np.where(field.held.reshape(-1)[flat], -1, w[inside])  # new ground: no pair
     found = w >= 0
@@ -582,7 +588,7 @@ def _verdict(
         # every match there failed at the true pose and, the grid taking no poor scan, PICO drove
         # on unmapped and lost (docs/mapping.md). A beam ending in the open, or by a face, counts.
         ends = iy[judged] * nx + ix[judged]
-        near = field.nearest.reshape(-1)[ends]
+        near = field.nearest_wall(ends)
         faceless = (near >= 0) & ~field.lined[np.maximum(near, 0)]
         faceless &= field.distance.reshape(-1)[ends] < cfg.inlier_distance
         counted -= int(faceless.sum())
@@ -680,7 +686,7 @@ def _crossings(
         on_wall = field.distance.reshape(-1)[flat] == 0.0
         at = np.flatnonzero(inside)[on_wall]  # the samples in wall cells: the only ones whose normal matters
     walls = flat[on_wall]
-    normal = field.normals[field.nearest.reshape(-1)[walls]]
+    normal = field.normals[field.nearest_wall(walls)]
     steep = np.abs(normal[:, 0] * dx[at] + normal[:, 1] * dy[at]) > STEEP
     crossed_beam: IntArray = beam[at[steep]]
     crossed_cell: IntArray = walls[steep]

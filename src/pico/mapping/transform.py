@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from pico.mapping.grid import BoolArray
+from pico.mapping.grid import BoolArray, IntArray
 
 IntArray32 = npt.NDArray[np.int32]
 REDO_SHARE = 2  # windows over half the grid's cells cost more than one pass over all of it
@@ -33,6 +33,10 @@ class TransformMemo:
     squared: IntArray32 = dataclasses.field(default_factory=lambda: np.zeros((0, 0), dtype=np.int32))
     at: IntArray32 = dataclasses.field(default_factory=lambda: np.zeros((0, 0), dtype=np.int32))
     k: int = -1
+    # The flat indices of the cells the last call computed again (repeats where windows
+    # overlap; none when no cell changed), None when it made the whole transform: the cells
+    # outside hold what they held, so a caller need redo only these (the distance field).
+    redone: IntArray | None = None
 
 
 def far_value(k: int) -> np.int32:
@@ -47,15 +51,15 @@ def nearest_walls(
     (``far_value(k)`` or more where none) and its flat index; with ``memo`` of a grid of the same
     shape, only the tiles near a changed cell are computed again. The returned arrays are the
     memo's: read them, do not write them."""
+    redone: IntArray | None = None
     if memo is None or memo.wall.shape != wall.shape or memo.k != k:
         squared, at = _transform(wall, np.arange(wall.size, dtype=np.int32).reshape(wall.shape), k)
     else:
         squared, at = memo.squared, memo.at
         changed = wall != memo.wall
-        if changed.any():
-            _update(wall, changed, k, squared, at)
+        redone = _update(wall, changed, k, squared, at) if changed.any() else np.zeros(0, dtype=np.intp)
     if memo is not None:
-        memo.wall, memo.squared, memo.at, memo.k = wall, squared, at, k
+        memo.wall, memo.squared, memo.at, memo.k, memo.redone = wall, squared, at, k, redone
     return squared, at
 
 
@@ -83,17 +87,20 @@ def _relax(dist: IntArray32, at: IntArray32, cand: IntArray32, cand_at: IntArray
     np.copyto(at, cand_at, where=better)
 
 
-def _update(wall: BoolArray, changed: BoolArray, k: int, squared: IntArray32, at: IntArray32) -> None:
+def _update(
+    wall: BoolArray, changed: BoolArray, k: int, squared: IntArray32, at: IntArray32
+) -> IntArray | None:
     """Recompute, in place, the cells within ``k`` of a changed cell: per changed cell a window
     of ``4k + 1`` cells (its reach and theirs), all windows in one stack; cells past the grid's
-    edge are no walls, as none are there in a full pass. Many changes at once: all afresh."""
+    edge are no walls, as none are there in a full pass. Many changes at once: all afresh.
+    The flat indices of the cells written, None for all."""
     ny, nx = wall.shape
     # Row-major, as np.nonzero gives them; its 2-D form costs 100 us on this grid, this 8.
     ys, xs = np.divmod(np.flatnonzero(changed), nx)
     side = 4 * k + 1
     if ys.size * side * side * REDO_SHARE > wall.size:
         squared[...], at[...] = _transform(wall, np.arange(wall.size, dtype=np.int32).reshape(wall.shape), k)
-        return
+        return None
     off = np.arange(-2 * k, 2 * k + 1)
     wy = ys[:, None, None] + off[None, :, None]
     wx = xs[:, None, None] + off[None, None, :]
@@ -109,3 +116,5 @@ def _update(wall: BoolArray, changed: BoolArray, k: int, squared: IntArray32, at
     ox = np.broadcast_to(wx, best.shape)[:, core, core][keep]
     squared[oy, ox] = best[:, core, core][keep]
     at[oy, ox] = best_at[:, core, core][keep]
+    written: IntArray = oy * nx + ox
+    return written
