@@ -624,7 +624,9 @@ def _crossing_fraction(field: DistanceField, local: FloatArray, pose: Pose2D, cf
     beam, _ = _crossings(field, pts, pose, cfg)
     crossed = np.zeros(len(pts), dtype=np.bool_)
     crossed[beam] = True
-    return float(crossed.mean()) if len(pts) else 0.0
+    # The count over the beams, as np.mean of the mask gives it (a float sum of ones, divided)
+    # without its dispatch.
+    return np.count_nonzero(crossed) / len(pts) if len(pts) else 0.0
 
 
 def opened_walls(
