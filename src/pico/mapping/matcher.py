@@ -267,22 +267,30 @@ def _normals(
     if iy.size == 0:
         return normals
     dy, dx = _square(window)
+    # A row per square's cell, a column per target (K, T): the sums over the square below run
+    # down the columns, whole rows at a time, and the arithmetic per element is what it was.
     if iy.min() >= window and iy.max() < ny - window and ix.min() >= window and ix.max() < nx - window:
         # Nearly always so (the grid grows by whole chunks round the walls): the squares' flat
         # indices in one addition, without the masks and clips (the same cells, in the same order).
-        flat = (iy * nx + ix)[:, None] + (dy * nx + dx)[None, :]
+        flat = (dy * nx + dx)[:, None] + (iy * nx + ix)[None, :]
         use = wall.reshape(-1)[flat]
     else:
-        ny_, nx_ = iy[:, None] + dy[None, :], ix[:, None] + dx[None, :]
+        ny_, nx_ = dy[:, None] + iy[None, :], dx[:, None] + ix[None, :]
         inside = (ny_ >= 0) & (ny_ < ny) & (nx_ >= 0) & (nx_ < nx)
         flat = np.clip(ny_, 0, ny - 1) * nx + np.clip(nx_, 0, nx - 1)
         use = inside & wall.reshape(-1)[flat]
-    p = points[np.maximum(ordinal[flat], 0)]  # (W, K, 2)
-    n = use.sum(axis=1)
-    weight = use.astype(np.float64)[..., None]  # cast once: each product below cast the mask anew
-    mean = (p * weight).sum(axis=1) / n[:, None]
-    q = (p - mean[:, None, :]) * weight
-    cxx, cyy, cxy = (q[..., 0] ** 2).sum(1), (q[..., 1] ** 2).sum(1), (q[..., 0] * q[..., 1]).sum(1)
+    rows = np.maximum(ordinal[flat], 0)
+    px, py = points[:, 0][rows], points[:, 1][rows]  # (K, T)
+    n = use.sum(axis=0)
+    weight = use.astype(np.float64)  # cast once: each product below cast the mask anew
+    # Added in the square's order, one cell after the other (as a sum over a middle axis is).
+    qx = px - ((px * weight).sum(axis=0) / n)[None, :]
+    qy = py - ((py * weight).sum(axis=0) / n)[None, :]
+    qx *= weight
+    qy *= weight
+    # Each target's square contiguous, so that these sums are numpy's pairwise ones over it.
+    qx, qy = np.ascontiguousarray(qx.T), np.ascontiguousarray(qy.T)
+    cxx, cyy, cxy = (qx**2).sum(1), (qy**2).sum(1), (qx * qy).sum(1)
     along = 0.5 * np.arctan2(2.0 * cxy, cxx - cyy)  # the principal axis: the wall's direction
     # Fewer than three returns, or a blob as wide as long (a corner, clutter), is no line.
     spread = np.sqrt((cxx - cyy) ** 2 + 4.0 * cxy**2)
