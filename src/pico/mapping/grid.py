@@ -183,8 +183,11 @@ class OccupancyGrid:
         w = scans.astype(np.float64)
         pts = self.face_points(cells, scans) if faces is None else faces
         total = w.sum(axis=1)
-        mean = (pts * w[..., None]).sum(axis=1) / np.maximum(total, 1.0)[:, None]
-        out: FloatArray = np.where(total[:, None] > 0, mean, pts[:, 0, :])
+        # Component, quadrant, cell (2, 4, W): the weighted sum over the quadrants one after
+        # the other (as over the middle axis of (W, 4, 2)), on whole rows of cells at a time.
+        weighted = np.ascontiguousarray(pts.transpose(2, 1, 0)) * np.ascontiguousarray(w.T)[None, :, :]
+        mean = weighted.sum(axis=1) / np.maximum(total, 1.0)[None, :]
+        out: FloatArray = np.where(total[:, None] > 0, mean.T, pts[:, 0, :])
         return out
 
     def integrate(self, scan: LaserScan, pose: Pose2D) -> None:
