@@ -37,6 +37,14 @@ ROOT = Path(__file__).resolve().parents[1]
 ARRAYS = ("distance", "nearest", "faces", "face_seen", "normals", "lined", "any_seen", "score", "known")
 
 
+def array(field: Any, name: str) -> Any:
+    """A field's array by name; "nearest", the nearest wall's row per cell, made from the cell
+    and the rows where the field keeps those (since rtf24q: ``nearest_cell``, ``wall_row``)."""
+    if name == "nearest" and not hasattr(field, "nearest"):
+        return field.nearest_wall(np.arange(field.distance.size)).reshape(field.distance.shape)
+    return getattr(field, name)
+
+
 def matcher_at(rev: str) -> ModuleType:
     """``pico/mapping/matcher.py`` as it was at ``rev``, loaded as a module of its own."""
     text = subprocess.run(
@@ -77,9 +85,7 @@ def main() -> None:
                 then.distance_field(grid, cfg, then_memo) if who == "then" else build_now(grid, cfg, memo)
             )
             spent[who] += time.thread_time() - start
-        differing += not all(
-            np.array_equal(getattr(made["then"], a), getattr(made["now"], a)) for a in ARRAYS
-        )
+        differing += not all(np.array_equal(array(made["then"], a), array(made["now"], a)) for a in ARRAYS)
         field: matcher.DistanceField = made["now"]
         return field
 
