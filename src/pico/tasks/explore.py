@@ -24,9 +24,10 @@ decision per control tick, in the map frame:
   look at a candidate its watch saw neither open nor shut before any other
   goal with ``look_overdue`` (off: measured no gain), and with no goal left
   at those not yet seen open or shut; the other dead ends whose end wall
-  lay within the bell's reach of PICO as it rang (``tasks.door_beside``)
-  are watched the same way (``beside_look``: also looked into at once
-  when the way there is short; off);
+  lay within ``beside_reach`` of PICO as it rang (``tasks.door_beside``;
+  off by default: a door-less maze's looks back at them cost an exit) are
+  watched the same way (``beside_look``: also looked into at once when the
+  way there is short; off);
 - the finish is the task manager's (the exit watch, the run-out, the check
   for a big room);
 - while the localiser says it is lost, Pledge drives (the 2017 task manager,
