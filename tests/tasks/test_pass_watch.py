@@ -69,3 +69,18 @@ def test_a_candidate_is_overdue_once_its_watch_ran_out_without_a_verdict() -> No
     t = P.door.wait + 0.1
     assert w.seen_open(t, sight(shut, Pose2D(), t), Odometry(0.0, 0.0, 0.0, t)) is None
     assert w.overdue(watch + 0.1) == []
+
+
+def test_with_no_goal_left_a_dead_end_beside_a_ring_is_never_driven_back_to() -> None:
+    """portugal-2019-qualifier (no door): a dead end taken beside a ring made 460 s before was looked
+    back at with no goal left, a 90 s drive; such a guess is only watched."""
+    w = rung((2.0, 0.0), 0.0)
+    guess = PassRing(
+        node=(0.0, 5.0), wall=(0.0, 5.3), facing=math.pi / 2, token=-1, since=0.0, asked=True, beside=True
+    )
+    w.rung(guess, beside=True)
+    at = Odometry(0.0, 4.5, 0.0, 100.0)  # beside the guess, far from the candidate
+    assert w.soonest(100.0, at) is w.unconfirmed[0]  # the candidate, though the guess is nearer
+    assert w.soonest(100.0, at, among=[guess]) is guess  # asked for (beside_look), it is looked into
+    w.unconfirmed.remove(w.unconfirmed[0])
+    assert w.soonest(100.0, at) is None  # only the guess left: nothing to drive back to

@@ -62,7 +62,7 @@ class BesideRings:
             since = [t for t, pts in self.rings if _farthest(pts, wall, (-uy, ux), n.clearance) <= self.reach]
             if since:
                 self.taken.append(at)
-                out.append(PassRing(at, wall, math.atan2(uy, ux), -1, since[-1], asked=True))
+                out.append(PassRing(at, wall, math.atan2(uy, ux), -1, since[-1], asked=True, beside=True))
         return out
 
 

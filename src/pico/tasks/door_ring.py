@@ -106,6 +106,7 @@ class PassRing:
     token: int
     since: float  # when the ring began; after the request, when it was made
     asked: bool = False  # the base stood still and the request went out
+    beside: bool = False  # not rung for itself: a dead end a ring may have opened beside its candidate
 
 
 def in_ring_reach(

@@ -90,10 +90,13 @@ class PassWatch:
         return [r for r in self.unconfirmed if now - r.since > self.p.explore.door_watch]
 
     def soonest(self, now: float, odom: Odometry, among: list[PassRing] | None = None) -> PassRing | None:
-        """The candidate (of ``among``, else of all not confirmed) that can be told soonest, the drive
-        there or the wait until its door would be open, taken as the one to look at (None when none is
-        left)."""
-        left = self.unconfirmed if among is None else among
+        """The candidate (of ``among``, else of all not confirmed but the dead ends beside a ring) that
+        can be told soonest, the drive there or the wait until its door would be open, taken as the one
+        to look at (None when none is left). A dead end beside a ring is a guess, not a candidate: in a
+        maze without a door a look back at it has no bound on its way (the micromouse sample's
+        portugal-2019-qualifier: 90 s for one, then out of time), so it is only watched, or looked into
+        at once with ``beside_look``."""
+        left = [r for r in self.unconfirmed if not r.beside] if among is None else among
         if not left:
             return None
         wait, speed = self.p.door.wait, self.p.follow.max_speed
