@@ -277,18 +277,23 @@ def test_the_scan_s_axes_hold_the_heading_against_a_turned_map_only_where_the_wa
         assert (off, pose) == _heading_against_a_turned_map(math.inf)
 
 
-@pytest.mark.parametrize("at_match", [True, False])
-def test_an_accepted_scan_is_mapped_at_the_match_not_at_the_fused_estimate_when_asked(
-    at_match: bool, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    cfg = load_sim_run_config(
+def _matching_every_scan(*overrides: str) -> SimRunConfig:
+    """Matching on and a match every scan, whatever PICO's motion (no schedule between), and more."""
+    return load_sim_run_config(
         overrides=[
             "mapping.scan_matching=true",
             "mapping.match_every=1",
             "mapping.match_travel=0",
-            f"mapping.write_at_match={str(at_match).lower()}",
+            *overrides,
         ]
     )
+
+
+@pytest.mark.parametrize("at_match", [True, False])
+def test_an_accepted_scan_is_mapped_at_the_match_not_at_the_fused_estimate_when_asked(
+    at_match: bool, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    cfg = _matching_every_scan(f"mapping.write_at_match={str(at_match).lower()}")
     world = world_of(3, cfg)
     poses = cell_centres(world, cfg)
     loc = localiser_on(cfg, mapped(world, cfg, poses))
@@ -312,14 +317,7 @@ def test_an_accepted_scan_is_mapped_at_the_match_not_at_the_fused_estimate_when_
 def test_a_door_found_open_is_cleared_at_once_when_asked_so_the_next_match_fits(at_once: bool) -> None:
     # One miss a poor match takes eight matches from the clamp under the wall threshold, odometry
     # alone carrying PICO meanwhile; at once, the next match fits and the grid maps through the door.
-    cfg = load_sim_run_config(
-        overrides=[
-            "mapping.scan_matching=true",
-            "mapping.match_every=1",
-            "mapping.match_travel=0",
-            f"mapping.door_cleared_at_once={str(at_once).lower()}",
-        ]
-    )
+    cfg = _matching_every_scan(f"mapping.door_cleared_at_once={str(at_once).lower()}")
     world = world_of(3, cfg)
     poses = cell_centres(world, cfg)
     grid = mapped(world, cfg, poses)  # mapped with the door closed
