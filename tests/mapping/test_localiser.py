@@ -11,8 +11,9 @@ import pytest
 from pico.mapping.anchor import AxisSighting
 from pico.mapping.frame import MapFromOdom
 from pico.mapping.grid import OccupancyGrid
-from pico.mapping.localiser import Localiser, Verdict, fused, scan_points
+from pico.mapping.localiser import Localiser, ScanPoints, Verdict, fused, scan_points
 from pico.mapping.matcher import Match
+from pico.maze import Door
 from pico.types import Odometry, Pose2D, wrap_angle
 from sim.config import SimRunConfig, load_sim_run_config
 from tests.mapping.scenes import cell_centres, laser, localiser_on, mapped, world_of
@@ -127,20 +128,37 @@ def every(gap: int) -> list[int]:
     return list(range(0, 61, gap))
 
 
-def test_an_opened_door_is_cleared_from_the_map_without_moving_the_estimate() -> None:
-    world = world_of(3, CFG)
-    poses = cell_centres(world, CFG)
-    grid = mapped(world, CFG, poses)  # mapped with the door closed
+@dataclasses.dataclass(frozen=True)
+class _OpenedDoor:
+    """PICO at the cell centre nearest a door the map holds closed, facing it, the door now open."""
+
+    grid: OccupancyGrid  # mapped with the door closed
+    door: Door
+    odom: Odometry  # the true pose: odometry without drift
+    scan: ScanPoints  # the view through the opened door
+
+
+def _facing_an_opened_door(cfg: SimRunConfig) -> _OpenedDoor:
+    world = world_of(3, cfg)
+    poses = cell_centres(world, cfg)
+    grid = mapped(world, cfg, poses)
     door = world.doors[0]
     mx, my = 0.5 * (door.x0 + door.x1), 0.5 * (door.y0 + door.y1)
     near = min(poses, key=lambda p: math.hypot(p.x - mx, p.y - my))
-    here = Pose2D(near.x, near.y, math.atan2(my - near.y, mx - near.x))  # facing the door
+    here = Pose2D(near.x, near.y, math.atan2(my - near.y, mx - near.x))
+    opened = laser(dataclasses.replace(world, doors=()), cfg.sim.laser, seed=4)
+    return _OpenedDoor(
+        grid, door, Odometry(here.x, here.y, here.a, 0.0), scan_points(cleaned(opened.scan(here, 0.0)))
+    )
+
+
+def test_an_opened_door_is_cleared_from_the_map_without_moving_the_estimate() -> None:
+    d = _facing_an_opened_door(CFG)
+    grid, odom, scan = d.grid, d.odom, d.scan
+    mx, my = 0.5 * (d.door.x0 + d.door.x1), 0.5 * (d.door.y0 + d.door.y1)
     door_cell = grid.cells(np.array([mx]), np.array([my]))
     assert grid.occupied()[door_cell[1][0], door_cell[0][0]]
     loc = localiser_on(CFG, grid)
-    opened = laser(dataclasses.replace(world, doors=()), CFG.sim.laser, seed=4)
-    odom = Odometry(here.x, here.y, here.a, 0.0)
-    scan = scan_points(cleaned(opened.scan(here, 0.0)))
     assert loc.update(scan, NO_AXES, odom) is Verdict.POOR  # the rays through the mapped door fail the match
     assert loc.last is not None and loc.last.crossing_fraction > CFG.matching.max_crossing_fraction
     for _ in range(12):  # 3.5 -> under 0.62 log-odds at -0.4 a scan: 8 scans
@@ -158,18 +176,9 @@ def test_standing_in_an_opened_door_the_localiser_alone_frees_its_cells_and_matc
     # must read free in the map saved at the end of attempt 1, or attempt 2 plans no way through it.
     # Nothing but the localiser writes the grid here. Before the beams through the door were left out
     # of the verdict, every match stayed poor (the ground behind misfits) and the door never read free.
-    world = world_of(3, cfg)
-    poses = cell_centres(world, cfg)
-    grid = mapped(world, cfg, poses)  # mapped with the door closed
-    door = world.doors[0]
-    mx, my = 0.5 * (door.x0 + door.x1), 0.5 * (door.y0 + door.y1)
-    near = min(poses, key=lambda p: math.hypot(p.x - mx, p.y - my))
-    facing = math.atan2(my - near.y, mx - near.x)
-    here = Pose2D(near.x, near.y, facing)
-    loc = localiser_on(cfg, grid)
-    opened = laser(dataclasses.replace(world, doors=()), cfg.sim.laser, seed=4)
-    odom = Odometry(here.x, here.y, here.a, 0.0)
-    scan = scan_points(cleaned(opened.scan(here, 0.0)))
+    d = _facing_an_opened_door(cfg)
+    door, odom, scan = d.door, d.odom, d.scan
+    loc = localiser_on(cfg, d.grid)
     for k in range(90):  # 3 s at 30 Hz: standing, the schedule matches and maps on the clock
         loc.update(dataclasses.replace(scan, stamp=k / 30.0), NO_AXES, odom)
     door_cells = _along_door(loc, door)
@@ -318,17 +327,9 @@ def test_a_door_found_open_is_cleared_at_once_when_asked_so_the_next_match_fits(
     # One miss a poor match takes eight matches from the clamp under the wall threshold, odometry
     # alone carrying PICO meanwhile; at once, the next match fits and the grid maps through the door.
     cfg = _matching_every_scan(f"mapping.door_cleared_at_once={str(at_once).lower()}")
-    world = world_of(3, cfg)
-    poses = cell_centres(world, cfg)
-    grid = mapped(world, cfg, poses)  # mapped with the door closed
-    door = world.doors[0]
-    mx, my = 0.5 * (door.x0 + door.x1), 0.5 * (door.y0 + door.y1)
-    near = min(poses, key=lambda p: math.hypot(p.x - mx, p.y - my))
-    here = Pose2D(near.x, near.y, math.atan2(my - near.y, mx - near.x))  # facing the door
-    loc = localiser_on(cfg, grid)
-    opened = laser(dataclasses.replace(world, doors=()), cfg.sim.laser, seed=4)
-    odom = Odometry(here.x, here.y, here.a, 0.0)
-    scan = scan_points(cleaned(opened.scan(here, 0.0)))
+    d = _facing_an_opened_door(cfg)
+    door, odom, scan = d.door, d.odom, d.scan
+    loc = localiser_on(cfg, d.grid)
     assert loc.update(scan, NO_AXES, odom) is Verdict.POOR  # the rays through the mapped door
     door_cells = _along_door(loc, door)
     still = loc.grid.occupied()[door_cells[1], door_cells[0]]
