@@ -142,9 +142,9 @@ class Localiser:
         # shrinks with each fused match. The start pose is exact.
         self.covariance = np.zeros((2, 2))
         self._odom: Odometry | None = None
-        self.opened = (
-            OpenedCells()
-        )  # an opened door's cells, being cleared: the beams through them are new ground
+        # An opened door's cells, being cleared: the beams through them are new ground; cleared at
+        # once, through its whole span (``opened._span``).
+        self.opened = OpenedCells(whole_door=p.door_at_once)
         # Loop closure rebuilds the grid from its keyframes, so it runs only on a map of this run's
         # own scans: a loaded map's walls are in no keyframe and would be lost.
         self.loops = (

@@ -28,9 +28,12 @@ from pico.types import FloatArray, Pose2D
 class OpenedCells:
     """Map-frame centres of the cells cleared as an opened door, kept until the grid reads them free."""
 
-    def __init__(self) -> None:
+    def __init__(self, whole_door: bool) -> None:
         self.x: FloatArray = np.zeros(0)
         self.y: FloatArray = np.zeros(0)
+        # The beams through any cell of the door's span count as looking through it, not only
+        # those through the cells cleared (``_span``).
+        self.whole_door = whole_door
 
     def __len__(self) -> int:
         return int(self.x.size)
@@ -59,6 +62,8 @@ class OpenedCells:
             return through
         gap = np.zeros(grid.shape, dtype=np.bool_)
         gap[iy[opening], ix[opening]] = True
+        if self.whole_door:
+            gap |= _span(grid, self.x, self.y)
         # The rays sampled a cell apart, as the grid's free samples, up to a cell short of the end.
         r = grid.resolution
         reach = np.hypot(local[:, 0], local[:, 1])
@@ -74,3 +79,36 @@ class OpenedCells:
         hit[ok] = gap[sy[ok], sx[ok]]
         through[beam[hit]] = True
         return through
+
+
+def _span(grid: OccupancyGrid, x: FloatArray, y: FloatArray) -> BoolArray:
+    """The cells of the straight strip the kept cells (centres ``x``, ``y``) lie on, from end to
+    end: a door is one straight piece, so a cell between two of its cleared cells is the door too,
+    even one no ray with a return crossed (those through it ran out of range, ``opened_walls`` saw
+    none). A beam through such a cell sees the ground behind the door as much as one through a
+    cleared cell: on degraded gen:33 the rays past the gap's edge ended on the exit corridor's
+    walls, whose cells held the faces seen from the far side, 5 cm off, and at 1.5 m those few
+    beams turned the heading 2 degrees (docs/mapping.md, "doorhead25"). Cells that do not lie on
+    one strip as thin as a door (more than ``_THICK`` cells across) give no span: nothing to fill."""
+    span = np.zeros(grid.shape, dtype=np.bool_)
+    if x.size < 2:
+        return span
+    r = grid.resolution
+    cx, cy = x - x.mean(), y - y.mean()
+    _, vectors = np.linalg.eigh(np.cov(np.vstack((cx, cy))))
+    ux, uy = vectors[0, 1], vectors[1, 1]  # the principal axis: the door's length
+    along, across = cx * ux + cy * uy, cy * ux - cx * uy
+    if np.ptp(across) > _THICK * r:
+        return span
+    # The strip sampled at half a cell along and across, as wide as the kept cells' own spread.
+    t = np.arange(along.min(), along.max() + 0.25 * r, 0.5 * r)
+    w = np.arange(across.min(), across.max() + 0.25 * r, 0.5 * r)
+    tt, ww = np.meshgrid(t, w)
+    ix, iy = grid.cells(x.mean() + tt * ux - ww * uy, y.mean() + tt * uy + ww * ux)
+    ny, nx = grid.shape
+    ok = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+    span[iy[ok], ix[ok]] = True
+    return span
+
+
+_THICK = 3  # cells: a door's cleared cells lie within 1-2 columns (5 cm thick); more is no strip
