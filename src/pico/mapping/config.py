@@ -56,3 +56,4 @@ class MappingConfig:
     odometry_bias_fuse_heading: bool
     write_at_match: bool
     door_cleared_at_once: bool
+    door_cleared_min_rays: int = bounded(1, 10000)

@@ -79,6 +79,7 @@ class LocaliserParams:
     )  # odometry's yaw bias learned and the heading fused by information; None: taken whole
     write_at_match: bool  # an accepted match's scan enters the grid at the match's pose, not the fused one
     door_at_once: bool  # an opened door's cells go back to unseen when found, not a miss a poor match
+    door_min_rays: int  # with door_at_once: the distinct rays that must cross a cell for it to be the door's
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -230,15 +231,20 @@ class Localiser:
                 # carried from the last good match, not the rejected match's pose), the walls are
                 # gone (an opened door): only the cells those rays pass lose a miss; the rest of
                 # the scan stays out of the map, as its pose is not vouched for.
-                cleared = opened_walls(field, points.local, seed_pose, self._recover)
+                x, y, rays = opened_walls(field, points.local, seed_pose, self._recover)
                 if self.p.door_at_once:
                     # Eight poor matches (0.8 s) take a wall from the clamp under the threshold, while
                     # odometry alone carries PICO through the door. Unseen, not free: the beams through
-                    # them are left out (``OpenedCells``) until the grid's own rays free them.
-                    self.grid.forget(*cleared)
+                    # them are left out (``OpenedCells``) until the grid's own rays free them. Only the
+                    # cells many rays crossed: a door's, 6-300 each; a wall cell one ray crossed (a
+                    # grazing beam's noise past the steepness test) takes its one miss, as before.
+                    door = rays >= self.p.door_min_rays
+                    self.grid.forget(x[door], y[door])
+                    self.grid.pass_through(x[~door], y[~door])
+                    x, y = x[door], y[door]
                 else:
-                    self.grid.pass_through(*cleared)
-                self.opened.add(*cleared)
+                    self.grid.pass_through(x, y)
+                self.opened.add(x, y)
         self.verdict = verdict
         self.counts[verdict] += 1
         if verdict is not Verdict.POOR and self._grid_due(points.stamp) and len(points.local):

@@ -639,11 +639,11 @@ def _crossing_fraction(field: DistanceField, local: FloatArray, pose: Pose2D, cf
 
 def opened_walls(
     field: DistanceField, local: FloatArray, pose: Pose2D, cfg: MatchingConfig
-) -> tuple[FloatArray, FloatArray]:
+) -> tuple[FloatArray, FloatArray, IntArray]:
     """Map-frame centres of the wall cells that the rays of a scan (at ``pose``) run through,
-    when the beams that cross no wall fit the map (at least ``min_inlier_fraction`` of those
-    that end by a wall's line, and at least ``min_known_beams`` of them):
-    then the pose is right and those walls are gone (an opened door). Empty otherwise."""
+    and how many rays crossed each, when the beams that cross no wall fit the map (at least
+    ``min_inlier_fraction`` of those that end by a wall's line, and at least ``min_known_beams``
+    of them): then the pose is right and those walls are gone (an opened door). Empty otherwise."""
     beam, flat = _crossings(field, local, pose, cfg)
     through = np.zeros(len(local), dtype=np.bool_)
     through[beam] = True
@@ -655,11 +655,13 @@ def opened_walls(
     # Judged on the beams that end by a mapped wall's line (the door's posts are corners: no line).
     fits = np.hypot(x - m[:, 0], y - m[:, 1])[found] < cfg.inlier_distance
     if flat.size == 0 or fits.size < cfg.min_known_beams or fits.mean() < cfg.min_inlier_fraction:
-        return np.zeros(0), np.zeros(0)
-    flat = np.unique(flat)
+        return np.zeros(0), np.zeros(0), np.zeros(0, dtype=np.intp)
+    # A ray crosses a cell at one or two of its samples: the distinct (cell, beam) pairs count the rays.
+    pairs = np.unique(flat * len(local) + beam)
+    flat, rays = np.unique(pairs // len(local), return_counts=True)
     nx = field.distance.shape[1]
     r = field.resolution
-    return field.origin[0] + r * (flat % nx + 0.5), field.origin[1] + r * (flat // nx + 0.5)
+    return field.origin[0] + r * (flat % nx + 0.5), field.origin[1] + r * (flat // nx + 0.5), rays
 
 
 def _crossings(

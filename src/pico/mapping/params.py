@@ -49,6 +49,7 @@ def localiser_params(cfg: Config) -> LocaliserParams:
         bias=bias_params(cfg) if m.odometry_bias else None,
         write_at_match=m.write_at_match,
         door_at_once=m.door_cleared_at_once,
+        door_min_rays=m.door_cleared_min_rays,
     )
 
 
