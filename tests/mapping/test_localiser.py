@@ -345,3 +345,25 @@ def test_a_door_found_open_is_cleared_at_once_when_asked_so_the_next_match_fits(
         loc.update(scan, NO_AXES, odom)
     assert loc.grid.free()[door_cells[1], door_cells[0]].all()  # the grid's own rays freed them
     _near_truth(loc, odom)
+
+
+@pytest.mark.parametrize("min_rays", [3, 10000])
+def test_cleared_at_once_only_the_cells_enough_rays_crossed_go_unseen_the_others_take_a_miss(
+    min_rays: int,
+) -> None:
+    # A door's cells are crossed by many rays each (6-316 on degraded gen:19 and gen:33); a real wall's
+    # cell one grazing ray crossed went unseen with them, and was no door (docs/mapping.md, "doorhead25").
+    cfg = _matching_every_scan(
+        "mapping.door_cleared_at_once=true", f"mapping.door_cleared_min_rays={min_rays}"
+    )
+    d = _facing_an_opened_door(cfg)
+    loc = localiser_on(cfg, d.grid)
+    door_cells = _along_door(loc, d.door)
+    before = loc.grid.logodds[door_cells[1], door_cells[0]].copy()
+    assert loc.update(d.scan, NO_AXES, d.odom) is Verdict.POOR  # the rays through the mapped door
+    cells = loc.grid.logodds[door_cells[1], door_cells[0]]
+    if min_rays <= 3:
+        assert (cells == 0.0).all()  # each crossed by three rays or more: the door's, unseen
+    else:
+        # Fewer rays than asked: one miss each, as without door_cleared_at_once.
+        assert np.allclose(cells, before + cfg.occupancy.miss_logodds) and (cells != 0.0).all()
