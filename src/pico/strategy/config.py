@@ -69,6 +69,7 @@ class ExploreConfig:
     memory_reach: float = bounded(0.0, 2.0)
     beyond_depth: float = bounded(0.0, 3.0)
     stranded_tries: int = bounded(0, 100)
+    stranded_by_cost: bool
     door_push: float = bounded(0.1, 5.0)
     ring_reach: float = bounded(0.3, 1.3)
     door_watch: float = bounded(0.0, 30.0)

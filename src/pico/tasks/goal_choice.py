@@ -10,6 +10,7 @@ IO, no clock: ``now`` comes with each call.
 
 from __future__ import annotations
 
+import heapq
 import logging
 import math
 from dataclasses import dataclass, replace
@@ -99,7 +100,9 @@ class GoalChoice:
         if self.p.tremaux.order == "hand":
             found = hand_order(graph, marks, found, (odom.x, odom.y), self._travel(graph, odom))
         seen = len(self.visited)
-        for g in self.ranked(graph, found, current) + self.stranded(graph, found, odom):
+        queue = self._tries(graph, found, current, odom)
+        while queue:
+            key, tie, g, bound = heapq.heappop(queue)
             node = graph.nodes[g.node]
             here = math.hypot(node.x - odom.x, node.y - odom.y)
             if node.kind is NodeKind.FRONTIER and here <= e.arrive_radius:
@@ -109,6 +112,13 @@ class GoalChoice:
             if way is None:
                 self.leave_aside((node.x, node.y), now + e.blocked_time)
                 continue
+            if bound:
+                # A stranded frontier's key was the straight way: with the planned way's length it
+                # may come after a goal of the graph, and is tried again then (planned once more).
+                exact = key + way.length - math.hypot(node.x - odom.x, node.y - odom.y)
+                if queue and exact > queue[0][0]:
+                    heapq.heappush(queue, (exact, tie, g, False))
+                    continue
             log.debug(
                 "%.2f s: goal %s at (%.2f, %.2f), %.1f m", now, node.kind.value, node.x, node.y, way.length
             )
@@ -120,6 +130,32 @@ class GoalChoice:
             f"{len(doors)} doors seen)"
         )
         return Choice(graph, None, None, None, why, reached_frontier=len(self.visited) > seen)
+
+    def _tries(
+        self, graph: JunctionGraph, found: list[Goal], current: tuple[float, float] | None, odom: Odometry
+    ) -> list[tuple[float, int, Goal, bool]]:
+        """The goals to plan to, as a heap of (key, order, goal, key is a lower bound): the graph's
+        goals in ``ranked``'s order, then the stranded frontiers. With ``stranded_by_cost`` (the
+        nearest order only) a stranded frontier is keyed by its cost instead, the straight way standing
+        for the planned one until it is planned (a lower bound), and ``keep_bonus`` cheaper when it is
+        the goal driven to: the graph loses a way when a dead end is seen across it, and its frontier
+        came after every goal of the graph however near (gen:27: 16 m off to the next and back)."""
+        e = self.p.explore
+        ranked, stranded = self.ranked(graph, found, current), self.stranded(graph, found, odom)
+        by_cost = e.stranded_by_cost and self.p.tremaux.order == "nearest"
+        out = [(float(i), i, g, False) for i, g in enumerate(ranked)]
+        if by_cost:
+            out = [(self._keyed(graph, g, current), i, g, False) for _, i, g, _ in out]
+        for i, g in enumerate(stranded, start=len(ranked)):
+            out.append((self._keyed(graph, g, current) if by_cost else float(i), i, g, by_cost))
+        heapq.heapify(out)
+        return out
+
+    def _keyed(self, graph: JunctionGraph, g: Goal, current: tuple[float, float] | None) -> float:
+        """A goal's cost less ``keep_bonus`` when it is the goal driven to (as ``ranked`` orders)."""
+        n, e = graph.nodes[g.node], self.p.explore
+        keep = current is not None and math.dist(current, (n.x, n.y)) <= e.keep_radius
+        return g.cost - (e.keep_bonus if keep else 0.0)
 
     def _travel(self, graph: JunctionGraph, odom: Odometry) -> float:
         """PICO's way of travel: the chord of its last ``arrive_radius`` of motion (its heading at
