@@ -76,6 +76,8 @@ class ExploreConfig:
     look_overdue: bool
     beside_reach: float = bounded(0.0, 3.0)
     beside_look: float = bounded(0.0, 20.0)
+    outside_reach: float = bounded(0.0, 5.0)
+    outside_hold: float = bounded(0.0, 10.0)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

@@ -72,6 +72,7 @@ from pico.tasks.goal_choice import GoalChoice
 from pico.tasks.headway import HeadwayWatch
 from pico.tasks.manager import Sight, TaskManager
 from pico.tasks.nudge import Nudge
+from pico.tasks.outside_seen import OutsideWatch
 from pico.tasks.pass_watch import PassWatch
 from pico.tasks.pledge_spell import PledgeSpells
 from pico.tasks.walls_behind import scan_and_walls_behind
@@ -125,6 +126,9 @@ class Explorer:
         self._beside = BesideRings(
             p.explore.beside_reach, p.door.revisit_radius
         )  # and what they may have opened
+        # The outside seen near after a ring: the door opened unseen (``tasks.outside_seen``).
+        self._outside = OutsideWatch(p.way_out, p.explore.outside_reach, p.explore.outside_hold)
+        self._door_open_from: float | None = None  # the first ring's request plus the door's wait
         self._after_door = False  # pushing through a door opened on the pass: then out (_beyond_door)
         self._token = 0
         self._exit = ExitWatch(p.finish)
@@ -183,6 +187,8 @@ class Explorer:
             if pass_intent is not None:
                 return pass_intent
         if self.rung_on_pass.unconfirmed and self._door_opened(now, sight, odom):
+            return HALT
+        if self._door_open_from is not None and self._outside_seen(now, sight, odom):
             return HALT
         if self.mode is Mode.LOOK and self.rung_on_pass.look is not None:
             return self._looking(now, odom)
@@ -395,6 +401,7 @@ class Explorer:
         def rings_here(r: Ring) -> int:
             self._token += 1
             self.rung_at.append((odom.x, odom.y))
+            self._rang(now)
             if self.watch is not None:
                 self.watch.rang(self._grid(), (odom.x, odom.y), r.facing, sight.view.front)
             return self._token
@@ -445,6 +452,7 @@ class Explorer:
         if intent is not None:
             return intent
         self.rung_at.append(r.node)
+        self._rang(r.since)
         self.rung_on_pass.rung(r)
         self._beside.rang(r.since, odom, self.p.drive.half_length, self.p.drive.half_width)
         self._opened_maybe(now)
@@ -464,6 +472,33 @@ class Explorer:
                 *r.node,
             )
             self.rung_on_pass.rung(r, beside=True)
+
+    def _rang(self, asked: float) -> None:
+        if self._door_open_from is None:
+            self._door_open_from = asked + self.p.door.wait
+
+    def _outside_seen(self, now: float, sight: Sight, odom: Odometry) -> bool:
+        """The outside seen near since a ring's door would be open (``tasks.outside_seen``): the door
+        is open though no watch saw it (gen:10, 40, 49: PICO stood past it, in the exit's cell the graph
+        showed a dead end). It counts found, and PICO drives out towards the outside seen."""
+        if self.door_found or self.mode in (Mode.PUSH, Mode.FINISH):
+            return False
+        s = self._outside.see(now, self._grid(), sight.voids, odom, self._door_open_from)
+        if s is None:
+            return False
+        out = math.dist((s.x, s.y), (s.out_x, s.out_y))
+        log.info(
+            "%.2f s: the outside seen %.2f m off after a ring: the door is open; out",
+            now,
+            out - self.p.way_out.out_distance,
+        )
+        self.door_found = True
+        self.rung_on_pass.forget()
+        path = straight_on(odom, math.atan2(s.out_y - s.y, s.out_x - s.x), out)
+        self._push, self._after_door = path, True
+        self.mode, self.path, self.goal, self.goal_at = Mode.PUSH, None, None, None
+        self._push_until = push_time(now, path_length(path), self.p.follow.max_speed)
+        return True
 
     def _face(self, now: float, odom: Odometry) -> float | None:
         """For ``door_watch`` after a ring on the pass: the heading that keeps the laser on its end wall

@@ -6,7 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from pico.skills.follow import FollowParams
-from pico.strategy.config import ExploreConfig, GraphConfig, PlannerConfig, TremauxConfig
+from pico.strategy.config import ExploreConfig, GraphConfig, PlannerConfig, TremauxConfig, WayOutConfig
 from pico.tasks.clearing import ClearParams
 from pico.tasks.finish import FinishParams
 from pico.tasks.manager import DoorParams
@@ -19,6 +19,7 @@ class ExploreParams:
     graph: GraphConfig
     tremaux: TremauxConfig
     planner: PlannerConfig
+    way_out: WayOutConfig  # the outside seen (tasks.outside_seen), as the way watch takes it
     follow: FollowParams
     drive: DriveParams
     door: DoorParams

@@ -149,6 +149,7 @@ def explore_params(cfg: Config) -> ExploreParams:
         graph=s.graph,
         tremaux=s.tremaux,
         planner=s.planner,
+        way_out=s.way_out,
         follow=follow_params(cfg),
         drive=drive_params(cfg),
         door=door_params(cfg),

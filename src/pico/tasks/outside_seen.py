@@ -1,0 +1,85 @@
+"""The door told open by the outside seen near, after a ring: the door the watch never saw.
+
+The rules have exactly one door, and it closes the only way out: while it is shut, no beam from
+inside reaches the outside. On clean gen:10, 40 and 49 a ring on the pass made for the cell beside
+the door's dead end opened the door before PICO had ever mapped it (its cells were unknown, not a
+wall, when it opened: /work/out/diag/shut25_map_gen*.log), so no map change and no watched wall
+could tell it. PICO later drove through the open door into the exit's cell; the graph showed that
+cell a dead end (past the exit a beam without a return maps nothing, so its opening is no
+frontier), PICO rang there, read the wall opposite "shut", and Pledge's spells took 100-230 s with
+the outside 0.5 m away. What the laser did show is the outside: a run of beams without a return
+whose middle ray leaves the walls' box through an opening wide enough for PICO
+(``strategy.way_out.sighting``, as the way watch takes it). So, after a ring whose door would be
+open, the outside seen within ``outside_reach`` on every scan for ``outside_hold`` means the door
+is open and behind PICO or beside it: the explorer counts it found and heads out. The hold and the
+near reach keep a scan's dropouts (the degraded profile's wild readings) from counting.
+State, no IO, no clock: ``now`` comes with each call.
+"""
+
+from __future__ import annotations
+
+import math
+
+from pico.mapping.grid import OccupancyGrid
+from pico.strategy.config import WayOutConfig
+from pico.strategy.way_out import Sighting, sighting, wall_box
+from pico.types import FloatArray, Odometry
+
+
+class OutsideWatch:
+    """Whether the live scan has shown the outside near PICO for long enough, since a ring."""
+
+    def __init__(self, cfg: WayOutConfig, reach: float, hold: float) -> None:
+        self.cfg = cfg
+        self.reach = reach  # m: the outside (past the box and the opening) this near; 0: off
+        self.hold = hold  # s it must be seen on every scan
+        self._since: float | None = None  # when it was first seen on the scans since
+
+    def see(
+        self,
+        now: float,
+        grid: OccupancyGrid,
+        voids: FloatArray,
+        odom: Odometry,
+        door_open_from: float | None,
+    ) -> Sighting | None:
+        """The nearest sighting of the outside on this scan (``voids``: ``way_out.void_runs``) once one
+        has been seen on every scan for ``hold``; None before, and while no ring's door could be open
+        (``door_open_from``: the earliest ring's request plus the door's wait)."""
+        near = (
+            self._nearest(grid, voids, odom)
+            if self.reach > 0.0 and door_open_from is not None and now >= door_open_from
+            else None
+        )
+        if near is None:
+            self._since = None
+            return None
+        if self._since is None:
+            self._since = now
+        return near if now - self._since >= self.hold else None
+
+    def _nearest(self, grid: OccupancyGrid, voids: FloatArray, odom: Odometry) -> Sighting | None:
+        if not len(voids):
+            return None
+        box = wall_box(grid)
+        if box is None:
+            return None
+        best: Sighting | None = None
+        best_d = math.inf
+        for run in voids:
+            s = sighting(
+                grid,
+                box,
+                (odom.x, odom.y),
+                odom.a,
+                (float(run[0]), float(run[1]), float(run[2]), float(run[3])),
+                doors=[],
+                cfg=self.cfg,
+            )
+            if s is None:
+                continue
+            # The outside point lies out_distance past both the box's edge and the opening.
+            d = math.dist((s.x, s.y), (s.out_x, s.out_y)) - self.cfg.out_distance
+            if d <= self.reach and d < best_d:
+                best, best_d = s, d
+        return best
