@@ -28,6 +28,10 @@ decision per control tick, in the map frame:
   off by default: a door-less maze's looks back at them cost an exit) are
   watched the same way (``beside_look``: also looked into at once when the
   way there is short; off);
+- after a ring whose door would be open, the outside seen near on every scan
+  for a moment tells the door open even though no watch saw it (it opened
+  before the map held it shut: ``tasks.outside_seen``): found, and PICO
+  drives out towards it;
 - the finish is the task manager's (the exit watch, the run-out, the check
   for a big room);
 - while the localiser says it is lost, Pledge drives (the 2017 task manager,
