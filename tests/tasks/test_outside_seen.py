@@ -5,12 +5,19 @@ when seen on every scan for the hold, only near, never through a mapped wall."""
 from __future__ import annotations
 
 import math
+from types import SimpleNamespace
+from typing import cast
 
 import numpy as np
 
 from pico.config import default_config
 from pico.mapping.grid import OccupancyGrid
+from pico.strategy.pledge import Pledge
+from pico.tasks.explore import Explorer
+from pico.tasks.explore_mode import Mode
+from pico.tasks.manager import Sight, TaskManager
 from pico.tasks.outside_seen import OutsideWatch
+from pico.tasks.params import explore_params, manager_params
 from pico.types import FloatArray, Odometry
 
 CFG = default_config()
@@ -64,3 +71,20 @@ def test_the_outside_is_not_told_far_off_through_a_mapped_wall_or_with_the_watch
         assert far.see(float(t), open_end, RUN_FAR, FAR, 12.0) is None  # 2.55 m off: farther than reach
         assert wall.see(float(t), closed, RUN_NEAR, NEAR, 12.0) is None  # dropouts through a wall
         assert off.see(float(t), open_end, RUN_NEAR, NEAR, 12.0) is None
+
+
+def test_the_explorer_told_so_counts_the_door_found_and_drives_out_towards_the_outside() -> None:
+    """gen:10, 40, 49: past a door opened out of view, in the exit's cell the graph shows a dead end."""
+    grid = corridor(True)
+    e = Explorer(
+        explore_params(CFG), lambda: grid, lambda: False, lambda: TaskManager(Pledge(), manager_params(CFG))
+    )
+    outside = cast(Sight, SimpleNamespace(voids=RUN_NEAR))  # the explorer reads only the void runs here
+    hold, wait = CFG.strategy.explore.outside_hold, CFG.tasks.door_wait
+    e._rang(10.0)  # a ring's request at 10 s: its door, if one, is open from 10 s + the wait
+    assert not e._outside_seen(10.0 + wait - 0.1, outside, NEAR)
+    ticks = [10.0 + wait + 0.05 * k for k in range(round(hold / 0.05) + 1)]
+    assert not any(e._outside_seen(t, outside, NEAR) for t in ticks[:-1])
+    assert e._outside_seen(ticks[-1], outside, NEAR)
+    assert e.door_found and e.mode is Mode.PUSH and not e.rung_on_pass.unconfirmed
+    assert e._push is not None and e._push[-1][0] > 3.55  # straight out, past the walls' box
