@@ -1,14 +1,14 @@
 """The door told open by the outside seen near, after a ring: the door the watch never saw.
 
 The rules have exactly one door, and it closes the only way out: while it is shut, no beam from
-inside reaches the outside. On clean gen:10, 40 and 49 a ring on the pass made for the cell beside
-the door's dead end opened the door before PICO had ever mapped it (its cells were unknown, not a
-wall, when it opened: /work/out/diag/shut25_map_gen*.log), so no map change and no watched wall
-could tell it. PICO later drove through the open door into the exit's cell; the graph showed that
-cell a dead end (past the exit a beam without a return maps nothing, so its opening is no
-frontier), PICO rang there, read the wall opposite "shut", and Pledge's spells took 100-230 s with
-the outside 0.5 m away. What the laser did show is the outside: a run of beams without a return
-whose middle ray leaves the walls' box through an opening wide enough for PICO
+inside reaches the outside. On clean gen:10 and 49 (and likely 40: its map not printed) a ring on
+the pass made for the cell beside the door's dead end opened the door before PICO had ever mapped
+it (its cells were unknown, not a wall, when it opened: docs/strategy.md, shut25), so no map change
+and no watched wall could tell it. PICO later drove through the open door into the exit's cell; the
+graph showed that cell a dead end (past the exit a beam without a return maps nothing, so its
+opening is no frontier), PICO rang there, read the wall opposite "shut", and Pledge's spells took
+100-230 s with the outside 0.5 m away. What the laser did show is the outside: a run of beams
+without a return whose middle ray leaves the walls' box through an opening wide enough for PICO
 (``strategy.way_out.sighting``, as the way watch takes it). So, after a ring whose door would be
 open, the outside seen within ``outside_reach`` on every scan for ``outside_hold`` means the door
 is open and behind PICO or beside it: the explorer counts it found and heads out. The hold and the
