@@ -82,6 +82,14 @@ def test_a_way_only_through_the_door_needs_the_door_seen_open_and_costs_its_ring
     assert way.cost == pytest.approx(way.length + WAY.ring_cost)
 
 
+def test_no_void_run_is_an_empty_table_of_four_columns() -> None:
+    angles = np.radians(np.arange(-30.0, 31.0, 1.0))
+    valid = np.ones(angles.size, dtype=bool)
+    valid[3:5] = False  # a dropout only
+    runs = void_runs(valid, angles, np.full(angles.size, 2.0), WAY.min_beams)
+    assert runs.shape == (0, 4) and runs.dtype == np.float64
+
+
 def test_void_runs_are_the_runs_of_beams_without_a_return_and_the_opening_between_their_bounds() -> None:
     angles = np.radians(np.arange(-30.0, 31.0, 1.0))
     valid = np.ones(angles.size, dtype=bool)

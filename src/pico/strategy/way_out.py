@@ -68,14 +68,17 @@ def void_runs(valid: BoolArray, angles: FloatArray, ranges: FloatArray, min_beam
     angle and half its angular width (rad, robot frame), the width of the opening it looks through
     and that opening's distance along the middle ray (m): between the returns that bound it, NaN
     at the edge of the laser's view."""
-    gap = np.concatenate(([0], (~valid).astype(np.int8), [0]))
-    edges = np.diff(gap)
-    first = np.flatnonzero(edges == 1)
-    last = np.flatnonzero(edges == -1) - 1
+    n = len(valid)
+    gap = np.zeros(n + 2, dtype=np.int8)  # 1 at a beam without a return, 0 beyond both ends
+    np.logical_not(valid, out=gap[1:-1], casting="unsafe")
+    edges = gap[1:] - gap[:-1]
+    first = (edges == 1).nonzero()[0]
+    last = (edges == -1).nonzero()[0] - 1
     keep = last - first + 1 >= min_beams
+    if not keep.any():  # most scans inside the maze: none, and the rest would be some 20 calls on nothing
+        return np.empty((0, 4))
     first, last = first[keep], last[keep]
     a0, a1 = angles[first], angles[last]
-    n = len(valid)
     before, after = np.maximum(first - 1, 0), np.minimum(last + 1, n - 1)
     bounded = (first > 0) & (last < n - 1)
     x0, y0 = ranges[before] * np.cos(angles[before]), ranges[before] * np.sin(angles[before])
