@@ -63,7 +63,7 @@ def test_many_directions_at_once_agree_with_one_at_a_time() -> None:
     angles = np.linspace(-math.pi, math.pi, 17)
     many = free_travels(x, y, angles, half_length=HL, half_width=HW)
     one = [free_travel(x, y, math.cos(a), math.sin(a), half_length=HL, half_width=HW) for a in angles]
-    np.testing.assert_allclose(many, one)
+    np.testing.assert_array_equal(many, one)  # the same arithmetic, so the same bits
 
 
 def test_the_most_open_way_and_straight_ahead_on_a_tie() -> None:

@@ -48,10 +48,13 @@ def free_travel(
     lo_x, hi_x = _slab_along(x, cx, half_length)
     lo_y, hi_y = _slab_along(y, cy, half_width)
     lo, hi = np.maximum(lo_x, lo_y), np.minimum(hi_x, hi_y)
+    # ``free_travels``' minimum, read off in two steps: a return inside the outline that the
+    # motion is towards stops it at once (0), else the nearest entry ahead (lo > 0, so never
+    # one inside); a minimum is exact, so the same value.
     inside = (lo <= 0.0) & (hi >= 0.0)
-    towards = x * cx + y * cy > 0.0
-    hit = np.where(inside, np.where(towards, 0.0, np.inf), np.where((lo <= hi) & (lo > 0.0), lo, np.inf))
-    return float(hit.min())
+    if (inside & (x * cx + y * cy > 0.0)).any():
+        return 0.0
+    return float(np.where((lo <= hi) & (lo > 0.0), lo, np.inf).min())
 
 
 def _slab(p: FloatArray, u: FloatArray, half: float) -> tuple[FloatArray, FloatArray]:
@@ -70,9 +73,10 @@ def _slab_along(p: FloatArray, u: float, half: float) -> tuple[FloatArray, Float
     inside = np.abs(p) <= half
     if abs(u) < 1e-12:
         return np.where(inside, -np.inf, np.inf), np.where(inside, np.inf, -np.inf)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        a, b = (p - half) / u, (p + half) / u
-    return np.minimum(a, b), np.maximum(a, b)
+    # |u| >= 1e-12: no division by zero. Division by u > 0 keeps the order of p - half <= p + half
+    # (rounding is monotonic), by u < 0 swaps it: the minimum and maximum without computing them.
+    a, b = (p - half) / u, (p + half) / u
+    return (a, b) if u > 0.0 else (b, a)
 
 
 def freest_direction(
