@@ -143,3 +143,23 @@ def test_wild_readings_do_not_grow_the_grid_past_the_walls() -> None:
     ny, nx = grid.shape
     assert grid.origin == (-4.0, -2.0)
     assert (nx * grid.resolution, ny * grid.resolution) == (8.0, 4.0)
+
+
+def test_free_samples_between_the_laser_and_returns_in_the_grid_find_the_cells_the_floor_does() -> None:
+    grid = room_grid()
+    ox, oy = grid.origin
+    ny, nx = grid.shape
+    rng = np.random.default_rng(5)
+    # Returns anywhere in the grid (edges included), the laser in it and just outside it.
+    ex = ox + rng.uniform(0.0, nx * grid.resolution, 400)
+    ey = oy + rng.uniform(0.0, ny * grid.resolution, 400)
+    for pose in (
+        Pose2D(0.3, -0.2, 0.0),
+        Pose2D(ox - 0.01, oy + 0.5, 0.0),
+        Pose2D(ox + 0.001, oy + 0.001, 0.0),
+    ):
+        t = rng.uniform(0.0, 1.0, (400, 8))  # fractions of the way to each return
+        sx = (pose.x + t * (ex - pose.x)[:, None]).ravel()
+        sy = (pose.y + t * (ey - pose.y)[:, None]).ravel()
+        floor, _ = grid._flat(sx, sy)
+        assert np.array_equal(grid._flat_between(sx, sy, pose), floor)

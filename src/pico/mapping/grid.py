@@ -222,8 +222,9 @@ class OccupancyGrid:
         # Each beam's direction repeated over its samples (a copy per run, not a gather per sample).
         along_x: FloatArray = np.repeat(dx, counts)
         along_y: FloatArray = np.repeat(dy, counts)
-        free, _ = self._flat(pose.x + t * along_x, pose.y + t * along_y)
         hit, inside = self._flat(ex, ey)
+        sx, sy = pose.x + t * along_x, pose.y + t * along_y
+        free = self._flat_between(sx, sy, pose) if hit.size == ex.size else self._flat(sx, sy)[0]
         self._add_hit_positions(hit, ex[inside], ey[inside], quadrant(dx[inside], dy[inside]))
         if self.cfg.wall_baseline > 0.0:
             self._confirm(hit, pose)
@@ -291,6 +292,25 @@ class OccupancyGrid:
         inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
         flat: IntArray = iy[inside] * nx + ix[inside]
         return flat, inside
+
+    def _flat_between(self, x: FloatArray, y: FloatArray, pose: Pose2D) -> IntArray:
+        """``_flat`` of free samples on the segments from the laser to returns that are all in the
+        grid, when the laser's cell is too; else as ``_flat``.
+
+        A sample is pose + t d with 0 <= t < range, and rounding is monotonic: pose.x + t dx,
+        less the origin, over the resolution, lies between the laser's and the return's values,
+        so every sample is in the grid and its cell coordinate is >= 0, where truncation is the
+        floor. That spares the floor and the four range reductions over some 20 000 samples.
+        """
+        ox, oy = self.origin
+        r = self.resolution
+        ny, nx = self.shape
+        if not (0 <= math.floor((pose.x - ox) / r) < nx and 0 <= math.floor((pose.y - oy) / r) < ny):
+            return self._flat(x, y)[0]
+        ix = ((x - ox) / r).astype(np.intp)
+        iy = ((y - oy) / r).astype(np.intp)
+        flat: IntArray = iy * nx + ix
+        return flat
 
     def _add_hit_positions(self, hit: IntArray, x: FloatArray, y: FloatArray, quad: IntArray) -> None:
         """Blend this scan's mean return per cell and quadrant into the running mean (capped memory)."""
