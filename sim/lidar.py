@@ -123,10 +123,12 @@ class RayCaster:
             edge = slice(4 * r, 4 * r + 4)
             out[_entering(dist[edge], -table[0, edge], -table[1, edge], cos_b, sin_b)] = 0.0
 
-        front = ~on_or_behind
-        dist = dist[front]
-        rows = table[:6, front]  # one gather for the six rows
-        ax, ay, bx, by = rows[2:]
+        # The edges in front by index: one take of the table's columns costs about half
+        # what a boolean mask over its rows does (some 90 of 180 edges kept).
+        front = (~on_or_behind).nonzero()[0]
+        rows = table.take(front, axis=1)
+        dist = dist.take(front)
+        ax, ay, bx, by = rows[2:6]
         # Seen from in front, a counter-clockwise edge a->b runs clockwise:
         # its rays span [angle(b), angle(b) + span] with 0 < span < pi.
         angle_a = np.arctan2(ay - py, ax - px)
