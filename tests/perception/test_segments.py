@@ -9,7 +9,7 @@ import pytest
 
 from pico.perception.preprocess import preprocess
 from pico.perception.runs import EndKind, find_runs
-from pico.perception.segments import Segment, extract_segments
+from pico.perception.segments import Segment, _moment_table, _not_merged, extract_segments, fit_lines
 from tests.perception.scenes import (
     Wall,
     cast,
@@ -92,3 +92,19 @@ def test_too_few_points_make_no_segment() -> None:
     ranges[500:503] = 1.0
     p = params()
     assert extract_segments(find_runs(preprocess(cleaned(scan_of(ranges)), p), p), p) == ()
+
+
+def test_pieces_of_one_straight_wall_are_merged_and_pieces_across_a_corner_or_two_runs_are_not() -> None:
+    p = params()
+    # Three pieces: 0 and 1 on one straight wall (a bend of 1 degree, well inside the fit's
+    # tolerance), 2 turning away from 1 by 90 degrees; then the same with 1 and 2 in other runs.
+    t = np.linspace(0.0, 1.0, 40)
+    bend = math.radians(1.0)
+    xs = [t, 1.0 + t * math.cos(bend), np.full(40, 1.0 + math.cos(bend))]
+    ys = [np.full(40, -0.5), -0.5 + t * math.sin(bend), -0.5 + math.sin(bend) + 0.1 + t]
+    x, y = np.concatenate(xs), np.concatenate(ys)
+    starts = np.array([0, 40, 80])
+    moments = np.add.reduceat(_moment_table(x, y), starts, axis=1)
+    fits = fit_lines(moments)
+    assert _not_merged(moments, fits, np.array([0, 0, 0]), p).tolist() == [True, False, True]
+    assert _not_merged(moments, fits, np.array([0, 1, 2]), p).tolist() == [True, True, True]

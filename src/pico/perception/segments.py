@@ -226,17 +226,31 @@ def _not_merged(moments: FloatArray, fits: LineFits, run_of: IntArray, params: P
     keep = np.ones(run_of.size, dtype=bool)
     if run_of.size < 2:
         return keep
-    same_run = run_of[1:] == run_of[:-1]
-    turn = np.abs(_wrap_half_turn(fits.angle[1:] - fits.angle[:-1]))
-    union_rms = _union_rms(moments[:, 1:] + moments[:, :-1])
-    keep[1:] = ~(
-        same_run & (turn < math.radians(params.merge_angle)) & (union_rms < 0.5 * params.split_tolerance)
-    )
+    # A handful of pieces: their runs and turns as Python ints and floats (Python's % on floats is
+    # numpy's remainder, so the same turns to the bit). Most scans have no pair of one run
+    # turning by less than merge_angle (neighbours meet at corners), and then the union fits,
+    # some 15 numpy calls, are not needed.
+    runs, angles = run_of.tolist(), fits.angle.tolist()
+    straight = math.radians(params.merge_angle)
+    maybe = [
+        k
+        for k in range(1, len(runs))
+        if runs[k] == runs[k - 1] and abs(_wrap_half_turn_float(angles[k] - angles[k - 1])) < straight
+    ]
+    if maybe:
+        union_rms = _union_rms(moments[:, 1:] + moments[:, :-1]).tolist()
+        for k in maybe:
+            keep[k] = not union_rms[k - 1] < 0.5 * params.split_tolerance
     return keep
 
 
 def _wrap_half_turn(a: FloatArray) -> FloatArray:
     """Angles of undirected lines wrapped to [-pi/2, pi/2)."""
+    return (a + 0.5 * math.pi) % math.pi - 0.5 * math.pi
+
+
+def _wrap_half_turn_float(a: float) -> float:
+    """``_wrap_half_turn`` of one float, to the bit."""
     return (a + 0.5 * math.pi) % math.pi - 0.5 * math.pi
 
 
