@@ -9,7 +9,14 @@ import pytest
 
 from pico.perception.preprocess import preprocess
 from pico.perception.runs import EndKind, find_runs
-from pico.perception.segments import Segment, _moment_table, _not_merged, extract_segments, fit_lines
+from pico.perception.segments import (
+    Segment,
+    _dissolve_chamfers,
+    _moment_table,
+    _not_merged,
+    extract_segments,
+    fit_lines,
+)
 from tests.perception.scenes import (
     Wall,
     cast,
@@ -108,3 +115,20 @@ def test_pieces_of_one_straight_wall_are_merged_and_pieces_across_a_corner_or_tw
     fits = fit_lines(moments)
     assert _not_merged(moments, fits, np.array([0, 0, 0]), p).tolist() == [True, False, True]
     assert _not_merged(moments, fits, np.array([0, 1, 2]), p).tolist() == [True, True, True]
+
+
+def test_a_short_piece_cut_across_a_corner_is_given_back_to_its_two_walls() -> None:
+    p = params()
+    # A wall along y = 0 to the corner (1, 0), a wall up x = 1 from it, and between them a short
+    # piece cut across the corner (a split a few beams off it), all one run.
+    t = np.linspace(0.0, 1.0, 30)
+    xs = [0.96 * t, np.array([0.975, 0.99, 1.0]), np.full(30, 1.0)]
+    ys = [np.zeros(30), np.array([0.0, 0.01, 0.025]), 0.04 + 0.96 * t]
+    x, y = np.concatenate(xs), np.concatenate(ys)
+    starts = np.array([0, 30, 33])
+    fits = fit_lines(np.add.reduceat(_moment_table(x, y), starts, axis=1))
+    walls = _dissolve_chamfers(x, y, starts, fits, run_of=np.array([0, 0, 0]), params=p)
+    assert walls.size == 2 and walls[0] == 0 and 30 <= walls[1] <= 33
+    # Pieces of three runs are three surfaces: nothing is given back.
+    apart = _dissolve_chamfers(x, y, starts, fits, run_of=np.array([0, 1, 2]), params=p)
+    assert apart.tolist() == [0, 30, 33]

@@ -182,16 +182,21 @@ def _dissolve_chamfers(
     k_count = starts.size
     if k_count < 3:
         return starts
+    # The run and turn tests first, on Python ints and floats (the same turns to the bit, as in
+    # ``_not_merged``): most scans have no piece between two of its run that turn by more than
+    # 45 degrees, and then the chords are not needed.
+    runs, angles = run_of.tolist(), fits.angle.tolist()
+    bent = [
+        p
+        for p in range(1, k_count - 1)
+        if runs[p - 1] == runs[p] == runs[p + 1]
+        and abs(_wrap_half_turn_float(angles[p + 1] - angles[p - 1])) > 0.25 * math.pi
+    ]
+    if not bent:
+        return starts
     ends = np.concatenate((starts[1:] - 1, [x.size - 1]))
     chord = np.hypot(x[ends] - x[starts], y[ends] - y[starts])
-    turn = np.abs(_wrap_half_turn(fits.angle[2:] - fits.angle[:-2]))
-    middle = np.arange(1, k_count - 1)
-    candidates = middle[
-        (run_of[:-2] == run_of[1:-1])
-        & (run_of[2:] == run_of[1:-1])
-        & (chord[1:-1] < 2.0 * params.corner_max_offset)
-        & (turn > 0.25 * math.pi)
-    ].tolist()
+    candidates = [p for p in bent if chord[p] < 2.0 * params.corner_max_offset]
     if not candidates:
         return starts
     new_starts = starts.tolist()
@@ -244,13 +249,9 @@ def _not_merged(moments: FloatArray, fits: LineFits, run_of: IntArray, params: P
     return keep
 
 
-def _wrap_half_turn(a: FloatArray) -> FloatArray:
-    """Angles of undirected lines wrapped to [-pi/2, pi/2)."""
-    return (a + 0.5 * math.pi) % math.pi - 0.5 * math.pi
-
-
 def _wrap_half_turn_float(a: float) -> float:
-    """``_wrap_half_turn`` of one float, to the bit."""
+    """The angle of an undirected line wrapped to [-pi/2, pi/2). Python's ``%`` on floats is
+    numpy's remainder (C's fmod, then the divisor's sign), so this is the array form's value."""
     return (a + 0.5 * math.pi) % math.pi - 0.5 * math.pi
 
 
