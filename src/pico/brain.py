@@ -180,6 +180,8 @@ def axes_seen(percept: Percept | Walls | Lines, cfg: Config) -> AxisSighting:
 
 def door_walls(percept: Walls) -> FloatArray:
     """The midpoints of the recognised doors' end walls, (N, 2) in the robot frame."""
+    if not percept.doors:  # most ticks: no array made from an empty list
+        return np.empty((0, 2))
     walls = [d.end_wall for d in percept.doors]
     mid = [((x0 + x1) / 2.0, (y0 + y1) / 2.0) for x0, y0, x1, y1 in walls]
     return np.array(mid, dtype=np.float64).reshape(-1, 2)

@@ -60,3 +60,14 @@ def test_the_scene_is_made_on_first_reading_once_and_as_it_would_be_at_once(
     min_beams = cfg.strategy.way_out.min_beams
     assert np.array_equal(voids, void_runs(cleaned.valid, cleaned.angles, cleaned.ranges, min_beams))
     assert reach == any(d.robot_in_area for d in percept.doors)
+
+
+def test_no_door_seen_is_an_empty_table_of_two_columns() -> None:
+    cfg = default_config()
+    corridor = ascii_walls("\n+--+--+--+--+\n\n+--+--+--+--+\n")  # open at both ends: no dead end
+    cleaned = clean_scan(scan_from(corridor, in_cell(1, 0, 0.0)), cfg.perception.range_step)
+    assert isinstance(cleaned, CleanScan)
+    percept = perceive_walls(cleaned, cfg.perception)
+    assert not percept.doors
+    doors = door_walls(percept)
+    assert doors.shape == (0, 2) and doors.dtype == np.float64
