@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pico.perception.runs import _cuts
+from pico.perception.runs import _cuts, _grazing
 from tests.perception.scenes import params
 
 
@@ -24,3 +24,8 @@ def test_a_jump_much_wider_than_its_neighbours_is_a_cut() -> None:
     p = params()
     x = np.array([0.0, 0.15, 0.30, 0.45, 0.60, 1.20])
     assert _cuts(np.arange(x.size), x, np.ones_like(x), p).tolist() == [False] * 4 + [True]
+
+
+def test_points_that_fold_back_onto_the_first_are_no_grazing_wall_and_raise_nothing() -> None:
+    # Even steps out and back (a wild pair at the laser, as hypothesis found): the chord is zero.
+    assert not _grazing([0.0, 0.15, 0.0, 0.1], [0.0, 0.0, 0.0, 0.0], 3, params().split_tolerance)

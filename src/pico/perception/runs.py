@@ -133,6 +133,8 @@ def _grazing(xs: list[float], ys: list[float], gap: int, tolerance: float) -> bo
         return False  # not an even sampling: a corner, clutter or a wild reading on this side
     ax, ay, bx, by = xs[0], ys[0], xs[gap - 1], ys[gap - 1]
     chord = math.hypot(bx - ax, by - ay)
+    if chord <= 0.0:
+        return False  # even steps that fold back onto the first point: no line
     ux, uy = (bx - ax) / chord, (by - ay) / chord
     if math.hypot(xs[gap] - bx, ys[gap] - by) > GRAZING_GROWTH * steps[-1]:
         return False
