@@ -56,3 +56,12 @@ class MappingConfig:
     odometry_bias_fuse_heading: bool
     write_at_match: bool
     door_cleared_at_once: bool
+    open_beam_pin: bool
+    open_beam_run: int = bounded(1, 100)
+    open_beam_reach: float = bounded(0.1, 10.0)
+    open_beam_edge: int = bounded(1, 1000)
+    open_beam_shift: float = bounded(0.0, 1.0)
+    open_beam_step: float = bounded(0.001, 0.5)
+    open_beam_min: int = bounded(1, 10000)
+    open_beam_heading: float = bounded(0.0, 90.0)
+    open_beam_rate: float = bounded(0.0, 1.0)

@@ -45,11 +45,12 @@ import numpy as np
 from pico.mapping.anchor import AxisSighting, HeadingAnchor
 from pico.mapping.axes_prior import AxesPrior, AxesPriorParams
 from pico.mapping.frame import MapFromOdom
-from pico.mapping.grid import OccupancyGrid
+from pico.mapping.grid import BoolArray, OccupancyGrid
 from pico.mapping.grid_params import MatchingConfig, OccupancyConfig
 from pico.mapping.loops import Closure, LoopCloser, LoopParams
 from pico.mapping.matcher import DistanceField, FieldMemo, Match, distance_field, match_points, opened_walls
 from pico.mapping.odometry_bias import BiasParams, OdometryBias, body_increment, heading_information
+from pico.mapping.open_beams import OpenBeamParams, along_shift, open_directions
 from pico.mapping.opened import OpenedCells
 from pico.mapping.schedule import MotionGate, SinceLast
 from pico.perception.scan import CleanScan
@@ -79,6 +80,7 @@ class LocaliserParams:
     )  # odometry's yaw bias learned and the heading fused by information; None: taken whole
     write_at_match: bool  # an accepted match's scan enters the grid at the match's pose, not the fused one
     door_at_once: bool  # an opened door's cells go back to unseen when found, not a miss a poor match
+    open_beams: OpenBeamParams | None  # no-return beams pin a corridor's length at an opening; None: off
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -88,11 +90,17 @@ class ScanPoints:
     stamp: float  # s
     local: FloatArray  # (N, 2) m, the returns' end points
     ranges: FloatArray  # (N,) m
+    # Every beam of the scan: whether it saw nothing, and its angle (rad); empty: not known
+    no_return: BoolArray = dataclasses.field(default_factory=lambda: np.zeros(0, dtype=np.bool_))
+    angles: FloatArray = dataclasses.field(default_factory=lambda: np.zeros(0))
 
 
 def scan_points(scan: CleanScan) -> ScanPoints:
     v = scan.valid
-    return ScanPoints(scan.timestamp, np.column_stack((scan.x[v], scan.y[v])), scan.ranges[v])
+    far = ~v & (scan.ranges >= scan.range_max)
+    return ScanPoints(
+        scan.timestamp, np.column_stack((scan.x[v], scan.y[v])), scan.ranges[v], far, scan.angles
+    )
 
 
 class Verdict(enum.Enum):
@@ -153,6 +161,10 @@ class Localiser:
         self.closure: Closure | None = None  # the last loop closed
         self.bias = OdometryBias(p.bias) if p.bias is not None else None
         self.axes_prior = AxesPrior(p.axes)
+        # The open beams moved the estimate since the last accepted match: the grid takes no scan
+        # until the next, or the walls written at the moved pose would move the mouth with it, and
+        # the next match would push on (gen:28 ran 10-20 cm past the truth).
+        self._pinned = False
 
     @property
     def correction(self) -> MapFromOdom:
@@ -225,6 +237,10 @@ class Localiser:
                 if self.bias is not None:
                     pose = Pose2D(pose.x, pose.y, self._fused_heading(seed_pose.a, m))
                 self.anchor.correction = correction_for(pose, odom)
+            if verdict is Verdict.ACCEPTED:
+                self._pinned = False
+            elif verdict in (Verdict.PARTIAL, Verdict.UNMAPPED) and self.p.open_beams is not None:
+                pose = self._pinned_by_openings(field, points, pose, m, odom)
             if verdict is Verdict.POOR and m.crossing_fraction > self._recover.max_crossing_fraction:
                 # Rays run through mapped walls. If the other beams fit at the estimate (odometry
                 # carried from the last good match, not the rejected match's pose), the walls are
@@ -241,7 +257,12 @@ class Localiser:
                 self.opened.add(*cleared)
         self.verdict = verdict
         self.counts[verdict] += 1
-        if verdict is not Verdict.POOR and self._grid_due(points.stamp) and len(points.local):
+        if (
+            verdict is not Verdict.POOR
+            and not self._pinned
+            and self._grid_due(points.stamp)
+            and len(points.local)
+        ):
             # The fused pose keeps part of odometry's step (its drift with it); the accepted match's
             # pose is where the map itself puts the scan, so new walls join the old ones without it.
             at = pose
@@ -253,6 +274,37 @@ class Localiser:
             if self.loops is not None:
                 self._close_loops(points, pose, odom)
         return verdict
+
+    def _pinned_by_openings(
+        self, field: DistanceField, points: ScanPoints, pose: Pose2D, m: Match, odom: Odometry
+    ) -> Pose2D:
+        """The estimate moved along the corridor (the match's least-pinned direction) until the beams
+        that saw nothing cross no mapped wall (``open_beams.py``); as it was without such beams."""
+        p = self.p.open_beams
+        assert p is not None
+        rays = open_directions(points.no_return, points.angles, p)
+        if len(rays) == 0:
+            return pose
+        values, vectors = np.linalg.eigh(m.information[:2, :2])
+        # The least-pinned direction; with no information at all (too few beams refined), PICO's heading.
+        ux, uy = (
+            (float(vectors[0, 0]), float(vectors[1, 0]))
+            if values[1] > 0.0
+            else (math.cos(pose.a), math.sin(pose.a))
+        )
+        if abs(ux * math.cos(pose.a) + uy * math.sin(pose.a)) < p.min_alignment:
+            # Turning into a corridor, or across one: the scan's mouth is no along pin for the
+            # direction it leaves free (gen:29 pushed 7 cm off at 131 degrees to it, mid-turn).
+            return pose
+        # At most ``rate`` a match: an along error grows a centimetre or two a second, while a
+        # mouth mapped roughly can say 5-7 cm once at the right pose (gen:3, gen:4).
+        shift = float(np.clip(along_shift(field, rays, pose, (ux, uy), p), -p.rate, p.rate))
+        if shift == 0.0:
+            return pose
+        moved = Pose2D(pose.x + shift * ux, pose.y + shift * uy, pose.a)
+        self.anchor.correction = correction_for(moved, odom)
+        self._pinned = True
+        return moved
 
     def _match_due(self, stamp: float) -> bool:
         """A match on this scan: ``match_every`` scans since the last, and PICO moved, turned or

@@ -703,5 +703,10 @@ def _crossings(
     return crossed_beam, crossed_cell
 
 
+# The refinement's pairing, for the open beams' crossings (``open_beams.py``).
+wall_sides = _sides
+wall_lines = _lines
+
+
 def _rejected(guess: Pose2D, reason: str) -> Match:
     return Match(guess, False, reason, 0, 0.0, 0.0, 0.0, np.zeros((3, 3)))

@@ -10,6 +10,7 @@ from pico.mapping.axes_prior import AxesPriorParams
 from pico.mapping.localiser import LocaliserParams
 from pico.mapping.loops import LoopParams
 from pico.mapping.odometry_bias import BiasParams
+from pico.mapping.open_beams import OpenBeamParams
 from pico.mapping.schedule import MotionGate
 
 
@@ -49,6 +50,21 @@ def localiser_params(cfg: Config) -> LocaliserParams:
         bias=bias_params(cfg) if m.odometry_bias else None,
         write_at_match=m.write_at_match,
         door_at_once=m.door_cleared_at_once,
+        open_beams=open_beam_params(cfg) if m.open_beam_pin else None,
+    )
+
+
+def open_beam_params(cfg: Config) -> OpenBeamParams:
+    m = cfg.mapping
+    return OpenBeamParams(
+        run=m.open_beam_run,
+        reach=m.open_beam_reach,
+        edge=m.open_beam_edge,
+        max_shift=m.open_beam_shift,
+        step=m.open_beam_step,
+        min_beams=m.open_beam_min,
+        min_alignment=math.cos(math.radians(m.open_beam_heading)),
+        rate=m.open_beam_rate,
     )
 
 
