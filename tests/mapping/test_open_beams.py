@@ -13,7 +13,9 @@ from pico.mapping.anchor import AxisSighting
 from pico.mapping.frame import MapFromOdom
 from pico.mapping.grid import OccupancyGrid
 from pico.mapping.localiser import Verdict, scan_points
-from pico.mapping.open_beams import OpenBeamParams, open_directions
+from pico.mapping.matcher import distance_field
+from pico.mapping.open_beams import OpenBeamParams, along_shift, open_directions
+from pico.mapping.params import open_beam_params
 from pico.types import Odometry, Pose2D
 from sim.config import SimRunConfig, load_sim_run_config
 from tests.mapping.scenes import laser, localiser_on
@@ -96,3 +98,20 @@ def test_only_runs_of_no_return_beams_are_an_opening() -> None:
     picked = [6, 7, 9, 10, 12, 13, 14]
     np.testing.assert_allclose(np.arctan2(rays[:, 1], rays[:, 0]), angles[picked])
     np.testing.assert_allclose(np.hypot(rays[:, 0], rays[:, 1]), 2.0)
+
+
+def test_an_estimate_off_to_the_side_is_not_pushed_along() -> None:
+    # 3 cm towards one side wall at the right length: the rays at that edge of the mouth run into
+    # its end, those at the other edge clear theirs. A shift along would clear both, but the
+    # length is not what is wrong: no shift.
+    cfg = _config(True)
+    las = laser(make_world(WALLS), cfg.sim.laser, seed=4)
+    field = distance_field(_corridor_map(), cfg.matching)
+    points = scan_points(cleaned(las.scan(TRUTH, 0.0)))
+    p = open_beam_params(cfg)
+    rays = open_directions(points.no_return, points.angles, p)
+    side = Pose2D(TRUTH.x, TRUTH.y + 0.03, TRUTH.a)
+    assert along_shift(field, rays, side, (1.0, 0.0), p) == 0.0
+    # 6 cm behind, both edges' rays cross: it is pushed on.
+    behind = Pose2D(TRUTH.x - 0.06, TRUTH.y, TRUTH.a)
+    assert along_shift(field, rays, behind, (1.0, 0.0), p) > 0.03
