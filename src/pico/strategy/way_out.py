@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -138,6 +139,36 @@ def sighting(
     # Out past the box, and past the opening: the box may end at a door, the opening beyond it.
     d = max(t, run[3] if math.isfinite(run[3]) else 0.0) + cfg.out_distance
     return Sighting(x, y, x + d * ux, y + d * uy, run[1])
+
+
+def sightings(
+    grid: OccupancyGrid,
+    voids: FloatArray,
+    at: tuple[float, float],
+    heading: float,
+    *,
+    doors: list[DoorNote],
+    cfg: WayOutConfig,
+) -> Iterator[Sighting]:
+    """Every void run of one scan (``void_runs``) seen from ``at`` with ``heading`` that shows the
+    outside (``sighting``), in the runs' order; none while the map has no walls to box it."""
+    if not len(voids):
+        return
+    box = wall_box(grid)
+    if box is None:
+        return
+    for run in voids:
+        s = sighting(
+            grid,
+            box,
+            at,
+            heading,
+            (float(run[0]), float(run[1]), float(run[2]), float(run[3])),
+            doors=doors,
+            cfg=cfg,
+        )
+        if s is not None:
+            yield s
 
 
 def in_doors(x: FloatArray, y: FloatArray, doors: list[DoorNote], cfg: WayOutConfig) -> BoolArray:

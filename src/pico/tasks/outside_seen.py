@@ -22,7 +22,7 @@ import math
 
 from pico.mapping.grid import OccupancyGrid
 from pico.strategy.config import WayOutConfig
-from pico.strategy.way_out import Sighting, sighting, wall_box
+from pico.strategy.way_out import Sighting, sightings
 from pico.types import FloatArray, Odometry
 
 
@@ -59,25 +59,9 @@ class OutsideWatch:
         return near if now - self._since >= self.hold else None
 
     def _nearest(self, grid: OccupancyGrid, voids: FloatArray, odom: Odometry) -> Sighting | None:
-        if not len(voids):
-            return None
-        box = wall_box(grid)
-        if box is None:
-            return None
         best: Sighting | None = None
         best_d = math.inf
-        for run in voids:
-            s = sighting(
-                grid,
-                box,
-                (odom.x, odom.y),
-                odom.a,
-                (float(run[0]), float(run[1]), float(run[2]), float(run[3])),
-                doors=[],
-                cfg=self.cfg,
-            )
-            if s is None:
-                continue
+        for s in sightings(grid, voids, (odom.x, odom.y), odom.a, doors=[], cfg=self.cfg):
             # The outside point lies out_distance past both the box's edge and the opening.
             d = math.dist((s.x, s.y), (s.out_x, s.out_y)) - self.cfg.out_distance
             if d <= self.reach and d < best_d:

@@ -16,7 +16,7 @@ import numpy as np
 
 from pico.mapping.grid import OccupancyGrid
 from pico.strategy.config import PlannerConfig, WayOutConfig
-from pico.strategy.way_out import DoorNote, Sighting, WayOut, plan_costs, sighting, wall_box, way_out
+from pico.strategy.way_out import DoorNote, Sighting, WayOut, plan_costs, sightings, way_out
 from pico.types import FloatArray, Odometry
 from pico.way_notes import WayNotes
 
@@ -40,25 +40,11 @@ class WayWatch:
         """Take one tick's runs of no-return beams (``way_out.void_runs``) seen from ``odom``."""
         if self.start is None:
             self.start = (odom.x, odom.y)
-        if not len(voids) or len(self.seen) >= MAX_SEEN:
-            return
-        box = wall_box(grid)
-        if box is None:
+        if len(self.seen) >= MAX_SEEN:
             return
         doors = self.doors if self._rung is None else [*self.doors, self._rung]
-        for run in voids:
-            s = sighting(
-                grid,
-                box,
-                (odom.x, odom.y),
-                odom.a,
-                (float(run[0]), float(run[1]), float(run[2]), float(run[3])),
-                doors=doors,
-                cfg=self.cfg,
-            )
-            if s is not None and all(
-                math.dist((s.out_x, s.out_y), (o.out_x, o.out_y)) > SEEN_APART for o in self.seen
-            ):
+        for s in sightings(grid, voids, (odom.x, odom.y), odom.a, doors=doors, cfg=self.cfg):
+            if all(math.dist((s.out_x, s.out_y), (o.out_x, o.out_y)) > SEEN_APART for o in self.seen):
                 self.seen.append(s)
                 self._changed = True
 
