@@ -499,9 +499,8 @@ class Explorer:
         self.door_found = True
         self.rung_on_pass.forget()
         path = straight_on(odom, math.atan2(s.out_y - s.y, s.out_x - s.x), out)
-        self._push, self._after_door = path, True
-        self.mode, self.path, self.goal, self.goal_at = Mode.PUSH, None, None, None
-        self._push_until = push_time(now, path_length(path), self.p.follow.max_speed)
+        self._after_door = True
+        self._start_push(path, now, path_length(path))
         return True
 
     def _face(self, now: float, odom: Odometry) -> float | None:
@@ -530,9 +529,8 @@ class Explorer:
             self._linger_until = start = now + self.watch.cfg.linger
         way = self.choice.way_to(self._grid(), odom, r.node)
         path = back_and_through(way, odom, r, self.p.explore.door_push)
-        self._push, self._after_door = path, True
-        self.mode, self.path, self.goal, self.goal_at = Mode.PUSH, None, None, None
-        self._push_until = push_time(start, path_length(path), self.p.follow.max_speed)
+        self._after_door = True
+        self._start_push(path, start, path_length(path))
 
     def _beyond_door(self, now: float, sight: Sight, odom: Odometry) -> None:
         """Through a door opened on the pass: towards the widest run of beams without a return (the
@@ -598,9 +596,14 @@ class Explorer:
         cells for a few scans, so a rebuild at once found no way on (gen:4 handed to Pledge, which
         drove away from the open door and timed out)."""
         d = self.p.explore.door_push
-        self._push = straight_on(odom, heading, d)
+        self._start_push(straight_on(odom, heading, d), now, d)
+
+    def _start_push(self, path: FloatArray, start: float, length: float) -> None:
+        """Drive ``path`` (m, map frame) as a push: no goal and no plan, for as long as ``length`` m
+        takes at full speed from ``start``."""
+        self._push = path
         self.mode, self.path, self.goal, self.goal_at = Mode.PUSH, None, None, None
-        self._push_until = push_time(now, d, self.p.follow.max_speed)
+        self._push_until = push_time(start, length, self.p.follow.max_speed)
 
     def _finish(self, now: float, sight: Sight, odom: Odometry) -> Intent:
         assert self._run_out is not None
