@@ -59,8 +59,7 @@ def open_directions(far: BoolArray, angles: FloatArray, p: OpenBeamParams) -> Fl
     change = np.flatnonzero(padded[1:] != padded[:-1])  # run starts and (exclusive) ends, in turn
     first, last = change[0::2], change[1::2] - 1
     i = np.arange(n)
-    run_of = np.cumsum(np.isin(i, first)) - 1  # the run each beam would belong to
-    run_of = np.clip(run_of, 0, first.size - 1)
+    run_of = np.maximum(first.searchsorted(i, side="right") - 1, 0)  # the run each beam would belong to
     start = i - first[run_of] < p.edge
     end = (last[run_of] - i < p.edge) & ~start
     keep = in_run & (start | end)
