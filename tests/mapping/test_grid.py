@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from pico.mapping.grid import BoolArray, OccupancyGrid
+from pico.mapping.grid import BoolArray, OccupancyGrid, within
 from pico.maze import rectangle_edges, wall_rectangles
 from pico.types import FloatArray, LaserScan, Pose2D
 from sim.config import default_sim_run_config
@@ -163,3 +163,18 @@ def test_free_samples_between_the_laser_and_returns_in_the_grid_find_the_cells_t
         sy = (pose.y + t * (ey - pose.y)[:, None]).ravel()
         floor, _ = grid._flat(sx, sy)
         assert np.array_equal(grid._flat_between(sx, sy, pose), floor)
+
+
+def test_within_is_the_four_comparisons() -> None:
+    """Two reductions over the indices read as unsigned say what the four range tests do: at the
+    edges, past them on either side, far negative (a NaN's or an overflow's index) and empty."""
+    rng = np.random.default_rng(11)
+    nx, ny = 7, 5
+    edge = np.array([0, nx - 1, nx, -1, np.iinfo(np.intp).min, np.iinfo(np.intp).max], dtype=np.intp)
+    for _ in range(500):
+        size = int(rng.integers(0, 6))
+        ix = rng.choice(np.concatenate((edge, np.arange(-2, nx + 2, dtype=np.intp))), size)
+        iy = rng.choice(np.concatenate((edge - nx + ny, np.arange(-2, ny + 2, dtype=np.intp))), size)
+        ix, iy = ix.astype(np.intp), iy.astype(np.intp)
+        want = bool(ix.size) and bool(((ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)).all())
+        assert within(ix, iy, nx, ny) == want, (ix, iy)

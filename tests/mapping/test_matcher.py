@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from pico.mapping.grid import OccupancyGrid
-from pico.mapping.matcher import DistanceField, FieldMemo, distance_field, match
+from pico.mapping.grid import OccupancyGrid, scan_points
+from pico.mapping.matcher import DistanceField, FieldMemo, _lines, _refine, _sides, distance_field, match
 from pico.types import LaserScan, Pose2D, wrap_angle
 from sim.config import default_sim_run_config
 from tests.mapping.scenes import cell_centres, laser, mapped, world_of
@@ -261,3 +261,47 @@ def test_beams_on_posts_no_line_fits_through_are_left_out_of_the_fit() -> None:
         off = Pose2D(here.x + 0.15, here.y, here.a)  # judged where the seed is, the window shut
         shut = dataclasses.replace(CFG.matching, search_xy=0.0, search_angle=0.0, refine_iterations=0)
         assert not match(field, las.scan(here, 0.0), off, shut, faceless_out=True).accepted
+
+
+def _information_with_masks(
+    field: DistanceField, local: np.ndarray, pose: Pose2D, scale: float
+) -> np.ndarray:
+    """The refinement's information at ``pose`` as it was computed before its pairing went by
+    index: every beam's face and normal gathered (``_lines``), then the pairing ones masked."""
+    c, s = math.cos(pose.a), math.sin(pose.a)
+    lx, ly = np.ascontiguousarray(local[:, 0]), np.ascontiguousarray(local[:, 1])
+    rx, ry = c * lx - s * ly, s * lx + c * ly
+    m, n, found = _lines(field, pose.x + rx, pose.y + ry, *_sides(rx, ry))
+    m, n, rx, ry = m[found], n[found], rx[found], ry[found]
+    d = n[:, 0] * (pose.x + rx - m[:, 0]) + n[:, 1] * (pose.y + ry - m[:, 1])
+    w = 1.0 / (1.0 + d * d / scale**2)
+    jac = np.empty((d.size, 3))
+    jac[:, 0], jac[:, 1], jac[:, 2] = n[:, 0], n[:, 1], -ry * n[:, 0] + rx * n[:, 1]
+    info: np.ndarray = (jac * (w / scale**2)[:, None]).T @ jac
+    return info
+
+
+def test_the_refinements_pairing_by_index_is_the_masked_pairing_to_the_bit(
+    maze: tuple[list[Pose2D], DistanceField],
+) -> None:
+    """The refinement gathers the faces and normals of the beams that pair alone; its information
+    (no step taken) is the one of all gathered and then masked, also with beams that pair with
+    nothing (past the map, or far from every wall)."""
+    poses, field = maze
+    las = laser(world_of(3, CFG), CFG.sim.laser, seed=5, outlier=0.05)
+    cfg = dataclasses.replace(CFG.matching, refine_iterations=0)
+    rng = np.random.default_rng(3)
+    unpaired = 0
+    for p in poses[::4]:
+        pose = Pose2D(
+            p.x + rng.uniform(-0.1, 0.1), p.y + rng.uniform(-0.1, 0.1), rng.uniform(-math.pi, math.pi)
+        )
+        local, _ = scan_points(las.scan(pose, 0.0))
+        local = np.vstack((local, [[9.0, 9.0], [-20.0, 0.5]]))  # two ends far past the map
+        _, info = _refine(field, local, pose, cfg, None)
+        want = _information_with_masks(field, local, pose, cfg.robust_scale)
+        assert info.tobytes() == want.tobytes()
+        c, s = math.cos(pose.a), math.sin(pose.a)
+        x, y = pose.x + c * local[:, 0] - s * local[:, 1], pose.y + s * local[:, 0] + c * local[:, 1]
+        unpaired += int((~_lines(field, x, y, *_sides(x - pose.x, y - pose.y))[2]).sum())
+    assert unpaired > 0  # the masked beams were there to be left out

@@ -57,6 +57,12 @@ def quadrant(dx: FloatArray, dy: FloatArray) -> IntArray:
     return q
 
 
+def within(ix: IntArray, iy: IntArray, nx: int, ny: int) -> bool:
+    """Whether there are cells and every (ix, iy) (``np.intp``) lies in [0, nx) x [0, ny): two
+    reductions instead of four, a negative index read as unsigned being above any grid's size."""
+    return bool(ix.size) and int(ix.view(np.uintp).max()) < nx and int(iy.view(np.uintp).max()) < ny
+
+
 def logodds_of(probability: float) -> float:
     return math.log(probability / (1.0 - probability))
 
@@ -285,8 +291,8 @@ class OccupancyGrid:
         """Flat indices of the points that fall inside the grid (the others are dropped), and which."""
         ix, iy = self.cells(x, y)
         ny, nx = self.shape
-        if ix.size and ix.min() >= 0 and ix.max() < nx and iy.min() >= 0 and iy.max() < ny:
-            # Nearly always so (the grid grows to hold the returns): four reductions instead
+        if within(ix, iy, nx, ny):
+            # Nearly always so (the grid grows to hold the returns): two reductions instead
             # of four comparisons and two selections over some 50 000 beam samples.
             return iy * nx + ix, np.ones(ix.shape, dtype=np.bool_)
         inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)

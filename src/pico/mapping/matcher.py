@@ -34,7 +34,7 @@ from typing import TypeVar
 import numpy as np
 import numpy.typing as npt
 
-from pico.mapping.grid import QUADRANTS, BoolArray, IntArray, OccupancyGrid, quadrant, scan_points
+from pico.mapping.grid import QUADRANTS, BoolArray, IntArray, OccupancyGrid, quadrant, scan_points, within
 from pico.mapping.grid_params import MatchingConfig
 from pico.mapping.transform import IntArray32, TransformMemo, nearest_walls
 from pico.types import FloatArray, LaserScan, Pose2D, wrap_angle
@@ -474,12 +474,22 @@ def _lines(
     the opposite quadrant, which is the wall's other face. A cell with no returns at all (a
     loaded map file) gives its centre.
     """
+    face, w, found = _pairs(field, x, y, q, side)
+    return field.faces.reshape(-1, 2)[face], field.normals[w], found
+
+
+def _pairs(
+    field: DistanceField, x: FloatArray, y: FloatArray, q: IntArray, side: IntArray
+) -> tuple[IntArray, IntArray, BoolArray]:
+    """``_lines`` as indices: each beam's face (its row in ``faces.reshape(-1, 2)``), its wall
+    (the row in ``normals``, 0 where there is none) and whether it pairs; the refinement
+    gathers the faces and normals of the beams that pair alone."""
     r = field.resolution
     ny, nx = field.distance.shape
     ix = np.floor((x - field.origin[0]) / r).astype(np.intp)
     iy = np.floor((y - field.origin[1]) / r).astype(np.intp)
-    if ix.size and ix.min() >= 0 and ix.max() < nx and iy.min() >= 0 and iy.max() < ny:
-        # Nearly always so (the refinement's and the verdict's beams end on the map): four
+    if within(ix, iy, nx, ny):
+        # Nearly always so (the refinement's and the verdict's beams end on the map): two
         # reductions instead of four comparisons, two selections and a masked write.
         flat = iy * nx + ix
         w = field.nearest_wall(flat)
@@ -494,13 +504,13 @@ def _lines(
             w[inside] = np.where(field.held.reshape(-1)[flat], -1, w[inside])  # new ground: no pair
     found = w >= 0
     w = np.maximum(w, 0)
-    normal = field.normals[w]
     seen = field.face_seen.reshape(-1)
     face = w * QUADRANTS
     own, near = seen[face + q], seen[face + side]
     pick = np.where(own | ~near, q, side)
     found &= field.lined[w] & (own | near | ~field.any_seen[w])
-    return field.faces.reshape(-1, 2)[face + pick], normal, found
+    face += pick
+    return face, w, found
 
 
 def _refine(
@@ -528,14 +538,22 @@ def _refine(
     c, s = math.cos(a), math.sin(a)
     # A beam's quadrant, taken once: the refinement turns it by a degree or two at most.
     q, side = _sides(c * lx - s * ly, s * lx + c * ly)
+    faces = field.faces.reshape(-1, 2)
     for it in range(cfg.refine_iterations + 1):
         c, s = math.cos(a), math.sin(a)
         rx = c * lx - s * ly
         ry = s * lx + c * ly
-        m, n, found = _lines(field, x + rx, y + ry, q, side)
-        m, n, rx, ry = m[found], n[found], rx[found], ry[found]
+        ex, ey = x + rx, y + ry  # the beam ends: paired, then their offsets from the faces
+        face, wall, found = _pairs(field, ex, ey, q, side)
+        # The beams that pair by index (one nonzero for the six gathers, not one a mask), and
+        # only their faces and normals gathered: the same values as all gathered, then masked.
+        keep = np.flatnonzero(found)
+        face, wall = face.take(keep), wall.take(keep)
+        rx, ry, ex, ey = rx.take(keep), ry.take(keep), ex.take(keep), ey.take(keep)
+        m = faces.take(face, axis=0)
+        n = field.normals.take(wall, axis=0)
         nx_, ny_ = n[:, 0], n[:, 1]
-        d = nx_ * (x + rx - m[:, 0]) + ny_ * (y + ry - m[:, 1])
+        d = nx_ * (ex - m[:, 0]) + ny_ * (ey - m[:, 1])
         w = 1.0 / (1.0 + d * d / scale2)
         jac = np.empty((d.size, 3))  # d(residual) / d(x, y, a), a row a beam
         jac[:, 0], jac[:, 1], jac[:, 2] = nx_, ny_, -ry * nx_ + rx * ny_
@@ -688,7 +706,7 @@ def _crossings(
     # In cell units from the grid's corner: a sample k cells along the beam is k (dx, dy) from the laser.
     ix = np.floor((pose.x - field.origin[0]) / r + k * dx).astype(np.intp)
     iy = np.floor((pose.y - field.origin[1]) / r + k * dy).astype(np.intp)
-    if ix.size and ix.min() >= 0 and ix.max() < nx and iy.min() >= 0 and iy.max() < ny:
+    if within(ix, iy, nx, ny):
         flat = iy * nx + ix  # nearly always (the rays run inside the map): no masks
         on_wall = field.distance.reshape(-1)[flat] == 0.0
         at = np.flatnonzero(on_wall)
