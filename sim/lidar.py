@@ -95,6 +95,10 @@ class RayCaster:
         self.offset = self.nx * self.ax + self.ny * self.ay
         self._table_for: IntArray | None = None
         self._table = np.empty((7, 0))
+        # The last cast and what it was cast for (``_recast``): standing still (the start, a door's
+        # wait), PICO's laser sees from the same pose scan after scan, some 15% of a run's scans.
+        self._last_for: tuple[IntArray, str, str, str, BeamFan, float] | None = None
+        self._last = np.empty(0)
 
     def cast(self, pose: Pose2D, fan: BeamFan, range_max: float) -> FloatArray:
         """True distance along every beam from ``pose`` (the laser) to the nearest edge.
@@ -102,11 +106,25 @@ class RayCaster:
         A beam with nothing within ``range_max`` reads +inf, or the distance to
         an edge beyond it: callers treat every reading above range_max as a miss.
         """
+        px, py = pose.x, pose.y
+        rects = self.rects.near(px - range_max, py - range_max, px + range_max, py + range_max)
+        # The same rectangles (``near`` hands back a new array when a door changes), the same pose
+        # to the bit and the same fan: the same distances (a copy each way, as the caller may
+        # write to its own). The rectangles' array is held with the cast: its identity is not reused.
+        key = (rects, px.hex(), py.hex(), pose.a.hex(), fan, range_max)
+        last = self._last_for
+        if last is not None and last[0] is rects and last[1:] == key[1:]:
+            return self._last.copy()
+        out = self._cast(rects, pose, fan, range_max)
+        self._last_for, self._last = key, out.copy()
+        return out
+
+    def _cast(self, rects: IntArray, pose: Pose2D, fan: BeamFan, range_max: float) -> FloatArray:
+        """``cast`` among ``rects`` (``RectangleSet.near``'s ids round the laser)."""
         n = fan.count
         out = np.empty(n)
         out.fill(np.inf)  # np.full's wrapper costs more than the fill
         px, py = pose.x, pose.y
-        rects = self.rects.near(px - range_max, py - range_max, px + range_max, py + range_max)
         if rects.size == 0:
             return out
         table = self._edge_table(rects)

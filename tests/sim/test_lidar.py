@@ -180,3 +180,28 @@ def test_outliers_are_uniform_in_the_valid_range() -> None:
     scan = Laser(caster(room_walls(2.0, 1.5)), cfg, np.random.default_rng(1)).scan(Pose2D(), 0.0)
     assert np.all(scan.valid())
     assert float(np.mean(scan.ranges)) == pytest.approx(0.5 * (cfg.range_min + cfg.range_max), rel=0.1)
+
+
+def test_a_cast_again_from_the_same_pose_is_the_last_one_to_the_bit_and_a_new_array() -> None:
+    """Standing still, the laser casts from the same pose scan after scan: the last cast is kept,
+    handed out as a fresh array each time, and any other pose (a bit off, or -0.0 for 0.0) or
+    fan is cast anew."""
+    rows = grid_maze(8, seed=3)
+    rc = caster(rows)
+    pose = Pose2D(2.5, 3.5, 0.0)
+    first = rc.cast(pose, PICO_FAN, 10.0)
+    want = first.tobytes()
+    first[:] = -1.0  # the caller's own array
+    again = rc.cast(pose, PICO_FAN, 10.0)
+    assert again.tobytes() == want
+    again[:] = -2.0  # this one too
+    assert rc.cast(pose, PICO_FAN, 10.0).tobytes() == want
+    for other, fan in (
+        (Pose2D(2.5, 3.5, -0.0), PICO_FAN),
+        (Pose2D(2.5, 3.5, math.ulp(0.0)), PICO_FAN),
+        (Pose2D(2.5, math.nextafter(3.5, 4.0), 0.0), PICO_FAN),
+        (pose, FULL_FAN),
+    ):
+        got = rc.cast(other, fan, 10.0)
+        assert got.tobytes() == caster(rows).cast(other, fan, 10.0).tobytes()
+        assert got.tobytes() == rc.cast(other, fan, 10.0).tobytes()
