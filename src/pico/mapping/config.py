@@ -66,3 +66,6 @@ class MappingConfig:
     open_beam_min: int = bounded(1, 10000)
     open_beam_heading: float = bounded(0.0, 90.0)
     open_beam_rate: float = bounded(0.0, 1.0)
+    fuse_heading: bool
+    fusion_heading_drift: float = bounded(0.0, 1.0)
+    fusion_beam_sigma: float = bounded(0.0001, 1.0)

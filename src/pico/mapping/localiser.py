@@ -45,6 +45,7 @@ import numpy as np
 from pico.mapping.anchor import AxisSighting, HeadingAnchor
 from pico.mapping.axes_prior import AxesPrior, AxesPriorParams
 from pico.mapping.frame import MapFromOdom
+from pico.mapping.fusion import HeadingFusionParams, doubted, fused_pose, grown
 from pico.mapping.grid import BoolArray, OccupancyGrid
 from pico.mapping.grid_params import MatchingConfig, OccupancyConfig
 from pico.mapping.loops import Closure, LoopCloser, LoopParams
@@ -82,6 +83,9 @@ class LocaliserParams:
     door_at_once: bool  # an opened door's cells go back to unseen when found, not a miss a poor match
     door_min_rays: int  # with door_at_once: the distinct rays that must cross a cell for it to be the door's
     open_beams: OpenBeamParams | None  # no-return beams pin a corridor's length at an opening; None: off
+    # The match's heading fused with the seed's by information (x, y, a jointly, ``fusion.py``); None:
+    # the heading taken whole. With ``bias`` on, the bias filter's heading wins.
+    heading_fusion: HeadingFusionParams | None
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -148,8 +152,8 @@ class Localiser:
         self._moved_match = SinceLast(p.match_gate)  # none yet: the first match is due
         self._moved_grid = SinceLast(p.grid_gate)  # none yet: the first scan builds the map
         # The position estimate's covariance (m^2, map frame): grows with odometry's travel,
-        # shrinks with each fused match. The start pose is exact.
-        self.covariance = np.zeros((2, 2))
+        # shrinks with each fused match. The start pose is exact. With the heading fused, (x, y, a).
+        self.covariance = np.zeros((3, 3) if p.heading_fusion is not None else (2, 2))
         self._odom: Odometry | None = None
         # An opened door's cells, being cleared: the beams through them are new ground; cleared at
         # once, through its whole span (``opened._span``).
@@ -185,10 +189,12 @@ class Localiser:
         """Take one scan, with ``odom`` the odometry pose at its time; what its match said."""
         held = self.anchor.correction
         self.anchor.observe(axes, odom)
-        if self.bias is not None and self.verdict in (Verdict.ACCEPTED, Verdict.PARTIAL):
+        owned = self.bias is not None or self.p.heading_fusion is not None
+        if owned and self.verdict in (Verdict.ACCEPTED, Verdict.PARTIAL):
             # The filter owns the heading while matches are fused: the axes' pull per view (0.15-0.3
-            # degrees of noise) would be taken for odometry's bias. Without matches (poor, unmapped,
-            # before the map) the axes hold it as before (docs/mapping.md, "The odometry bias").
+            # degrees of noise) would be taken for odometry's bias, or move a seed whose variance
+            # only odometry's motion grows. Without matches (poor, unmapped, before the map) the
+            # axes hold it as before (docs/mapping.md, "The odometry bias", "fuse26").
             self.anchor.correction = held
         if not self.p.scan_matching:
             return self.verdict  # NO_MAP: the heading is anchored, the position is odometry's
@@ -228,13 +234,26 @@ class Localiser:
                 # The pose was in doubt: the match that ends it is taken whole. Only then: a
                 # covariance inflated by every poor match let the exit corridor's partial matches
                 # after a poor streak take their across shift whole (gen:2 2.9 -> 7.0 cm).
-                self.covariance = np.eye(2) * self.p.track_xy**2
+                self.covariance = (
+                    doubted(self.p.track_xy, self.p.track_angle)
+                    if self.p.heading_fusion is not None
+                    else np.eye(2) * self.p.track_xy**2
+                )
                 if self.bias is not None:
                     self.bias.doubt_heading(math.radians(self.p.track_angle) ** 2)
             if verdict in (Verdict.ACCEPTED, Verdict.PARTIAL):
-                pose, self.covariance = fused(
-                    pose, self.covariance, m, pinned_only=verdict is Verdict.PARTIAL
-                )
+                if self.p.heading_fusion is not None:
+                    pose, self.covariance = fused_pose(
+                        pose,
+                        self.covariance,
+                        m,
+                        pinned_only=verdict is Verdict.PARTIAL,
+                        heading_scale=self._recover.robust_scale / self.p.heading_fusion.beam_sigma,
+                    )
+                else:
+                    pose, self.covariance = fused(
+                        pose, self.covariance, m, pinned_only=verdict is Verdict.PARTIAL
+                    )
                 if self.bias is not None:
                     pose = Pose2D(pose.x, pose.y, self._fused_heading(seed_pose.a, m))
                 self.anchor.correction = correction_for(pose, odom)
@@ -357,8 +376,11 @@ class Localiser:
         last, self._odom = self._odom, odom
         if last is not None:
             travel = math.hypot(odom.x - last.x, odom.y - last.y)
-            self.covariance += _EYE2 * (self.p.fusion_drift**2 * travel)
             turn = wrap_angle(odom.a - last.a)
+            if self.p.heading_fusion is not None:
+                grown(self.covariance, travel, turn, self.p.fusion_drift, self.p.heading_fusion)
+            else:
+                self.covariance += _EYE2 * (self.p.fusion_drift**2 * travel)
             self._moved_match.move(travel, turn)
             self._moved_grid.move(travel, turn)
 

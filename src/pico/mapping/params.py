@@ -7,6 +7,7 @@ import math
 from pico.config import Config
 from pico.mapping.anchor import AnchorParams
 from pico.mapping.axes_prior import AxesPriorParams
+from pico.mapping.fusion import HeadingFusionParams
 from pico.mapping.localiser import LocaliserParams
 from pico.mapping.loops import LoopParams
 from pico.mapping.odometry_bias import BiasParams
@@ -52,6 +53,16 @@ def localiser_params(cfg: Config) -> LocaliserParams:
         door_at_once=m.door_cleared_at_once,
         door_min_rays=m.door_cleared_min_rays,
         open_beams=open_beam_params(cfg) if m.open_beam_pin else None,
+        heading_fusion=heading_fusion_params(cfg) if m.fuse_heading else None,
+    )
+
+
+def heading_fusion_params(cfg: Config) -> HeadingFusionParams:
+    m = cfg.mapping
+    return HeadingFusionParams(
+        turn_drift=m.odometry_heading_drift,
+        travel_drift=m.fusion_heading_drift,
+        beam_sigma=m.fusion_beam_sigma,
     )
 
 
