@@ -7,15 +7,20 @@ import math
 import numpy as np
 import pytest
 
+from pico.mapping.anchor import AxisSighting
 from pico.mapping.fusion import HeadingFusionParams, doubted, fused_pose, grown, heading_scaled
-from pico.mapping.localiser import fused
+from pico.mapping.localiser import Verdict, fused, scan_points
 from pico.mapping.matcher import Match
-from pico.types import Pose2D
+from pico.types import FloatArray, Odometry, Pose2D, wrap_angle
+from sim.config import load_sim_run_config
+from tests.mapping.scenes import cell_centres, laser, localiser_on, mapped, world_of
+from tests.perception.scenes import cleaned
 
 SEED = Pose2D(1.0, 2.0, 0.0)
 SCALE = 5.0  # robust_scale 5 cm over a beam's 1 cm
 # The seed after a match's interval of driving: 1 cm of position, 2 mrad (0.11 deg) of heading.
 SEEDED = np.diag([0.01**2, 0.01**2, 0.002**2])
+NO_AXES = AxisSighting(None, 0.0, 0.0)  # the anchor stays out of it: only the matcher speaks
 TURN = math.radians(0.5)  # the match's heading 0.5 degrees off the seed's (gen:19's exit matches)
 
 
@@ -87,8 +92,8 @@ def test_the_heading_scale_leaves_the_position_s_marginal_information_as_it_was(
     scaled = heading_scaled(info, SCALE)
     assert scaled[2, 2] == pytest.approx(25.0 * info[2, 2])
 
-    def marginal(i: np.ndarray) -> np.ndarray:
-        return i[:2, :2] - np.outer(i[:2, 2], i[2, :2]) / i[2, 2]
+    def marginal(i: FloatArray) -> FloatArray:
+        return np.asarray(i[:2, :2] - np.outer(i[:2, 2], i[2, :2]) / i[2, 2], np.float64)
 
     np.testing.assert_allclose(marginal(scaled), marginal(info))
 
@@ -96,3 +101,32 @@ def test_the_heading_scale_leaves_the_position_s_marginal_information_as_it_was(
 def test_a_doubted_pose_has_the_tracking_window_s_spread() -> None:
     c = doubted(0.1, 2.0)
     assert c[0, 0] == pytest.approx(0.01) and c[2, 2] == pytest.approx(math.radians(2.0) ** 2)
+
+
+@pytest.mark.parametrize("heading_sigma_deg", [0.01, 1.0], ids=["sure-seed", "loose-seed"])
+def test_the_localiser_fuses_a_match_s_heading_by_the_seed_s_variance_when_asked(
+    heading_sigma_deg: float,
+) -> None:
+    cfg = load_sim_run_config(
+        overrides=[
+            "mapping.scan_matching=true",
+            "mapping.match_every=1",
+            "mapping.match_travel=0",
+            "mapping.fuse_heading=true",
+        ]
+    )
+    world = world_of(3, cfg)
+    poses = cell_centres(world, cfg)
+    loc = localiser_on(cfg, mapped(world, cfg, poses))
+    here = poses[len(poses) // 2]
+    off = math.radians(0.5)
+    odom = Odometry(here.x, here.y, here.a + off, 0.0)  # odometry's heading 0.5 degrees off
+    loc.covariance = np.diag([0.003**2, 0.003**2, math.radians(heading_sigma_deg) ** 2])
+    own = laser(world, cfg.sim.laser, seed=3)
+    assert loc.update(scan_points(cleaned(own.scan(here, 0.0))), NO_AXES, odom) is Verdict.ACCEPTED
+    left = wrap_angle(loc.correction.apply(odom).a - here.a)
+    if heading_sigma_deg < 0.1:
+        assert left > 0.8 * off  # a seed sure to 0.01 degrees keeps its heading
+    else:
+        assert abs(left) < 0.2 * off  # the walls' heading, nearly whole
+    assert loc.covariance.shape == (3, 3) and loc.covariance[2, 2] < math.radians(heading_sigma_deg) ** 2
