@@ -15,6 +15,7 @@ odometry pose at the scan's time:
 3. the verdict decides what the correction takes:
    - accepted: the heading, and the position weighed against odometry's by
      their information (``fused``): the match's where hundreds of beams pin it;
+     with ``heading_fusion`` the heading too, x, y and a jointly (``fusion.py``);
    - a corridor (only the conditioning failed): the same, with only the
      well-constrained direction's information, so the corridor's length stays
      odometry's;
