@@ -69,3 +69,5 @@ class MappingConfig:
     fuse_heading: bool
     fusion_heading_drift: float = bounded(0.0, 1.0)
     fusion_beam_sigma: float = bounded(0.0001, 1.0)
+    fusion_heading_floor: float = bounded(0.0, 10.0)
+    fusion_heading_gate: float = bounded(0.0, 100.0)

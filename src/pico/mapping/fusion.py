@@ -37,6 +37,8 @@ class HeadingFusionParams:
     turn_drift: float  # rad/sqrt(rad): odometry's heading random walk per radian turned
     travel_drift: float  # rad/sqrt(m): its heading walk per metre driven (the wheels' yaw bias, not learned)
     beam_sigma: float  # m: a beam's residual spread as the heading fusion counts it
+    floor: float  # rad: the seed's heading sigma never falls under this (repeated views are not new)
+    gate: float  # [-] a heading innovation past this many sigmas is not fused (the seed's heading kept); 0: none
 
 
 def grown(
@@ -57,7 +59,13 @@ def heading_scaled(information: FloatArray, scale: float) -> FloatArray:
 
 
 def fused_pose(
-    seed: Pose2D, covariance: FloatArray, m: Match, *, pinned_only: bool, heading_scale: float
+    seed: Pose2D,
+    covariance: FloatArray,
+    m: Match,
+    *,
+    pinned_only: bool,
+    heading_scale: float,
+    p: HeadingFusionParams,
 ) -> tuple[Pose2D, FloatArray]:
     """The match's pose weighed against ``seed`` (its (x, y, a) ``covariance``) by their information;
     the covariance after.
@@ -67,6 +75,16 @@ def fused_pose(
     information; the heading and the across direction keep theirs and their tie.
     """
     info = heading_scaled(m.information, heading_scale)
+    # Matches of one view while PICO stands (a ring's 5 s) are not independent: fused as if they
+    # were, the heading's variance fell to 0.02 degrees and the seed then took nothing right (gen:44).
+    covariance = covariance.copy()
+    covariance[2, 2] = max(covariance[2, 2], p.floor**2)
+    turn = wrap_angle(m.pose.a - seed.a)
+    if p.gate > 0.0 and info[2, 2] > 0.0 and turn**2 > p.gate**2 * (covariance[2, 2] + 1.0 / info[2, 2]):
+        # A heading the seed and the match's own information cannot both hold (gen:44: a partial
+        # match 3.2 degrees off, 9 sigmas): its heading is not fused, the position is, about the seed's.
+        keep = np.diag([1.0, 1.0, 0.0])
+        info = keep @ info @ keep
     if pinned_only:
         t = info[:2, :2]
         if info[2, 2] > 0.0:

@@ -250,6 +250,7 @@ class Localiser:
                         m,
                         pinned_only=verdict is Verdict.PARTIAL,
                         heading_scale=self._recover.robust_scale / self.p.heading_fusion.beam_sigma,
+                        p=self.p.heading_fusion,
                     )
                 else:
                     pose, self.covariance = fused(

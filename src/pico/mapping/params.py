@@ -63,6 +63,8 @@ def heading_fusion_params(cfg: Config) -> HeadingFusionParams:
         turn_drift=m.odometry_heading_drift,
         travel_drift=m.fusion_heading_drift,
         beam_sigma=m.fusion_beam_sigma,
+        floor=math.radians(m.fusion_heading_floor),
+        gate=m.fusion_heading_gate,
     )
 
 
