@@ -26,6 +26,7 @@ from tests.tasks.test_door_ring import SIDES
 from tests.tasks.test_pass_watch import sight
 
 CFG = default_config()
+NO_VOIDS = np.zeros((0, 4))  # a scan with a return on every beam: no outside seen
 
 
 def still_sight() -> Sight:
@@ -193,14 +194,14 @@ def test_a_candidate_rung_on_the_pass_and_never_seen_open_or_shut_is_looked_at_b
     watch = CFG.strategy.explore.door_watch
     on = dataclasses.replace(CFG.strategy.explore, look_overdue=True)
     e = rung_explorer(dataclasses.replace(CFG, strategy=dataclasses.replace(CFG.strategy, explore=on)))
-    e._rebuild(watch - 0.5, at)
+    e._rebuild(watch - 0.5, at, NO_VOIDS)
     assert e.rung_on_pass.look is None  # still watched: the goals as usual
-    e._rebuild(watch + 0.5, at)
+    e._rebuild(watch + 0.5, at, NO_VOIDS)
     assert e.rung_on_pass.look is e.rung_on_pass.unconfirmed[0]
     assert e.mode is Mode.LOOK or e.goal_at == (1.0, 0.0)
     off = dataclasses.replace(on, look_overdue=False)
     late = rung_explorer(dataclasses.replace(CFG, strategy=dataclasses.replace(CFG.strategy, explore=off)))
-    late._rebuild(watch + 0.5, at)
+    late._rebuild(watch + 0.5, at, NO_VOIDS)
     assert late.rung_on_pass.look is None  # only once no goal is left
 
 
@@ -221,12 +222,12 @@ def test_a_dead_end_a_ring_may_have_opened_is_looked_into_when_the_way_there_is_
 
     at = Odometry(0.0, 0.0, 0.0, 0.0)
     e = beside_explorer(4.0)
-    e._rebuild(1.0, at)
+    e._rebuild(1.0, at, NO_VOIDS)
     assert e.rung_on_pass.look is e.rung_on_pass.unconfirmed[0]
     assert e.goal_at == (1.0, 0.0) and e.mode is Mode.FOLLOW
     for look in (0.0, 0.5):  # off; the way (1 m) longer than that
         e = beside_explorer(look)
-        e._rebuild(1.0, at)
+        e._rebuild(1.0, at, NO_VOIDS)
         assert e.rung_on_pass.look is None and e.rung_on_pass.unconfirmed  # watched, no look
     assert e.rung_on_pass.beside_due() == []  # given up: looked at only with no goal left
 
@@ -244,10 +245,10 @@ def test_reaching_the_last_frontier_looks_on_once_before_pledge_takes_a_spell(
     no_goal = goal_choice.Choice(empty, None, None, None, "no goal in reach", reached_frontier=True)
     monkeypatch.setattr(e.choice, "choose", lambda *a, **k: no_goal)
     odom = Odometry(0.0, 0.0, 0.0, 10.0)
-    e._rebuild(10.0, odom)
+    e._rebuild(10.0, odom, NO_VOIDS)
     first = e.mode
     assert first is not Mode.PLEDGE and e.path is None
     assert not e.wants_rebuild(10.0 + 0.9 * x.look_on_time)
     assert e.wants_rebuild(10.0 + x.look_on_time)
-    e._rebuild(10.0 + x.look_on_time, odom)
+    e._rebuild(10.0 + x.look_on_time, odom, NO_VOIDS)
     assert e.mode is Mode.PLEDGE

@@ -79,6 +79,7 @@ class ExploreConfig:
     beside_look: float = bounded(0.0, 20.0)
     outside_reach: float = bounded(0.0, 5.0)
     outside_hold: float = bounded(0.0, 10.0)
+    exit_frontier_reach: float = bounded(0.0, 5.0)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

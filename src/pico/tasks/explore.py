@@ -12,7 +12,9 @@ decision per control tick, in the map frame:
   (``skills.follow``), safe against the live scan and the map's walls
   behind the laser's view (``behind``);
 - a frontier reached counts as seen through: the laser shows on from there,
-  and the next rebuild takes the frontier the map has moved to;
+  and the next rebuild takes the frontier the map has moved to; but for one
+  from which the scan shows the outside near (``exit_frontier_reach``): past
+  an exit the laser maps nothing, so PICO drives on out through it (once);
 - through a door it opened, it drives on ``door_push`` before it chooses again
   (the paths: ``tasks.door_push``);
 - at a door candidate it faces the end wall, makes room, rings and waits
@@ -58,6 +60,7 @@ from pico.strategy.beyond import outward, ring_wall
 from pico.strategy.graph import JunctionGraph, NodeKind
 from pico.strategy.passes import PassMarks
 from pico.strategy.tremaux import Goal
+from pico.strategy.way_out import Sighting
 from pico.tasks.door_beside import BesideRings
 from pico.tasks.door_notes import note_doors
 from pico.tasks.door_push import back_and_through, path_length, push_time, straight_on, towards_outside
@@ -76,7 +79,7 @@ from pico.tasks.goal_choice import GoalChoice
 from pico.tasks.headway import HeadwayWatch
 from pico.tasks.manager import Sight, TaskManager
 from pico.tasks.nudge import Nudge
-from pico.tasks.outside_seen import OutsideWatch
+from pico.tasks.outside_seen import OutsideWatch, nearest_outside
 from pico.tasks.pass_watch import PassWatch
 from pico.tasks.pledge_spell import PledgeSpells
 from pico.tasks.walls_behind import scan_and_walls_behind
@@ -197,7 +200,7 @@ class Explorer:
         if self.mode is Mode.LOOK and self.rung_on_pass.look is not None:
             return self._looking(now, odom)
         if self.wants_rebuild(now):
-            self._rebuild(now, odom)
+            self._rebuild(now, odom, sight.voids)
         if self.mode is Mode.PLEDGE:
             return self._pledge(now, sight, odom, feedback)
         self._check_stall(now, odom)
@@ -250,7 +253,7 @@ class Explorer:
 
     # -- goals and plans ----------------------------------------------------------------------------------
 
-    def _rebuild(self, now: float, odom: Odometry) -> None:
+    def _rebuild(self, now: float, odom: Odometry, voids: FloatArray) -> None:
         self._next_build = now + self.p.explore.rebuild_period
         self._opened_maybe(now)
         beside = self.rung_on_pass.beside_due() if self.p.explore.beside_look > 0.0 else []
@@ -268,6 +271,7 @@ class Explorer:
             rung_at=self.rung_at,
             door_found=self.door_found,
             current=self.goal_at,
+            outside=self._outside_near(voids, odom),
         )
         self.graph, self.rebuilds = c.graph, self.rebuilds + 1
         if not c.graph.nodes:
@@ -275,6 +279,9 @@ class Explorer:
             # of Pledge (the start of every run went to Pledge for blocked_time).
             self._next_build = now
             self.path = None
+            return
+        if c.out is not None:
+            self._out_from_frontier(now, odom, c.out)
             return
         if c.goal is not None:
             self._looked_on = False
@@ -285,6 +292,25 @@ class Explorer:
         if self._look_on(now, c.reached_frontier) or self._look_back(now, odom) or self._ring_again(now):
             return
         self._no_goal(now, c.why)
+
+    def _outside_near(self, voids: FloatArray, odom: Odometry) -> Sighting | None:
+        """The live scan's (``voids``: ``way_out.void_runs``) nearest sighting of the outside within ``exit_frontier_reach`` (0: off)."""
+        reach = self.p.explore.exit_frontier_reach
+        if reach <= 0.0:
+            return None
+        return nearest_outside(self._grid(), voids, odom, self.p.way_out, reach)
+
+    def _out_from_frontier(self, now: float, odom: Odometry, s: Sighting) -> None:
+        """At a frontier from which the outside was seen: straight out towards it, then as through a
+        door (``_beyond_door``: on towards the widest run without a return); the exit watch ends it."""
+        out = math.dist((s.x, s.y), (s.out_x, s.out_y))
+        log.info(
+            "%.2f s: at a frontier, the outside seen %.2f m off: out", now, out - self.p.way_out.out_distance
+        )
+        self._looked_on = False
+        path = straight_on(odom, math.atan2(s.out_y - s.y, s.out_x - s.x), out)
+        self._after_door = True
+        self._start_push(path, now, path_length(path))
 
     def _look_on(self, now: float, reached_frontier: bool) -> bool:
         """The rebuild found no goal just as it counted a frontier PICO stands at seen through: what
@@ -371,9 +397,9 @@ class Explorer:
             if self._after_door:
                 self._beyond_door(now, sight, odom)
             return HALT
-        return self._arrived(now, odom)
+        return self._arrived(now, sight, odom)
 
-    def _arrived(self, now: float, odom: Odometry) -> Intent:
+    def _arrived(self, now: float, sight: Sight, odom: Odometry) -> Intent:
         g, graph = self.goal, self.graph
         self.path = None
         self._next_build = -math.inf
@@ -386,7 +412,8 @@ class Explorer:
             # Seen as far as it goes from here: the laser shows on. A push of a metre on into the
             # unseen, straight and off the map, was measured slower (gen:1-10: 7.48 x oracle against
             # 6.43) and came to 0.074 m of a wall.
-            self.choice.visited.append((graph.nodes[g.node].x, graph.nodes[g.node].y))
+            node = graph.nodes[g.node]
+            self.choice.reached((node.x, node.y), self._outside_near(sight.voids, odom))
             return HALT
         if g.ring and not self.door_found and self._passing:
             self._goal_wall = self._goal_wall or self._wall_of(graph, g.node)

@@ -4,8 +4,10 @@ From the localiser's grid it builds the junction graph, marks the door candidate
 perception saw, reads Trémaux's marks (``strategy.passes``), ranks the goals
 (``strategy.tremaux.goals``) and plans to the cheapest one it can reach with clearance
 (``strategy.planner``). It keeps what the choice needs from one rebuild to the next: the goals
-left aside until a time, and the frontiers PICO drove on from (seen as far as they go). State, no
-IO, no clock: ``now`` comes with each call.
+left aside until a time, and the frontiers PICO drove on from (seen as far as they go), but for
+those from which the scan showed the outside (``exit_frontier_reach``): past an exit a beam maps
+nothing, so the frontier stays one on the map for ever, and reaching it drives on out (once).
+State, no IO, no clock: ``now`` comes with each call.
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ from pico.strategy.hand import hand_order
 from pico.strategy.passes import PassMarks, marks_for
 from pico.strategy.planner import CostMap, cost_map, plan
 from pico.strategy.tremaux import Goal, goals
+from pico.strategy.way_out import Sighting
 from pico.tasks.explore_params import ExploreParams
 from pico.types import FloatArray, Odometry
 
@@ -41,6 +44,7 @@ class Choice:
     path: FloatArray | None
     why: str  # with no goal: what the graph held, for the log
     reached_frontier: bool = False  # a frontier PICO stands at was counted seen through in this choice
+    out: Sighting | None = None  # the goal is the frontier PICO stands at, the outside seen from it: out
 
 
 class GoalChoice:
@@ -48,11 +52,21 @@ class GoalChoice:
         self.p = p
         self.blocked: list[tuple[float, float, float]] = []  # goals left aside: x, y, until
         self.visited: list[tuple[float, float]] = []  # frontiers PICO drove on from: seen as far as they go
+        # Of those, the ones whose scan showed the outside, not yet pushed out from: still frontiers.
+        self.exits: list[tuple[float, float, Sighting]] = []
+        self.pushed: list[tuple[float, float]] = []  # frontiers pushed out from: never again
         self._last: tuple[float, float] | None = None  # PICO's place at the last choice: its way of travel
         self._heading = 0.0
 
     def leave_aside(self, at: tuple[float, float], until: float) -> None:
         self.blocked.append((at[0], at[1], until))
+
+    def reached(self, at: tuple[float, float], out: Sighting | None) -> None:
+        """PICO stands at the frontier ``at``: seen as far as it goes, unless the scan shows the
+        outside from it (``out``, None with ``exit_frontier_reach`` off)."""
+        self.visited.append(at)
+        if out is not None:
+            self.exits.append((at[0], at[1], out))
 
     def choose(
         self,
@@ -65,10 +79,13 @@ class GoalChoice:
         rung_at: list[tuple[float, float]],
         door_found: bool,
         current: tuple[float, float] | None,
+        outside: Sighting | None = None,
     ) -> Choice:
         """The goal to drive to now, from PICO's pose; ``current`` is the goal driven to so far (kept
         unless another is clearly cheaper). A goal that cannot be planned to is left aside for
-        ``blocked_time``; a frontier PICO stands at counts as seen through."""
+        ``blocked_time``; a frontier PICO stands at counts as seen through, but for one from which
+        the outside was seen (``outside``: the live scan's, near; or as it was when PICO reached it):
+        that one is the goal, with ``out`` to push out through its opening, once."""
         e = self.p.explore
         self.blocked = [b for b in self.blocked if b[2] > now]
         # A frontier PICO drove on from is seen as far as it goes: closed, as a dead end is.
@@ -106,7 +123,17 @@ class GoalChoice:
             node = graph.nodes[g.node]
             here = math.hypot(node.x - odom.x, node.y - odom.y)
             if node.kind is NodeKind.FRONTIER and here <= e.arrive_radius:
+                out = self._exit_at(node) or outside
                 self.visited.append((node.x, node.y))  # the laser sees on from here
+                if out is not None and not self._near(node, self.pushed):
+                    # Past an exit the laser maps nothing: on out through the opening, once (a push
+                    # that did not get out leaves the frontier seen through).
+                    self.pushed.append((node.x, node.y))
+                    self.exits = [x for x in self.exits if not self._near(node, [x[:2]])]
+                    log.debug(
+                        "%.2f s: at the frontier (%.2f, %.2f), the outside seen: out", now, node.x, node.y
+                    )
+                    return Choice(graph, g, (node.x, node.y), None, "", out=out)
                 continue
             way = plan(costs, (odom.x, odom.y), reachable_point(costs, (node.x, node.y)))
             if way is None:
@@ -229,11 +256,19 @@ class GoalChoice:
     def _left_aside(self, n: GraphNode, radius: float) -> bool:
         return any(math.hypot(n.x - x, n.y - y) <= radius for x, y, _ in self.blocked)
 
-    def _seen_through(self, graph: JunctionGraph) -> JunctionGraph:
+    def _near(self, n: GraphNode, places: list[tuple[float, float]]) -> bool:
         r = self.p.explore.arrive_radius
+        return any(math.hypot(n.x - x, n.y - y) <= r for x, y in places)
+
+    def _exit_at(self, n: GraphNode) -> Sighting | None:
+        """The outside as seen from the frontier ``n`` when PICO reached it, if it was, not yet pushed."""
+        r = self.p.explore.arrive_radius
+        return next((s for x, y, s in self.exits if math.hypot(n.x - x, n.y - y) <= r), None)
+
+    def _seen_through(self, graph: JunctionGraph) -> JunctionGraph:
         nodes = tuple(
             replace(n, kind=NodeKind.DEAD_END, exit_candidate=False)
-            if n.kind is NodeKind.FRONTIER and any(math.hypot(n.x - x, n.y - y) <= r for x, y in self.visited)
+            if n.kind is NodeKind.FRONTIER and self._near(n, self.visited) and self._exit_at(n) is None
             else n
             for n in graph.nodes
         )

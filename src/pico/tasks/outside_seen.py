@@ -59,11 +59,19 @@ class OutsideWatch:
         return near if now - self._since >= self.hold else None
 
     def _nearest(self, grid: OccupancyGrid, voids: FloatArray, odom: Odometry) -> Sighting | None:
-        best: Sighting | None = None
-        best_d = math.inf
-        for s in sightings(grid, voids, (odom.x, odom.y), odom.a, doors=[], cfg=self.cfg):
-            # The outside point lies out_distance past both the box's edge and the opening.
-            d = math.dist((s.x, s.y), (s.out_x, s.out_y)) - self.cfg.out_distance
-            if d <= self.reach and d < best_d:
-                best, best_d = s, d
-        return best
+        return nearest_outside(grid, voids, odom, self.cfg, self.reach)
+
+
+def nearest_outside(
+    grid: OccupancyGrid, voids: FloatArray, odom: Odometry, cfg: WayOutConfig, reach: float
+) -> Sighting | None:
+    """The nearest sighting of the outside on one scan (``voids``: ``way_out.void_runs``) seen from
+    ``odom`` whose box edge and opening both lie within ``reach`` of PICO; None if none."""
+    best: Sighting | None = None
+    best_d = math.inf
+    for s in sightings(grid, voids, (odom.x, odom.y), odom.a, doors=[], cfg=cfg):
+        # The outside point lies out_distance past both the box's edge and the opening.
+        d = math.dist((s.x, s.y), (s.out_x, s.out_y)) - cfg.out_distance
+        if d <= reach and d < best_d:
+            best, best_d = s, d
+    return best
