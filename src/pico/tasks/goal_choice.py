@@ -54,7 +54,6 @@ class GoalChoice:
         self.visited: list[tuple[float, float]] = []  # frontiers PICO drove on from: seen as far as they go
         # Of those, the ones whose scan showed the outside, not yet pushed out from: still frontiers.
         self.exits: list[tuple[float, float, Sighting]] = []
-        self.pushed: list[tuple[float, float]] = []  # frontiers pushed out from: never again
         self._last: tuple[float, float] | None = None  # PICO's place at the last choice: its way of travel
         self._heading = 0.0
 
@@ -125,10 +124,9 @@ class GoalChoice:
             if node.kind is NodeKind.FRONTIER and here <= e.arrive_radius:
                 out = self._exit_at(node) or outside
                 self.visited.append((node.x, node.y))  # the laser sees on from here
-                if out is not None and not self._near(node, self.pushed):
-                    # Past an exit the laser maps nothing: on out through the opening, once (a push
-                    # that did not get out leaves the frontier seen through).
-                    self.pushed.append((node.x, node.y))
+                if out is not None:
+                    # Past an exit the laser maps nothing: on out through the opening, once (visited
+                    # and no longer among the exits, a push that did not get out leaves it seen through).
                     self.exits = [x for x in self.exits if not self._near(node, [x[:2]])]
                     log.debug(
                         "%.2f s: at the frontier (%.2f, %.2f), the outside seen: out", now, node.x, node.y
