@@ -29,6 +29,7 @@ class TremauxConfig:
     pass_cost: float = bounded(0.0, 100.0)
     ring_growth: float = bounded(0.0, 100.0)
     order: Literal["nearest", "hand"]
+    tour_weight: float = bounded(0.0, 2.0)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -62,6 +63,7 @@ class ExploreConfig:
     blocked_time: float = bounded(1.0, 420.0)
     mark_radius: float = bounded(0.05, 1.0)
     keep_bonus: float = bounded(0.0, 10.0)
+    keep_ratio: float = bounded(0.1, 1.0)
     keep_radius: float = bounded(0.0, 5.0)
     lost_hold: float = bounded(0.0, 60.0)
     stall_time: float = bounded(1.0, 60.0)
@@ -70,6 +72,7 @@ class ExploreConfig:
     beyond_depth: float = bounded(0.0, 3.0)
     stranded_tries: int = bounded(0, 100)
     stranded_by_cost: bool
+    reach_free: bool
     door_push: float = bounded(0.1, 5.0)
     ring_reach: float = bounded(0.3, 1.3)
     door_watch: float = bounded(0.0, 30.0)

@@ -214,7 +214,7 @@ def goals(graph: JunctionGraph, marks: Marks, at: dict[int, float], cfg: Tremaux
 
     ends: list[Goal] = []
     for limit in (2, math.inf):
-        found = _reachable(graph, marks, at, limit)
+        found = reachable(graph, marks, at, limit)
         ends = [
             Goal(n, cost(n, d), ring=False)
             for n, d in found.items()
@@ -225,14 +225,14 @@ def goals(graph: JunctionGraph, marks: Marks, at: dict[int, float], cfg: Tremaux
     if ends and cfg.ring == "last":
         return sorted(ends, key=lambda g: g.cost)
     # ``found`` is now every node reachable through any passage: the door candidates among them.
-    anywhere = found if limit == math.inf else _reachable(graph, marks, at, math.inf)
+    anywhere = found if limit == math.inf else reachable(graph, marks, at, math.inf)
     stop = cfg.pass_cost if cfg.ring == "passing" else cfg.ring_cost
     extra = stop + cfg.ring_growth * marks.rings if ends else 0.0
     doors = [Goal(n, cost(n, d) + extra, ring=True) for n, d in anywhere.items() if ringable(graph, marks, n)]
     return sorted(ends + doors, key=lambda g: g.cost)
 
 
-def _reachable(graph: JunctionGraph, marks: Marks, start: dict[int, float], limit: float) -> dict[int, float]:
+def reachable(graph: JunctionGraph, marks: Marks, start: dict[int, float], limit: float) -> dict[int, float]:
     """Graph distance from the ``start`` nodes (with their initial distances) to every node
     reachable through passages walked fewer than ``limit`` times, never through a closed dead end
     (one may end there: it is dropped later)."""

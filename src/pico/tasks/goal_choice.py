@@ -24,6 +24,7 @@ from pico.strategy.graph import GraphNode, JunctionGraph, NodeKind, build_graph,
 from pico.strategy.hand import hand_order
 from pico.strategy.passes import PassMarks, marks_for
 from pico.strategy.planner import CostMap, cost_map, plan
+from pico.strategy.tour import toured
 from pico.strategy.tremaux import Goal, goals
 from pico.tasks.explore_params import ExploreParams
 from pico.types import FloatArray, Odometry
@@ -97,6 +98,8 @@ class GoalChoice:
             marks = marks_for(spots, passes, rung_at, self.p.door.revisit_radius, door_found)
             found = goals(spots, marks, at, self.p.tremaux)
             graph = spots
+        if self.p.tremaux.order == "nearest":
+            found = toured(graph, marks, found, self.p.tremaux.tour_weight)
         if self.p.tremaux.order == "hand":
             found = hand_order(graph, marks, found, (odom.x, odom.y), self._travel(graph, odom))
         seen = len(self.visited)
@@ -108,7 +111,7 @@ class GoalChoice:
             if node.kind is NodeKind.FRONTIER and here <= e.arrive_radius:
                 self.visited.append((node.x, node.y))  # the laser sees on from here
                 continue
-            way = plan(costs, (odom.x, odom.y), reachable_point(costs, (node.x, node.y)))
+            way = plan(costs, (odom.x, odom.y), reachable_point(costs, (node.x, node.y), e.reach_free))
             if way is None:
                 self.leave_aside((node.x, node.y), now + e.blocked_time)
                 continue
@@ -152,10 +155,18 @@ class GoalChoice:
         return out
 
     def _keyed(self, graph: JunctionGraph, g: Goal, current: tuple[float, float] | None) -> float:
-        """A goal's cost less ``keep_bonus`` when it is the goal driven to (as ``ranked`` orders)."""
-        n, e = graph.nodes[g.node], self.p.explore
-        keep = current is not None and math.dist(current, (n.x, n.y)) <= e.keep_radius
-        return g.cost - (e.keep_bonus if keep else 0.0)
+        """A goal's key as ``ranked`` orders: ``_kept`` when it is the goal driven to."""
+        n = graph.nodes[g.node]
+        return self._kept(
+            g.cost, current is not None and math.dist(current, (n.x, n.y)) <= self.p.explore.keep_radius
+        )
+
+    def _kept(self, cost: float, keep: bool) -> float:
+        """A goal's key: the goal driven to ``keep_ratio`` of its cost less ``keep_bonus``, so another
+        must be cheaper than that to take PICO off it; a fixed bonus alone let a goal 8.7 m off be
+        left for one 5.7 m off in the other way and taken up again 10 s later (gen:13 at 8.5 s)."""
+        e = self.p.explore
+        return cost * e.keep_ratio - e.keep_bonus if keep else cost
 
     def _travel(self, graph: JunctionGraph, odom: Odometry) -> float:
         """PICO's way of travel: the chord of its last ``arrive_radius`` of motion (its heading at
@@ -179,7 +190,7 @@ class GoalChoice:
     def way_to(self, grid: OccupancyGrid, odom: Odometry, at: tuple[float, float]) -> FloatArray | None:
         """The planner's way from PICO to ``at`` (or the nearest point with clearance), None if none."""
         costs = cost_map(grid, self.p.planner)
-        way = plan(costs, (odom.x, odom.y), reachable_point(costs, at))
+        way = plan(costs, (odom.x, odom.y), reachable_point(costs, at, self.p.explore.reach_free))
         return None if way is None else way.waypoints
 
     def stranded(self, graph: JunctionGraph, found: list[Goal], odom: Odometry) -> list[Goal]:
@@ -223,7 +234,7 @@ class GoalChoice:
             if self._left_aside(n, e.arrive_radius):
                 continue
             keep = current is not None and math.dist(current, (n.x, n.y)) <= e.keep_radius
-            out.append((g.cost - (e.keep_bonus if keep else 0.0), g.node, g))
+            out.append((self._kept(g.cost, keep), g.node, g))
         return [g for _, _, g in sorted(out, key=lambda t: (t[0], t[1]))]
 
     def _left_aside(self, n: GraphNode, radius: float) -> bool:
@@ -265,19 +276,27 @@ def as_candidate(node: GraphNode) -> GraphNode:
     return replace(node, door_candidate=True)
 
 
-def reachable_point(costs: CostMap, at: tuple[float, float]) -> tuple[float, float]:
-    """``at``, or the nearest cell centre within 0.3 m of it that keeps the planner's hard clearance."""
-    if costs.clearance_at(np.array([at]))[0] >= costs.hard_clearance:
+def reachable_point(costs: CostMap, at: tuple[float, float], free: bool) -> tuple[float, float]:
+    """``at``, or the nearest cell centre within 0.3 m of it that keeps the planner's hard clearance;
+    with ``free`` (``strategy.explore.reach_free``) also a cell the map holds free: the clearance
+    counts only mapped walls, so a frontier's nearest such cell often lay in the unknown, where the
+    planner cannot end, and the frontier was left aside for ``blocked_time`` (gen:13 at 18.5 s,
+    2 m from it: PICO drove 11 m off and 13 m back at 44.5 s)."""
+    row, col = costs.cell(*at)
+    ny, nx = costs.clearance.shape
+    inside = 0 <= row < ny and 0 <= col < nx
+    known = not free or (inside and bool(np.isfinite(costs.cost[row, col])))
+    if costs.clearance_at(np.array([at]))[0] >= costs.hard_clearance and known:
         return at
     r = costs.resolution
-    row, col = costs.cell(*at)
     k = math.ceil(0.3 / r)
-    ny, nx = costs.clearance.shape
     r0, r1, c0, c1 = max(0, row - k), min(ny, row + k + 1), max(0, col - k), min(nx, col + k + 1)
     if r0 >= r1 or c0 >= c1:
         return at
-    window = costs.clearance[r0:r1, c0:c1]
-    rows, cols = np.nonzero(window >= costs.hard_clearance)
+    window = costs.clearance[r0:r1, c0:c1] >= costs.hard_clearance
+    if free:
+        window &= np.isfinite(costs.cost[r0:r1, c0:c1])
+    rows, cols = np.nonzero(window)
     if rows.size == 0:
         return at
     xs = costs.origin[0] + (cols + c0 + 0.5) * r
