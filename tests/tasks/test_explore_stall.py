@@ -78,10 +78,12 @@ def test_the_walls_behind_pico_come_from_the_map_and_those_in_view_do_not() -> N
     logodds[:, 20 + round(0.3 / r)] = CFG.occupancy.logodds_max  # and one across x = +0.3 m, ahead
     grid.replace((-20, -20), logodds)
     beams = np.linspace(-2.0, 2.0, 81)
-    x, y = behind(grid, np.cos(beams), np.sin(beams), Odometry(0.0, 0.0, 0.0, 0.0), 0.7)
+    x, y = behind(grid, np.cos(beams), np.sin(beams), Odometry(0.0, 0.0, 0.0, 0.0), 0.7, end_corners=False)
     assert x.size > 0 and np.all(x < -0.25) and np.all(np.abs(np.arctan2(y, x)) > 2.0)
     assert np.all(np.hypot(x, y) <= 0.7)
-    turned = behind(grid, np.cos(beams), np.sin(beams), Odometry(0.0, 0.0, math.pi, 0.0), 0.7)[0]
+    turned = behind(
+        grid, np.cos(beams), np.sin(beams), Odometry(0.0, 0.0, math.pi, 0.0), 0.7, end_corners=False
+    )[0]
     assert turned.size == x.size and np.all(turned < -0.25)  # the same wall count, the other one now
 
 
@@ -251,3 +253,26 @@ def test_reaching_the_last_frontier_looks_on_once_before_pledge_takes_a_spell(
     assert e.wants_rebuild(10.0 + x.look_on_time)
     e._rebuild(10.0 + x.look_on_time, odom)
     assert e.mode is Mode.PLEDGE
+
+
+def test_a_wall_end_behind_pico_counts_at_its_cells_nearest_corner_with_memory_ends() -> None:
+    """86: the map saw a wall's one face; PICO passed its end and swung its back corner into the end's
+    corner on the unseen face (0.088 m), 3.6 cm nearer than the end cell's mean return. With
+    ``end_corners`` the end cell counts at its square's point nearest PICO; the wall's middle cells
+    keep their mean returns."""
+    grid = OccupancyGrid(CFG.occupancy)
+    r = grid.resolution
+    logodds = np.zeros((40, 40), dtype=np.float32)  # cells -20..19 each way: -1 m .. 1 m
+    # A wall along y = -0.3 .. -0.25 m from x = -1 m to its end at x = -0.2 m (cells up to -0.25..-0.2).
+    logodds[20 - round(0.3 / r), : 20 - round(0.2 / r)] = CFG.occupancy.logodds_max
+    grid.replace((-20, -20), logodds)
+    beams = np.linspace(-1.5, 1.5, 61)  # the laser sees ahead; the wall lies behind to the right
+    odom = Odometry(0.0, 0.0, 0.0, 0.0)
+    x0, y0 = behind(grid, np.cos(beams), np.sin(beams), odom, 0.7, end_corners=False)
+    x1, y1 = behind(grid, np.cos(beams), np.sin(beams), odom, 0.7, end_corners=True)
+    assert x0.size == x1.size > 1
+    moved = (x0 != x1) | (y0 != y1)
+    assert moved.sum() == 1  # the end cell only
+    k = int(np.argmax(moved))
+    assert x1[k] == pytest.approx(-0.2) and y1[k] == pytest.approx(-0.25)  # its corner nearest PICO
+    assert math.hypot(x1[k], y1[k]) < math.hypot(x0[k], y0[k]) - 0.02

@@ -351,7 +351,14 @@ class Explorer:
         if self.mode is Mode.FOLLOW and self._goal_wall is not None and self._in_reach(odom, self._goal_wall):
             return self._start_pass(now, odom)
         view = sight.view
-        x, y = scan_and_walls_behind(self._grid(), view.x, view.y, odom, self.p.explore.memory_reach)
+        x, y = scan_and_walls_behind(
+            self._grid(),
+            view.x,
+            view.y,
+            odom,
+            self.p.explore.memory_reach,
+            end_corners=self.p.explore.memory_ends,
+        )
         twist = follow(
             path,
             (odom.x, odom.y, odom.a),
@@ -614,7 +621,14 @@ class Explorer:
             # The run-out keeps the task manager's 6 cm; past the exit's wall end at an angle that was
             # 0.084 m (gen:9). The follower's guard keeps its margin, the walls behind included.
             view = sight.view
-            x, y = scan_and_walls_behind(self._grid(), view.x, view.y, odom, self.p.explore.memory_reach)
+            x, y = scan_and_walls_behind(
+                self._grid(),
+                view.x,
+                view.y,
+                odom,
+                self.p.explore.memory_reach,
+                end_corners=self.p.explore.memory_ends,
+            )
             vx, vy = guarded(x, y, twist.vx, twist.vy, self.p.follow)
             return Drive(Twist(vx, vy, twist.va))
         if is_out(sight.view, self.p.finish):
