@@ -26,6 +26,7 @@ from tests.tasks.test_door_ring import SIDES
 from tests.tasks.test_pass_watch import sight
 
 CFG = default_config()
+NO_VOIDS = np.zeros((0, 4))  # a scan with a return on every beam: no outside seen
 
 
 def still_sight() -> Sight:
@@ -78,10 +79,12 @@ def test_the_walls_behind_pico_come_from_the_map_and_those_in_view_do_not() -> N
     logodds[:, 20 + round(0.3 / r)] = CFG.occupancy.logodds_max  # and one across x = +0.3 m, ahead
     grid.replace((-20, -20), logodds)
     beams = np.linspace(-2.0, 2.0, 81)
-    x, y = behind(grid, np.cos(beams), np.sin(beams), Odometry(0.0, 0.0, 0.0, 0.0), 0.7)
+    x, y = behind(grid, np.cos(beams), np.sin(beams), Odometry(0.0, 0.0, 0.0, 0.0), 0.7, end_corners=False)
     assert x.size > 0 and np.all(x < -0.25) and np.all(np.abs(np.arctan2(y, x)) > 2.0)
     assert np.all(np.hypot(x, y) <= 0.7)
-    turned = behind(grid, np.cos(beams), np.sin(beams), Odometry(0.0, 0.0, math.pi, 0.0), 0.7)[0]
+    turned = behind(
+        grid, np.cos(beams), np.sin(beams), Odometry(0.0, 0.0, math.pi, 0.0), 0.7, end_corners=False
+    )[0]
     assert turned.size == x.size and np.all(turned < -0.25)  # the same wall count, the other one now
 
 
@@ -193,14 +196,14 @@ def test_a_candidate_rung_on_the_pass_and_never_seen_open_or_shut_is_looked_at_b
     watch = CFG.strategy.explore.door_watch
     on = dataclasses.replace(CFG.strategy.explore, look_overdue=True)
     e = rung_explorer(dataclasses.replace(CFG, strategy=dataclasses.replace(CFG.strategy, explore=on)))
-    e._rebuild(watch - 0.5, at)
+    e._rebuild(watch - 0.5, at, NO_VOIDS)
     assert e.rung_on_pass.look is None  # still watched: the goals as usual
-    e._rebuild(watch + 0.5, at)
+    e._rebuild(watch + 0.5, at, NO_VOIDS)
     assert e.rung_on_pass.look is e.rung_on_pass.unconfirmed[0]
     assert e.mode is Mode.LOOK or e.goal_at == (1.0, 0.0)
     off = dataclasses.replace(on, look_overdue=False)
     late = rung_explorer(dataclasses.replace(CFG, strategy=dataclasses.replace(CFG.strategy, explore=off)))
-    late._rebuild(watch + 0.5, at)
+    late._rebuild(watch + 0.5, at, NO_VOIDS)
     assert late.rung_on_pass.look is None  # only once no goal is left
 
 
@@ -221,12 +224,12 @@ def test_a_dead_end_a_ring_may_have_opened_is_looked_into_when_the_way_there_is_
 
     at = Odometry(0.0, 0.0, 0.0, 0.0)
     e = beside_explorer(4.0)
-    e._rebuild(1.0, at)
+    e._rebuild(1.0, at, NO_VOIDS)
     assert e.rung_on_pass.look is e.rung_on_pass.unconfirmed[0]
     assert e.goal_at == (1.0, 0.0) and e.mode is Mode.FOLLOW
     for look in (0.0, 0.5):  # off; the way (1 m) longer than that
         e = beside_explorer(look)
-        e._rebuild(1.0, at)
+        e._rebuild(1.0, at, NO_VOIDS)
         assert e.rung_on_pass.look is None and e.rung_on_pass.unconfirmed  # watched, no look
     assert e.rung_on_pass.beside_due() == []  # given up: looked at only with no goal left
 
@@ -244,10 +247,33 @@ def test_reaching_the_last_frontier_looks_on_once_before_pledge_takes_a_spell(
     no_goal = goal_choice.Choice(empty, None, None, None, "no goal in reach", reached_frontier=True)
     monkeypatch.setattr(e.choice, "choose", lambda *a, **k: no_goal)
     odom = Odometry(0.0, 0.0, 0.0, 10.0)
-    e._rebuild(10.0, odom)
+    e._rebuild(10.0, odom, NO_VOIDS)
     first = e.mode
     assert first is not Mode.PLEDGE and e.path is None
     assert not e.wants_rebuild(10.0 + 0.9 * x.look_on_time)
     assert e.wants_rebuild(10.0 + x.look_on_time)
-    e._rebuild(10.0 + x.look_on_time, odom)
+    e._rebuild(10.0 + x.look_on_time, odom, NO_VOIDS)
     assert e.mode is Mode.PLEDGE
+
+
+def test_a_wall_end_behind_pico_counts_at_its_cells_nearest_corner_with_memory_ends() -> None:
+    """86: the map saw a wall's one face; PICO passed its end and swung its back corner into the end's
+    corner on the unseen face (0.088 m), 3.6 cm nearer than the end cell's mean return. With
+    ``end_corners`` the end cell counts at its square's point nearest PICO; the wall's middle cells
+    keep their mean returns."""
+    grid = OccupancyGrid(CFG.occupancy)
+    r = grid.resolution
+    logodds = np.zeros((40, 40), dtype=np.float32)  # cells -20..19 each way: -1 m .. 1 m
+    # A wall along y = -0.3 .. -0.25 m from x = -1 m to its end at x = -0.2 m (cells up to -0.25..-0.2).
+    logodds[20 - round(0.3 / r), : 20 - round(0.2 / r)] = CFG.occupancy.logodds_max
+    grid.replace((-20, -20), logodds)
+    beams = np.linspace(-1.5, 1.5, 61)  # the laser sees ahead; the wall lies behind to the right
+    odom = Odometry(0.0, 0.0, 0.0, 0.0)
+    x0, y0 = behind(grid, np.cos(beams), np.sin(beams), odom, 0.7, end_corners=False)
+    x1, y1 = behind(grid, np.cos(beams), np.sin(beams), odom, 0.7, end_corners=True)
+    assert x0.size == x1.size > 1
+    moved = (x0 != x1) | (y0 != y1)
+    assert moved.sum() == 1  # the end cell only
+    k = int(np.argmax(moved))
+    assert x1[k] == pytest.approx(-0.2) and y1[k] == pytest.approx(-0.25)  # its corner nearest PICO
+    assert math.hypot(x1[k], y1[k]) < math.hypot(x0[k], y0[k]) - 0.02

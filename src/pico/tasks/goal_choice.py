@@ -4,8 +4,10 @@ From the localiser's grid it builds the junction graph, marks the door candidate
 perception saw, reads Trémaux's marks (``strategy.passes``), ranks the goals
 (``strategy.tremaux.goals``) and plans to the cheapest one it can reach with clearance
 (``strategy.planner``). It keeps what the choice needs from one rebuild to the next: the goals
-left aside until a time, and the frontiers PICO drove on from (seen as far as they go). State, no
-IO, no clock: ``now`` comes with each call.
+left aside until a time, and the frontiers PICO drove on from (seen as far as they go), but for
+those from which the scan showed the outside (``exit_frontier_reach``): past an exit a beam maps
+nothing, so the frontier stays one on the map for ever, and reaching it drives on out (once).
+State, no IO, no clock: ``now`` comes with each call.
 """
 
 from __future__ import annotations
@@ -24,7 +26,9 @@ from pico.strategy.graph import GraphNode, JunctionGraph, NodeKind, build_graph,
 from pico.strategy.hand import hand_order
 from pico.strategy.passes import PassMarks, marks_for
 from pico.strategy.planner import CostMap, cost_map, plan
+from pico.strategy.tour import toured
 from pico.strategy.tremaux import Goal, goals
+from pico.strategy.way_out import Sighting
 from pico.tasks.explore_params import ExploreParams
 from pico.types import FloatArray, Odometry
 
@@ -41,6 +45,7 @@ class Choice:
     path: FloatArray | None
     why: str  # with no goal: what the graph held, for the log
     reached_frontier: bool = False  # a frontier PICO stands at was counted seen through in this choice
+    out: Sighting | None = None  # the goal is the frontier PICO stands at, the outside seen from it: out
 
 
 class GoalChoice:
@@ -48,11 +53,20 @@ class GoalChoice:
         self.p = p
         self.blocked: list[tuple[float, float, float]] = []  # goals left aside: x, y, until
         self.visited: list[tuple[float, float]] = []  # frontiers PICO drove on from: seen as far as they go
+        # Of those, the ones whose scan showed the outside, not yet pushed out from: still frontiers.
+        self.exits: list[tuple[float, float, Sighting]] = []
         self._last: tuple[float, float] | None = None  # PICO's place at the last choice: its way of travel
         self._heading = 0.0
 
     def leave_aside(self, at: tuple[float, float], until: float) -> None:
         self.blocked.append((at[0], at[1], until))
+
+    def reached(self, at: tuple[float, float], out: Sighting | None) -> None:
+        """PICO stands at the frontier ``at``: seen as far as it goes, unless the scan shows the
+        outside from it (``out``, None with ``exit_frontier_reach`` off)."""
+        self.visited.append(at)
+        if out is not None:
+            self.exits.append((at[0], at[1], out))
 
     def choose(
         self,
@@ -65,10 +79,13 @@ class GoalChoice:
         rung_at: list[tuple[float, float]],
         door_found: bool,
         current: tuple[float, float] | None,
+        outside: Sighting | None = None,
     ) -> Choice:
         """The goal to drive to now, from PICO's pose; ``current`` is the goal driven to so far (kept
         unless another is clearly cheaper). A goal that cannot be planned to is left aside for
-        ``blocked_time``; a frontier PICO stands at counts as seen through."""
+        ``blocked_time``; a frontier PICO stands at counts as seen through, but for one from which
+        the outside was seen (``outside``: the live scan's, near; or as it was when PICO reached it):
+        that one is the goal, with ``out`` to push out through its opening, once."""
         e = self.p.explore
         self.blocked = [b for b in self.blocked if b[2] > now]
         # A frontier PICO drove on from is seen as far as it goes: closed, as a dead end is.
@@ -97,6 +114,8 @@ class GoalChoice:
             marks = marks_for(spots, passes, rung_at, self.p.door.revisit_radius, door_found)
             found = goals(spots, marks, at, self.p.tremaux)
             graph = spots
+        if self.p.tremaux.order == "nearest":
+            found = toured(graph, marks, found, self.p.tremaux.tour_weight)
         if self.p.tremaux.order == "hand":
             found = hand_order(graph, marks, found, (odom.x, odom.y), self._travel(graph, odom))
         seen = len(self.visited)
@@ -106,9 +125,18 @@ class GoalChoice:
             node = graph.nodes[g.node]
             here = math.hypot(node.x - odom.x, node.y - odom.y)
             if node.kind is NodeKind.FRONTIER and here <= e.arrive_radius:
+                out = self._exit_at(node) or outside
                 self.visited.append((node.x, node.y))  # the laser sees on from here
+                if out is not None:
+                    # Past an exit the laser maps nothing: on out through the opening, once (visited
+                    # and no longer among the exits, a push that did not get out leaves it seen through).
+                    self.exits = [x for x in self.exits if not self._near(node, [x[:2]])]
+                    log.debug(
+                        "%.2f s: at the frontier (%.2f, %.2f), the outside seen: out", now, node.x, node.y
+                    )
+                    return Choice(graph, g, (node.x, node.y), None, "", out=out)
                 continue
-            way = plan(costs, (odom.x, odom.y), reachable_point(costs, (node.x, node.y)))
+            way = plan(costs, (odom.x, odom.y), reachable_point(costs, (node.x, node.y), e.reach_free))
             if way is None:
                 self.leave_aside((node.x, node.y), now + e.blocked_time)
                 continue
@@ -152,10 +180,18 @@ class GoalChoice:
         return out
 
     def _keyed(self, graph: JunctionGraph, g: Goal, current: tuple[float, float] | None) -> float:
-        """A goal's cost less ``keep_bonus`` when it is the goal driven to (as ``ranked`` orders)."""
-        n, e = graph.nodes[g.node], self.p.explore
-        keep = current is not None and math.dist(current, (n.x, n.y)) <= e.keep_radius
-        return g.cost - (e.keep_bonus if keep else 0.0)
+        """A goal's key as ``ranked`` orders: ``_kept`` when it is the goal driven to."""
+        n = graph.nodes[g.node]
+        return self._kept(
+            g.cost, current is not None and math.dist(current, (n.x, n.y)) <= self.p.explore.keep_radius
+        )
+
+    def _kept(self, cost: float, keep: bool) -> float:
+        """A goal's key: the goal driven to ``keep_ratio`` of its cost less ``keep_bonus``, so another
+        must be cheaper than that to take PICO off it; a fixed bonus alone let a goal 8.7 m off be
+        left for one 5.7 m off in the other way and taken up again 10 s later (gen:13 at 8.5 s)."""
+        e = self.p.explore
+        return cost * e.keep_ratio - e.keep_bonus if keep else cost
 
     def _travel(self, graph: JunctionGraph, odom: Odometry) -> float:
         """PICO's way of travel: the chord of its last ``arrive_radius`` of motion (its heading at
@@ -179,7 +215,7 @@ class GoalChoice:
     def way_to(self, grid: OccupancyGrid, odom: Odometry, at: tuple[float, float]) -> FloatArray | None:
         """The planner's way from PICO to ``at`` (or the nearest point with clearance), None if none."""
         costs = cost_map(grid, self.p.planner)
-        way = plan(costs, (odom.x, odom.y), reachable_point(costs, at))
+        way = plan(costs, (odom.x, odom.y), reachable_point(costs, at, self.p.explore.reach_free))
         return None if way is None else way.waypoints
 
     def stranded(self, graph: JunctionGraph, found: list[Goal], odom: Odometry) -> list[Goal]:
@@ -223,17 +259,25 @@ class GoalChoice:
             if self._left_aside(n, e.arrive_radius):
                 continue
             keep = current is not None and math.dist(current, (n.x, n.y)) <= e.keep_radius
-            out.append((g.cost - (e.keep_bonus if keep else 0.0), g.node, g))
+            out.append((self._kept(g.cost, keep), g.node, g))
         return [g for _, _, g in sorted(out, key=lambda t: (t[0], t[1]))]
 
     def _left_aside(self, n: GraphNode, radius: float) -> bool:
         return any(math.hypot(n.x - x, n.y - y) <= radius for x, y, _ in self.blocked)
 
-    def _seen_through(self, graph: JunctionGraph) -> JunctionGraph:
+    def _near(self, n: GraphNode, places: list[tuple[float, float]]) -> bool:
         r = self.p.explore.arrive_radius
+        return any(math.hypot(n.x - x, n.y - y) <= r for x, y in places)
+
+    def _exit_at(self, n: GraphNode) -> Sighting | None:
+        """The outside as seen from the frontier ``n`` when PICO reached it, if it was, not yet pushed."""
+        r = self.p.explore.arrive_radius
+        return next((s for x, y, s in self.exits if math.hypot(n.x - x, n.y - y) <= r), None)
+
+    def _seen_through(self, graph: JunctionGraph) -> JunctionGraph:
         nodes = tuple(
             replace(n, kind=NodeKind.DEAD_END, exit_candidate=False)
-            if n.kind is NodeKind.FRONTIER and any(math.hypot(n.x - x, n.y - y) <= r for x, y in self.visited)
+            if n.kind is NodeKind.FRONTIER and self._near(n, self.visited) and self._exit_at(n) is None
             else n
             for n in graph.nodes
         )
@@ -265,19 +309,27 @@ def as_candidate(node: GraphNode) -> GraphNode:
     return replace(node, door_candidate=True)
 
 
-def reachable_point(costs: CostMap, at: tuple[float, float]) -> tuple[float, float]:
-    """``at``, or the nearest cell centre within 0.3 m of it that keeps the planner's hard clearance."""
-    if costs.clearance_at(np.array([at]))[0] >= costs.hard_clearance:
+def reachable_point(costs: CostMap, at: tuple[float, float], free: bool) -> tuple[float, float]:
+    """``at``, or the nearest cell centre within 0.3 m of it that keeps the planner's hard clearance;
+    with ``free`` (``strategy.explore.reach_free``) also a cell the map holds free: the clearance
+    counts only mapped walls, so a frontier's nearest such cell often lay in the unknown, where the
+    planner cannot end, and the frontier was left aside for ``blocked_time`` (gen:13 at 18.5 s,
+    2 m from it: PICO drove 11 m off and 13 m back at 44.5 s)."""
+    row, col = costs.cell(*at)
+    ny, nx = costs.clearance.shape
+    inside = 0 <= row < ny and 0 <= col < nx
+    known = not free or (inside and bool(np.isfinite(costs.cost[row, col])))
+    if costs.clearance_at(np.array([at]))[0] >= costs.hard_clearance and known:
         return at
     r = costs.resolution
-    row, col = costs.cell(*at)
     k = math.ceil(0.3 / r)
-    ny, nx = costs.clearance.shape
     r0, r1, c0, c1 = max(0, row - k), min(ny, row + k + 1), max(0, col - k), min(nx, col + k + 1)
     if r0 >= r1 or c0 >= c1:
         return at
-    window = costs.clearance[r0:r1, c0:c1]
-    rows, cols = np.nonzero(window >= costs.hard_clearance)
+    window = costs.clearance[r0:r1, c0:c1] >= costs.hard_clearance
+    if free:
+        window &= np.isfinite(costs.cost[r0:r1, c0:c1])
+    rows, cols = np.nonzero(window)
     if rows.size == 0:
         return at
     xs = costs.origin[0] + (cols + c0 + 0.5) * r
