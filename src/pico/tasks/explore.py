@@ -376,21 +376,13 @@ class Explorer:
             return HALT
         if self.mode is Mode.FOLLOW and self._goal_wall is not None and self._in_reach(odom, self._goal_wall):
             return self._start_pass(now, odom)
-        view = sight.view
-        x, y = scan_and_walls_behind(
-            self._grid(),
-            view.x,
-            view.y,
-            odom,
-            self.p.explore.memory_reach,
-            end_corners=self.p.explore.memory_ends,
-        )
+        x, y = self._returns(sight, odom)
         twist = follow(
             path,
             (odom.x, odom.y, odom.a),
             x,
             y,
-            push=view.repulsion,
+            push=sight.view.repulsion,
             p=self.p.follow,
             face=self._face(now, odom),
         )
@@ -639,6 +631,15 @@ class Explorer:
         self.mode, self.path, self.goal, self.goal_at = Mode.PUSH, None, None, None
         self._push_until = push_time(start, length, self.p.follow.max_speed)
 
+    def _returns(self, sight: Sight, odom: Odometry) -> tuple[FloatArray, FloatArray]:
+        """The returns the follower and the run-out's guard keep clear of: the live scan's, and the
+        map's walls behind the laser's view within ``memory_reach``."""
+        view = sight.view
+        e = self.p.explore
+        return scan_and_walls_behind(
+            self._grid(), view.x, view.y, odom, e.memory_reach, end_corners=e.memory_ends
+        )
+
     def _finish(self, now: float, sight: Sight, odom: Odometry) -> Intent:
         assert self._run_out is not None
         if self.outcome_done:
@@ -647,15 +648,7 @@ class Explorer:
         if twist is not None:
             # The run-out keeps the task manager's 6 cm; past the exit's wall end at an angle that was
             # 0.084 m (gen:9). The follower's guard keeps its margin, the walls behind included.
-            view = sight.view
-            x, y = scan_and_walls_behind(
-                self._grid(),
-                view.x,
-                view.y,
-                odom,
-                self.p.explore.memory_reach,
-                end_corners=self.p.explore.memory_ends,
-            )
+            x, y = self._returns(sight, odom)
             vx, vy = guarded(x, y, twist.vx, twist.vy, self.p.follow)
             return Drive(Twist(vx, vy, twist.va))
         if is_out(sight.view, self.p.finish):
