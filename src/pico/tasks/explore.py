@@ -303,14 +303,8 @@ class Explorer:
     def _out_from_frontier(self, now: float, odom: Odometry, s: Sighting) -> None:
         """At a frontier from which the outside was seen: straight out towards it, then as through a
         door (``_beyond_door``: on towards the widest run without a return); the exit watch ends it."""
-        out = math.dist((s.x, s.y), (s.out_x, s.out_y))
-        log.info(
-            "%.2f s: at a frontier, the outside seen %.2f m off: out", now, out - self.p.way_out.out_distance
-        )
         self._looked_on = False
-        path = straight_on(odom, math.atan2(s.out_y - s.y, s.out_x - s.x), out)
-        self._after_door = True
-        self._start_push(path, now, path_length(path))
+        self._push_out(now, odom, s, "at a frontier")
 
     def _look_on(self, now: float, reached_frontier: bool) -> bool:
         """The rebuild found no goal just as it counted a frontier PICO stands at seen through: what
@@ -516,18 +510,18 @@ class Explorer:
         s = self._outside.see(now, self._grid(), sight.voids, odom, self._door_open_from)
         if s is None:
             return False
-        out = math.dist((s.x, s.y), (s.out_x, s.out_y))
-        log.info(
-            "%.2f s: the outside seen %.2f m off after a ring: the door is open; out",
-            now,
-            out - self.p.way_out.out_distance,
-        )
         self.door_found = True
         self.rung_on_pass.forget()
+        self._push_out(now, odom, s, "after a ring: the door is open;")
+        return True
+
+    def _push_out(self, now: float, odom: Odometry, s: Sighting, why: str) -> None:
+        """Straight out towards the outside seen (``s``), then on as through a door (``_beyond_door``)."""
+        out = math.dist((s.x, s.y), (s.out_x, s.out_y))
+        log.info("%.2f s: %s the outside seen %.2f m off: out", now, why, out - self.p.way_out.out_distance)
         path = straight_on(odom, math.atan2(s.out_y - s.y, s.out_x - s.x), out)
         self._after_door = True
         self._start_push(path, now, path_length(path))
-        return True
 
     def _face(self, now: float, odom: Odometry) -> float | None:
         """For ``door_watch`` after a ring on the pass: the heading that keeps the laser on its end wall

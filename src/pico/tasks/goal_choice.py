@@ -271,8 +271,7 @@ class GoalChoice:
 
     def _exit_at(self, n: GraphNode) -> Sighting | None:
         """The outside as seen from the frontier ``n`` when PICO reached it, if it was, not yet pushed."""
-        r = self.p.explore.arrive_radius
-        return next((s for x, y, s in self.exits if math.hypot(n.x - x, n.y - y) <= r), None)
+        return next((s for x, y, s in self.exits if self._near(n, [(x, y)])), None)
 
     def _seen_through(self, graph: JunctionGraph) -> JunctionGraph:
         nodes = tuple(

@@ -47,7 +47,7 @@ class OutsideWatch:
         has been seen on every scan for ``hold``; None before, and while no ring's door could be open
         (``door_open_from``: the earliest ring's request plus the door's wait)."""
         near = (
-            self._nearest(grid, voids, odom)
+            nearest_outside(grid, voids, odom, self.cfg, self.reach)
             if self.reach > 0.0 and door_open_from is not None and now >= door_open_from
             else None
         )
@@ -57,9 +57,6 @@ class OutsideWatch:
         if self._since is None:
             self._since = now
         return near if now - self._since >= self.hold else None
-
-    def _nearest(self, grid: OccupancyGrid, voids: FloatArray, odom: Odometry) -> Sighting | None:
-        return nearest_outside(grid, voids, odom, self.cfg, self.reach)
 
 
 def nearest_outside(
