@@ -11,10 +11,12 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import pico.bench.jobs
 import sim.session
+from pico.bench.machine import machine
 from pico.cli import main
 from sim.referee import AttemptReport
 
@@ -133,6 +135,36 @@ def test_a_journal_runs_again_what_crashed_or_was_cut_off(
     assert calls.read_text().split() == ["tiny_room.toml"]
     assert "incomplete last line 3" in capsys.readouterr().err
     assert journal.read_text().endswith("\n") and len(journal.read_text().splitlines()) == 3
+
+
+def test_rows_from_a_journal_made_on_another_machine_are_named(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    journal = tmp_path / "runs.jsonl"
+    worlds = [str(WORLDS / "tiny_corridor.toml"), str(WORLDS / "tiny_room.toml")]
+    common = ["bench", *worlds, "--workers", "1", "--time-budget", "60", "--journal", str(journal)]
+    assert main(common) == 0
+    lines = [json.loads(line) for line in journal.read_text().splitlines()]
+    assert all(line["machine"] == machine() for line in lines)
+    capsys.readouterr()
+    assert main(common) == 0
+    assert "made on" not in capsys.readouterr().err  # the same machine: nothing to say
+    lines[0]["machine"] = {"cpu": "Elsewhere 9000", "numpy": "1.0", "blas": "OpenBLAS Prescott"}
+    del lines[1]["machine"]  # a line written before the field
+    journal.write_text("".join(json.dumps(line) + "\n" for line in lines))
+    assert main(common) == 0
+    err = capsys.readouterr().err
+    assert (
+        "1 of them were made on blas OpenBLAS Prescott, cpu Elsewhere 9000, numpy 1.0, not on this one" in err
+    )
+    assert "1 of them were made on a machine the journal does not name" in err
+
+
+def test_the_machine_names_the_blas_kernel_numpy_runs() -> None:
+    made_on = machine()
+    assert set(made_on) == {"cpu", "numpy", "blas"} and made_on["numpy"] == np.__version__
+    if sys.platform == "linux" and "openblas" in str(np.show_config(mode="dicts")).lower():
+        assert made_on["blas"].startswith("OpenBLAS ") and made_on["blas"] != "OpenBLAS "
 
 
 def test_a_broken_journal_line_is_named(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

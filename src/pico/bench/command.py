@@ -19,7 +19,8 @@ from pathlib import Path
 from typing import Any
 
 from pico.bench.jobs import ERROR, INVALID, Job, failure_row, job_key, make_jobs, run_job
-from pico.bench.journal import Journal
+from pico.bench.journal import UNRECORDED, Journal
+from pico.bench.machine import describe, machine
 from pico.bench.pool import WorkerDied, WorkerPool
 from pico.bench.table import format_table, summarise
 from pico.errors import UserError
@@ -80,7 +81,7 @@ def bench_command(args: argparse.Namespace) -> int:
         raise UserError("--workers must be at least 1")
     if args.json is not None:
         _check_writable(args.json)  # now, not after hours of runs
-    journal = Journal(args.journal) if args.journal is not None else None
+    journal = Journal(args.journal, machine()) if args.journal is not None else None
     started = time.perf_counter()
     rows: list[dict[str, Any]] = []
     pending: list[Job] = []
@@ -92,6 +93,13 @@ def bench_command(args: argparse.Namespace) -> int:
             rows.extend(row | {"world_set": job.world_set} for row in earlier)
     if journal is not None:
         print(f"{len(jobs) - len(pending)} of {len(jobs)} runs already in {args.journal}", file=sys.stderr)
+        for made_on, count in journal.made_elsewhere([job_key(job) for job in jobs]).items():
+            where = "on a machine the journal does not name" if made_on == UNRECORDED else f"on {made_on}"
+            print(
+                f"{count} of them were made {where}, not on this one ({describe(journal.here)}):"
+                " they may not replay here to the bit (docs/bench.md)",
+                file=sys.stderr,
+            )
     rows.extend(_run(pending, workers, journal))
     rows.sort(key=lambda r: (r["world_set"], r["world_spec"], r["strategy"], r["seed"], r.get("attempt", 1)))
     print(format_table(summarise(rows)))
