@@ -82,7 +82,9 @@ class Brain(Generic[T]):
 
     def perceive(self, scan: LaserScan) -> Sight | None:
         """What one scan shows; None for a scan whose header is unusable (as if none had come)."""
-        cleaned = clean_scan(scan, self.cfg.perception.range_step)
+        cleaned = clean_scan(
+            scan, self.cfg.perception.range_step, past_dropouts=self.cfg.perception.mend_past_dropouts
+        )
         if isinstance(cleaned, Rejected):
             self._rejects.rejected(cleaned.reason)
             return None

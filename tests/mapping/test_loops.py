@@ -140,7 +140,9 @@ def test_round_a_ring_the_closed_loop_keeps_the_second_lap_off_the_first_laps_dr
         s = 0.15 * t
         o = Pose2D(0.0, 0.03 * s, 0.02 * s / 15.2).compose(p)  # odometry's error grows with travel
         odom = Odometry(o.x, o.y, o.a, float(t))
-        scan = clean_scan(las.scan(p, float(t)), cfg.perception.range_step)
+        scan = clean_scan(
+            las.scan(p, float(t)), cfg.perception.range_step, past_dropouts=cfg.perception.mend_past_dropouts
+        )
         assert isinstance(scan, CleanScan)
         for _ in range(cfg.mapping.grid_every):  # one grid update a step
             grid, closure = loc.grid, loc.closure

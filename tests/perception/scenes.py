@@ -114,6 +114,6 @@ def params(**changes: object) -> PerceptionConfig:
 
 def cleaned(scan: LaserScan) -> CleanScan:
     """``scan`` as the controller cleans it; the test's scan must have a usable header."""
-    result = clean_scan(scan, params().range_step)
+    result = clean_scan(scan, params().range_step, past_dropouts=params().mend_past_dropouts)
     assert not isinstance(result, Rejected), result.reason
     return result

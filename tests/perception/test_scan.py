@@ -58,9 +58,9 @@ def test_only_lone_readings_are_mended() -> None:
     )
     want = [1.0, 1.0, 1.0, 1.0, 1.0, 2.0, 2.0, 2.04, 2.02, 2.0, 10.0, 10.0, 10.0, 10.0, 10.0, 7.0, 7.0, 1.0]
     # A pair of wild readings is not lone; its inner one (3.0, nearer than both neighbours) is a spike.
-    np.testing.assert_allclose(mend_lone_readings(r, 0.05), want)
+    np.testing.assert_allclose(mend_lone_readings(r, 0.05, None), want)
     corner = np.array([1.0, 1.01, 1.02, 1.01, 1.0, 2.0, 2.0])  # a corner's peak and a step: not lone
-    np.testing.assert_array_equal(mend_lone_readings(corner, 0.05), corner)
+    np.testing.assert_array_equal(mend_lone_readings(corner, 0.05, None), corner)
 
 
 def test_a_wild_reading_between_disagreeing_neighbours_is_mended_when_it_is_nearer_than_both() -> None:
@@ -68,11 +68,31 @@ def test_a_wild_reading_between_disagreeing_neighbours_is_mended_when_it_is_near
     far_wall = np.array([3.0, 3.1, 3.2, 3.3, 3.4, 3.5])
     wild = far_wall.copy()
     wild[3] = 1.2
-    np.testing.assert_allclose(mend_lone_readings(wild, 0.05), [3.0, 3.1, 3.2, 3.2, 3.4, 3.5])
-    np.testing.assert_array_equal(mend_lone_readings(far_wall, 0.05), far_wall)  # the wall itself stays
+    np.testing.assert_allclose(mend_lone_readings(wild, 0.05, None), [3.0, 3.1, 3.2, 3.2, 3.4, 3.5])
+    np.testing.assert_array_equal(mend_lone_readings(far_wall, 0.05, None), far_wall)  # the wall itself stays
     # A grazing wall's beam beside a dropout (read as range_max) stays where it is.
     grazing = np.array([2.64, 2.59, 2.54, 10.0, 2.44])
-    np.testing.assert_array_equal(mend_lone_readings(grazing, 0.05), grazing)
+    np.testing.assert_array_equal(mend_lone_readings(grazing, 0.05, None), grazing)
+    np.testing.assert_array_equal(mend_lone_readings(grazing, 0.05, grazing < 10.0), grazing)
+
+
+def test_a_wild_reading_beside_a_dropout_is_mended_past_the_dropout() -> None:
+    # Harsh gen:36 at 27.30 s: a wild 0.02 m and 0.2 m beside dropouts, in the front lane.
+    r = np.array([1.04, 1.04, 1.03, 0.02, 10.0, 1.08, 1.06, 1.4, 1.41, 1.43, 0.2, 10.0, 1.5, 1.5])
+    returns = r < 10.0
+    np.testing.assert_array_equal(mend_lone_readings(r, 0.05, None), r)  # neither rule sees them
+    mended = mend_lone_readings(r, 0.05, returns)
+    np.testing.assert_allclose(mended[[3, 10]], [1.03, 1.43])  # each the nearer return either side
+    np.testing.assert_array_equal(
+        np.delete(mended, [3, 10]), np.delete(r, [3, 10])
+    )  # the rest, the dropouts too
+    # Two dropouts in a row are a real no-return stretch: nothing is looked past.
+    wide = np.array([1.04, 1.03, 0.02, 10.0, 10.0, 1.08, 1.06])
+    np.testing.assert_array_equal(mend_lone_readings(wide, 0.05, wide < 10.0), wide)
+    # Looking out of the maze every beam reads no return: two wild readings one beam apart are each
+    # lone between no-returns, and stay mended (harsh gen:36 at 80.40 s, past the door).
+    outside = np.array([10.0, 10.0, 0.07, 10.0, 0.3, 10.0, 10.0])
+    np.testing.assert_array_equal(mend_lone_readings(outside, 0.05, outside < 10.0), np.full(7, 10.0))
 
 
 def test_an_array_one_beam_off_the_header_is_read_as_it_is() -> None:
@@ -101,7 +121,7 @@ def test_an_unusable_header_is_rejected_with_its_reason() -> None:
         ({"ranges": np.zeros(0, dtype=np.float32)}, "no beams"),
         ({"angle_increment": 1.0, "angle_max": 997.0}, "not within one turn"),
     ):
-        result = clean_scan(replace(good, **change), 0.05)
+        result = clean_scan(replace(good, **change), 0.05, past_dropouts=False)
         assert isinstance(result, Rejected), change
         assert reason in result.reason, (change, result.reason)
 

@@ -51,7 +51,7 @@ def test_the_scene_is_made_on_first_reading_once_and_as_it_would_be_at_once(
     view, doors, voids, reach = sight.view, sight.doors, sight.voids, sight.door_in_reach
     assert sight.view is view and len(made) == 2  # made once
 
-    cleaned = clean_scan(scan, cfg.perception.range_step)
+    cleaned = clean_scan(scan, cfg.perception.range_step, past_dropouts=cfg.perception.mend_past_dropouts)
     assert isinstance(cleaned, CleanScan)
     percept = perceive_walls(cleaned, cfg.perception)
     now = corridor_view(cleaned, heading_error(cleaned, percept.dominant_direction), view_params(cfg))
@@ -65,7 +65,11 @@ def test_the_scene_is_made_on_first_reading_once_and_as_it_would_be_at_once(
 def test_no_door_seen_is_an_empty_table_of_two_columns() -> None:
     cfg = default_config()
     corridor = ascii_walls("\n+--+--+--+--+\n\n+--+--+--+--+\n")  # open at both ends: no dead end
-    cleaned = clean_scan(scan_from(corridor, in_cell(1, 0, 0.0)), cfg.perception.range_step)
+    cleaned = clean_scan(
+        scan_from(corridor, in_cell(1, 0, 0.0)),
+        cfg.perception.range_step,
+        past_dropouts=cfg.perception.mend_past_dropouts,
+    )
     assert isinstance(cleaned, CleanScan)
     percept = perceive_walls(cleaned, cfg.perception)
     assert not percept.doors

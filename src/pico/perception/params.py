@@ -16,6 +16,7 @@ from pico.footprint import Footprint
 @dataclass(frozen=True, slots=True)
 class PerceptionConfig:
     node_method: Literal["segments", "beams"]  # no bounded() default: kept first for mypy
+    mend_past_dropouts: bool  # likewise
     # scan preprocessing
     filter_window: int = bounded(1, 31)
     range_step: float = bounded(0.0, 10.0)

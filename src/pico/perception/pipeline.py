@@ -39,7 +39,7 @@ class Percept:
 
 def perceive(scan: LaserScan, params: PerceptionConfig) -> Percept:
     """The percept of a raw scan; a rejected scan gives an empty one (nothing seen, nothing free)."""
-    cleaned = clean_scan(scan, params.range_step)
+    cleaned = clean_scan(scan, params.range_step, past_dropouts=params.mend_past_dropouts)
     return perceive_clean(empty_scan(scan.timestamp) if isinstance(cleaned, Rejected) else cleaned, params)
 
 

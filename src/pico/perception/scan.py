@@ -29,7 +29,20 @@ filter and one cache of beam directions:
   a wall end seen end-on is 5 cm or more. A beam on a grazing wall beside a
   dropout is not a spike, since a dropout reads ``range_max``, so its
   neighbours differ by more than its own step. After both rules, a beam is a
-  return exactly when its range is below ``range_max``.
+  return exactly when its range is below ``range_max``;
+* with ``past_dropouts`` (``perception.mend_past_dropouts``), a return whose
+  neighbour on one side is a lone no-return beam (a dropout) is tested
+  against the return beyond it instead: a dropout reads ``range_max``, so a
+  wild reading beside one never had two neighbours that agree, nor one
+  nearer than the other by less than their spread, and neither rule mended
+  it. On the harsh profile (5% dropouts, 3% wild readings) about a tenth of
+  the wild readings sit beside a dropout; in one scan two such (0.02 m and
+  0.20 m) and a wild pair put three returns in the front lane of an open
+  corridor, which made it a dead end and the next scan a door opened (gen:7,
+  36, 45 and four more, Pledge, docs/controller.md "harsh27"). A grazing
+  wall beside a dropout stays as it was: the return beyond lies farther
+  along the wall, so the neighbours still disagree by more than the beam
+  differs from the nearer one.
 """
 
 from __future__ import annotations
@@ -152,14 +165,15 @@ def header_fault(scan: LaserScan) -> str | None:
     return None
 
 
-def clean_scan(scan: LaserScan, step: float) -> CleanScan | Rejected:
+def clean_scan(scan: LaserScan, step: float, *, past_dropouts: bool) -> CleanScan | Rejected:
     """The scan cleaned (module docstring; ``step`` in m), or why it cannot be; never raises."""
     fault = header_fault(scan)
     if fault is not None:
         return Rejected(fault)
     raw = scan.ranges.astype(np.float64)
     is_return = returns_mask(raw, scan.range_min, scan.range_max)
-    ranges = mend_lone_readings(np.where(is_return, raw, scan.range_max), step)
+    far = np.where(is_return, raw, scan.range_max)
+    ranges = mend_lone_readings(far, step, is_return if past_dropouts else None)
     beams = beams_for(scan.angle_min, scan.angle_increment, int(raw.size))
     valid = ranges < scan.range_max
     return CleanScan(
@@ -174,20 +188,46 @@ def empty_scan(timestamp: float = 0.0) -> CleanScan:
     return CleanScan(timestamp, 0.0, beams, z, np.zeros(0, dtype=bool), z, z)
 
 
-def mend_lone_readings(far: FloatArray, step: float) -> FloatArray:
+def mend_lone_readings(far: FloatArray, step: float, returns: BoolArray | None) -> FloatArray:
     """Each beam that disagrees by more than ``step`` with two neighbours that agree, as their mean;
     each lone inward spike, as its nearer neighbour (module docstring).
 
-    The end beams have one neighbour and stay as they are.
+    With ``returns`` (which beams are returns), a return's neighbour that is a lone no-return beam
+    is the return beyond it. The end beams have one neighbour and stay as they are.
     """
     if far.size < 3 or step <= 0.0:
         return far
-    left, mid, right = far[:-2], far[1:-1], far[2:]
+    mid = far[1:-1]
+    mended = _mended(far[:-2], mid, far[2:], step)
+    if returns is not None:
+        # A second chance, never fewer mended: beside the outside (every beam +inf) the beam past a
+        # no-return is often another wild reading, which the first test alone sets right.
+        left, right = _past_dropouts(far, returns)
+        past = _mended(left, mid, right, step)
+        mended = np.where(mended != mid, mended, past)
+    result: FloatArray = far.copy()
+    result[1:-1] = mended
+    return result
+
+
+def _mended(left: FloatArray, mid: FloatArray, right: FloatArray, step: float) -> FloatArray:
+    """``mid`` with its lone readings and lone inward spikes mended against ``left`` and ``right``."""
     between = 0.5 * (left + right)
     spread = np.abs(right - left)
     lone = (spread <= step) & (np.abs(mid - between) > step)
     nearer = np.minimum(left, right)
     spike = ~lone & (mid < nearer - np.maximum(spread, step))
-    result: FloatArray = far.copy()
-    result[1:-1] = np.where(lone, between, np.where(spike, nearer, mid))
-    return result
+    out: FloatArray = np.where(lone, between, np.where(spike, nearer, mid))
+    return out
+
+
+def _past_dropouts(far: FloatArray, returns: BoolArray) -> tuple[FloatArray, FloatArray]:
+    """Each inner beam's left and right neighbours, a lone no-return neighbour of a return replaced by
+    the return beyond it (a dropout is no surface to compare with)."""
+    n = far.size
+    i = np.arange(1, n - 1)
+    beyond_left, beyond_right = np.maximum(i - 2, 0), np.minimum(i + 2, n - 1)
+    own = returns[i]
+    skip_left = own & (i >= 2) & ~returns[i - 1] & returns[beyond_left]
+    skip_right = own & (i <= n - 3) & ~returns[i + 1] & returns[beyond_right]
+    return far[np.where(skip_left, beyond_left, i - 1)], far[np.where(skip_right, beyond_right, i + 1)]
