@@ -64,16 +64,54 @@ def test_a_left_corner_in_the_preferred_direction() -> None:
 
 
 def test_a_dead_end_rings_the_bell_and_goes_on_once_the_door_opens() -> None:
-    def open_door(r: Kinematic) -> None:
-        r.walls = r.walls[:-1]
+    def open_door_later(r: Kinematic) -> bool:
+        if r.bells and r.t >= r.bells[0] + 1.0 and len(r.walls) == len(DOOR_DEAD_END):
+            r.walls = r.walls[:-1]  # a door opens a while after the request, never on the next scan
+        return r.pose.x > 3.0
 
-    run = Kinematic(list(DOOR_DEAD_END), Pose2D(), on_bell=open_door)
-    run.run(20.0, until=lambda r: r.pose.x > 3.0)
+    run = Kinematic(list(DOOR_DEAD_END), Pose2D())
+    run.run(20.0, until=open_door_later)
     assert run.visited()[:3] == [State.STRAIGHT_PREF, State.DOOR, State.STRAIGHT_PREF]
     assert len(run.bells) == 1
+    assert run.brain.tasks.door_opened
     stop = run.poses[int(run.bells[0] / run.dt) - 1]
     assert stop.x == pytest.approx(2.5 - 0.45, abs=0.05)  # stood dead_end_distance before the door
     assert run.brain.tasks.memory == PledgeState(0)  # going through a door is no turn
+
+
+def test_an_end_open_on_the_first_scan_after_the_bell_was_no_dead_end() -> None:
+    """The scan that made it a dead end misread the front (harsh: three wild readings in the front
+    lane): no door opens that fast, so it is no door, and later dead ends are still rung."""
+
+    def misread(r: Kinematic) -> None:
+        r.walls = r.walls[:-1]
+
+    run = Kinematic(list(DOOR_DEAD_END), Pose2D(), on_bell=misread)
+    run.run(20.0, until=lambda r: r.pose.x > 3.0)
+    assert run.visited()[:3] == [State.STRAIGHT_PREF, State.DOOR, State.STRAIGHT_PREF]
+    assert len(run.bells) == 1
+    assert not run.brain.tasks.door_opened
+
+
+@pytest.mark.parametrize("hold", [0.0, 0.3])
+def test_with_a_hold_one_open_scan_at_a_shut_end_is_no_door(hold: float) -> None:
+    """Harsh gen:11: a side wall grazing the front lane's edge hid the real front but on one scan
+    in twenty; with ``door_open_hold`` that scan is no door opened, without it it was."""
+    cfg = default_sim_run_config()
+    cfg = replace(cfg, tasks=replace(cfg.tasks, door_open_hold=hold))
+    flicker: list[float] = []
+
+    def glimpse(r: Kinematic) -> bool:
+        if r.bells and not flicker and r.t >= r.bells[0] + 1.0:
+            flicker.append(r.t)
+            r.walls = r.walls[:-1]  # the end wall gone for one scan ...
+        elif flicker and len(r.walls) < len(DOOR_DEAD_END):
+            r.walls = list(DOOR_DEAD_END)  # ... and back
+        return r.state is not State.DOOR and bool(r.bells)
+
+    run = Kinematic(list(DOOR_DEAD_END), Pose2D(), cfg=cfg)
+    run.run(30.0, until=glimpse)
+    assert run.brain.tasks.door_opened is (hold == 0.0)
 
 
 def test_a_dead_end_that_stays_shut_is_a_wall_after_the_wait() -> None:

@@ -37,6 +37,7 @@ class TasksConfig:
     # the door
     door_wait: float = bounded(0.0, 25.0)
     door_open_distance: float = bounded(0.0, 10.0)
+    door_open_hold: float = bounded(0.0, 5.0)
     door_width_min: float = bounded(0.0, 10.0)
     door_width_max: float = bounded(0.0, 10.0)
     door_revisit_radius: float = bounded(0.0, 10.0)

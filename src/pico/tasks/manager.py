@@ -126,6 +126,7 @@ class Sight:
 class DoorParams:
     wait: float  # s after ringing before the end counts as a wall
     open_distance: float  # m of free front lane that means the door has opened
+    open_hold: float  # s the front must stay that free, on every scan, before the door counts open
     width_min: float  # m: a closed end this wide (beside PICO) could be the door
     width_max: float
     revisit_radius: float  # m: no second ring this close to where PICO rang
@@ -186,6 +187,8 @@ class Action:
     heading: float = 0.0  # unwrapped odometry heading when the rotation began
     origin: tuple[float, float] = (0.0, 0.0)  # odometry position when it began
     on_the_spot: bool = True  # a rotation with RotateBy, not while driving on
+    shut_seen: bool = False  # a ring's wait: a scan since the bell showed the end closed
+    open_since: float = math.inf  # a ring's wait: the stamp of the first scan of this run of open ones
 
 
 Step = tuple[Intent, Event | None]
@@ -485,12 +488,26 @@ class TaskManager(Generic[S]):
                 return RingBell(a.token), None
             self._action = a = Action(Phase.WAITING, t.now, a.token)
             log.info("%.2f s: rang the bell; waiting up to %.1f s", t.now, d.wait)
-        if t.view.stamp > a.since and t.view.front >= d.open_distance:
-            log.info("%.2f s: the door is open", t.now)
-            self._door_opened = True
-            self._plan = None
-            return HALT, self._go()
-        if t.now - a.since >= d.wait:
+        if t.view.stamp > a.since:
+            if t.view.front < d.open_distance:
+                a.shut_seen, a.open_since = True, math.inf
+            elif a.shut_seen and t.view.stamp - min(a.open_since, t.view.stamp) < d.open_hold:
+                a.open_since = min(a.open_since, t.view.stamp)  # open: if it stays so
+            elif a.shut_seen:
+                log.info("%.2f s: the door is open", t.now)
+                self._door_opened = True
+                self._plan = None
+                return HALT, self._go()
+            else:
+                # Open on the first scan since the bell: no door opens that fast (the rules: after
+                # the request), so the scan that closed this end misread it. On the harsh profile
+                # three wild readings in the front lane made an open corridor a dead end, and taken
+                # for the door opened it stopped every later ring (harsh27: 7 of 9 timeouts).
+                log.info("%.2f s: the end is open at once: no dead end here, driving on", t.now)
+                self._rung_at.pop()
+                self._plan = None
+                return HALT, self._go()
+        if t.now - a.since >= d.wait and a.open_since == math.inf:  # an open front holding: see it out
             return HALT, self._door_stays_shut(t)
         return HALT, None
 

@@ -87,6 +87,7 @@ def door_params(cfg: Config) -> DoorParams:
     return DoorParams(
         wait=t.door_wait,
         open_distance=t.door_open_distance,
+        open_hold=t.door_open_hold,
         width_min=t.door_width_min,
         width_max=t.door_width_max,
         revisit_radius=t.door_revisit_radius,
