@@ -39,7 +39,7 @@ filter and one cache of beam directions:
   the wild readings sit beside a dropout; in one scan two such (0.02 m and
   0.20 m) and a wild pair put three returns in the front lane of an open
   corridor, which made it a dead end and the next scan a door opened (gen:7,
-  36, 45 and four more, Pledge, docs/controller.md "harsh27"). A grazing
+  12, 36, 45 traced, Pledge; docs/controller.md "harsh27"). A grazing
   wall beside a dropout stays as it was: the return beyond lies farther
   along the wall, so the neighbours still disagree by more than the beam
   differs from the nearer one.

@@ -502,7 +502,7 @@ class TaskManager(Generic[S]):
                 # Open on the first scan since the bell: no door opens that fast (the rules: after
                 # the request), so the scan that closed this end misread it. On the harsh profile
                 # three wild readings in the front lane made an open corridor a dead end, and taken
-                # for the door opened it stopped every later ring (harsh27: 7 of 9 timeouts).
+                # for the door opened it stopped every later ring (harsh27: 7 of 9 Pledge timeouts).
                 log.info("%.2f s: the end is open at once: no dead end here, driving on", t.now)
                 self._rung_at.pop()
                 self._plan = None
