@@ -17,7 +17,7 @@ def profile(name: str) -> SimRunConfig:
     return load_sim_run_config([PROFILES / f"{name}.toml"])
 
 
-@pytest.mark.parametrize("name", ["clean", "degraded", "harsh"])
+@pytest.mark.parametrize("name", ["clean", "degraded", "mid", "harsh"])
 def test_each_profile_loads_and_every_value_has_a_unit_and_a_reason(name: str) -> None:
     profile(name)
     path = PROFILES / f"{name}.toml"
@@ -47,3 +47,22 @@ def test_harsh_is_at_least_as_hard_as_degraded_on_every_count() -> None:
     assert h.odometry.wheel_factor_spread > d.odometry.wheel_factor_spread
     assert h.odometry.drift_per_metre > d.odometry.drift_per_metre
     assert h.odometry.drift_per_radian > d.odometry.drift_per_radian
+
+
+def test_mid_lies_between_degraded_and_harsh_on_every_count() -> None:
+    def counts(c: SimRunConfig) -> tuple[float, ...]:
+        laser, odom = c.sim.laser, c.sim.odometry
+        return (
+            laser.noise,
+            laser.dropout_probability,
+            laser.outlier_probability,
+            odom.wheel_factor_spread,
+            odom.drift_per_metre,
+            odom.drift_per_radian,
+        )
+
+    d, m, h = profile("degraded"), profile("mid"), profile("harsh")
+    for lo, mid, hi in zip(counts(d), counts(m), counts(h), strict=True):
+        assert lo <= mid <= hi
+    # Only the rates: a miss and a dropout read as the degraded profile's (0), not harsh's inf and NaN.
+    assert (m.sim.laser.miss, m.sim.laser.dropout_value) == (d.sim.laser.miss, d.sim.laser.dropout_value)
