@@ -230,7 +230,16 @@ class OccupancyGrid:
         along_y: FloatArray = np.repeat(dy, counts)
         hit, inside = self._flat(ex, ey)
         sx, sy = pose.x + t * along_x, pose.y + t * along_y
-        free = self._flat_between(sx, sy, pose) if hit.size == ex.size else self._flat(sx, sy)[0]
+        kept: BoolArray | None = None
+        if hit.size == ex.size:
+            free = self._flat_between(sx, sy, pose)
+        else:
+            free, kept = self._flat(sx, sy)
+        if self.cfg.walls_stop_beams:
+            beam = np.repeat(np.arange(ranges.size), counts)
+            free = self._short_of_walls(
+                free, beam if kept is None else beam[kept], k if kept is None else k[kept]
+            )
         self._add_hit_positions(hit, ex[inside], ey[inside], quadrant(dx[inside], dy[inside]))
         if self.cfg.wall_baseline > 0.0:
             self._confirm(hit, pose)
@@ -245,6 +254,27 @@ class OccupancyGrid:
         touched = np.concatenate((free, hit))
         flat[touched] = np.clip(flat[touched], self.cfg.logodds_min, self.cfg.logodds_max)
         self.version += 1
+
+    def _short_of_walls(self, free: IntArray, beam: IntArray, k: IntArray) -> IntArray:
+        """The free samples ``free`` (flat cells; ``beam`` and ``k``: each one's beam and step, in order)
+        up to each beam's first cell the map already holds a wall, that cell included.
+
+        A laser does not see through a wall: a return past one the map holds is a wild reading
+        (or the wall is gone). Clearing along it put free ground behind walls and outside the
+        maze, three misses a cell (mid profile, 2% wild: gen:65's door end rejected as having
+        ground behind it, 100+ frontiers outside). The wall's own cell still takes the miss, so
+        a wall that has really gone (an opened door) fades in a few scans and then clears."""
+        if free.size == 0:
+            return free
+        wall = self.logodds.reshape(-1)[free] > np.float32(logodds_of(self.cfg.occupied_probability))
+        if not wall.any():
+            return free
+        first = np.full(int(beam[-1]) + 1, np.iinfo(np.intp).max, dtype=np.intp)
+        # Samples come beam by beam, steps rising: a beam's first wall sample is its first entry.
+        walled, at = np.unique(beam[wall], return_index=True)
+        first[walled] = k[wall][at]
+        short: IntArray = free[k <= first[beam]]
+        return short
 
     def pass_through(self, x: FloatArray, y: FloatArray) -> None:
         """One miss for each cell holding one of the map-frame points (once per cell): beams

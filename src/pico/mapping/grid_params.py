@@ -27,6 +27,7 @@ class OccupancyConfig:
     grow_block: float = bounded(0.01, 10.0)
     max_side: float = bounded(1.0, 200.0)
     wall_baseline: float = bounded(0.0, 10.0)
+    walls_stop_beams: bool
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
