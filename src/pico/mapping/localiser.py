@@ -407,8 +407,9 @@ class Localiser:
             m.inlier_fraction < cfg.min_inlier_fraction or m.crossing_fraction > cfg.max_crossing_fraction
         )
         # A match that strayed out of the window is poor, unless it slid along a corridor (the
-        # conditioning failed too), where only the well-pinned direction is taken anyway.
-        if poor_fit or (m.strayed and m.conditioning >= cfg.min_conditioning):
+        # conditioning failed too), where only the well-pinned direction is taken anyway; one that
+        # turned out of it is poor in a corridor too, whose heading would be taken whole.
+        if poor_fit or (m.strayed and m.conditioning >= cfg.min_conditioning) or m.turned:
             self.poor_streak += 1
             return Verdict.POOR
         self.poor_streak = 0

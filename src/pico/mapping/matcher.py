@@ -323,6 +323,7 @@ class Match:
     conditioning: float  # smallest / largest eigenvalue of the translation information, 0..1
     information: FloatArray  # (3, 3) Gauss-Newton information of x, y, a (1/m^2, 1/rad^2: beams spread by robust_scale)
     strayed: bool = False  # the refinement ran out of the search window (more than a cell past it)
+    turned: bool = False  # the refinement's heading ran out of the window (``heading_stray`` past it)
 
 
 def match(
@@ -363,7 +364,8 @@ def match_points(
     coarse = _coarse(field, _off_held(field, local, seed), seed, cfg)
     pose, info = _refine(field, _evenly(local, cfg.refine_beams), coarse, cfg, heading_prior)
     moved = math.hypot(pose.x - guess.x, pose.y - guess.y)
-    return _verdict(field, local, pose, info, cfg, moved=moved, faceless_out=faceless_out)
+    turned = abs(wrap_angle(pose.a - seed.a))
+    return _verdict(field, local, pose, info, cfg, moved=moved, turned=turned, faceless_out=faceless_out)
 
 
 def _evenly(points: npt.NDArray[_T], count: int) -> npt.NDArray[_T]:
@@ -584,6 +586,7 @@ def _verdict(
     cfg: MatchingConfig,
     *,
     moved: float,
+    turned: float,
     faceless_out: bool,
 ) -> Match:
     """The match's figures: beams on mapped cells counted over the whole scan (two lookups a
@@ -638,7 +641,18 @@ def _verdict(
     strayed = moved > cfg.search_xy + field.resolution
     if strayed and not reason:
         reason = f"the refinement left the search window ({moved:.2f} m from the seed)"
-    return Match(pose, not reason, reason, n_mapped, fraction, crossing, conditioning, info, strayed)
+    # The same for the heading, whose coarse window the refinement may leave too: where the walls
+    # leave a direction free (a corridor, one wall in view), a slide along it can turn the fit
+    # with it (head27: gen:11's exit, 34 cm along and 4.7 degrees round, every other test passed
+    # but the conditioning, and a corridor's heading is taken whole).
+    turned_away = math.degrees(turned) > cfg.search_angle + cfg.heading_stray
+    if turned_away and not reason:
+        reason = (
+            f"the refinement turned out of the search window ({math.degrees(turned):.1f} deg from the seed)"
+        )
+    return Match(
+        pose, not reason, reason, n_mapped, fraction, crossing, conditioning, info, strayed, turned_away
+    )
 
 
 def _crossing_fraction(field: DistanceField, local: FloatArray, pose: Pose2D, cfg: MatchingConfig) -> float:
