@@ -228,6 +228,21 @@ def test_a_match_is_fused_by_its_information_across_a_corridor_and_odometry_keep
     assert abs(pose.x - 1.0) < 1e-6
 
 
+def test_a_corridor_s_match_that_slid_is_partial_but_one_that_turned_out_of_the_window_is_poor() -> None:
+    # A corridor (the conditioning failed) takes the match's heading whole and its position across
+    # only: a slide along it (strayed) costs nothing, but a turn out of the heading window would be
+    # taken whole (head27: gen:11's exit, 4.7 degrees). Accepted or corridor, a turned match is poor.
+    loc = localiser_on(CFG)
+    corridor = Match(
+        Pose2D(1.3, 2.0, 0.0), False, "corridor", 500, 0.95, 0.0, 0.004, np.diag([500.0, 1e6, 1e5])
+    )
+    assert loc._judge(dataclasses.replace(corridor, strayed=True)) is Verdict.PARTIAL
+    assert loc._judge(dataclasses.replace(corridor, turned=True)) is Verdict.POOR
+    assert loc.poor_streak == 1
+    walls = dataclasses.replace(corridor, conditioning=0.8, turned=True, reason="turned")
+    assert loc._judge(walls) is Verdict.POOR
+
+
 def _mapped_turned(world: object, cfg: object, poses: list[Pose2D], turn: float) -> OccupancyGrid:
     """A grid of clean scans at the true poses written as if the map had turned ``turn`` rad about
     the map frame's origin: the map a heading error written into it makes."""

@@ -190,6 +190,29 @@ def test_a_refinement_that_leaves_the_search_window_is_not_accepted(
     assert pinned.strayed and not pinned.accepted and "left the search window" in pinned.reason
 
 
+def test_a_refinement_that_turns_out_of_the_heading_window_is_not_accepted(
+    maze: tuple[list[Pose2D], DistanceField],
+) -> None:
+    # The walls' heading lies 3 degrees from the seed's. With the shipped 6-degree window it is
+    # taken; from a window of nothing only the refinement turns there, more than heading_stray
+    # past the window: refused, while the position stayed within its window. With the stray
+    # allowed to 180 degrees (off) the same match is accepted.
+    poses, field = maze
+    las = laser(world_of(3, CFG), CFG.sim.laser, seed=13)
+    truth = Pose2D(poses[20].x, poses[20].y, 0.4)
+    guess = Pose2D(truth.x, truth.y, truth.a + math.radians(3.0))
+    scan = las.scan(truth, 0.0)
+    wide = match(field, scan, guess, CFG.matching)
+    assert wide.accepted and not wide.turned and errors(wide.pose, truth)[1] < 0.3
+    narrow = dataclasses.replace(CFG.matching, search_angle=0.0, heading_stray=1.0)
+    pinned = match(field, scan, guess, narrow)
+    assert errors(pinned.pose, truth)[1] < 0.5  # the refinement alone turned there
+    assert pinned.turned and not pinned.strayed and not pinned.accepted
+    assert "turned out of the search window" in pinned.reason
+    free = match(field, scan, guess, dataclasses.replace(narrow, heading_stray=180.0))
+    assert free.accepted and not free.turned and free.pose == pinned.pose
+
+
 def test_the_coarse_search_alone_lands_within_a_cell_and_a_step(
     maze: tuple[list[Pose2D], DistanceField],
 ) -> None:
