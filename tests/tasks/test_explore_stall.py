@@ -20,7 +20,7 @@ from pico.tasks.explore import Explorer
 from pico.tasks.explore_mode import Mode
 from pico.tasks.manager import Sight, TaskManager
 from pico.tasks.params import explore_params, manager_params
-from pico.tasks.walls_behind import behind
+from pico.tasks.walls_behind import Ends, behind
 from pico.types import Odometry, Pose2D
 from tests.tasks.test_door_ring import SIDES
 from tests.tasks.test_pass_watch import sight
@@ -79,12 +79,10 @@ def test_the_walls_behind_pico_come_from_the_map_and_those_in_view_do_not() -> N
     logodds[:, 20 + round(0.3 / r)] = CFG.occupancy.logodds_max  # and one across x = +0.3 m, ahead
     grid.replace((-20, -20), logodds)
     beams = np.linspace(-2.0, 2.0, 81)
-    x, y = behind(grid, np.cos(beams), np.sin(beams), Odometry(0.0, 0.0, 0.0, 0.0), 0.7, end_corners=False)
+    x, y = behind(grid, np.cos(beams), np.sin(beams), Odometry(0.0, 0.0, 0.0, 0.0), 0.7, ends="off")
     assert x.size > 0 and np.all(x < -0.25) and np.all(np.abs(np.arctan2(y, x)) > 2.0)
     assert np.all(np.hypot(x, y) <= 0.7)
-    turned = behind(
-        grid, np.cos(beams), np.sin(beams), Odometry(0.0, 0.0, math.pi, 0.0), 0.7, end_corners=False
-    )[0]
+    turned = behind(grid, np.cos(beams), np.sin(beams), Odometry(0.0, 0.0, math.pi, 0.0), 0.7, ends="off")[0]
     assert turned.size == x.size and np.all(turned < -0.25)  # the same wall count, the other one now
 
 
@@ -269,11 +267,54 @@ def test_a_wall_end_behind_pico_counts_at_its_cells_nearest_corner_with_memory_e
     grid.replace((-20, -20), logodds)
     beams = np.linspace(-1.5, 1.5, 61)  # the laser sees ahead; the wall lies behind to the right
     odom = Odometry(0.0, 0.0, 0.0, 0.0)
-    x0, y0 = behind(grid, np.cos(beams), np.sin(beams), odom, 0.7, end_corners=False)
-    x1, y1 = behind(grid, np.cos(beams), np.sin(beams), odom, 0.7, end_corners=True)
+    x0, y0 = behind(grid, np.cos(beams), np.sin(beams), odom, 0.7, ends="off")
+    x1, y1 = behind(grid, np.cos(beams), np.sin(beams), odom, 0.7, ends="cell")
     assert x0.size == x1.size > 1
     moved = (x0 != x1) | (y0 != y1)
     assert moved.sum() == 1  # the end cell only
     k = int(np.argmax(moved))
     assert x1[k] == pytest.approx(-0.2) and y1[k] == pytest.approx(-0.25)  # its corner nearest PICO
     assert math.hypot(x1[k], y1[k]) < math.hypot(x0[k], y0[k]) - 0.02
+
+
+def test_with_memory_ends_unseen_a_wall_end_keeps_the_face_the_laser_saw_and_reaches_to_its_unseen_side() -> (
+    None
+):
+    """chubu2017 ran out of time with ``memory_ends`` "cell": an end cell's square's nearest point
+    also stood in front of the face the map saw. With "unseen", along an axis on which all the
+    cell's returns came from one side the point keeps their mean on PICO's side: seen from PICO's
+    side, the end moves only along the wall; seen from the far side (PICO came round, 86), it
+    reaches the square's edge as with "cell"."""
+
+    def end_point(quadrants: tuple[int, ...], ends: Ends) -> tuple[float, float]:
+        grid = OccupancyGrid(CFG.occupancy)
+        r = grid.resolution
+        logodds = np.zeros((40, 40), dtype=np.float32)
+        row, last = 20 - round(0.3 / r), 20 - round(0.2 / r) - 1  # y -0.3 .. -0.25 m, x up to -0.2 m
+        logodds[row, : last + 1] = CFG.occupancy.logodds_max
+        grid.replace((-20, -20), logodds)
+        grid.hit_scans[row, : last + 1, list(quadrants)] = 1  # mean returns at the cells' centres
+        beams = np.linspace(-1.5, 1.5, 61)
+        x, y = behind(grid, np.cos(beams), np.sin(beams), Odometry(0.0, 0.0, 0.0, 0.0), 0.7, ends=ends)
+        k = int(np.argmax(x))  # the end cell: the wall's point nearest x = 0
+        return float(x[k]), float(y[k])
+
+    from_above, from_below = (0, 2), (1, 3)  # beams going -y (PICO's side) or +y (the far side)
+    assert end_point(from_above, "off") == pytest.approx((-0.225, -0.275), abs=1e-4)
+    assert end_point(from_above, "cell") == pytest.approx((-0.2, -0.25), abs=1e-4)
+    assert end_point(from_above, "unseen") == pytest.approx((-0.2, -0.275), abs=1e-4)  # the seen face stays
+    # PICO on the far side of the face seen: the unseen face may lie anywhere up to the square's edge.
+    assert end_point(from_below, "unseen") == pytest.approx((-0.2, -0.25), abs=1e-4)
+
+
+def test_unseen_bounds_cut_a_square_at_the_mean_return_on_the_side_its_beams_came_from() -> None:
+    """Beams all going +x met a face turned to -x: the material lies at x >= their mean; all going
+    -y: at y <= it; beams from both sides along an axis leave the square whole along it."""
+    from pico.tasks.walls_behind import _unseen_bounds
+
+    lo, hi = np.array([[0.0, 0.0], [0.0, 0.0]]), np.array([[0.05, 0.05], [0.05, 0.05]])
+    mean = np.array([[0.02, 0.03], [0.02, 0.03]])
+    scans = np.array([[0, 0, 1, 0], [1, 1, 1, 1]], dtype=np.uint16)  # quadrant 2: dx > 0, dy <= 0; all
+    a, b = _unseen_bounds(scans, mean, lo, hi)
+    assert a[0].tolist() == [0.02, 0.0] and b[0].tolist() == [0.05, 0.03]
+    assert a[1].tolist() == [0.0, 0.0] and b[1].tolist() == [0.05, 0.05]

@@ -69,7 +69,7 @@ class ExploreConfig:
     stall_time: float = bounded(1.0, 60.0)
     stall_distance: float = bounded(0.01, 1.0)
     memory_reach: float = bounded(0.0, 2.0)
-    memory_ends: bool
+    memory_ends: Literal["off", "cell", "unseen"]
     beyond_depth: float = bounded(0.0, 3.0)
     stranded_tries: int = bounded(0, 100)
     stranded_by_cost: bool

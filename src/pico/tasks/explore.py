@@ -630,9 +630,7 @@ class Explorer:
         map's walls behind the laser's view within ``memory_reach``."""
         view = sight.view
         e = self.p.explore
-        return scan_and_walls_behind(
-            self._grid(), view.x, view.y, odom, e.memory_reach, end_corners=e.memory_ends
-        )
+        return scan_and_walls_behind(self._grid(), view.x, view.y, odom, e.memory_reach, ends=e.memory_ends)
 
     def _finish(self, now: float, sight: Sight, odom: Odometry) -> Intent:
         assert self._run_out is not None

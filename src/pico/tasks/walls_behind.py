@@ -8,11 +8,15 @@ live scan. A pure function over the grid: no state, no clock.
 from __future__ import annotations
 
 import math
+from typing import Literal
 
 import numpy as np
+import numpy.typing as npt
 
-from pico.mapping.grid import BoolArray, IntArray, OccupancyGrid, logodds_of
+from pico.mapping.grid import QUADRANTS, BoolArray, IntArray, OccupancyGrid, logodds_of
 from pico.types import FloatArray, Odometry
+
+Ends = Literal["off", "cell", "unseen"]
 
 
 def behind(
@@ -22,16 +26,19 @@ def behind(
     odom: Odometry,
     reach: float,
     *,
-    end_corners: bool,
+    ends: Ends,
 ) -> tuple[FloatArray, FloatArray]:
     """The map's walls within ``reach`` of PICO outside the laser's field of view, in the robot frame:
     the follower's outline cap and turning room know what PICO passed. Turning round a wall's end,
     it swung its back corner into the end it could no longer see (gen:32: 0.024 m). Only outside
     the view: in it the live scan has the last word (an opened door is still a wall on the map).
 
-    ``end_corners``: a wall's end cell (``_ends``) counts as its square's point nearest PICO, not its
-    mean return: the map saw one face of the wall, and the end's corner on the unseen face lies up
-    to a wall's thickness across (86: 0.088 m, the follower's point 3.6 cm off it)."""
+    ``ends``: "off", each cell counts at its mean return. "cell": a wall's end cell (``_ends``)
+    counts as its square's point nearest PICO: the map saw one face of the wall, and the end's corner
+    on the unseen face lies up to a wall's thickness across (86: 0.088 m, the follower's point 3.6 cm
+    off it). "unseen": the same, but along an axis on which all the cell's returns came from one side,
+    the point stays on the material's side of their mean: a face the laser saw is where it was seen
+    (``_unseen_bounds``)."""
     if grid.logodds.size == 0 or scan_x.size == 0:
         return np.zeros(0), np.zeros(0)
     r = grid.resolution
@@ -53,8 +60,8 @@ def behind(
     if rows.size == 0:
         return np.zeros(0), np.zeros(0)
     pts = grid.wall_points((rows + r0) * nx + cols + c0)
-    if end_corners:
-        pts = _nearest_at_ends(grid, occ, (rows, cols), (r0, c0), pts, odom=odom)
+    if ends != "off":
+        pts = _nearest_at_ends(grid, occ, (rows, cols), (r0, c0), pts, odom=odom, unseen=ends == "unseen")
     dx, dy = pts[:, 0] - odom.x, pts[:, 1] - odom.y
     c, s = math.cos(odom.a), math.sin(odom.a)
     x, y = c * dx + s * dy, -s * dx + c * dy
@@ -90,9 +97,11 @@ def _nearest_at_ends(
     pts: FloatArray,
     *,
     odom: Odometry,
+    unseen: bool,
 ) -> FloatArray:
     """``pts`` (map frame, one per cell (rows, cols) of the window whose first cell is the grid's row
-    and column ``corner``) with each end cell's (``_ends``) replaced by its square's point nearest PICO."""
+    and column ``corner``) with each end cell's (``_ends``) replaced by its square's point nearest PICO;
+    with ``unseen``, by that of the part of its square ``_unseen_bounds`` leaves."""
     rows, cols = cells
     r0, c0 = corner
     ends = _ends(occ, rows, cols)
@@ -101,10 +110,35 @@ def _nearest_at_ends(
     r = grid.resolution
     ox, oy = grid.origin
     x0, y0 = ox + r * (cols[ends] + c0), oy + r * (rows[ends] + r0)
+    lo, hi = np.column_stack((x0, y0)), np.column_stack((x0 + r, y0 + r))
+    if unseen:
+        flat = (rows[ends] + r0) * grid.shape[1] + cols[ends] + c0
+        lo, hi = _unseen_bounds(grid.hit_scans.reshape(-1, QUADRANTS)[flat], pts[ends], lo, hi)
     out = pts.copy()
-    out[ends, 0] = np.clip(odom.x, x0, x0 + r)
-    out[ends, 1] = np.clip(odom.y, y0, y0 + r)
+    out[ends, 0] = np.clip(odom.x, lo[:, 0], hi[:, 0])
+    out[ends, 1] = np.clip(odom.y, lo[:, 1], hi[:, 1])
     return out
+
+
+def _unseen_bounds(
+    scans: npt.NDArray[np.uint16], mean: FloatArray, lo: FloatArray, hi: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """The cells' squares (``lo``, ``hi``: (W, 2) corners, map frame) cut at their mean returns
+    ``mean`` along each axis on which every return came from one side (``scans``: the cells'
+    ``hit_scans`` rows, by the quadrant of the beam's direction, ``grid.quadrant``): beams all going
+    +x met the material's face turned to -x, so it lies at x >= their mean, and the square's part
+    in front of it is free, seen through. A wall seen from one side keeps its seen face; its
+    unseen face and its end may lie anywhere in the rest of the square (86)."""
+    lo, hi = lo.copy(), hi.copy()
+    seen = scans > 0
+    # quadrant = 2 (dx > 0) + (dy > 0): axis 0 (x) splits {2, 3} from {0, 1}, axis 1 (y) {1, 3} from {0, 2}
+    for axis, plus in ((0, (2, 3)), (1, (1, 3))):
+        minus = tuple(q for q in range(QUADRANTS) if q not in plus)
+        up = seen[:, plus].any(axis=1)
+        down = seen[:, minus].any(axis=1)
+        lo[:, axis] = np.where(up & ~down, np.maximum(lo[:, axis], mean[:, axis]), lo[:, axis])
+        hi[:, axis] = np.where(down & ~up, np.minimum(hi[:, axis], mean[:, axis]), hi[:, axis])
+    return lo, hi
 
 
 def scan_and_walls_behind(
@@ -114,9 +148,9 @@ def scan_and_walls_behind(
     odom: Odometry,
     reach: float,
     *,
-    end_corners: bool,
+    ends: Ends,
 ) -> tuple[FloatArray, FloatArray]:
     """The live scan's points and, after them, the map's walls behind PICO (robot frame): what the
     follower and the run-out's guard keep their margin from."""
-    bx, by = behind(grid, view_x, view_y, odom, reach, end_corners=end_corners)
+    bx, by = behind(grid, view_x, view_y, odom, reach, ends=ends)
     return np.concatenate((view_x, bx)), np.concatenate((view_y, by))
