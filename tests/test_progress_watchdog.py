@@ -5,6 +5,8 @@ from __future__ import annotations
 import itertools
 import math
 
+import pytest
+
 from pico.runtime.watchdog import ProgressMonitor
 from pico.types import Odometry
 from sim.config import SimRunConfig, default_sim_run_config, load_sim_run_config
@@ -54,6 +56,9 @@ def test_circling_a_room_wider_than_the_radius_is_progress() -> None:
     assert feed(ProgressMonitor(W), 3.0 * W.progress_window, circle) == []
 
 
+# 140 simulated seconds: 15 s of CPU, 45 s of wall time when benches share the two cores
+# (measured), too near the suite's 60 s hang limit.
+@pytest.mark.timeout(240)
 def test_the_pocket_start_livelocks_without_the_watchdog_and_escapes_with_it() -> None:
     """sim/worlds/pocket.toml: a 0.7 m pocket, its end wall 0.5 m ahead, the layout turned 3 degrees.
 
