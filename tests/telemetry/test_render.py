@@ -162,6 +162,19 @@ def test_a_file_that_is_not_mcap_is_the_users_error(
     assert "bad.mcap" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize("content", [b"", b"vm\n", b"\x89MCAP0\r\n", b"\x89MCAP0\r\n\x01\x02"])
+def test_a_file_too_short_for_mcap_is_the_users_error(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], content: bytes
+) -> None:
+    """Shorter than MCAP's header and footer: the reader's own unpacking failed with a traceback."""
+    bad = tmp_path / "short.mcap"
+    bad.write_bytes(content)
+    assert main(["render", str(bad), "-o", str(tmp_path / "x.png")]) == 2
+    err = capsys.readouterr().err
+    assert "short.mcap: not a" in err
+    assert "Traceback" not in err
+
+
 def test_render_command_draws_a_saved_map(tmp_path: Path) -> None:
     from pico.mapping.grid import OccupancyGrid
     from pico.mapping.mapfile import save_map

@@ -10,8 +10,10 @@ itself would have placed them.
 
 from __future__ import annotations
 
+import errno
 import json
 import math
+import struct
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -29,6 +31,12 @@ from pico.maze import World
 from pico.telemetry import topics as t
 from pico.telemetry.worldmeta import world_from_json
 from pico.types import FloatArray, Pose2D
+
+MCAP_MAGIC = b"\x89MCAP0\r\n"  # the first and last 8 bytes of every MCAP file (the MCAP spec)
+# The reader raises its own errors for records it cannot parse, but a file cut short surfaces
+# as struct.error or EOFError from the unpacking beneath it, or as EINVAL from seeking to a
+# footer before the file's start.
+READ_ERRORS = (McapError, struct.error, EOFError, OSError)
 
 NODE_MERGE = 0.05  # m: detections of one node from many scans fall within this; drawn once
 DOOR_MERGE = 0.1  # m: the same for the middle of a door
@@ -119,12 +127,28 @@ def open_reader(path: Path) -> tuple[McapReader, Any]:
         stream = path.open("rb")
     except OSError as exc:
         raise UserError(f"cannot open the recording: {exc.strerror}", source=str(path)) from exc
+    head = stream.read(len(MCAP_MAGIC))
+    if head != MCAP_MAGIC:
+        stream.close()
+        raise UserError(
+            f"not an MCAP recording: it starts with {head!r}, an MCAP file with {MCAP_MAGIC!r}",
+            source=str(path),
+        )
+    stream.seek(0)
     try:
         reader = make_reader(stream, decoder_factories=[ProtobufDecoderFactory(), JsonDecoderFactory()])
-    except McapError as exc:
+    except READ_ERRORS as exc:
         stream.close()
-        raise UserError(f"not a readable MCAP recording ({exc})", source=str(path)) from exc
+        raise UserError(f"not a readable MCAP recording ({_described(exc)})", source=str(path)) from exc
     return reader, stream
+
+
+def _described(exc: Exception) -> str:
+    # struct.error's text ("unpack requires a buffer of 8 bytes") says nothing of the file.
+    short = isinstance(exc, struct.error | EOFError) or (
+        isinstance(exc, OSError) and exc.errno == errno.EINVAL
+    )
+    return "cut short" if short else str(exc)
 
 
 def decoded(path: Path, topics: Iterable[str] | None = None) -> Iterator[tuple[str, int, Any]]:
@@ -133,8 +157,8 @@ def decoded(path: Path, topics: Iterable[str] | None = None) -> Iterator[tuple[s
     try:
         for _schema, channel, message, value in reader.iter_decoded_messages(topics=topics):
             yield channel.topic, message.log_time, value
-    except McapError as exc:
-        raise UserError(f"not a readable MCAP recording ({exc})", source=str(path)) from exc
+    except READ_ERRORS as exc:
+        raise UserError(f"not a readable MCAP recording ({_described(exc)})", source=str(path)) from exc
     finally:
         stream.close()
 
@@ -143,8 +167,8 @@ def metadata(path: Path) -> dict[str, dict[str, str]]:
     reader, stream = open_reader(path)
     try:
         return {m.name: dict(m.metadata) for m in reader.iter_metadata()}
-    except McapError as exc:
-        raise UserError(f"not a readable MCAP recording ({exc})", source=str(path)) from exc
+    except READ_ERRORS as exc:
+        raise UserError(f"not a readable MCAP recording ({_described(exc)})", source=str(path)) from exc
     finally:
         stream.close()
 
