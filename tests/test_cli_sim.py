@@ -83,6 +83,27 @@ def test_a_generated_world_runs_and_a_bad_spec_exits_2(capsys: pytest.CaptureFix
     assert "expected gen:SEED with a whole number" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize(
+    ("args", "named"),
+    [
+        (["--sim", TINY, "--time-budget", "-1"], "--time-budget: must be a finite number of seconds above 0"),
+        (
+            ["--sim", TINY, "--time-budget", "nan"],
+            "--time-budget: must be a finite number of seconds above 0",
+        ),
+        (["--sim", TINY, "--attempts", "0"], "--attempts: must be at least 1, found 0"),
+        (["bench", TINY, "--workers", "0"], "--workers: must be at least 1, found 0"),
+        (["bench", TINY, "--seeds", "two"], "--seeds: expected a whole number, found 'two'"),
+    ],
+)
+def test_a_count_or_budget_out_of_range_exits_2_naming_the_option(
+    capsys: pytest.CaptureFixture[str], args: list[str], named: str
+) -> None:
+    """These once ran on and exited 1 without a word (a budget of -1 s ends every attempt at once)."""
+    assert main(args) == 2
+    assert named in capsys.readouterr().err
+
+
 def test_the_default_strategy_comes_from_the_config(capsys: pytest.CaptureFixture[str]) -> None:
     main(["--sim", TINY, "--json", "-q", "--time-budget", "1", "--set", "strategy.name=random"])
     assert [r["strategy"] for r in reports(capsys.readouterr().out)] == ["random"]

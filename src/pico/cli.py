@@ -31,6 +31,28 @@ class _Parser(argparse.ArgumentParser):
         raise UserError(message)
 
 
+def _count(text: str) -> int:
+    """A whole number of at least 1 (attempts, seeds, workers): argparse names the option on error."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, found {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, found {value}")
+    return value
+
+
+def _seconds(text: str) -> float:
+    """A time budget in seconds: finite and above zero."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, found {text!r}") from None
+    if not 0.0 < value < float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a finite number of seconds above 0, found {text!r}")
+    return value
+
+
 def _common(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--config",
@@ -75,10 +97,10 @@ def build_run_parser() -> argparse.ArgumentParser:
         "--seed", type=int, default=0, help="seed of the run's one random generator (default 0)"
     )
     parser.add_argument(
-        "--attempts", type=int, default=None, help="attempts in the time budget (default: config)"
+        "--attempts", type=_count, default=None, help="attempts in the time budget (default: config)"
     )
     parser.add_argument(
-        "--time-budget", type=float, default=None, metavar="S", help="seconds for all attempts"
+        "--time-budget", type=_seconds, default=None, metavar="S", help="seconds for all attempts"
     )
     parser.add_argument("--realtime", action="store_true", help="pace the simulation to the wall clock")
     parser.add_argument("--json", action="store_true", help="print the attempt reports as JSON")
@@ -153,15 +175,15 @@ def build_bench_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--strategy", default="pledge", help="comma-separated strategies (default pledge)")
     parser.add_argument(
-        "--seeds", type=int, default=1, metavar="N", help="seeds 0..N-1 per world and strategy"
+        "--seeds", type=_count, default=1, metavar="N", help="seeds 0..N-1 per world and strategy"
     )
     parser.add_argument(
-        "--workers", type=int, default=None, metavar="N", help="processes (default: all cores)"
+        "--workers", type=_count, default=None, metavar="N", help="processes (default: all cores)"
     )
-    parser.add_argument("--time-budget", type=float, default=None, metavar="S", help="seconds per run")
+    parser.add_argument("--time-budget", type=_seconds, default=None, metavar="S", help="seconds per run")
     parser.add_argument(
         "--attempts",
-        type=int,
+        type=_count,
         default=1,
         metavar="N",
         help="attempts per run in its budget (default 1); with more, the table has a line per attempt and one for all",
@@ -197,7 +219,9 @@ def build_serve_sim_parser() -> argparse.ArgumentParser:
         "--fault", action="append", default=[], metavar="FAULT", help="inject a link fault (repeatable)"
     )
     parser.add_argument("--seed", type=int, default=0, help="the simulator's seed (default 0)")
-    parser.add_argument("--time-budget", type=float, default=None, metavar="S", help="the attempt's seconds")
+    parser.add_argument(
+        "--time-budget", type=_seconds, default=None, metavar="S", help="the attempt's seconds"
+    )
     parser.add_argument(
         "--linger",
         type=float,
