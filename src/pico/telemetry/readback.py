@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import errno
 import json
+import logging
 import math
 import struct
 from collections.abc import Callable, Iterable, Iterator
@@ -29,14 +30,16 @@ from mcap_protobuf.decoder import DecoderFactory as ProtobufDecoderFactory
 from pico.errors import UserError
 from pico.maze import World
 from pico.telemetry import topics as t
+from pico.telemetry.salvage import MCAP_MAGIC, closed, salvage
 from pico.telemetry.worldmeta import world_from_json
 from pico.types import FloatArray, Pose2D
 
-MCAP_MAGIC = b"\x89MCAP0\r\n"  # the first and last 8 bytes of every MCAP file (the MCAP spec)
 # The reader raises its own errors for records it cannot parse, but a file cut short surfaces
 # as struct.error or EOFError from the unpacking beneath it, or as EINVAL from seeking to a
 # footer before the file's start.
 READ_ERRORS = (McapError, struct.error, EOFError, OSError)
+
+log = logging.getLogger("pico.telemetry")
 
 NODE_MERGE = 0.05  # m: detections of one node from many scans fall within this; drawn once
 DOOR_MERGE = 0.1  # m: the same for the middle of a door
@@ -182,8 +185,31 @@ def _pose_row(ns: int, msg: Any) -> tuple[float, float, float, float] | None:
     return (ns * 1e-9, p.position.x, p.position.y, yaw)
 
 
+def _contents(
+    path: Path, topics: list[str]
+) -> tuple[dict[str, dict[str, str]], Iterable[tuple[str, int, Any]]]:
+    """The metadata and the messages on ``topics``: the whole file, or what precedes a cut."""
+    open_reader(path)[1].close()  # the same refusals as for a whole file: missing, or no MCAP at all
+    if closed(path):
+        return metadata(path), decoded(path, topics)
+    found = salvage(path, [ProtobufDecoderFactory(), JsonDecoderFactory()], topics)
+    if not found.metadata and not found.messages:
+        raise UserError(
+            f"not a readable MCAP recording (cut short before any record: {found.cut})", source=str(path)
+        )
+    last = found.messages[-1][1] * 1e-9 if found.messages else 0.0
+    log.warning(
+        "%s: never closed (the run was cut off); drawing what came before the cut, %d messages up to %.1f s (%s)",
+        path,
+        len(found.messages),
+        last,
+        found.cut,
+    )
+    return found.metadata, found.messages
+
+
 def read_run(path: Path) -> RunTrace:
-    meta = metadata(path)
+    meta, messages = _contents(path, [t.POSE_TRUTH, t.POSE_ESTIMATE, t.PERCEPTION])
     source = str(path)
     world = world_from_json(meta[t.META_WORLD]["json"], source) if t.META_WORLD in meta else None
     attempts = sorted(
@@ -196,7 +222,7 @@ def read_run(path: Path) -> RunTrace:
     door_seen: list[tuple[float, float, float, float, float]] = []
     walls_seen: list[tuple[float, float, float, float, float]] = []
     percepts = 0
-    for topic, ns, msg in decoded(path, [t.POSE_TRUTH, t.POSE_ESTIMATE, t.PERCEPTION]):
+    for topic, ns, msg in messages:
         if topic == t.PERCEPTION:
             stamp = ns * 1e-9
             for entity in msg.entities:
