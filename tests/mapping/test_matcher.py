@@ -328,3 +328,30 @@ def test_the_refinements_pairing_by_index_is_the_masked_pairing_to_the_bit(
         x, y = pose.x + c * local[:, 0] - s * local[:, 1], pose.y + s * local[:, 0] + c * local[:, 1]
         unpaired += int((~_lines(field, x, y, *_sides(x - pose.x, y - pose.y))[2]).sum())
     assert unpaired > 0  # the masked beams were there to be left out
+
+
+def test_a_grazing_beam_pairs_with_its_own_face_of_a_thin_wall_with_face_by_normal() -> None:
+    """loc28: a beam whose own quadrant of a wall cell has no returns pairs with a neighbouring
+    quadrant. The neighbour along the beam's dominant direction is the wall's other face when the
+    beam grazes the wall (more than 45 degrees off its normal): here 3 cm behind the face it ends
+    on, as gen:70's map turned by such pairs. ``face_by_normal`` takes the neighbour on the same
+    side of the wall's normal: the face the beam ends on."""
+    south, north = 1.01, 1.04  # one row of 5 cm cells holds both faces of a 3 cm wall
+    grid = OccupancyGrid(CFG.occupancy)
+    xs = np.linspace(-0.6, 0.6, 121)
+    for laser_at, y in (((-1.5, 0.4), south), ((1.5, 1.65), north)):
+        # From the south-west only up-and-right beams (quadrant 3) see the south face; from the
+        # north-east only down-and-left ones (quadrant 0) the north face.
+        local = np.column_stack((xs - laser_at[0], np.full_like(xs, y - laser_at[1])))
+        for _ in range(6):  # enough returns to make wall cells
+            grid.integrate_points(local, np.hypot(local[:, 0], local[:, 1]), Pose2D(*laser_at, 0.0))
+    end = np.array([[0.3, south]])
+    d = end - np.array([1.5, 0.6])  # up and left (quadrant 1), 71 degrees off the normal
+    faces = {}
+    for on in (False, True):
+        field = distance_field(grid, dataclasses.replace(CFG.matching, face_by_normal=on))
+        m, n, found = _lines(field, end[:, 0], end[:, 1], *_sides(d[:, 0], d[:, 1]))
+        assert found[0] and abs(n[0, 1]) > 0.99
+        faces[on] = float(m[0, 1])
+    assert abs(faces[True] - south) < 0.005  # the face it ends on
+    assert abs(faces[False] - north) < 0.005  # without: the other face, the wall's thickness behind

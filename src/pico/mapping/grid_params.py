@@ -48,3 +48,4 @@ class MatchingConfig:
     max_crossing_fraction: float = bounded(0.0, 1.0)
     min_conditioning: float = bounded(0.0, 1.0)
     heading_stray: float = bounded(0.0, 180.0)
+    face_by_normal: bool

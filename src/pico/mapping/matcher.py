@@ -71,6 +71,9 @@ class DistanceField:
     # pairs with no wall (the older wall within reach would pull it, as a stale field did).
     # None when nothing is held back.
     held: BoolArray | None = None
+    # A beam whose own quadrant of its wall cell is unseen pairs with the neighbouring quadrant on
+    # the same side of the wall's normal (``_pairs``); False: of the beam's dominant direction.
+    face_by_normal: bool = False
 
     def nearest_wall(self, flat: IntArray) -> IntArray:
         """The row of the nearest wall cell within reach of each cell (flat indices), -1 beyond."""
@@ -171,6 +174,7 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig, memo: FieldMemo | N
         grid.known(),
         grid.version,
         _held(grid.held_back(), wall.shape),
+        cfg.face_by_normal,
     )
 
 
@@ -509,6 +513,15 @@ def _pairs(
     w = np.maximum(w, 0)
     seen = field.face_seen.reshape(-1)
     face = w * QUADRANTS
+    if field.face_by_normal:
+        # The neighbour that sees the same face shares the sign of the beam's component along the
+        # wall's normal, not along its own dominant direction: the two differ for a beam grazing the
+        # wall (more than 45 degrees off the normal), whose dominant neighbour is the other face, a
+        # wall's thickness behind (loc28: gen:70's map turned 0.15 degrees by 37 such beams at 2.3 m).
+        # A cell with no normal (a post) keeps the beam's own choice.
+        n = field.normals.take(w, axis=0)
+        nx_, ny_ = np.abs(n[:, 0]), np.abs(n[:, 1])
+        side = np.where(nx_ + ny_ > 0.0, np.where(nx_ >= ny_, q ^ 1, q ^ 2), side)
     own, near = seen.take(face + q), seen.take(face + side)  # takes: the gathers of an index, cheaper
     pick = np.where(own | ~near, q, side)
     found &= field.lined.take(w) & (own | near | ~field.any_seen.take(w))
