@@ -236,11 +236,32 @@ def test_a_corridor_s_match_that_slid_is_partial_but_one_that_turned_out_of_the_
     corridor = Match(
         Pose2D(1.3, 2.0, 0.0), False, "corridor", 500, 0.95, 0.0, 0.004, np.diag([500.0, 1e6, 1e5])
     )
-    assert loc._judge(dataclasses.replace(corridor, strayed=True)) is Verdict.PARTIAL
-    assert loc._judge(dataclasses.replace(corridor, turned=True)) is Verdict.POOR
+    assert loc._judge(dataclasses.replace(corridor, strayed=True), 0.0) is Verdict.PARTIAL
+    assert loc._judge(dataclasses.replace(corridor, turned=True), 0.0) is Verdict.POOR
     assert loc.poor_streak == 1
     walls = dataclasses.replace(corridor, conditioning=0.8, turned=True, reason="turned")
-    assert loc._judge(walls) is Verdict.POOR
+    assert loc._judge(walls, 0.0) is Verdict.POOR
+
+
+def test_a_match_that_jumps_in_heading_while_tracking_is_poor_with_heading_jump() -> None:
+    # loc28: standing close to walls, one accepted match stepped 1.85 degrees from the seed's
+    # heading (the next stepped back): another fit. With heading_jump a step past it is poor while
+    # tracking; a smaller one, or one that ends a poor streak (the seed is in doubt), is judged as before.
+    jumpy = dataclasses.replace(CFG, matching=dataclasses.replace(CFG.matching, heading_jump=1.5))
+    walls = Match(
+        Pose2D(1.3, 2.0, math.radians(1.85)), True, "", 800, 0.9, 0.0, 0.8, np.diag([1e5, 1e5, 1e5])
+    )
+    corridor = dataclasses.replace(walls, accepted=False, reason="corridor", conditioning=0.004)
+    assert localiser_on(CFG)._judge(walls, 0.0) is Verdict.ACCEPTED  # off (180): as before
+    loc = localiser_on(jumpy)
+    assert loc._judge(walls, 0.0) is Verdict.POOR
+    assert loc.poor_streak == 1
+    assert loc._judge(walls, 0.0) is Verdict.ACCEPTED  # after a poor match: not tracking
+    assert loc._judge(corridor, 0.0) is Verdict.POOR
+    loc.poor_streak = 0
+    assert loc._judge(walls, math.radians(1.0)) is Verdict.ACCEPTED  # a step of 0.85 degrees
+    unmapped = dataclasses.replace(corridor, mapped_beams=10)
+    assert loc._judge(unmapped, 0.0) is Verdict.UNMAPPED  # no fit to jump to
 
 
 def _mapped_turned(world: object, cfg: object, poses: list[Pose2D], turn: float) -> OccupancyGrid:

@@ -49,3 +49,4 @@ class MatchingConfig:
     min_conditioning: float = bounded(0.0, 1.0)
     heading_stray: float = bounded(0.0, 180.0)
     face_by_normal: bool
+    heading_jump: float = bounded(0.0, 180.0)

@@ -230,7 +230,7 @@ class Localiser:
             m = match_points(field, local, pose, window, prior, faceless_out=self.axes_prior.exact)
             self.last = m
             was_lost = self.lost
-            verdict = self._judge(m)
+            verdict = self._judge(m, seed_pose.a)
             if verdict is Verdict.ACCEPTED and was_lost:
                 # The pose was in doubt: the match that ends it is taken whole. Only then: a
                 # covariance inflated by every poor match let the exit corridor's partial matches
@@ -396,7 +396,24 @@ class Localiser:
             self._since_field = 0
         return self.field
 
-    def _judge(self, m: Match) -> Verdict:
+    def _judge(self, m: Match, seed_heading: float) -> Verdict:
+        tracking = not self.poor_streak
+        verdict = self._verdict(m)
+        jump = abs(wrap_angle(m.pose.a - seed_heading))
+        if (
+            tracking
+            and verdict in (Verdict.ACCEPTED, Verdict.PARTIAL)
+            and jump > math.radians(self._recover.heading_jump)
+        ):
+            # While tracking, the seed's heading is the last match's, turned by odometry and the
+            # anchor: a match steps 0.1 degrees from it (median), under 0.9 at most; one that steps
+            # farther (clean gen:6, 1.85 degrees standing close to walls, the next match stepping
+            # back) has jumped to another fit, and its heading would be taken whole (loc28).
+            self.poor_streak += 1
+            return Verdict.POOR
+        return verdict
+
+    def _verdict(self, m: Match) -> Verdict:
         cfg = self._recover
         if m.accepted:
             self.poor_streak = 0
