@@ -73,6 +73,7 @@ class ExploreConfig:
     beyond_depth: float = bounded(0.0, 3.0)
     stranded_tries: int = bounded(0, 100)
     stranded_by_cost: bool
+    stranded_doors: bool
     reach_free: bool
     door_push: float = bounded(0.1, 5.0)
     ring_reach: float = bounded(0.3, 1.3)

@@ -27,7 +27,7 @@ from pico.strategy.hand import hand_order
 from pico.strategy.passes import PassMarks, marks_for
 from pico.strategy.planner import CostMap, cost_map, plan
 from pico.strategy.tour import toured
-from pico.strategy.tremaux import Goal, goals
+from pico.strategy.tremaux import Goal, Marks, goals, ringable
 from pico.strategy.way_out import Sighting
 from pico.tasks.explore_params import ExploreParams
 from pico.types import FloatArray, Odometry
@@ -119,7 +119,7 @@ class GoalChoice:
         if self.p.tremaux.order == "hand":
             found = hand_order(graph, marks, found, (odom.x, odom.y), self._travel(graph, odom))
         seen = len(self.visited)
-        queue = self._tries(graph, found, current, odom)
+        queue = self._tries(graph, found, current, odom, marks)
         while queue:
             key, tie, g, bound = heapq.heappop(queue)
             node = graph.nodes[g.node]
@@ -160,16 +160,25 @@ class GoalChoice:
         return Choice(graph, None, None, None, why, reached_frontier=len(self.visited) > seen)
 
     def _tries(
-        self, graph: JunctionGraph, found: list[Goal], current: tuple[float, float] | None, odom: Odometry
+        self,
+        graph: JunctionGraph,
+        found: list[Goal],
+        current: tuple[float, float] | None,
+        odom: Odometry,
+        marks: Marks | None = None,
     ) -> list[tuple[float, int, Goal, bool]]:
         """The goals to plan to, as a heap of (key, order, goal, key is a lower bound): the graph's
-        goals in ``ranked``'s order, then the stranded frontiers. With ``stranded_by_cost`` (the
+        goals in ``ranked``'s order, then the stranded frontiers (and with ``stranded_doors`` the
+        stranded door candidates among them by cost, given ``marks``). With ``stranded_by_cost`` (the
         nearest order only) a stranded frontier is keyed by its cost instead, the straight way standing
         for the planned one until it is planned (a lower bound), and ``keep_bonus`` cheaper when it is
         the goal driven to: the graph loses a way when a dead end is seen across it, and its frontier
         came after every goal of the graph however near (gen:27: 16 m off to the next and back)."""
         e = self.p.explore
         ranked, stranded = self.ranked(graph, found, current), self.stranded(graph, found, odom)
+        if e.stranded_doors and marks is not None:
+            doors = self.stranded_doors(graph, marks, found, odom, frontiers=bool(stranded))
+            stranded = sorted(stranded + doors, key=lambda g: (g.cost, g.node))
         by_cost = e.stranded_by_cost and self.p.tremaux.order == "nearest"
         out = [(float(i), i, g, False) for i, g in enumerate(ranked)]
         if by_cost:
@@ -233,6 +242,30 @@ class GoalChoice:
             out.append(
                 Goal(i, straight + self.p.tremaux.boundary_weight * max(n.boundary_distance, 0.0), False)
             )
+        return sorted(out, key=lambda g: (g.cost, g.node))[: e.stranded_tries]
+
+    def stranded_doors(
+        self, graph: JunctionGraph, marks: Marks, found: list[Goal], odom: Odometry, *, frontiers: bool
+    ) -> list[Goal]:
+        """The door candidates not rung yet on pieces of the graph not joined to PICO's, nearest first
+        by the straight way plus the boundary term and what a ring costs beside a frontier, as
+        ``tremaux.goals`` counts it (``frontiers``: some stranded frontier is tried too), for the
+        planner to try as the stranded frontiers are. Where the map is rough the skeleton breaks, and
+        a candidate past the break was no goal at all: degraded gen:55 with walls_stop_beams passed
+        the door's dead end at 18 s, and from 36 s on had "0 frontiers, 7 dead ends, 0 goals" and
+        Pledge's spells for 185 s, that dead end plausible, never rung and 12.8 m off by the planner."""
+        e, t, reached = self.p.explore, self.p.tremaux, {g.node for g in found}
+        frontiers = frontiers or any(not g.ring for g in found)
+        if t.ring == "last" and frontiers:
+            return []
+        stop = t.pass_cost if t.ring == "passing" else t.ring_cost
+        extra = stop + t.ring_growth * marks.rings if frontiers else 0.0
+        out = []
+        for i, n in enumerate(graph.nodes):
+            if i in reached or not ringable(graph, marks, i) or self._left_aside(n, e.arrive_radius):
+                continue
+            straight = math.hypot(n.x - odom.x, n.y - odom.y)
+            out.append(Goal(i, straight + t.boundary_weight * max(n.boundary_distance, 0.0) + extra, True))
         return sorted(out, key=lambda g: (g.cost, g.node))[: e.stranded_tries]
 
     def ranked(
