@@ -17,6 +17,7 @@ class GraphConfig:
     frontier_reach: float = bounded(0.0, 2.0)
     exit_margin: float = bounded(0.0, 5.0)
     door_radius: float = bounded(0.0, 5.0)
+    enclosing_loops: bool
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

@@ -113,7 +113,7 @@ def build_graph(grid: OccupancyGrid, cfg: GraphConfig) -> JunctionGraph:
     ends = skeleton & (count == 1)
     meets = skeleton & (count >= 3) & (crossings >= 3)
     node_of = _cluster(ends | meets)
-    raw_edges = _trace(skeleton, node_of)
+    raw_edges = _trace(skeleton, node_of, cfg.enclosing_loops)
     # Thinning ends a line about its corridor's half-width short of the free space's
     # end, so an end's reach into the unknown grows with its clearance. The reach runs
     # through free cells: unseen space behind a dead end's wall is no way on.
@@ -159,8 +159,18 @@ def _cluster(mask: BoolArray) -> dict[Cell, int]:
     return node_of
 
 
-def _trace(skeleton: BoolArray, node_of: dict[Cell, int]) -> list[tuple[int, int, list[Cell]]]:
-    """Every line of skeleton cells between two nodes, as (node, node, cells from the first to the last)."""
+def _trace(
+    skeleton: BoolArray, node_of: dict[Cell, int], enclosing: bool
+) -> list[tuple[int, int, list[Cell]]]:
+    """Every line of skeleton cells between two nodes, as (node, node, cells from the first to the last).
+
+    A line that comes back to its own node closes a loop; with ``enclosing`` (``strategy.graph.
+    enclosing_loops``) only once it is four cells out, the least that can go round a cell. Two cells
+    out it can enclose nothing: it is a staircase's corner cell beside the node (the node, the line's
+    first cell and its corner are three cells of one 2 x 2 block), and closing there made a 0.17 m
+    loop and lost the corridor beyond, walked from its far end only up to the corner (degraded gen:51
+    with walls_stop_beams: the door's corridor end a piece of junctions and loops, no dead end)."""
+    closes = 3 if enclosing else 2  # a line back at its own node closes when it holds more cells than this
     ny, nx = skeleton.shape
     # Steps along an axis first, so a staircase line visits its corner cells.
     order = sorted(RING, key=lambda d: abs(d[0]) + abs(d[1]))
@@ -192,7 +202,7 @@ def _trace(skeleton: BoolArray, node_of: dict[Cell, int]) -> list[tuple[int, int
                 here = path[-1]
                 ahead = [q for q in steps(here) if q not in walked and q != path[-2]]
                 nodes_ahead = [q for q in ahead if q in node_of]
-                if nodes_ahead and (len(path) > 2 or node_of[nodes_ahead[0]] != node):
+                if nodes_ahead and (len(path) > closes or node_of[nodes_ahead[0]] != node):
                     path.append(nodes_ahead[0])
                     lines.append((node, node_of[nodes_ahead[0]], path))
                     break
