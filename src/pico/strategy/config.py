@@ -17,6 +17,7 @@ class GraphConfig:
     frontier_reach: float = bounded(0.0, 2.0)
     exit_margin: float = bounded(0.0, 5.0)
     door_radius: float = bounded(0.0, 5.0)
+    enclosing_loops: bool
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -73,6 +74,7 @@ class ExploreConfig:
     beyond_depth: float = bounded(0.0, 3.0)
     stranded_tries: int = bounded(0, 100)
     stranded_by_cost: bool
+    stranded_doors: bool
     reach_free: bool
     door_push: float = bounded(0.1, 5.0)
     ring_reach: float = bounded(0.3, 1.3)
