@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import os
@@ -174,6 +175,30 @@ def test_a_broken_journal_line_is_named(tmp_path: Path, capsys: pytest.CaptureFi
     assert f"{journal}: line 2: not a journal entry" in capsys.readouterr().err
 
 
+def test_a_run_a_signal_broke_off_stops_the_bench_and_is_not_journaled(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``kill`` of a worker alone: its runtime ends the run on the signal with a report of it.
+
+    Journaled, that report (result "error") would count as done and never run again.
+    """
+    real = sim.session.simulate_spec
+
+    def signalled(spec: str, *args: object, **kwargs: object) -> list[AttemptReport]:
+        reports = real(spec, *args, **kwargs)  # type: ignore[arg-type]
+        if "tiny_room" not in spec:
+            return reports
+        return [dataclasses.replace(r, ended_because="signal: SIGTERM received") for r in reports]
+
+    monkeypatch.setattr(sim.session, "simulate_spec", signalled)
+    journal = tmp_path / "runs.jsonl"
+    worlds = [str(WORLDS / "tiny_corridor.toml"), str(WORLDS / "tiny_room.toml")]
+    assert main(["bench", *worlds, "--workers", "1", "--time-budget", "60", "--journal", str(journal)]) == 1
+    assert "run the same command to go on" in capsys.readouterr().err
+    keys = [json.loads(line)["key"] for line in journal.read_text().splitlines()]
+    assert len(keys) == 1 and "tiny_corridor" in keys[0]
+
+
 def test_a_worker_that_dies_is_an_error_row(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -300,5 +325,6 @@ def test_a_job_row_carries_the_cpu_of_that_job_alone() -> None:
     before = time.process_time()
     rows = pico.bench.jobs.run_job(job)
     spent = time.process_time() - before
+    assert isinstance(rows, list)
     assert rows and all(0.0 < r["job_cpu_s"] <= spent + 0.01 for r in rows)
     assert rows[0]["job_cpu_s"] >= 0.5 * spent

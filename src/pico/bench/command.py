@@ -18,7 +18,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from pico.bench.jobs import ERROR, INVALID, Job, failure_row, job_key, make_jobs, run_job
+from pico.bench.jobs import ERROR, INVALID, Job, RunStopped, failure_row, job_key, make_jobs, run_job
 from pico.bench.journal import UNRECORDED, Journal
 from pico.bench.machine import describe, machine
 from pico.bench.pool import WorkerDied, WorkerPool
@@ -49,6 +49,9 @@ def _run(jobs: list[Job], workers: int, journal: Journal | None) -> list[dict[st
     try:
         with WorkerPool(run_job, workers) as pool:
             for job, result in pool.results(jobs, stop, _STOP_POLL):
+                if isinstance(result, RunStopped):  # a worker signalled alone: the bench is being stopped
+                    stop.set()
+                    continue
                 if isinstance(result, WorkerDied):  # the worker process itself died
                     new = [failure_row(job, ERROR, f"worker died (exit code {result.exitcode})")]
                     new[0] |= {"world_set": job.world_set, "world_spec": job.world}

@@ -20,6 +20,7 @@ from typing import Any
 
 from pico.brain import require_map
 from pico.errors import UserError, WorldError
+from pico.runtime.runner import EndReason
 from pico.strategy import MAP_STRATEGY, check_strategy
 from sim import session
 from sim.config import SimRunConfig, load_sim_run_config
@@ -139,8 +140,24 @@ def failure_row(job: Job, result: str, error: str) -> dict[str, Any]:
             "error": error}  # fmt: skip
 
 
-def run_job(job: Job) -> list[dict[str, Any]]:
-    """One simulated run in a worker process; any failure becomes an error row."""
+@dataclass(frozen=True)
+class RunStopped:
+    """A run that a signal broke off: someone stopped the bench's workers; no result, not journaled."""
+
+    detail: str
+
+
+# ended_because of an attempt the runtime ended on SIGINT or SIGTERM (sim/session.py).
+_SIGNALLED = f"{EndReason.SIGNAL.value}:"
+
+
+def run_job(job: Job) -> list[dict[str, Any]] | RunStopped:
+    """One simulated run in a worker process; any failure becomes an error row.
+
+    A worker signalled on its own (``kill`` of the worker, not of the bench) ends
+    its run through the runtime's signal handler with a report; that report says
+    nothing of the maze, and journaled it would be skipped as done next time.
+    """
     logging.getLogger().setLevel(logging.ERROR)
     # The worker's CPU (all its threads) over the whole job, every attempt: a worker runs one job
     # at a time, so this is the run's own cost, whatever else shares the machine.
@@ -156,6 +173,9 @@ def run_job(job: Job) -> list[dict[str, Any]]:
             time_budget=job.time_budget,
         )
         rows = [r.to_dict() for r in reports]
+        signalled = [r.ended_because for r in reports if r.ended_because.startswith(_SIGNALLED)]
+        if signalled:
+            return RunStopped(signalled[0])
     except WorldError as exc:  # not a maze one can leave (e.g. the sealed corpus files): not a run
         rows = [failure_row(job, INVALID, str(exc))]
     except Exception as exc:  # a crashing run is a row, not the end of the bench
