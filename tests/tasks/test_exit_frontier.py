@@ -96,3 +96,20 @@ def test_the_explorer_reaching_it_pushes_out_past_the_walls_box_and_not_with_the
     assert off.mode is not Mode.PUSH
     far: FloatArray = np.array([[0.0, math.atan2(0.55, 2.5), 1.1, 2.5]])  # the same end from 2.5 m
     assert on._outside_near(far, Odometry(0.7, 1.0, 0.0, 0.0)) is None  # farther than the reach
+
+
+def test_by_default_the_outside_seen_as_far_as_a_long_exit_corridors_last_frontier_counts() -> None:
+    """reach28: the last frontiers of a long corridor to the exit are reached 1.8-2.3 m short of the
+    outside seen (chubu2017 with memory_ends "cell"; portugal-2019-qualifier 2.24 m, out at 403 s
+    instead of 624 s); at 1.5 m each was counted seen through and the corridor a dead end."""
+
+    def explorer(cfg: Config) -> Explorer:
+        p = explore_params(cfg)
+        return Explorer(p, lambda: GRID, lambda: False, lambda: TaskManager(Pledge(), manager_params(cfg)))
+
+    at = Odometry(1.25, 1.0, 0.0, 0.0)  # the outside seen 2.3 m off through the corridor's open end
+    run: FloatArray = np.array([[0.0, math.atan2(0.55, 3.5 - at.x), 1.1, 3.5 - at.x]])
+    assert explorer(CFG)._outside_near(run, at) is not None
+    assert explorer(with_reach(1.5))._outside_near(run, at) is None
+    far = Odometry(0.9, 1.0, 0.0, 0.0)  # 2.65 m off: past the default's reach still
+    assert explorer(CFG)._outside_near(np.array([[0.0, math.atan2(0.55, 2.6), 1.1, 2.6]]), far) is None
