@@ -22,7 +22,6 @@ from typing import Any
 
 import numpy as np
 from mcap.decoder import DecoderFactory
-from mcap.exceptions import McapError
 from mcap.reader import McapReader, make_reader
 from mcap.records import Schema
 from mcap_protobuf.decoder import DecoderFactory as ProtobufDecoderFactory
@@ -30,14 +29,13 @@ from mcap_protobuf.decoder import DecoderFactory as ProtobufDecoderFactory
 from pico.errors import UserError
 from pico.maze import World
 from pico.telemetry import topics as t
-from pico.telemetry.salvage import MCAP_MAGIC, closed, salvage
+from pico.telemetry.salvage import CUT, MCAP_MAGIC, closed, salvage
 from pico.telemetry.worldmeta import world_from_json
 from pico.types import FloatArray, Pose2D
 
-# The reader raises its own errors for records it cannot parse, but a file cut short surfaces
-# as struct.error or EOFError from the unpacking beneath it, or as EINVAL from seeking to a
-# footer before the file's start.
-READ_ERRORS = (McapError, struct.error, EOFError, OSError)
+# What salvage stops at (a record that does not parse, bytes that run out), and EINVAL from
+# the seeking reader going to a footer before the start of a file shorter than one.
+READ_ERRORS = (*CUT, OSError)
 
 log = logging.getLogger("pico.telemetry")
 
@@ -125,21 +123,29 @@ class RunTrace:
         return None
 
 
-def open_reader(path: Path) -> tuple[McapReader, Any]:
+def _factories() -> list[DecoderFactory]:
+    return [ProtobufDecoderFactory(), JsonDecoderFactory()]
+
+
+def _require_mcap(path: Path) -> None:
+    """The file can be opened and begins as MCAP does; else the user's error, naming what it holds."""
     try:
-        stream = path.open("rb")
+        with path.open("rb") as stream:
+            head = stream.read(len(MCAP_MAGIC))
     except OSError as exc:
         raise UserError(f"cannot open the recording: {exc.strerror}", source=str(path)) from exc
-    head = stream.read(len(MCAP_MAGIC))
     if head != MCAP_MAGIC:
-        stream.close()
         raise UserError(
             f"not an MCAP recording: it starts with {head!r}, an MCAP file with {MCAP_MAGIC!r}",
             source=str(path),
         )
-    stream.seek(0)
+
+
+def open_reader(path: Path) -> tuple[McapReader, Any]:
+    _require_mcap(path)
+    stream = path.open("rb")
     try:
-        reader = make_reader(stream, decoder_factories=[ProtobufDecoderFactory(), JsonDecoderFactory()])
+        reader = make_reader(stream, decoder_factories=_factories())
     except READ_ERRORS as exc:
         stream.close()
         raise UserError(f"not a readable MCAP recording ({_described(exc)})", source=str(path)) from exc
@@ -189,10 +195,10 @@ def _contents(
     path: Path, topics: list[str]
 ) -> tuple[dict[str, dict[str, str]], Iterable[tuple[str, int, Any]]]:
     """The metadata and the messages on ``topics``: the whole file, or what precedes a cut."""
-    open_reader(path)[1].close()  # the same refusals as for a whole file: missing, or no MCAP at all
+    _require_mcap(path)
     if closed(path):
         return metadata(path), decoded(path, topics)
-    found = salvage(path, [ProtobufDecoderFactory(), JsonDecoderFactory()], topics)
+    found = salvage(path, _factories(), topics)
     if not found.metadata and not found.messages:
         raise UserError(
             f"not a readable MCAP recording (cut short before any record: {found.cut})", source=str(path)
