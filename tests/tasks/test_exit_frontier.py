@@ -11,6 +11,7 @@ import math
 import numpy as np
 
 from pico.config import Config
+from pico.mapping.grid import OccupancyGrid
 from pico.strategy.graph import NodeKind, build_graph
 from pico.strategy.passes import PassMarks
 from pico.strategy.pledge import Pledge
@@ -36,10 +37,17 @@ def with_reach(reach: float) -> Config:
 
 
 def choose(c: GoalChoice, now: float, outside: Sighting | None) -> Choice:
+    return first_choice(c, now, GRID, AT, outside)
+
+
+def first_choice(
+    c: GoalChoice, now: float, grid: OccupancyGrid, at: Odometry, outside: Sighting | None = None
+) -> Choice:
+    """The choice from ``at`` with nothing walked, rung or driven to yet."""
     return c.choose(
         now,
-        GRID,
-        AT,
+        grid,
+        at,
         doors=[],
         passes=PassMarks(c.p.resolution, c.p.explore.mark_radius),
         rung_at=[],

@@ -76,6 +76,7 @@ class ExploreConfig:
     stranded_by_cost: bool
     stranded_doors: bool
     reach_free: bool
+    frontier_sight: float = bounded(0.0, 3.0)
     door_push: float = bounded(0.1, 5.0)
     ring_reach: float = bounded(0.3, 1.3)
     door_watch: float = bounded(0.0, 30.0)

@@ -21,7 +21,7 @@ import numpy as np
 import pyastar2d
 
 from pico.mapping.clearance import face_clearance
-from pico.mapping.grid import OccupancyGrid
+from pico.mapping.grid import BoolArray, OccupancyGrid
 from pico.strategy.config import PlannerConfig
 from pico.types import FloatArray
 
@@ -84,7 +84,7 @@ def plan(costs: CostMap, start: tuple[float, float], goal: tuple[float, float]) 
     The start may be nearer a wall than the hard clearance (PICO brushed one): the plan then
     leaves it through cells no nearer than the start, by the cheapest way.
     """
-    floor = min(costs.hard_clearance, float(costs.clearance_at(np.array([start]))[0]))
+    floor = start_floor(costs, start)
     if costs.clearance_at(np.array([goal]))[0] < costs.hard_clearance:
         return None
     cells = _astar(costs, costs.cell(*start), costs.cell(*goal), floor)
@@ -156,6 +156,24 @@ def _samples(points: FloatArray, step: float) -> FloatArray:
     return samples
 
 
+def enterable(costs: CostMap, start: tuple[int, int], floor: float) -> BoolArray:
+    """The cells a plan from the cell ``start`` may enter: seen free with the hard clearance, and,
+    within the hard clearance of the start, with ``floor`` (room to get clear of a wall)."""
+    ny, nx = costs.cost.shape
+    iy, ix = np.ogrid[0:ny, 0:nx]
+    reach = costs.hard_clearance / costs.resolution + 1.0
+    escape = (iy - start[0]) ** 2 + (ix - start[1]) ** 2 <= reach * reach
+    out: BoolArray = np.isfinite(costs.cost) & (
+        (costs.clearance >= costs.hard_clearance) | (escape & (costs.clearance >= floor))
+    )
+    return out
+
+
+def start_floor(costs: CostMap, start: tuple[float, float]) -> float:
+    """The least clearance a plan from ``start`` keeps near it: the start's own, when PICO brushed a wall."""
+    return min(costs.hard_clearance, float(costs.clearance_at(np.array([start]))[0]))
+
+
 def _astar(
     costs: CostMap, start: tuple[int, int], goal: tuple[int, int], floor: float
 ) -> list[tuple[int, int]] | None:
@@ -168,11 +186,7 @@ def _astar(
     ny, nx = costs.cost.shape
     if not (0 <= start[0] < ny and 0 <= start[1] < nx and 0 <= goal[0] < ny and 0 <= goal[1] < nx):
         return None
-    iy, ix = np.ogrid[0:ny, 0:nx]
-    reach = costs.hard_clearance / costs.resolution + 1.0
-    escape = (iy - start[0]) ** 2 + (ix - start[1]) ** 2 <= reach * reach
-    enterable = (costs.clearance >= costs.hard_clearance) | (escape & (costs.clearance >= floor))
-    weights = np.where(enterable, costs.cost, np.inf).astype(np.float32)
+    weights = np.where(enterable(costs, start, floor), costs.cost, np.inf).astype(np.float32)
     if not (math.isfinite(weights[goal]) and math.isfinite(weights[start])):
         return None
     cells = pyastar2d.astar_path(weights, start, goal, allow_diagonal=True)

@@ -19,13 +19,14 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from pico.mapping.grid import OccupancyGrid
+from pico.mapping.grid import BoolArray, OccupancyGrid
 from pico.strategy.beyond import plausible_doors
 from pico.strategy.door_spots import door_spots
 from pico.strategy.graph import GraphNode, JunctionGraph, NodeKind, build_graph, mark_doors
 from pico.strategy.hand import hand_order
 from pico.strategy.passes import PassMarks, marks_for
-from pico.strategy.planner import CostMap, cost_map, plan
+from pico.strategy.planner import CostMap, Plan, cost_map, plan
+from pico.strategy.reach import nearest_seeing, reachable
 from pico.strategy.tour import toured
 from pico.strategy.tremaux import Goal, Marks, goals, ringable
 from pico.strategy.way_out import Sighting
@@ -120,6 +121,7 @@ class GoalChoice:
             found = hand_order(graph, marks, found, (odom.x, odom.y), self._travel(graph, odom))
         seen = len(self.visited)
         queue = self._tries(graph, found, current, odom, marks)
+        reached: BoolArray | None = None  # the cells a plan reaches, made only when a frontier has no plan
         while queue:
             key, tie, g, bound = heapq.heappop(queue)
             node = graph.nodes[g.node]
@@ -137,6 +139,19 @@ class GoalChoice:
                     return Choice(graph, g, (node.x, node.y), None, "", out=out)
                 continue
             way = plan(costs, (odom.x, odom.y), reachable_point(costs, (node.x, node.y), e.reach_free))
+            if way is None and node.kind is NodeKind.FRONTIER and e.frontier_sight > 0.0:
+                reached = reached if reached is not None else reachable(costs, (odom.x, odom.y))
+                way = self._in_sight_of(costs, grid, reached, odom, node)
+                if way is not None and way.length <= e.arrive_radius:
+                    # As near as PICO can get, and the laser has it in sight: seen through.
+                    self.visited.append((node.x, node.y))
+                    log.debug(
+                        "%.2f s: the frontier (%.2f, %.2f) seen from as near as a plan gets",
+                        now,
+                        node.x,
+                        node.y,
+                    )
+                    continue
             if way is None:
                 self.leave_aside((node.x, node.y), now + e.blocked_time)
                 continue
@@ -220,6 +235,14 @@ class GoalChoice:
             self._heading = math.atan2(here[1] - self._last[1], here[0] - self._last[0])
             self._last = here
         return self._heading
+
+    def _in_sight_of(
+        self, costs: CostMap, grid: OccupancyGrid, reached: BoolArray, odom: Odometry, node: GraphNode
+    ) -> Plan | None:
+        """The plan to the reachable cell nearest the frontier ``node`` within ``frontier_sight`` that
+        has it in sight, or None (``strategy.reach``)."""
+        at = nearest_seeing(costs, grid.occupied(), reached, (node.x, node.y), self.p.explore.frontier_sight)
+        return None if at is None else plan(costs, (odom.x, odom.y), at)
 
     def way_to(self, grid: OccupancyGrid, odom: Odometry, at: tuple[float, float]) -> FloatArray | None:
         """The planner's way from PICO to ``at`` (or the nearest point with clearance), None if none."""
