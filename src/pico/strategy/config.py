@@ -18,6 +18,7 @@ class GraphConfig:
     exit_margin: float = bounded(0.0, 5.0)
     door_radius: float = bounded(0.0, 5.0)
     enclosing_loops: bool
+    side_frontier: float = bounded(0.0, 5.0)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

@@ -119,9 +119,14 @@ def build_graph(grid: OccupancyGrid, cfg: GraphConfig) -> JunctionGraph:
     # through free cells: unseen space behind a dead end's wall is no way on.
     frontier = _through_free(free & _borders(~known), free, reach + cfg.frontier_reach, grid.resolution)
     box = _bbox(grid.occupied(), grid)
-    return _assemble(
+    graph = _assemble(
         _placed(node_of, clearance), raw_edges, grid, clearance=clearance, frontier=frontier, box=box, cfg=cfg
     )
+    if cfg.side_frontier > 0.0:
+        # Beside cells not yet free nor a wall: the ones a ray or two crossed count as unseen here.
+        border = free & _borders(~free & ~grid.occupied()) & (clearance >= cfg.clearance)
+        graph = _side_frontiers(graph, grid, border=border, clearance=clearance, box=box, cfg=cfg)
+    return graph
 
 
 def mark_doors(graph: JunctionGraph, doors: FloatArray, radius: float) -> JunctionGraph:
@@ -267,6 +272,58 @@ def _assemble(
         steps = np.diff(points, axis=0)
         edges.append(GraphEdge(index[a], index[b], float(np.hypot(steps[:, 0], steps[:, 1]).sum()), points))
     return JunctionGraph(tuple(nodes), tuple(edges))
+
+
+def _side_frontiers(
+    graph: JunctionGraph,
+    grid: OccupancyGrid,
+    *,
+    border: BoolArray,
+    clearance: FloatArray,
+    box: tuple[float, float, float, float],
+    cfg: GraphConfig,
+) -> JunctionGraph:
+    """The graph with a frontier node, on no edge, for each stretch of ``border`` (free cells with
+    the clearance beside unseen ones) at least ``side_frontier`` long that no line's end reaches: the
+    skeleton runs along such a stretch, not into it, so no end marks it (clean gen:12 with
+    walls_stop_beams: a 3 m side of a room left unseen while the localiser was lost, "0 frontiers"
+    from 87 s and Pledge's spells to the end). Such a node is stranded, tried by the planner."""
+    r, (ox, oy) = grid.resolution, grid.origin
+    rows, cols = np.nonzero(border)
+    if rows.size == 0:
+        return graph
+    xs, ys = ox + (cols + 0.5) * r, oy + (rows + 0.5) * r
+    keep = np.ones(rows.size, dtype=np.bool_)
+    for n in graph.nodes:
+        if n.kind is NodeKind.FRONTIER:
+            keep &= np.hypot(xs - n.x, ys - n.y) > n.clearance + cfg.frontier_reach
+    stretch = np.zeros_like(border)
+    stretch[rows[keep], cols[keep]] = True
+    groups: dict[int, list[Cell]] = {}
+    for cell, label in _cluster(stretch).items():
+        groups.setdefault(label, []).append(cell)
+    added = []
+    for cells in groups.values():
+        rc = np.array(sorted(cells), dtype=np.float64)
+        px, py = ox + (rc[:, 1] + 0.5) * r, oy + (rc[:, 0] + 0.5) * r
+        if max(float(np.ptp(px)), float(np.ptp(py))) + r < cfg.side_frontier:
+            continue
+        k = int(np.argmin(np.hypot(px - px.mean(), py - py.mean())))
+        x, y = float(px[k]), float(py[k])
+        c = float(clearance[int(rc[k, 0]), int(rc[k, 1])])
+        inside = min(x - box[0], box[2] - x, y - box[1], box[3] - y)
+        added.append(
+            GraphNode(
+                kind=NodeKind.FRONTIER,
+                x=x,
+                y=y,
+                clearance=c,
+                open_space=c >= cfg.open_space_clearance,
+                exit_candidate=inside <= cfg.exit_margin,
+                boundary_distance=inside,
+            )
+        )
+    return JunctionGraph(graph.nodes + tuple(added), graph.edges)
 
 
 # --- masks --------------------------------------------------------------------------------------------
