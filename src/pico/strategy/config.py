@@ -81,6 +81,7 @@ class ExploreConfig:
     door_push: float = bounded(0.1, 5.0)
     ring_reach: float = bounded(0.3, 1.3)
     door_watch: float = bounded(0.0, 30.0)
+    doubt_seen_door: bool
     ring_again: bool
     look_overdue: bool
     beside_reach: float = bounded(0.0, 3.0)

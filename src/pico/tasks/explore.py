@@ -130,6 +130,8 @@ class Explorer:
         # Rung on the pass, not yet seen open or shut: the live scan watches each; with no other goal
         # left PICO goes back to look (``tasks.pass_watch``).
         self.rung_on_pass = PassWatch(p)
+        # The door seen open on the pass and gone through: when, and the other rings forgotten then.
+        self._seen_door: tuple[float, list[PassRing]] | None = None
         self._beside = BesideRings(
             p.explore.beside_reach, p.door.revisit_radius
         )  # and what they may have opened
@@ -289,9 +291,28 @@ class Explorer:
             self.mode, self._push, self.rung_on_pass.look = Mode.FOLLOW, None, None
             self._goal_wall = self._wall_of(c.graph, c.goal.node) if c.goal.ring and self._passing else None
             return
+        self._doubt_door(now, c.graph)
         if self._look_on(now, c.reached_frontier) or self._look_back(now, odom) or self._ring_again(now):
             return
         self._no_goal(now, c.why)
+
+    def _doubt_door(self, now: float, graph: JunctionGraph) -> None:
+        """With ``doubt_seen_door``: a door seen open on the pass and gone through at least a spell of
+        Pledge ago, and now no goal and no frontier at all, opened no new ground: it was no door (clean
+        gen:48: a dead end whose end wall the map lost once seen closer read open 0.1 s after its ring,
+        while the door a ring had opened 9 s before stayed out of view; 300 s of Pledge's spells). The
+        door counts not found again and the rings forgotten then are watched and looked back at."""
+        s = self._seen_door
+        if s is None or not self.door_found or now - s[0] < self.p.explore.blocked_time:
+            return
+        if any(n.kind is NodeKind.FRONTIER for n in graph.nodes):
+            return
+        log.info(
+            "%.2f s: the door seen open at %.1f s opened no new ground: looking for the door again", now, s[0]
+        )
+        self.door_found, self._seen_door = False, None
+        for r in s[1]:
+            self.rung_on_pass.rung(r, beside=r.beside)
 
     def _outside_near(self, voids: FloatArray, odom: Odometry) -> Sighting | None:
         """The live scan's (``voids``: ``way_out.void_runs``) nearest sighting of the outside within ``exit_frontier_reach`` (0: off)."""
@@ -541,6 +562,8 @@ class Explorer:
         """The door rung on the pass is open: back to it (planned), and ``door_push`` on through it."""
         log.info("%.2f s: the door rung %.1f s ago is open: back to it and through", now, now - r.since)
         self.door_found = True
+        if self.p.explore.doubt_seen_door:
+            self._seen_door = (now, [u for u in self.rung_on_pass.unconfirmed if u is not r])
         self.rung_on_pass.forget()
         start = now
         if self.watch is not None:
