@@ -248,11 +248,13 @@ def test_a_match_that_jumps_in_heading_while_tracking_is_poor_with_heading_jump(
     # heading (the next stepped back): another fit. With heading_jump a step past it is poor while
     # tracking; a smaller one, or one that ends a poor streak (the seed is in doubt), is judged as before.
     jumpy = dataclasses.replace(CFG, matching=dataclasses.replace(CFG.matching, heading_jump=1.5))
+    off = dataclasses.replace(CFG, matching=dataclasses.replace(CFG.matching, heading_jump=180.0))
     walls = Match(
         Pose2D(1.3, 2.0, math.radians(1.85)), True, "", 800, 0.9, 0.0, 0.8, np.diag([1e5, 1e5, 1e5])
     )
     corridor = dataclasses.replace(walls, accepted=False, reason="corridor", conditioning=0.004)
-    assert localiser_on(CFG)._judge(walls, 0.0) is Verdict.ACCEPTED  # off (180): as before
+    assert localiser_on(off)._judge(walls, 0.0) is Verdict.ACCEPTED  # off (180): as before
+    assert localiser_on(CFG)._judge(walls, 0.0) is Verdict.POOR  # the default since stop 29 (def29)
     loc = localiser_on(jumpy)
     assert loc._judge(walls, 0.0) is Verdict.POOR
     assert loc.poor_streak == 1

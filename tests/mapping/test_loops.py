@@ -127,7 +127,16 @@ def test_round_a_ring_the_closed_loop_keeps_the_second_lap_off_the_first_laps_dr
     it built is bent; the closed loop rebuilds the map and the second lap stays within 2 cm.
     After a closure the estimate is the closure's pose, on the rebuilt grid (when it moved the
     keyframes more than loop_rebuild_move), and matches fit."""
-    cfg = load_sim_run_config(overrides=["mapping.scan_matching=true", "mapping.loop_closure=true"])
+    # Without face_by_normal and walls_stop_beams (on since stop 29), whose map holds the first lap
+    # within 2.6 cm here: this keeps the drift the test was written for, 5.4 cm, for the loop to undo.
+    cfg = load_sim_run_config(
+        overrides=[
+            "mapping.scan_matching=true",
+            "mapping.loop_closure=true",
+            "matching.face_by_normal=false",
+            "occupancy.walls_stop_beams=false",
+        ]
+    )
     truth = _laps(1.9, 0.15)
     las = laser(_ring(), cfg.sim.laser, seed=2, dropout=0.02, outlier=0.01)
     loc = Localiser(localiser_params(cfg), cfg.occupancy, cfg.matching, HeadingAnchor(anchor_params(cfg)))

@@ -56,3 +56,8 @@ def test_on_the_unseen_side_is_one_frontier_at_its_middle_on_no_edge() -> None:
 def test_a_walled_side_or_a_stretch_shorter_than_the_key_is_none() -> None:
     assert frontiers(room(True), 0.5) == []
     assert frontiers(room(False), 2.5) == []  # the gap is 1.95 m long
+
+
+def test_by_default_the_unseen_side_is_a_frontier() -> None:
+    """On since stop 29 (docs/bench.md, def29): set back to 0, this fails."""
+    assert len(frontiers(room(False), CFG.strategy.graph.side_frontier)) == 1

@@ -47,3 +47,10 @@ def test_on_with_no_frontier_a_spell_later_the_door_is_sought_again_and_the_othe
     assert e.door_found
     e._doubt_door(20.0 + spell, graph(NodeKind.DEAD_END))
     assert not e.door_found and e.rung_on_pass.unconfirmed == [door]
+
+
+def test_by_default_a_door_that_opened_no_new_ground_is_doubted() -> None:
+    """On since stop 29 (docs/bench.md, def29): set back to off, this fails."""
+    e, door, _ = two_rings(CFG.strategy.explore.doubt_seen_door)
+    e._doubt_door(20.0 + CFG.strategy.explore.blocked_time, graph(NodeKind.DEAD_END))
+    assert not e.door_found and e.rung_on_pass.unconfirmed == [door]

@@ -56,3 +56,9 @@ def test_on_pico_drives_to_look_through_the_gap_from_as_near_as_a_plan_gets() ->
     assert 2.4 < end[0] < 2.7 and abs(end[1] - 1.0) < 0.15  # short of the wall, facing the gap
     assert math.dist(end, got.at) <= 1.0
     assert not c.blocked
+
+
+def test_by_default_the_frontier_past_the_gap_is_driven_to() -> None:
+    """On since stop 29 (docs/bench.md, def29): set back to 0, this fails."""
+    _, got = choose(CFG.strategy.explore.frontier_sight)
+    assert got.goal is not None and got.at is not None and got.at[0] > 3.0
