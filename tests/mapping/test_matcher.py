@@ -361,3 +361,31 @@ def test_a_grazing_beam_pairs_with_its_own_face_of_a_thin_wall_with_face_by_norm
     assert abs(faces[True] - south) < 0.005  # the face it ends on
     assert CFG.matching.face_by_normal  # the default since stop 29 (docs/bench.md, def29)
     assert abs(faces[False] - north) < 0.005  # without: the other face, the wall's thickness behind
+
+
+def test_with_face_fallback_a_grazing_beam_at_a_wall_seen_only_from_its_far_side_pairs_with_that_face() -> (
+    None
+):
+    """fall29: a thin wall mapped only from the north (its south face never seen) and a beam from the
+    south-east grazing its south face. Its own quadrant and the one on its side of the normal are
+    both unseen: with face_by_normal alone it pairs with nothing (unseen gen:61 lost half its beams'
+    pairs so); with face_fallback it takes the dominant neighbour, the north face, as without
+    face_by_normal."""
+    north = 1.04
+    grid = OccupancyGrid(CFG.occupancy)
+    xs = np.linspace(-0.6, 0.6, 121)
+    laser_at = (1.5, 1.65)
+    local = np.column_stack((xs - laser_at[0], np.full_like(xs, north - laser_at[1])))
+    for _ in range(6):
+        grid.integrate_points(local, np.hypot(local[:, 0], local[:, 1]), Pose2D(*laser_at, 0.0))
+    end = np.array([[0.3, 1.01]])
+    d = end - np.array([1.5, 0.6])  # up and left, 71 degrees off the normal
+    paired = {}
+    for by_normal, fallback in ((False, False), (True, False), (True, True)):
+        m = dataclasses.replace(CFG.matching, face_by_normal=by_normal, face_fallback=fallback)
+        lines, _, found = _lines(distance_field(grid, m), end[:, 0], end[:, 1], *_sides(d[:, 0], d[:, 1]))
+        paired[(by_normal, fallback)] = float(lines[0, 1]) if found[0] else None
+    assert paired[(True, False)] is None
+    fell_back = paired[(True, True)]
+    assert fell_back is not None and abs(fell_back - north) < 0.005
+    assert paired[(False, False)] == paired[(True, True)]

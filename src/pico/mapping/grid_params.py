@@ -49,4 +49,5 @@ class MatchingConfig:
     min_conditioning: float = bounded(0.0, 1.0)
     heading_stray: float = bounded(0.0, 180.0)
     face_by_normal: bool
+    face_fallback: bool
     heading_jump: float = bounded(0.0, 180.0)

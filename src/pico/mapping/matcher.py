@@ -74,6 +74,8 @@ class DistanceField:
     # A beam whose own quadrant of its wall cell is unseen pairs with the neighbouring quadrant on
     # the same side of the wall's normal (``_pairs``); False: of the beam's dominant direction.
     face_by_normal: bool = False
+    # With face_by_normal, where the normal's side is unseen too, the dominant neighbour after all.
+    face_fallback: bool = False
 
     def nearest_wall(self, flat: IntArray) -> IntArray:
         """The row of the nearest wall cell within reach of each cell (flat indices), -1 beyond."""
@@ -175,6 +177,7 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig, memo: FieldMemo | N
         grid.version,
         _held(grid.held_back(), wall.shape),
         cfg.face_by_normal,
+        cfg.face_fallback,
     )
 
 
@@ -521,7 +524,14 @@ def _pairs(
         # A cell with no normal (a post) keeps the beam's own choice.
         n = field.normals.take(w, axis=0)
         nx_, ny_ = np.abs(n[:, 0]), np.abs(n[:, 1])
-        side = np.where(nx_ + ny_ > 0.0, np.where(nx_ >= ny_, q ^ 1, q ^ 2), side)
+        normal_side = np.where(nx_ + ny_ > 0.0, np.where(nx_ >= ny_, q ^ 1, q ^ 2), side)
+        if field.face_fallback:
+            # Where that quadrant is unseen too (a thin wall first seen from its far side), the
+            # dominant neighbour after all, the other face a wall's thickness behind, rather than
+            # no pair: unseen gen:61 (degraded, tremaux) lost half its beams' pairs so at 14 s, its
+            # estimate still right, and was lost for 7 s.
+            normal_side = np.where(seen.take(face + normal_side) | ~seen.take(face + side), normal_side, side)
+        side = normal_side
     own, near = seen.take(face + q), seen.take(face + side)  # takes: the gathers of an index, cheaper
     pick = np.where(own | ~near, q, side)
     found &= field.lined.take(w) & (own | near | ~field.any_seen.take(w))
