@@ -73,3 +73,10 @@ def test_a_wall_that_has_gone_fades_and_the_ground_behind_it_clears() -> None:
     # The divider is gone (a door opened): its cells take each beam's miss, fade, then pass the beams.
     scan_into(grid, ROOM, rounds=4, seed=7, outlier=0.0)
     assert free_behind(grid) > 300
+
+
+def test_by_default_wild_readings_clear_nothing_behind_a_mapped_wall() -> None:
+    """On since stop 29 (docs/bench.md, def29): set back to off, this fails."""
+    shipped = OccupancyGrid(CFG.occupancy)
+    scan_into(shipped, np.concatenate([ROOM, DIVIDER]), rounds=20, seed=4, outlier=0.03)
+    assert free_behind(shipped) < 50

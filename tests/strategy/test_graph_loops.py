@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from pico.config import default_config
 from pico.strategy.graph import _cluster, _trace
 from pico.strategy.skeleton import neighbourhood
 
@@ -62,3 +63,11 @@ def test_on_a_loop_round_a_cell_still_closes() -> None:
     node_of = _cluster(sk & ((count == 1) | ((count >= 3) & (crossings >= 3))))
     loops = [cells for a, b, cells in _trace(sk, node_of, True) if a == b]
     assert len(loops) == 1 and len(loops[0]) >= 5
+
+
+def test_by_default_the_line_runs_through_the_corner() -> None:
+    """On since stop 29 (docs/bench.md, def29): set back to off, this fails."""
+    sk, node_of = corner_junction()
+    j, end = node_of[(5, 5)], node_of[(10, 10)]
+    lines = {(a, b) for a, b, _ in _trace(sk, node_of, default_config().strategy.graph.enclosing_loops)}
+    assert (j, j) not in lines and (j, end) in lines

@@ -94,3 +94,8 @@ def test_on_with_ring_last_none_while_a_frontier_is_left() -> None:
 
 def test_on_a_candidate_left_aside_is_not_tried() -> None:
     assert [n for n, _ in tries(configured(on=True), maze(frontier=False), blocked=(5.0, 0.0))] == [5, 4]
+
+
+def test_by_default_the_candidates_past_the_break_are_tried() -> None:
+    """On since stop 29 (docs/bench.md, def29): set back to off, this fails."""
+    assert tries(CFG, maze(frontier=False)) == [(5, 3.0), (3, 5.0), (4, 7.0)]
