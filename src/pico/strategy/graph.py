@@ -103,11 +103,11 @@ def build_graph(grid: OccupancyGrid, cfg: GraphConfig) -> JunctionGraph:
     """The junction graph of the grid's free space, for a centre kept ``cfg.clearance`` from walls."""
     if grid.shape[0] < 3 or grid.shape[1] < 3:
         return JunctionGraph((), ())
-    free, known = grid.free(), grid.known()
+    free, known, wall = grid.free(), grid.known(), grid.occupied()
     # Clearance from the walls alone: at an opening into the unseen the free cells
     # end, and the corridor's line runs on to their edge, where it is a frontier.
     reach = max(cfg.clearance, cfg.open_space_clearance) + grid.resolution
-    clearance = face_clearance(grid.occupied(), grid.resolution, reach)
+    clearance = face_clearance(wall, grid.resolution, reach)
     skeleton = thin(free & (clearance >= cfg.clearance))
     count, crossings = neighbourhood(skeleton)
     ends = skeleton & (count == 1)
@@ -118,13 +118,13 @@ def build_graph(grid: OccupancyGrid, cfg: GraphConfig) -> JunctionGraph:
     # end, so an end's reach into the unknown grows with its clearance. The reach runs
     # through free cells: unseen space behind a dead end's wall is no way on.
     frontier = _through_free(free & _borders(~known), free, reach + cfg.frontier_reach, grid.resolution)
-    box = _bbox(grid.occupied(), grid)
+    box = _bbox(wall, grid)
     graph = _assemble(
         _placed(node_of, clearance), raw_edges, grid, clearance=clearance, frontier=frontier, box=box, cfg=cfg
     )
     if cfg.side_frontier > 0.0:
         # Beside cells not yet free nor a wall: the ones a ray or two crossed count as unseen here.
-        border = free & _borders(~free & ~grid.occupied()) & (clearance >= cfg.clearance)
+        border = free & _borders(~free & ~wall) & (clearance >= cfg.clearance)
         graph = _side_frontiers(graph, grid, border=border, clearance=clearance, box=box, cfg=cfg)
     return graph
 

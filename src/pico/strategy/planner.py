@@ -21,7 +21,7 @@ import numpy as np
 import pyastar2d
 
 from pico.mapping.clearance import face_clearance
-from pico.mapping.grid import BoolArray, OccupancyGrid
+from pico.mapping.grid import BoolArray, IntArray, OccupancyGrid
 from pico.strategy.config import PlannerConfig
 from pico.types import FloatArray
 
@@ -42,6 +42,26 @@ class CostMap:
             math.floor((y - self.origin[1]) / self.resolution),
             math.floor((x - self.origin[0]) / self.resolution),
         )
+
+    def square(self, at: tuple[float, float], radius: float) -> tuple[slice, slice]:
+        """Rows and columns of the cells within ``radius`` (m, a square) of ``at``, clipped to the
+        grid: empty when it lies off the grid."""
+        row, col = self.cell(*at)
+        k = math.ceil(radius / self.resolution)
+        ny, nx = self.cost.shape
+        return (
+            slice(min(ny, max(0, row - k)), max(0, min(ny, row + k + 1))),
+            slice(min(nx, max(0, col - k)), max(0, min(nx, col + k + 1))),
+        )
+
+    def centres(
+        self, square: tuple[slice, slice], rows: IntArray, cols: IntArray
+    ) -> tuple[FloatArray, FloatArray]:
+        """Map-frame centres (x, y) of the cells at ``rows``, ``cols`` of ``square`` (``square``)."""
+        r = self.resolution
+        xs: FloatArray = self.origin[0] + (cols + square[1].start + 0.5) * r
+        ys: FloatArray = self.origin[1] + (rows + square[0].start + 0.5) * r
+        return xs, ys
 
     def clearance_at(self, points: FloatArray) -> FloatArray:
         """Clearance at map-frame points (N, 2); 0 outside the grid."""

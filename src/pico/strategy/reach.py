@@ -72,15 +72,9 @@ def nearest_seeing(
 ) -> tuple[float, float] | None:
     """The centre of the reached cell nearest ``at`` within ``radius`` (m) from which the straight
     line to ``at`` crosses no wall cell (``walls``, the grid's occupied cells); None if none does."""
-    r, (ox, oy) = costs.resolution, costs.origin
-    row, col = costs.cell(*at)
-    k = math.ceil(radius / r)
-    ny, nx = reached.shape
-    r0, r1, c0, c1 = max(0, row - k), min(ny, row + k + 1), max(0, col - k), min(nx, col + k + 1)
-    if r0 >= r1 or c0 >= c1:
-        return None
-    rows, cols = np.nonzero(reached[r0:r1, c0:c1])
-    xs, ys = ox + (cols + c0 + 0.5) * r, oy + (rows + r0 + 0.5) * r
+    near = costs.square(at, radius)
+    rows, cols = np.nonzero(reached[near])
+    xs, ys = costs.centres(near, rows, cols)
     d = np.hypot(xs - at[0], ys - at[1])
     for i in np.argsort(d, kind="stable"):
         if d[i] > radius:

@@ -121,7 +121,8 @@ class GoalChoice:
             found = hand_order(graph, marks, found, (odom.x, odom.y), self._travel(graph, odom))
         seen = len(self.visited)
         queue = self._tries(graph, found, current, odom, marks)
-        reached: BoolArray | None = None  # the cells a plan reaches, made only when a frontier has no plan
+        # The cells a plan reaches and the walls, made only when a frontier has no plan.
+        sight: tuple[BoolArray, BoolArray] | None = None
         while queue:
             key, tie, g, bound = heapq.heappop(queue)
             node = graph.nodes[g.node]
@@ -140,8 +141,9 @@ class GoalChoice:
                 continue
             way = plan(costs, (odom.x, odom.y), reachable_point(costs, (node.x, node.y), e.reach_free))
             if way is None and node.kind is NodeKind.FRONTIER and e.frontier_sight > 0.0:
-                reached = reached if reached is not None else reachable(costs, (odom.x, odom.y))
-                way = self._in_sight_of(costs, grid, reached, odom, node)
+                if sight is None:
+                    sight = (reachable(costs, (odom.x, odom.y)), grid.occupied())
+                way = self._in_sight_of(costs, sight, odom, node)
                 if way is not None and way.length <= e.arrive_radius:
                     # As near as PICO can get, and the laser has it in sight: seen through.
                     self.visited.append((node.x, node.y))
@@ -237,11 +239,12 @@ class GoalChoice:
         return self._heading
 
     def _in_sight_of(
-        self, costs: CostMap, grid: OccupancyGrid, reached: BoolArray, odom: Odometry, node: GraphNode
+        self, costs: CostMap, sight: tuple[BoolArray, BoolArray], odom: Odometry, node: GraphNode
     ) -> Plan | None:
         """The plan to the reachable cell nearest the frontier ``node`` within ``frontier_sight`` that
-        has it in sight, or None (``strategy.reach``)."""
-        at = nearest_seeing(costs, grid.occupied(), reached, (node.x, node.y), self.p.explore.frontier_sight)
+        has it in sight (``sight``: the reached cells and the walls), or None (``strategy.reach``)."""
+        reached, walls = sight
+        at = nearest_seeing(costs, walls, reached, (node.x, node.y), self.p.explore.frontier_sight)
         return None if at is None else plan(costs, (odom.x, odom.y), at)
 
     def way_to(self, grid: OccupancyGrid, odom: Odometry, at: tuple[float, float]) -> FloatArray | None:
@@ -376,18 +379,13 @@ def reachable_point(costs: CostMap, at: tuple[float, float], free: bool) -> tupl
     known = not free or (inside and bool(np.isfinite(costs.cost[row, col])))
     if costs.clearance_at(np.array([at]))[0] >= costs.hard_clearance and known:
         return at
-    r = costs.resolution
-    k = math.ceil(0.3 / r)
-    r0, r1, c0, c1 = max(0, row - k), min(ny, row + k + 1), max(0, col - k), min(nx, col + k + 1)
-    if r0 >= r1 or c0 >= c1:
-        return at
-    window = costs.clearance[r0:r1, c0:c1] >= costs.hard_clearance
+    near = costs.square(at, 0.3)
+    window = costs.clearance[near] >= costs.hard_clearance
     if free:
-        window &= np.isfinite(costs.cost[r0:r1, c0:c1])
+        window &= np.isfinite(costs.cost[near])
     rows, cols = np.nonzero(window)
     if rows.size == 0:
         return at
-    xs = costs.origin[0] + (cols + c0 + 0.5) * r
-    ys = costs.origin[1] + (rows + r0 + 0.5) * r
+    xs, ys = costs.centres(near, rows, cols)
     i = int(np.argmin(np.hypot(xs - at[0], ys - at[1])))
     return (float(xs[i]), float(ys[i]))
