@@ -189,7 +189,7 @@ class Localiser:
     def update(self, points: ScanPoints, axes: AxisSighting, odom: Odometry) -> Verdict:
         """Take one scan, with ``odom`` the odometry pose at its time; what its match said."""
         held = self.anchor.correction
-        self.anchor.observe(axes, odom)
+        self.anchor.observe(axes, odom, local=not self.axes_prior.exact)
         owned = self.bias is not None or self.p.heading_fusion is not None
         if owned and self.verdict in (Verdict.ACCEPTED, Verdict.PARTIAL):
             # The filter owns the heading while matches are fused: the axes' pull per view (0.15-0.3
@@ -259,6 +259,7 @@ class Localiser:
                 if self.bias is not None:
                     pose = Pose2D(pose.x, pose.y, self._fused_heading(seed_pose.a, m))
                 self.anchor.correction = correction_for(pose, odom)
+                self.anchor.vouch(axes, pose.a)
             if verdict is Verdict.ACCEPTED:
                 self._pinned = False
             elif verdict in (Verdict.PARTIAL, Verdict.UNMAPPED) and self.p.open_beams is not None:

@@ -631,9 +631,22 @@ def _verdict(
     n_mapped = int(mapped.sum())
     judged = _evenly(np.flatnonzero(mapped), cfg.refine_beams)
     xj, yj = x[judged], y[judged]
-    m, _, found = _lines(field, xj, yj, *_sides(xj - pose.x, yj - pose.y))
+    face, wall, found = _pairs(field, xj, yj, *_sides(xj - pose.x, yj - pose.y))
+    m = field.faces.reshape(-1, 2).take(face, axis=0)
     fits = found & (np.hypot(xj - m[:, 0], yj - m[:, 1]) < cfg.inlier_distance)
     counted = judged.size
+    if cfg.unseen_face_out and judged.size:
+        # A beam ending by a wall whose faces towards it have no returns yet (a wall seen so far
+        # only from its other side) meets new ground, not a misfit: the refinement has no pair
+        # for it either. Counted as a misfit, the first view of such a corridor was poor match
+        # after match, the grid took none of it, and PICO drove on odometry (degraded gen:46:
+        # through a door into a corridor mapped from the corridors beside it, 3 -> 6 cm).
+        ends = iy[judged] * nx + ix[judged]
+        unseen = ~found & (field.nearest_wall(ends) >= 0) & field.lined.take(wall) & field.any_seen.take(wall)
+        n_unseen = int(unseen.sum())
+        if n_unseen:
+            counted -= n_unseen
+            n_mapped -= round(n_unseen * n_mapped / judged.size)  # the judged are an even pick of the mapped
     if faceless_out:
         # A beam ending by a wall cell through which no line fits (a post's, a corner's) has no
         # face to be judged by: left out of the share, as a beam past the map is (the refinement

@@ -22,6 +22,7 @@ def anchor_params(cfg: Config) -> AnchorParams:
         gate=m.heading_gate,
         min_support=m.heading_min_support,
         learn_scans=m.axis_learn_scans,
+        local_axis=m.heading_local_axis,
     )
 
 
