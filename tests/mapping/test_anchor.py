@@ -174,3 +174,40 @@ def test_the_anchor_says_the_heading_the_scan_s_axes_gave() -> None:
     assert anchor.sighted is not None and math.isclose(math.degrees(anchor.sighted), 30.5, abs_tol=1e-9)
     assert not anchor.observe(AxisSighting(None, 5.0, 0.0), odom)
     assert anchor.sighted is None
+
+
+def test_with_local_axis_the_heading_holds_to_the_walls_the_last_match_saw_not_the_maze_s_axes() -> None:
+    """tilt31: a wall 0.6 degrees off the maze's axes, and a match that put PICO at heading 0
+    seeing it at 0.6 degrees. Anchored to the axes, ten scans of the same view turn the heading
+    towards -0.6 (the wall made axis-aligned); anchored to the vouched direction, it stays at 0.
+    Where the caller says the walls share the axes exactly (``local=False``), the axes again."""
+    tilt = math.radians(0.6)
+    view = AxisSighting(tilt, 5.0, 0.0)
+    odom = Odometry(1.0, 2.0, 0.0, 0.0)
+    turned = {}
+    for local_axis, local in ((False, True), (True, True), (True, False)):
+        anchor = HeadingAnchor(replace(anchor_params(CFG), local_axis=local_axis))
+        anchor.axis = 0.0
+        anchor.vouch(view, 0.0)
+        for _ in range(10):
+            anchor.observe(view, odom, local=local)
+        turned[(local_axis, local)] = math.degrees(anchor.correction.apply(odom).a)
+    assert turned[(False, True)] < -0.5  # pulled to the axes
+    assert abs(turned[(True, True)]) < 1e-9  # held by the wall's own direction
+    assert turned[(True, False)] == turned[(False, True)]
+    assert not CFG.mapping.heading_local_axis  # off until benched (docs/mapping.md, "tilt31")
+
+
+def test_a_vouched_direction_follows_the_views_at_the_anchor_s_gain_and_skips_weak_ones() -> None:
+    anchor = HeadingAnchor(replace(anchor_params(CFG), local_axis=True))
+    anchor.vouch(AxisSighting(None, 5.0, 0.0), 0.0)
+    anchor.vouch(AxisSighting(0.01, 0.5 * CFG.mapping.heading_min_support, 0.0), 0.0)
+    assert anchor.local is None  # no direction, too little wall: nothing vouched
+    anchor.vouch(AxisSighting(0.01, 5.0, 0.0), 0.02)
+    assert anchor.local is not None and math.isclose(anchor.local, 0.03, abs_tol=1e-12)
+    anchor.vouch(AxisSighting(0.01, 5.0, 0.0), 0.12)  # a second view: blended, not taken whole
+    assert math.isclose(anchor.local, 0.03 + CFG.mapping.heading_gain * 0.1, abs_tol=1e-12)
+    # Across the fold: a view at 44 degrees and one at -44 are 2 degrees apart, not 88.
+    anchor.local = math.radians(44.0)
+    anchor.vouch(AxisSighting(math.radians(-44.0), 5.0, 0.0), 0.0)
+    assert math.isclose(math.degrees(anchor.local), 44.0 + 2.0 * CFG.mapping.heading_gain, abs_tol=1e-9)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from pico.mapping.grid import OccupancyGrid, scan_points
-from pico.mapping.matcher import DistanceField, FieldMemo, _lines, _refine, _sides, distance_field, match
+from pico.mapping.matcher import DistanceField, FieldMemo, _lines, _refine, _sides, distance_field, match, match_points
 from pico.types import LaserScan, Pose2D, wrap_angle
 from sim.config import default_sim_run_config
 from tests.mapping.scenes import cell_centres, laser, mapped, world_of
@@ -389,3 +389,31 @@ def test_with_face_fallback_a_grazing_beam_at_a_wall_seen_only_from_its_far_side
     fell_back = paired[(True, True)]
     assert fell_back is not None and abs(fell_back - north) < 0.005
     assert paired[(False, False)] == paired[(True, True)]
+
+
+def test_with_unseen_face_out_beams_at_a_wall_seen_only_from_its_far_side_are_new_ground() -> None:
+    """unseen31: a corridor whose walls were mapped only from outside (the corridors beside it),
+    and a scan from inside it at the true pose. Every beam ends by a wall whose faces towards it
+    have no returns: counted as misfits, the match is poor (0 of the beams fit), and a poor match
+    writes nothing, so it stays so; out of the verdict, too few beams are left on mapped cells for
+    a verdict, as on new ground, and the grid takes the scan."""
+    grid = OccupancyGrid(CFG.occupancy)
+    xs = np.linspace(-1.5, 1.5, 301)
+    for y, laser_y in ((0.5, 1.3), (-0.5, -1.3)):  # each wall seen from its outer side only
+        local = np.column_stack((xs, np.full_like(xs, y - laser_y)))
+        for _ in range(6):
+            grid.integrate_points(local, np.hypot(local[:, 0], local[:, 1]), Pose2D(0.0, laser_y, 0.0))
+    angles = np.linspace(-2.0, 2.0, 1000)
+    angles = angles[np.abs(np.sin(angles)) > 0.3]  # the beams that reach a side wall within 1.7 m
+    ranges = 0.5 / np.abs(np.sin(angles))
+    inside = np.column_stack((ranges * np.cos(angles), ranges * np.sin(angles)))
+    pose = Pose2D(0.0, 0.0, 0.0)
+    verdicts = {}
+    for out in (False, True):
+        cfg = dataclasses.replace(CFG.matching, unseen_face_out=out)
+        m = match_points(distance_field(grid, cfg), inside, pose, cfg)
+        verdicts[out] = m
+    assert verdicts[False].mapped_beams >= CFG.matching.min_known_beams
+    assert verdicts[False].inlier_fraction < CFG.matching.min_inlier_fraction  # poor
+    assert verdicts[True].mapped_beams < CFG.matching.min_known_beams  # new ground: no verdict
+    assert not CFG.matching.unseen_face_out  # off until benched (docs/mapping.md, "unseen31")
