@@ -243,6 +243,23 @@ def test_a_corridor_s_match_that_slid_is_partial_but_one_that_turned_out_of_the_
     assert loc._judge(walls, 0.0) is Verdict.POOR
 
 
+def test_a_match_that_strayed_with_its_length_half_pinned_is_poor_under_stray_conditioning() -> None:
+    # stray31: a corridor's free slide has a conditioning of 0.001-0.01; slides of 0.5-0.8 m into
+    # another fit had 0.07-0.09, under min_conditioning (so a corridor, not a match) but pulled
+    # along by what the scan does pin: with stray_conditioning at 0.03 such a slide is poor, a free
+    # one still a corridor's match; at 0.1 (min_conditioning, the old rule) both are.
+    slid = Match(Pose2D(1.8, 2.0, 0.0), False, "corridor", 500, 0.95, 0.0, 0.088, np.diag([500.0, 1e6, 1e5]))
+    free = dataclasses.replace(slid, conditioning=0.004)
+    verdicts = {}
+    for stray in (0.1, 0.03):
+        cfg = dataclasses.replace(CFG, matching=dataclasses.replace(CFG.matching, stray_conditioning=stray))
+        loc = localiser_on(cfg)
+        verdicts[stray] = [loc._judge(dataclasses.replace(m, strayed=True), 0.0) for m in (slid, free)]
+    assert verdicts[0.1] == [Verdict.PARTIAL, Verdict.PARTIAL]
+    assert verdicts[0.03] == [Verdict.POOR, Verdict.PARTIAL]
+    assert CFG.matching.stray_conditioning == CFG.matching.min_conditioning  # off until benched
+
+
 def test_a_match_that_jumps_in_heading_while_tracking_is_poor_with_heading_jump() -> None:
     # loc28: standing close to walls, one accepted match stepped 1.85 degrees from the seed's
     # heading (the next stepped back): another fit. With heading_jump a step past it is poor while

@@ -47,6 +47,7 @@ class MatchingConfig:
     min_inlier_fraction: float = bounded(0.0, 1.0)
     max_crossing_fraction: float = bounded(0.0, 1.0)
     min_conditioning: float = bounded(0.0, 1.0)
+    stray_conditioning: float = bounded(0.0, 1.0)
     heading_stray: float = bounded(0.0, 180.0)
     face_by_normal: bool
     face_fallback: bool

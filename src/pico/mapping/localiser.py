@@ -425,9 +425,12 @@ class Localiser:
             m.inlier_fraction < cfg.min_inlier_fraction or m.crossing_fraction > cfg.max_crossing_fraction
         )
         # A match that strayed out of the window is poor, unless it slid along a corridor (the
-        # conditioning failed too), where only the well-pinned direction is taken anyway; one that
-        # turned out of it is poor in a corridor too, whose heading would be taken whole.
-        if poor_fit or (m.strayed and m.conditioning >= cfg.min_conditioning) or m.turned:
+        # conditioning under ``stray_conditioning``), where only the well-pinned direction is taken
+        # anyway; one that turned out of it is poor in a corridor too, whose heading would be taken
+        # whole. A corridor's free slide has a conditioning of 0.001-0.01; matches slid 0.5-0.8 m
+        # along into another fit after a door's poor streak had 0.07-0.09 (degraded gen:36 with
+        # heading_local_axis, clean gen:32: their heading and across shift taken, 7-9 cm off).
+        if poor_fit or (m.strayed and m.conditioning >= cfg.stray_conditioning) or m.turned:
             self.poor_streak += 1
             return Verdict.POOR
         self.poor_streak = 0

@@ -641,8 +641,15 @@ def _verdict(
         # for it either. Counted as a misfit, the first view of such a corridor was poor match
         # after match, the grid took none of it, and PICO drove on odometry (degraded gen:46:
         # through a door into a corridor mapped from the corridors beside it, 3 -> 6 cm).
+        # Only a beam within inlier_distance of the wall's line through its seen face (a wall's
+        # thickness off, in front of the face it has not seen): elsewhere it is a misfit still, or
+        # a match slid along a corridor passes on the beams its slide put behind walls (gen:36).
         ends = iy[judged] * nx + ix[judged]
         unseen = ~found & (field.nearest_wall(ends) >= 0) & field.lined.take(wall) & field.any_seen.take(wall)
+        seen_face = field.faces[wall, np.argmax(field.face_seen[wall], axis=1)]
+        n = field.normals.take(wall, axis=0)
+        across = np.abs(n[:, 0] * (xj - seen_face[:, 0]) + n[:, 1] * (yj - seen_face[:, 1]))
+        unseen &= across < cfg.inlier_distance
         n_unseen = int(unseen.sum())
         if n_unseen:
             counted -= n_unseen
