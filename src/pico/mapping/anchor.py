@@ -43,6 +43,9 @@ class AnchorParams:
     # Between vouched views (``vouch``), the walls' direction the last matches saw them at in the
     # map, not the maze's axes: False, the maze's axes always.
     local_axis: bool = False
+    # rad: against the vouched direction a larger innovation is a view of other walls (a door
+    # opened on walls with their own tilt), not drift: not used; inf: the gate above alone
+    local_gate: float = math.inf
 
 
 @dataclass(frozen=True, slots=True)
@@ -148,9 +151,12 @@ class HeadingAnchor:
             self._learn_axis(predicted + d, sighting.support)
             self.accepted += 1
             return True
-        axis = self.local if local and self.local is not None else self.axis
+        vouched = self.local if local else None
+        axis, gate = (
+            (self.axis, self.p.gate) if vouched is None else (vouched, min(self.p.gate, self.p.local_gate))
+        )
         innovation = float(fold(axis - d - predicted))
-        if abs(innovation) > self.p.gate:
+        if abs(innovation) > gate:
             self.rejected += 1
             return False
         self.sighted = predicted + innovation

@@ -15,6 +15,7 @@ class MappingConfig:
     heading_min_support: float = bounded(0.0, 20.0)
     axis_learn_scans: int = bounded(1, 1000)
     heading_local_axis: bool
+    heading_local_gate: float = bounded(0.0, 45.0)
     odometry_kept: int = bounded(2, 1000)
     track_search_xy: float = bounded(0.0, 2.0)
     track_search_angle: float = bounded(0.0, 45.0)
@@ -56,6 +57,7 @@ class MappingConfig:
     odometry_bias_sigma: float = bounded(0.0, 1.0)
     odometry_bias_fuse_heading: bool
     write_at_match: bool
+    new_ground_at_seed: bool
     door_cleared_at_once: bool
     door_cleared_min_rays: int = bounded(1, 10000)
     open_beam_pin: bool

@@ -50,7 +50,15 @@ from pico.mapping.fusion import HeadingFusionParams, doubted, fused_pose, grown
 from pico.mapping.grid import BoolArray, OccupancyGrid
 from pico.mapping.grid_params import MatchingConfig, OccupancyConfig
 from pico.mapping.loops import Closure, LoopCloser, LoopParams
-from pico.mapping.matcher import DistanceField, FieldMemo, Match, distance_field, match_points, opened_walls
+from pico.mapping.matcher import (
+    DistanceField,
+    FieldMemo,
+    Match,
+    distance_field,
+    judged_at,
+    match_points,
+    opened_walls,
+)
 from pico.mapping.odometry_bias import BiasParams, OdometryBias, body_increment, heading_information
 from pico.mapping.open_beams import OpenBeamParams, along_shift, open_directions
 from pico.mapping.opened import OpenedCells
@@ -82,6 +90,7 @@ class LocaliserParams:
     )  # odometry's yaw bias learned and the heading fused by information; None: taken whole
     write_at_match: bool  # an accepted match's scan enters the grid at the match's pose, not the fused one
     door_at_once: bool  # an opened door's cells go back to unseen when found, not a miss a poor match
+    new_ground_at_seed: bool  # a poor match whose scan is new ground at the seed is no verdict (UNMAPPED)
     door_min_rays: int  # with door_at_once: the distinct rays that must cross a cell for it to be the door's
     open_beams: OpenBeamParams | None  # no-return beams pin a corridor's length at an opening; None: off
     # The match's heading fused with the seed's by information (x, y, a jointly, ``fusion.py``); None:
@@ -230,7 +239,21 @@ class Localiser:
             m = match_points(field, local, pose, window, prior, faceless_out=self.axes_prior.exact)
             self.last = m
             was_lost = self.lost
+            streak = self.poor_streak
             verdict = self._judge(m, seed_pose.a)
+            if (
+                verdict is Verdict.POOR
+                and self.p.new_ground_at_seed
+                and self._new_ground(field, local, seed_pose)
+            ):
+                # From where the estimate puts PICO the scan sees new ground (a corridor past a
+                # door just opened): a poor match is the search sliding to a spurious fit among
+                # the few walls it knows, 0.3-0.45 m off, while the seed fit those walls (degraded
+                # gen:21: 2.3 s of such matches, the grid taking none of the new corridor). No
+                # verdict, as where the match itself sees new ground: the grid takes the scan at
+                # the estimate and the next matches have walls.
+                self.poor_streak = streak
+                verdict = Verdict.UNMAPPED
             if verdict is Verdict.ACCEPTED and was_lost:
                 # The pose was in doubt: the match that ends it is taken whole. Only then: a
                 # covariance inflated by every poor match let the exit corridor's partial matches
@@ -333,6 +356,11 @@ class Localiser:
         self.anchor.correction = correction_for(moved, odom)
         self._pinned = True
         return moved
+
+    def _new_ground(self, field: DistanceField, local: FloatArray, seed: Pose2D) -> bool:
+        """Whether the scan at ``seed`` has too few beams on mapped cells for a verdict."""
+        at_seed = judged_at(field, local, seed, self._recover)
+        return at_seed.mapped_beams < self._recover.min_known_beams
 
     def _match_due(self, stamp: float) -> bool:
         """A match on this scan: ``match_every`` scans since the last, and PICO moved, turned or

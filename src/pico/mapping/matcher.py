@@ -375,6 +375,12 @@ def match_points(
     return _verdict(field, local, pose, info, cfg, moved=moved, turned=turned, faceless_out=faceless_out)
 
 
+def judged_at(field: DistanceField, local: FloatArray, pose: Pose2D, cfg: MatchingConfig) -> Match:
+    """The verdict's figures of the scan (return points, robot frame) at ``pose`` as it is, with
+    no search nor refinement: its conditioning is 0 (no information gathered)."""
+    return _verdict(field, local, pose, np.zeros((3, 3)), cfg, moved=0.0, turned=0.0, faceless_out=False)
+
+
 def _evenly(points: npt.NDArray[_T], count: int) -> npt.NDArray[_T]:
     """At most ``count`` of the points, evenly spread over the scan."""
     if len(points) <= count:

@@ -23,6 +23,7 @@ def anchor_params(cfg: Config) -> AnchorParams:
         min_support=m.heading_min_support,
         learn_scans=m.axis_learn_scans,
         local_axis=m.heading_local_axis,
+        local_gate=math.radians(m.heading_local_gate) if m.heading_local_gate > 0.0 else math.inf,
     )
 
 
@@ -52,6 +53,7 @@ def localiser_params(cfg: Config) -> LocaliserParams:
         bias=bias_params(cfg) if m.odometry_bias else None,
         write_at_match=m.write_at_match,
         door_at_once=m.door_cleared_at_once,
+        new_ground_at_seed=m.new_ground_at_seed,
         door_min_rays=m.door_cleared_min_rays,
         open_beams=open_beam_params(cfg) if m.open_beam_pin else None,
         heading_fusion=heading_fusion_params(cfg) if m.fuse_heading else None,
