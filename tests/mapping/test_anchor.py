@@ -211,3 +211,25 @@ def test_a_vouched_direction_follows_the_views_at_the_anchor_s_gain_and_skips_we
     anchor.local = math.radians(44.0)
     anchor.vouch(AxisSighting(math.radians(-44.0), 5.0, 0.0), 0.0)
     assert math.isclose(math.degrees(anchor.local), 44.0 + 2.0 * CFG.mapping.heading_gain, abs_tol=1e-9)
+
+
+def test_with_local_gate_a_view_of_other_walls_leaves_the_vouched_heading_to_odometry() -> None:
+    """A door opened on walls with their own tilt: the dominant direction jumped 0.65 degrees in
+    one scan (degraded gen:21), which the vouched direction took for drift. With the local gate at
+    0.3 degrees such a view is not used; one within it still is; without a vouched direction the
+    maze's axes are held to heading_gate alone."""
+    odom = Odometry(1.0, 2.0, 0.0, 0.0)
+    jumped, near = AxisSighting(math.radians(-0.65), 5.0, 0.0), AxisSighting(math.radians(0.1), 5.0, 0.0)
+    gated = HeadingAnchor(replace(anchor_params(CFG), local_axis=True, local_gate=math.radians(0.3)))
+    gated.axis = 0.0
+    assert gated.observe(jumped, odom)  # nothing vouched yet: the axes, within heading_gate
+    gated.correction = type(gated.correction)()
+    gated.vouch(AxisSighting(0.0, 5.0, 0.0), 0.0)
+    assert not gated.observe(jumped, odom)
+    assert gated.correction.apply(odom) == odom
+    assert gated.observe(near, odom)
+    ungated = HeadingAnchor(replace(anchor_params(CFG), local_axis=True))
+    ungated.axis = 0.0
+    ungated.vouch(AxisSighting(0.0, 5.0, 0.0), 0.0)
+    assert ungated.observe(jumped, odom)
+    assert CFG.mapping.heading_local_gate == 0.0  # off until benched

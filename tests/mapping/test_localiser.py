@@ -422,3 +422,36 @@ def test_cleared_at_once_only_the_cells_enough_rays_crossed_go_unseen_the_others
     else:
         # Fewer rays than asked: one miss each, as without door_cleared_at_once.
         assert np.allclose(cells, before + cfg.occupancy.miss_logodds) and (cells != 0.0).all()
+
+
+@pytest.mark.parametrize("at_seed", [False, True], ids=["poor", "new ground at the seed"])
+def test_a_poor_match_whose_scan_is_new_ground_at_the_seed_gives_no_verdict_with_new_ground_at_seed(
+    at_seed: bool, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # seed31: past a door just opened the search slid 0.3-0.45 m to spurious fits among the few
+    # walls known while, at the estimate, the scan saw new ground. The search is made to slide
+    # here: the map holds one short wall, the scan a room of 4 m beyond it.
+    cfg = dataclasses.replace(
+        CFG, mapping=dataclasses.replace(CFG.mapping, new_ground_at_seed=at_seed, grid_every=1)
+    )
+    grid = OccupancyGrid(cfg.occupancy)
+    xs = np.linspace(-0.5, 0.5, 101)
+    wall = np.column_stack((np.full_like(xs, 0.6), xs))
+    for _ in range(6):
+        grid.integrate_points(wall, np.hypot(wall[:, 0], wall[:, 1]), Pose2D(0.0, 0.0, 0.0))
+    loc = localiser_on(cfg, grid)
+    angles = np.linspace(-2.0, 2.0, 800)
+    room = np.column_stack((4.0 * np.cos(angles), 4.0 * np.sin(angles)))  # all past the known wall's reach
+    slid = Match(Pose2D(0.4, 0.0, 0.0), False, "poor", 500, 0.3, 0.0, 0.5, np.eye(3))
+    monkeypatch.setattr("pico.mapping.localiser.match_points", lambda *a, **k: slid)
+    version = loc.grid.version
+    points = ScanPoints(0.0, room, np.hypot(room[:, 0], room[:, 1]))
+    verdict = loc.update(points, NO_AXES, Odometry(0.0, 0.0, 0.0, 0.0))
+    if at_seed:
+        assert verdict is Verdict.UNMAPPED and loc.poor_streak == 0
+        assert loc.grid.version != version  # the grid took the scan at the estimate
+    else:
+        assert verdict is Verdict.POOR and loc.poor_streak == 1
+        assert loc.grid.version == version
+    assert loc.correction == MapFromOdom()  # the slid pose moved nothing either way
+    assert not CFG.mapping.new_ground_at_seed  # off until benched (docs/mapping.md, "seed31")
