@@ -418,11 +418,11 @@ def test_with_unseen_face_out_beams_at_a_wall_seen_only_from_its_far_side_are_ne
     inside = np.column_stack((ranges * np.cos(angles), ranges * np.sin(angles)))
     pose = Pose2D(0.0, 0.0, 0.0)
     verdicts = {}
-    for out in (False, True):
+    for out in ("off", "ground"):
         cfg = dataclasses.replace(CFG.matching, unseen_face_out=out)
         m = match_points(distance_field(grid, cfg), inside, pose, cfg)
         verdicts[out] = m
-    assert verdicts[False].mapped_beams >= CFG.matching.min_known_beams
-    assert verdicts[False].inlier_fraction < CFG.matching.min_inlier_fraction  # poor
-    assert verdicts[True].mapped_beams < CFG.matching.min_known_beams  # new ground: no verdict
-    assert not CFG.matching.unseen_face_out  # off until benched (docs/mapping.md, "unseen31")
+    assert verdicts["off"].mapped_beams >= CFG.matching.min_known_beams
+    assert verdicts["off"].inlier_fraction < CFG.matching.min_inlier_fraction  # poor
+    assert verdicts["ground"].mapped_beams < CFG.matching.min_known_beams  # new ground: no verdict
+    assert CFG.matching.unseen_face_out == "off"  # off until benched (docs/mapping.md, "unseen31")

@@ -7,6 +7,7 @@ classes name and type them and bound what is physically sensible.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 from pico.config_loader import bounded
 
@@ -51,5 +52,5 @@ class MatchingConfig:
     heading_stray: float = bounded(0.0, 180.0)
     face_by_normal: bool
     face_fallback: bool
-    unseen_face_out: bool
+    unseen_face_out: Literal["off", "ground", "share"]
     heading_jump: float = bounded(0.0, 180.0)

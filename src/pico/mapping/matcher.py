@@ -641,7 +641,7 @@ def _verdict(
     m = field.faces.reshape(-1, 2).take(face, axis=0)
     fits = found & (np.hypot(xj - m[:, 0], yj - m[:, 1]) < cfg.inlier_distance)
     counted = judged.size
-    if cfg.unseen_face_out and judged.size:
+    if cfg.unseen_face_out != "off" and judged.size:
         # A beam ending by a wall whose faces towards it have no returns yet (a wall seen so far
         # only from its other side) meets new ground, not a misfit: the refinement has no pair
         # for it either. Counted as a misfit, the first view of such a corridor was poor match
@@ -658,7 +658,11 @@ def _verdict(
         unseen &= across < cfg.inlier_distance
         n_unseen = int(unseen.sum())
         if n_unseen:
-            counted -= n_unseen
+            # "ground": they count towards no verdict (too few beams left on mapped cells: new
+            # ground), but as misfits in the share; "share": out of the share too, where at a
+            # wrong pose they hid misfits enough to accept it (degraded gen:21: 2.3 deg, 7 cm).
+            if cfg.unseen_face_out == "share":
+                counted -= n_unseen
             n_mapped -= round(n_unseen * n_mapped / judged.size)  # the judged are an even pick of the mapped
     if faceless_out:
         # A beam ending by a wall cell through which no line fits (a post's, a corner's) has no
