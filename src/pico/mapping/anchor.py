@@ -40,12 +40,6 @@ class AnchorParams:
     gate: float  # rad: a larger innovation is rejected
     min_support: float  # m of wall along the dominant direction a scan needs to count
     learn_scans: int  # scans that fix the maze's axes in the map at the start
-    # Between vouched views (``vouch``), the walls' direction the last matches saw them at in the
-    # map, not the maze's axes: False, the maze's axes always.
-    local_axis: bool = False
-    # rad: against the vouched direction a larger innovation is a view of other walls (a door
-    # opened on walls with their own tilt), not drift: not used; inf: the gate above alone
-    local_gate: float = math.inf
 
 
 @dataclass(frozen=True, slots=True)
@@ -107,43 +101,12 @@ class HeadingAnchor:
         self._learn = np.zeros(2)  # support-weighted sum of (cos, sin) of 4 x axis: the four axes coincide
         self._learned = 0
         self.sighted: float | None = None  # rad: the heading the last scan's axes gave, None if not used
-        # rad in [-pi/4, pi/4): the walls in view as the last matched views put them in the map
-        # (``vouch``); None until a match vouched for one
-        self.local: float | None = None
 
-    def vouch(self, sighting: AxisSighting, heading: float) -> None:
-        """A match put PICO at ``heading`` (map frame) when it saw ``sighting``: the walls in view
-        lie at ``heading + direction`` in the map, which the next scans are anchored to instead of
-        the maze's axes (with ``local_axis``).
-
-        A generated maze's walls are off its axes by tenths of a degree, a wall: anchored to the
-        axes while matches fail (a door being cleared, a corridor first seen), the heading turned
-        to make the walls in view axis-aligned, 0.6 degrees in half a second on degraded gen:46,
-        and the walls written after at that heading. The same walls' direction as matches just
-        saw it holds the heading instead (docs/mapping.md, "tilt31")."""
-        if not self.p.local_axis or not self._usable(sighting):
-            return
-        assert sighting.direction is not None
-        seen = float(fold(heading + sighting.direction))
-        if self.local is None:
-            self.local = seen
-        else:  # the last few views' (the gain's time constant): one view's axes are noisy
-            self.local = float(fold(self.local + self.p.gain * float(fold(seen - self.local))))
-
-    def _usable(self, sighting: AxisSighting) -> bool:
-        d = sighting.direction
-        return d is not None and sighting.support >= self.p.min_support and math.isfinite(d)
-
-    def observe(self, sighting: AxisSighting, odom: Odometry, *, local: bool = True) -> bool:
-        """Fuse one scan, with ``odom`` the odometry pose at its time; True when it was used.
-
-        ``local``: the vouched walls' direction may stand for the maze's axes (``vouch``); the
-        caller says no where the walls share the axes exactly (a micromouse grid), as the matched
-        headings walk there while the axes do not.
-        """
+    def observe(self, sighting: AxisSighting, odom: Odometry) -> bool:
+        """Fuse one scan, with ``odom`` the odometry pose at its time; True when it was used."""
         d = sighting.direction
         self.sighted = None
-        if d is None or not self._usable(sighting):
+        if d is None or sighting.support < self.p.min_support or not math.isfinite(d):
             self.rejected += 1
             return False
         predicted = odom.a + self.correction.a
@@ -151,12 +114,8 @@ class HeadingAnchor:
             self._learn_axis(predicted + d, sighting.support)
             self.accepted += 1
             return True
-        vouched = self.local if local else None
-        axis, gate = (
-            (self.axis, self.p.gate) if vouched is None else (vouched, min(self.p.gate, self.p.local_gate))
-        )
-        innovation = float(fold(axis - d - predicted))
-        if abs(innovation) > gate:
+        innovation = float(fold(self.axis - d - predicted))
+        if abs(innovation) > self.p.gate:
             self.rejected += 1
             return False
         self.sighted = predicted + innovation

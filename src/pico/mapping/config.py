@@ -14,8 +14,6 @@ class MappingConfig:
     heading_gate: float = bounded(0.0, 0.785)
     heading_min_support: float = bounded(0.0, 20.0)
     axis_learn_scans: int = bounded(1, 1000)
-    heading_local_axis: bool
-    heading_local_gate: float = bounded(0.0, 45.0)
     odometry_kept: int = bounded(2, 1000)
     track_search_xy: float = bounded(0.0, 2.0)
     track_search_angle: float = bounded(0.0, 45.0)

@@ -198,7 +198,7 @@ class Localiser:
     def update(self, points: ScanPoints, axes: AxisSighting, odom: Odometry) -> Verdict:
         """Take one scan, with ``odom`` the odometry pose at its time; what its match said."""
         held = self.anchor.correction
-        self.anchor.observe(axes, odom, local=not self.axes_prior.exact)
+        self.anchor.observe(axes, odom)
         owned = self.bias is not None or self.p.heading_fusion is not None
         if owned and self.verdict in (Verdict.ACCEPTED, Verdict.PARTIAL):
             # The filter owns the heading while matches are fused: the axes' pull per view (0.15-0.3
@@ -282,7 +282,6 @@ class Localiser:
                 if self.bias is not None:
                     pose = Pose2D(pose.x, pose.y, self._fused_heading(seed_pose.a, m))
                 self.anchor.correction = correction_for(pose, odom)
-                self.anchor.vouch(axes, pose.a)
             if verdict is Verdict.ACCEPTED:
                 self._pinned = False
             elif verdict in (Verdict.PARTIAL, Verdict.UNMAPPED) and self.p.open_beams is not None:
@@ -457,7 +456,7 @@ class Localiser:
         # anyway; one that turned out of it is poor in a corridor too, whose heading would be taken
         # whole. A corridor's free slide has a conditioning of 0.001-0.01; matches slid 0.5-0.8 m
         # along into another fit after a door's poor streak had 0.07-0.09 (degraded gen:36 with
-        # heading_local_axis, clean gen:32: their heading and across shift taken, 7-9 cm off).
+        # an anchor tried and removed (tilt31), clean gen:32: their heading and across shift taken, 4-9 cm off).
         if poor_fit or (m.strayed and m.conditioning >= cfg.stray_conditioning) or m.turned:
             self.poor_streak += 1
             return Verdict.POOR

@@ -22,8 +22,6 @@ def anchor_params(cfg: Config) -> AnchorParams:
         gate=m.heading_gate,
         min_support=m.heading_min_support,
         learn_scans=m.axis_learn_scans,
-        local_axis=m.heading_local_axis,
-        local_gate=math.radians(m.heading_local_gate) if m.heading_local_gate > 0.0 else math.inf,
     )
 
 
