@@ -244,7 +244,7 @@ def test_a_corridor_s_match_that_slid_is_partial_but_one_that_turned_out_of_the_
 
 
 def test_a_match_that_strayed_with_its_length_half_pinned_is_poor_under_stray_conditioning() -> None:
-    # stray31: a corridor's free slide has a conditioning of 0.001-0.01; slides of 0.5-0.8 m into
+    # stray30: a corridor's free slide has a conditioning of 0.001-0.01; slides of 0.5-0.8 m into
     # another fit had 0.07-0.09, under min_conditioning (so a corridor, not a match) but pulled
     # along by what the scan does pin: with stray_conditioning at 0.03 such a slide is poor, a free
     # one still a corridor's match; at 0.1 (min_conditioning, the old rule) both are.
@@ -428,7 +428,7 @@ def test_cleared_at_once_only_the_cells_enough_rays_crossed_go_unseen_the_others
 def test_a_poor_match_whose_scan_is_new_ground_at_the_seed_gives_no_verdict_with_new_ground_at_seed(
     at_seed: bool, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    # seed31: past a door just opened the search slid 0.3-0.45 m to spurious fits among the few
+    # seed30: past a door just opened the search slid 0.3-0.45 m to spurious fits among the few
     # walls known while, at the estimate, the scan saw new ground. The search is made to slide
     # here: the map holds one short wall, the scan a room of 4 m beyond it.
     cfg = dataclasses.replace(
@@ -454,4 +454,4 @@ def test_a_poor_match_whose_scan_is_new_ground_at_the_seed_gives_no_verdict_with
         assert verdict is Verdict.POOR and loc.poor_streak == 1
         assert loc.grid.version == version
     assert loc.correction == MapFromOdom()  # the slid pose moved nothing either way
-    assert not CFG.mapping.new_ground_at_seed  # off until benched (docs/mapping.md, "seed31")
+    assert not CFG.mapping.new_ground_at_seed  # off until benched (docs/mapping.md, "seed30")

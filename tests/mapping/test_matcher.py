@@ -401,7 +401,7 @@ def test_with_face_fallback_a_grazing_beam_at_a_wall_seen_only_from_its_far_side
 
 
 def test_with_unseen_face_out_beams_at_a_wall_seen_only_from_its_far_side_are_new_ground() -> None:
-    """unseen31: a corridor whose walls were mapped only from outside (the corridors beside it),
+    """unseen30: a corridor whose walls were mapped only from outside (the corridors beside it),
     and a scan from inside it at the true pose. Every beam ends by a wall whose faces towards it
     have no returns: counted as misfits, the match is poor (0 of the beams fit), and a poor match
     writes nothing, so it stays so; out of the verdict, too few beams are left on mapped cells for
@@ -425,4 +425,4 @@ def test_with_unseen_face_out_beams_at_a_wall_seen_only_from_its_far_side_are_ne
     assert verdicts["off"].mapped_beams >= CFG.matching.min_known_beams
     assert verdicts["off"].inlier_fraction < CFG.matching.min_inlier_fraction  # poor
     assert verdicts["ground"].mapped_beams < CFG.matching.min_known_beams  # new ground: no verdict
-    assert CFG.matching.unseen_face_out == "off"  # off until benched (docs/mapping.md, "unseen31")
+    assert CFG.matching.unseen_face_out == "off"  # off until benched (docs/mapping.md, "unseen30")

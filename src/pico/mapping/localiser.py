@@ -456,7 +456,7 @@ class Localiser:
         # anyway; one that turned out of it is poor in a corridor too, whose heading would be taken
         # whole. A corridor's free slide has a conditioning of 0.001-0.01; matches slid 0.5-0.8 m
         # along into another fit after a door's poor streak had 0.07-0.09 (degraded gen:36 with
-        # an anchor tried and removed (tilt31), clean gen:32: their heading and across shift taken, 4-9 cm off).
+        # an anchor tried and removed (tilt30), clean gen:32: their heading and across shift taken, 4-9 cm off).
         if poor_fit or (m.strayed and m.conditioning >= cfg.stray_conditioning) or m.turned:
             self.poor_streak += 1
             return Verdict.POOR
