@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import Literal
 
 import numpy as np
 import pytest
@@ -455,3 +456,19 @@ def test_a_poor_match_whose_scan_is_new_ground_at_the_seed_gives_no_verdict_with
         assert loc.grid.version == version
     assert loc.correction == MapFromOdom()  # the slid pose moved nothing either way
     assert not CFG.mapping.new_ground_at_seed  # off until benched (docs/mapping.md, "seed30")
+
+
+def test_with_unseen_face_out_tracking_unseen_faces_leave_the_share_only_while_matches_fit() -> None:
+    # unseen30: "share" while tracking kept unseen gen:61 on a thin wall first seen from its far
+    # side (19.1 -> 2.0 cm); after a poor match "ground", as there the unseen faces hid a wrong
+    # match's misfits (Pledge gen:21: accepted 7 cm along and 2.6 degrees round). The two modes'
+    # verdicts are the matcher's tests; here, which one each window judges by.
+    modes: list[tuple[Literal["off", "ground", "share", "tracking"], str, str]] = [
+        ("tracking", "share", "ground"),
+        ("share", "share", "share"),
+        ("off", "off", "off"),
+    ]
+    for out, track, search in modes:
+        cfg = dataclasses.replace(CFG, matching=dataclasses.replace(CFG.matching, unseen_face_out=out))
+        loc = localiser_on(cfg)
+        assert (loc._track.unseen_face_out, loc._search.unseen_face_out) == (track, search)

@@ -19,7 +19,7 @@ from pico.mapping.matcher import (
     match,
     match_points,
 )
-from pico.types import LaserScan, Pose2D, wrap_angle
+from pico.types import FloatArray, LaserScan, Pose2D, wrap_angle
 from sim.config import default_sim_run_config
 from tests.mapping.scenes import cell_centres, laser, mapped, world_of
 from tests.sim.sim_builders import make_world
@@ -426,3 +426,34 @@ def test_with_unseen_face_out_beams_at_a_wall_seen_only_from_its_far_side_are_ne
     assert verdicts["off"].inlier_fraction < CFG.matching.min_inlier_fraction  # poor
     assert verdicts["ground"].mapped_beams < CFG.matching.min_known_beams  # new ground: no verdict
     assert CFG.matching.unseen_face_out == "off"  # off until benched (docs/mapping.md, "unseen30")
+
+
+def _half_seen_corridor() -> tuple[OccupancyGrid, FloatArray]:
+    """A corridor along x whose north wall was mapped from inside and whose south wall only from
+    outside, and a scan from inside at the true pose (the origin): half its beams end by a face
+    never seen."""
+    grid = OccupancyGrid(CFG.occupancy)
+    xs = np.linspace(-1.5, 1.5, 301)
+    for y, laser_y in ((0.5, 0.0), (-0.5, -1.3)):
+        local = np.column_stack((xs, np.full_like(xs, y - laser_y)))
+        for _ in range(6):
+            grid.integrate_points(local, np.hypot(local[:, 0], local[:, 1]), Pose2D(0.0, laser_y, 0.0))
+    angles = np.linspace(-2.0, 2.0, 1000)
+    angles = angles[np.abs(np.sin(angles)) > 0.3]
+    ranges = 0.5 / np.abs(np.sin(angles))
+    return grid, np.column_stack((ranges * np.cos(angles), ranges * np.sin(angles)))
+
+
+def test_unseen_face_out_share_leaves_the_unseen_face_s_beams_out_of_the_fit_and_ground_does_not() -> None:
+    """unseen30: with half the beams by a face never seen, "ground" keeps them misfits (the share
+    under min_inlier_fraction: poor), "share" leaves them out (the other half fit: accepted)."""
+    grid, inside = _half_seen_corridor()
+    fraction = {}
+    for out in ("ground", "share", "tracking"):
+        cfg = dataclasses.replace(CFG.matching, unseen_face_out=out)
+        fraction[out] = match_points(
+            distance_field(grid, cfg), inside, Pose2D(0.0, 0.0, 0.0), cfg
+        ).inlier_fraction
+    assert fraction["ground"] < CFG.matching.min_inlier_fraction
+    assert fraction["share"] > 0.95
+    assert fraction["tracking"] == fraction["ground"]  # the stricter, outside the localiser

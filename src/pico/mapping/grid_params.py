@@ -52,5 +52,5 @@ class MatchingConfig:
     heading_stray: float = bounded(0.0, 180.0)
     face_by_normal: bool
     face_fallback: bool
-    unseen_face_out: Literal["off", "ground", "share"]
+    unseen_face_out: Literal["off", "ground", "share", "tracking"]
     heading_jump: float = bounded(0.0, 180.0)

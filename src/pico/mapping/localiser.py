@@ -144,11 +144,20 @@ class Localiser:
         # After a poor match the position is in doubt, not the heading: the anchor holds it
         # within the tracking window. The full heading window let a corridor's partial match
         # turn gen:7's estimate 2.6 degrees (the walls pin position across it, heading less).
-        self._search = dataclasses.replace(matching, search_angle=min(p.track_angle, matching.search_angle))
+        # unseen_face_out "tracking": the beams by unseen faces leave the share only while the
+        # estimate is trusted (a thin wall first seen from its other side: unseen gen:61); after a
+        # poor match they stay misfits, where they hid a wrong match's (gen:21, docs/mapping.md).
+        tracking = matching.unseen_face_out == "tracking"
+        self._search = dataclasses.replace(
+            matching,
+            search_angle=min(p.track_angle, matching.search_angle),
+            unseen_face_out="ground" if tracking else matching.unseen_face_out,
+        )
         self._track = dataclasses.replace(
             matching,
             search_xy=min(p.track_xy, matching.search_xy),
             search_angle=min(p.track_angle, matching.search_angle),
+            unseen_face_out="share" if tracking else matching.unseen_face_out,
         )
         self.field: DistanceField | None = None
         self._memo = FieldMemo()  # what the last field's build kept: the next is made only near a change

@@ -661,6 +661,8 @@ def _verdict(
             # "ground": they count towards no verdict (too few beams left on mapped cells: new
             # ground), but as misfits in the share; "share": out of the share too, where at a
             # wrong pose they hid misfits enough to accept it (degraded gen:21: 2.3 deg, 7 cm).
+            # ("tracking" is the localiser's: "share" while matches fit, "ground" after a poor one;
+            # here, as the stricter.)
             if cfg.unseen_face_out == "share":
                 counted -= n_unseen
             n_mapped -= round(n_unseen * n_mapped / judged.size)  # the judged are an even pick of the mapped
