@@ -136,6 +136,7 @@ def follow(
     push: Force,
     p: FollowParams,
     face: float | None = None,
+    turn_points: tuple[FloatArray, FloatArray] | None = None,
 ) -> Twist | None:
     """The robot-frame command that carries PICO along ``path`` (map frame) from ``pose`` (x, y, heading
     in the map frame), safe against the returns (``scan_x``, ``scan_y``, robot frame) and pushed off
@@ -143,7 +144,11 @@ def follow(
 
     ``face`` (a map-frame heading): turn towards it rather than the way PICO moves, as far as keeps
     that way within ``see_angle`` less the fade (``_seen``): the laser holds on something while PICO
-    drives away from it (a door rung on the pass)."""
+    drives away from it (a door rung on the pass).
+
+    ``turn_points`` (robot frame): the returns the turning room keeps clear of, when they differ
+    from those the translation's caps keep clear of (a wall's end behind PICO counted nearer for
+    the turn alone); None: the same returns."""
     x, y, heading = pose
     where = progress(path, x, y)
     gx, gy = float(path[-1, 0]), float(path[-1, 1])
@@ -170,7 +175,7 @@ def follow(
         slack = max(p.see_angle - _FADE - 0.05, 0.0)
         want += max(-slack, min(slack, wrap_angle(face - want)))
     rate = max(-p.max_turn_rate, min(p.max_turn_rate, p.turn_gain * wrap_angle(want - heading)))
-    factor, ex, ey = turn_room(scan_x, scan_y, p)
+    factor, ex, ey = turn_room(*((scan_x, scan_y) if turn_points is None else turn_points), p)
     rate *= factor
     vx, vy = vx + ex, vy + ey
     norm = math.hypot(vx, vy)

@@ -71,7 +71,7 @@ class ExploreConfig:
     stall_time: float = bounded(1.0, 60.0)
     stall_distance: float = bounded(0.01, 1.0)
     memory_reach: float = bounded(0.0, 2.0)
-    memory_ends: Literal["off", "cell", "unseen"]
+    memory_ends: Literal["off", "cell", "unseen", "turning"]
     beyond_depth: float = bounded(0.0, 3.0)
     stranded_tries: int = bounded(0, 100)
     stranded_by_cost: bool

@@ -392,6 +392,15 @@ class Explorer:
         if self.mode is Mode.FOLLOW and self._goal_wall is not None and self._in_reach(odom, self._goal_wall):
             return self._start_pass(now, odom)
         x, y = self._returns(sight, odom)
+        turning = None
+        if self.p.explore.memory_ends == "turning":
+            # The wall's ends behind PICO where they may lie (as "unseen") for the turn alone: the
+            # dips under 0.1 m were all a turn while sliding sideways past one (japan11, degraded
+            # gen:25), and counted for the translation too they moved every route (clear30).
+            view = sight.view
+            turning = scan_and_walls_behind(
+                self._grid(), view.x, view.y, odom, self.p.explore.memory_reach, ends="unseen"
+            )
         twist = follow(
             path,
             (odom.x, odom.y, odom.a),
@@ -400,6 +409,7 @@ class Explorer:
             push=sight.view.repulsion,
             p=self.p.follow,
             face=self._face(now, odom),
+            turn_points=turning,
         )
         if self.mode is Mode.PUSH and twist is not None and _blocked(twist):
             twist = None  # the unseen was a wall after all: seen as far as it goes
@@ -653,7 +663,8 @@ class Explorer:
         map's walls behind the laser's view within ``memory_reach``."""
         view = sight.view
         e = self.p.explore
-        return scan_and_walls_behind(self._grid(), view.x, view.y, odom, e.memory_reach, ends=e.memory_ends)
+        ends = "off" if e.memory_ends == "turning" else e.memory_ends
+        return scan_and_walls_behind(self._grid(), view.x, view.y, odom, e.memory_reach, ends=ends)
 
     def _finish(self, now: float, sight: Sight, odom: Odometry) -> Intent:
         assert self._run_out is not None
