@@ -97,3 +97,19 @@ def test_told_to_face_a_point_behind_it_turns_only_as_far_as_keeps_the_way_in_si
     held = follow(path, (0.0, 0.0, held_at), NONE, NONE, push=CALM, p=P, face=behind)
     assert held is not None and abs(held.va) < 1e-9
     assert math.hypot(held.vx, held.vy) == P.max_speed
+
+
+def test_the_turning_room_keeps_clear_of_its_own_points_when_given_them() -> None:
+    # clear30: a wall's end behind PICO counted nearer for the turn alone (memory_ends "turning").
+    # The same way off 45 degrees left: with the end where the map's mean return puts it PICO
+    # turns at the limit; with the end where it may lie, inside the circle its corners sweep, it
+    # does not turn, and it still translates as the caps on the first points allow.
+    path = np.array([[0.0, 0.0], [5.0, 5.0]])
+    mean_x, mean_y = np.array([-0.42]), np.array([-0.2])  # 0.46 m off: room to turn
+    near_x, near_y = np.array([-0.2]), np.array([-0.17])  # 0.26 m off: the sweep's 0.22 m + 0.04
+    free = follow(path, (0.0, 0.0, 0.0), mean_x, mean_y, push=CALM, p=P)
+    held = follow(path, (0.0, 0.0, 0.0), mean_x, mean_y, push=CALM, p=P, turn_points=(near_x, near_y))
+    assert free is not None and held is not None
+    assert free.va == P.max_turn_rate
+    assert held.va == 0.0
+    assert math.hypot(held.vx, held.vy) > 0.3
