@@ -648,8 +648,8 @@ def _verdict(
         # after match, the grid took none of it, and PICO drove on odometry (degraded gen:46:
         # through a door into a corridor mapped from the corridors beside it, 3 -> 6 cm).
         # Only a beam within inlier_distance of the wall's line through its seen face (a wall's
-        # thickness off, in front of the face it has not seen): elsewhere it is a misfit still, or
-        # a match slid along a corridor passes on the beams its slide put behind walls (gen:36).
+        # thickness off, in front of the face it has not seen): a beam farther off is a misfit
+        # still, as a wrong pose puts beams anywhere behind or before a wall.
         ends = iy[judged] * nx + ix[judged]
         unseen = ~found & (field.nearest_wall(ends) >= 0) & field.lined.take(wall) & field.any_seen.take(wall)
         seen_face = field.faces[wall, np.argmax(field.face_seen[wall], axis=1)]
