@@ -113,3 +113,4 @@ def test_the_turning_room_keeps_clear_of_its_own_points_when_given_them() -> Non
     assert free.va == P.max_turn_rate
     assert held.va == 0.0
     assert math.hypot(held.vx, held.vy) > 0.3
+    assert default_config().strategy.explore.memory_ends == "turning"  # since stop 30 (docs/bench.md, def30b)

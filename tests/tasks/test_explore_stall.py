@@ -203,6 +203,7 @@ def test_a_candidate_rung_on_the_pass_and_never_seen_open_or_shut_is_looked_at_b
     late = rung_explorer(dataclasses.replace(CFG, strategy=dataclasses.replace(CFG.strategy, explore=off)))
     late._rebuild(watch + 0.5, at, NO_VOIDS)
     assert late.rung_on_pass.look is None  # only once no goal is left
+    assert CFG.strategy.explore.look_overdue  # the default since stop 30 (docs/bench.md, def30b)
 
 
 def test_a_dead_end_a_ring_may_have_opened_is_looked_into_when_the_way_there_is_short() -> None:
