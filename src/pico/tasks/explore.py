@@ -82,7 +82,7 @@ from pico.tasks.nudge import Nudge
 from pico.tasks.outside_seen import OutsideWatch, nearest_outside
 from pico.tasks.pass_watch import PassWatch
 from pico.tasks.pledge_spell import PledgeSpells
-from pico.tasks.walls_behind import scan_and_walls_behind
+from pico.tasks.walls_behind import scan_and_walls_behind, scan_and_walls_behind_each
 from pico.tasks.way_watch import DOOR_AHEAD, WayWatch
 from pico.types import FloatArray, Odometry, Twist
 from pico.way_notes import WayNotes
@@ -391,16 +391,7 @@ class Explorer:
             return HALT
         if self.mode is Mode.FOLLOW and self._goal_wall is not None and self._in_reach(odom, self._goal_wall):
             return self._start_pass(now, odom)
-        x, y = self._returns(sight, odom)
-        turning = None
-        if self.p.explore.memory_ends == "turning":
-            # The wall's ends behind PICO where they may lie (as "unseen") for the turn alone: the
-            # dips under 0.1 m were all a turn while sliding sideways past one (japan11, degraded
-            # gen:25), and counted for the translation too they moved every route (clear30).
-            view = sight.view
-            turning = scan_and_walls_behind(
-                self._grid(), view.x, view.y, odom, self.p.explore.memory_reach, ends="unseen"
-            )
+        (x, y), turning = self._follower_returns(sight, odom)
         twist = follow(
             path,
             (odom.x, odom.y, odom.a),
@@ -657,6 +648,23 @@ class Explorer:
         self._push = path
         self.mode, self.path, self.goal, self.goal_at = Mode.PUSH, None, None, None
         self._push_until = push_time(start, length, self.p.follow.max_speed)
+
+    def _follower_returns(
+        self, sight: Sight, odom: Odometry
+    ) -> tuple[tuple[FloatArray, FloatArray], tuple[FloatArray, FloatArray] | None]:
+        """The returns the follower's translation keeps clear of, and those of its turning room
+        when they differ (None: the same). With ``memory_ends`` "turning" a wall's end behind PICO
+        counts where it may lie (as "unseen") for the turn alone: the dips under 0.1 m were all a
+        turn while sliding sideways past one (japan11, degraded gen:25), and counted for the
+        translation too they moved every route (clear30)."""
+        e = self.p.explore
+        if e.memory_ends != "turning":
+            return self._returns(sight, odom), None
+        view = sight.view
+        moves, turns = scan_and_walls_behind_each(
+            self._grid(), view.x, view.y, odom, e.memory_reach, each=("off", "unseen")
+        )
+        return moves, turns
 
     def _returns(self, sight: Sight, odom: Odometry) -> tuple[FloatArray, FloatArray]:
         """The returns the follower and the run-out's guard keep clear of: the live scan's, and the

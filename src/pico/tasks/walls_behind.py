@@ -39,8 +39,23 @@ def behind(
     off it). "unseen": the same, but along an axis on which all the cell's returns came from one side,
     the point stays on the material's side of their mean: a face the laser saw is where it was seen
     (``_unseen_bounds``)."""
+    return behind_each(grid, scan_x, scan_y, odom, reach, each=(ends,))[0]
+
+
+def behind_each(
+    grid: OccupancyGrid,
+    scan_x: FloatArray,
+    scan_y: FloatArray,
+    odom: Odometry,
+    reach: float,
+    *,
+    each: tuple[Ends, ...],
+) -> list[tuple[FloatArray, FloatArray]]:
+    """``behind`` for each of the ``ends`` in ``each``, the window's walls found once: the follower's
+    turning room and its translation's caps may each want their own (``memory_ends`` "turning")."""
+    empty = (np.zeros(0), np.zeros(0))
     if grid.logodds.size == 0 or scan_x.size == 0:
-        return np.zeros(0), np.zeros(0)
+        return [empty for _ in each]
     r = grid.resolution
     ix, iy = grid.cells(np.array([odom.x]), np.array([odom.y]))
     k = math.ceil(reach / r)
@@ -48,7 +63,7 @@ def behind(
     r0, r1 = max(0, int(iy[0]) - k), min(ny, int(iy[0]) + k + 1)
     c0, c1 = max(0, int(ix[0]) - k), min(nx, int(ix[0]) + k + 1)
     if r0 >= r1 or c0 >= c1:
-        return np.zeros(0), np.zeros(0)
+        return [empty for _ in each]
     # The window only, and a cell more each way for the ends' neighbours (nothing past the grid's
     # edge): the whole grid's mask each tick cost more than the follower.
     q0, q1, p0, p1 = max(0, r0 - 1), min(ny, r1 + 1), max(0, c0 - 1), min(nx, c1 + 1)
@@ -58,14 +73,26 @@ def behind(
     )
     rows, cols = np.nonzero(occ[1:-1, 1:-1])
     if rows.size == 0:
-        return np.zeros(0), np.zeros(0)
+        return [empty for _ in each]
     pts = grid.wall_points((rows + r0) * nx + cols + c0)
-    if ends != "off":
-        pts = _nearest_at_ends(grid, occ, (rows, cols), (r0, c0), pts, odom=odom, unseen=ends == "unseen")
+    sight = float(np.max(np.abs(np.arctan2(scan_y, scan_x))))
+    out = []
+    for ends in each:
+        at = pts
+        if ends != "off":
+            at = _nearest_at_ends(grid, occ, (rows, cols), (r0, c0), pts, odom=odom, unseen=ends == "unseen")
+        out.append(_outside_view(at, odom, sight, reach))
+    return out
+
+
+def _outside_view(
+    pts: FloatArray, odom: Odometry, sight: float, reach: float
+) -> tuple[FloatArray, FloatArray]:
+    """``pts`` (map frame) in the robot frame, those within ``reach`` and more than ``sight`` rad
+    off the heading (outside the laser's view) alone."""
     dx, dy = pts[:, 0] - odom.x, pts[:, 1] - odom.y
     c, s = math.cos(odom.a), math.sin(odom.a)
     x, y = c * dx + s * dy, -s * dx + c * dy
-    sight = float(np.max(np.abs(np.arctan2(scan_y, scan_x))))
     keep = (np.hypot(x, y) <= reach) & (np.abs(np.arctan2(y, x)) > sight)
     return x[keep], y[keep]
 
@@ -152,5 +179,20 @@ def scan_and_walls_behind(
 ) -> tuple[FloatArray, FloatArray]:
     """The live scan's points and, after them, the map's walls behind PICO (robot frame): what the
     follower and the run-out's guard keep their margin from."""
-    bx, by = behind(grid, view_x, view_y, odom, reach, ends=ends)
-    return np.concatenate((view_x, bx)), np.concatenate((view_y, by))
+    return scan_and_walls_behind_each(grid, view_x, view_y, odom, reach, each=(ends,))[0]
+
+
+def scan_and_walls_behind_each(
+    grid: OccupancyGrid,
+    view_x: FloatArray,
+    view_y: FloatArray,
+    odom: Odometry,
+    reach: float,
+    *,
+    each: tuple[Ends, ...],
+) -> list[tuple[FloatArray, FloatArray]]:
+    """``scan_and_walls_behind`` for each of the ``ends`` in ``each`` (``behind_each``)."""
+    return [
+        (np.concatenate((view_x, bx)), np.concatenate((view_y, by)))
+        for bx, by in behind_each(grid, view_x, view_y, odom, reach, each=each)
+    ]
