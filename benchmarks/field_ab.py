@@ -1,14 +1,15 @@
 """The distance field's build, an older revision's code against this checkout's, in one whole run.
 
-Every field the localiser asks for is built twice in the same process: by ``matcher.py`` as
-it was at REV (with its own memo, so it carries its own history) and by this checkout's,
-alternating which goes first so neither gets the warmer cache. Both are timed on the thread's
+Every field the localiser asks for is built twice in the same process: by the field's module
+as it was at REV (``field.py``; ``matcher.py`` before the field had a module of its own), with
+its own memo so it carries its own history, and by this checkout's, alternating which goes
+first so neither gets the warmer cache. Both are timed on the thread's
 CPU clock, and every array of the two fields is compared: a speed-up that claims the same bits
 is checked on every build of the run. The run goes on with this checkout's field.
 
 Run: .venv/bin/python benchmarks/field_ab.py REV --sim WORLD [./pico --sim arguments] \
          --set mapping.scan_matching=true
-REV's matcher must still import against this checkout's grid (true since 154df22).
+REV's module must still import against this checkout's grid (true since 154df22).
 """
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from pico.mapping import localiser, matcher
+from pico.mapping import field, localiser
 
 ROOT = Path(__file__).resolve().parents[1]
 ARRAYS = ("distance", "nearest", "faces", "face_seen", "normals", "lined", "any_seen", "score", "known")
@@ -45,21 +46,26 @@ def array(field: Any, name: str) -> Any:
     return getattr(field, name)
 
 
-def matcher_at(rev: str) -> ModuleType:
-    """``pico/mapping/matcher.py`` as it was at ``rev``, loaded as a module of its own."""
-    text = subprocess.run(
-        ["git", "show", f"{rev}:src/pico/mapping/matcher.py"],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        check=True,
-    ).stdout
-    path = Path(tempfile.mkdtemp()) / "matcher_then.py"
-    path.write_text(text)
-    spec = importlib.util.spec_from_file_location("matcher_then", path)
+def field_at(rev: str) -> ModuleType:
+    """The module that built the distance field at ``rev``, loaded as a module of its own:
+    ``pico/mapping/field.py``, or ``matcher.py`` where the field had no module of its own yet."""
+    for name in ("field", "matcher"):
+        shown = subprocess.run(
+            ["git", "show", f"{rev}:src/pico/mapping/{name}.py"],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            check=False,  # the first name that rev has is the one
+        )
+        if shown.returncode == 0:
+            break
+    shown.check_returncode()
+    path = Path(tempfile.mkdtemp()) / "field_then.py"
+    path.write_text(shown.stdout)
+    spec = importlib.util.spec_from_file_location("field_then", path)
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)
-    sys.modules["matcher_then"] = module  # its dataclasses look their module up
+    sys.modules["field_then"] = module  # its dataclasses look their module up
     spec.loader.exec_module(module)
     return module
 
@@ -68,14 +74,14 @@ def main() -> None:
     if len(sys.argv) < 3:
         sys.exit(__doc__)
     rev = sys.argv[1]
-    then = matcher_at(rev)
+    then = field_at(rev)
     # The memo the revision's field takes: a FieldMemo since the transform was kept, a NormalsMemo before.
     then_memo = then.FieldMemo() if hasattr(then, "FieldMemo") else then.NormalsMemo()
     spent = {"then": 0.0, "now": 0.0}
     builds, differing = 0, 0
-    build_now = matcher.distance_field
+    build_now = field.distance_field
 
-    def both(grid: Any, cfg: Any, memo: Any = None) -> matcher.DistanceField:
+    def both(grid: Any, cfg: Any, memo: Any = None) -> field.DistanceField:
         nonlocal builds, differing
         builds += 1
         made: dict[str, Any] = {}
@@ -86,8 +92,8 @@ def main() -> None:
             )
             spent[who] += time.thread_time() - start
         differing += not all(np.array_equal(array(made["then"], a), array(made["now"], a)) for a in ARRAYS)
-        field: matcher.DistanceField = made["now"]
-        return field
+        built: field.DistanceField = made["now"]
+        return built
 
     vars(localiser)["distance_field"] = both  # the name the localiser calls it by
     sys.argv = ["pico", *sys.argv[2:]]

@@ -42,9 +42,10 @@ from pathlib import Path
 
 import numpy as np
 
+from pico.mapping.field import distance_field
 from pico.mapping.grid import OccupancyGrid
 from pico.mapping.grid_params import MatchingConfig
-from pico.mapping.matcher import distance_field, match
+from pico.mapping.matcher import match
 from pico.types import Pose2D, wrap_angle
 from sim.config import SimRunConfig, load_sim_run_config
 from tests.mapping.scenes import cell_centres, laser, world_of

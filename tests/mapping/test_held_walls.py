@@ -8,8 +8,9 @@ import math
 
 import numpy as np
 
+from pico.mapping.field import distance_field
 from pico.mapping.grid import OccupancyGrid
-from pico.mapping.matcher import distance_field, match
+from pico.mapping.matcher import match
 from pico.types import Pose2D
 from sim.config import default_sim_run_config
 from tests.mapping.scenes import laser

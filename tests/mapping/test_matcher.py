@@ -8,17 +8,9 @@ import math
 import numpy as np
 import pytest
 
+from pico.mapping.field import DistanceField, FieldMemo, distance_field
 from pico.mapping.grid import OccupancyGrid, scan_points
-from pico.mapping.matcher import (
-    DistanceField,
-    FieldMemo,
-    _lines,
-    _refine,
-    _sides,
-    distance_field,
-    match,
-    match_points,
-)
+from pico.mapping.matcher import _lines, _refine, _sides, match, match_points
 from pico.types import FloatArray, LaserScan, Pose2D, wrap_angle
 from sim.config import default_sim_run_config
 from tests.mapping.scenes import cell_centres, laser, mapped, world_of

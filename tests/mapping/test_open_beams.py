@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 
 from pico.mapping.anchor import AxisSighting
+from pico.mapping.field import distance_field
 from pico.mapping.frame import MapFromOdom
 from pico.mapping.grid import OccupancyGrid
 from pico.mapping.localiser import Verdict, scan_points
-from pico.mapping.matcher import distance_field
 from pico.mapping.open_beams import OpenBeamParams, along_shift, open_directions
 from pico.mapping.params import open_beam_params
 from pico.types import Odometry, Pose2D

@@ -45,20 +45,13 @@ import numpy as np
 
 from pico.mapping.anchor import AxisSighting, HeadingAnchor
 from pico.mapping.axes_prior import AxesPrior, AxesPriorParams
+from pico.mapping.field import DistanceField, FieldMemo, distance_field
 from pico.mapping.frame import MapFromOdom
 from pico.mapping.fusion import HeadingFusionParams, doubted, fused_pose, grown
 from pico.mapping.grid import BoolArray, OccupancyGrid
 from pico.mapping.grid_params import MatchingConfig, OccupancyConfig
 from pico.mapping.loops import Closure, LoopCloser, LoopParams
-from pico.mapping.matcher import (
-    DistanceField,
-    FieldMemo,
-    Match,
-    distance_field,
-    judged_at,
-    match_points,
-    opened_walls,
-)
+from pico.mapping.matcher import Match, judged_at, match_points, opened_walls
 from pico.mapping.odometry_bias import BiasParams, OdometryBias, body_increment, heading_information
 from pico.mapping.open_beams import OpenBeamParams, along_shift, open_directions
 from pico.mapping.opened import OpenedCells

@@ -32,9 +32,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from pico.mapping.field import distance_field
 from pico.mapping.grid import OccupancyGrid
 from pico.mapping.grid_params import MatchingConfig, OccupancyConfig
-from pico.mapping.matcher import distance_field, match_points
+from pico.mapping.matcher import match_points
 from pico.mapping.posegraph import Edges, compose, optimise, relative, wrap
 from pico.types import FloatArray, Pose2D
 

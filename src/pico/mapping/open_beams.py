@@ -19,8 +19,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from pico.mapping.field import DistanceField
 from pico.mapping.grid import BoolArray
-from pico.mapping.matcher import DistanceField, wall_lines, wall_sides
+from pico.mapping.matcher import wall_lines, wall_sides
 from pico.types import FloatArray, Pose2D
 
 _NONE = np.zeros((0, 3))
