@@ -23,6 +23,9 @@ from pico.mapping.grid import BoolArray, OccupancyGrid
 from pico.strategy.graph import JunctionGraph
 
 _STEP = 0.025  # m between samples along the ray: half a 5 cm cell, so no cell is skipped
+# rad: an axis from the side walls this far off the heading from the end node to its wall is no
+# dead end's axis (a chord ran out of the dead end); the off-axis node's heading was 20 degrees off.
+_AXIS_OFF = math.radians(35.0)
 
 
 def outward(graph: JunctionGraph, node: int) -> tuple[float, float]:
@@ -113,3 +116,81 @@ def plausible_doors(graph: JunctionGraph, grid: OccupancyGrid, depth: float) -> 
         for i, n in enumerate(graph.nodes)
     )
     return JunctionGraph(nodes, graph.edges)
+
+
+def _side_gaps(
+    occupied: BoolArray,
+    grid: OccupancyGrid,
+    at: tuple[float, float],
+    across: tuple[float, float],
+    reach: float,
+) -> tuple[float, float] | None:
+    """Metres from ``at`` to the first occupied cell along ``across`` and against it, within ``reach``;
+    None when either side shows no wall."""
+    s = np.arange(0.0, reach + _STEP, _STEP)
+    gaps = []
+    for sign in (1.0, -1.0):
+        ix, iy = grid.cells(at[0] + sign * s * across[0], at[1] + sign * s * across[1])
+        ny, nx = grid.shape
+        inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+        occ = np.zeros(s.size, dtype=bool)
+        occ[inside] = occupied[iy[inside], ix[inside]]
+        hits = np.flatnonzero(occ)
+        if hits.size == 0:
+            return None
+        gaps.append(float(s[hits[0]]))
+    return gaps[0], gaps[1]
+
+
+def door_axis(
+    grid: OccupancyGrid,
+    wall: tuple[float, float],
+    facing: float,
+    *,
+    insets: tuple[float, float],
+    reach: float,
+) -> tuple[tuple[float, float], float] | None:
+    """The middle of a dead end's end wall and the heading out along the corridor's axis, from its
+    side walls on the map: the middles of two chords across the dead end, ``insets`` (m) short of
+    the end wall point ``wall``, lie on the axis. The end node a ring measures from may sit off the
+    axis (a skeleton's end turns into a corner), and the heading from it to its end wall was 17
+    degrees off (degraded gen:34: a push through the door along it slid past the exit cell's wall).
+    The chords are drawn square to ``facing`` first, then square to the axis they gave (a chord at
+    a slant still halves the corridor, but nearer the end wall it may meet the wall itself). None
+    when a chord finds no side wall within ``reach`` either way, or the axis is far off ``facing``
+    (then the caller keeps ``wall`` and ``facing``)."""
+    occupied = grid.occupied()
+    axis = facing
+    for _ in range(2):
+        found = _chord_axis(occupied, grid, wall, axis, insets=insets, reach=reach)
+        if found is None or abs(math.remainder(found[1] - facing, math.tau)) > _AXIS_OFF:
+            return None
+        middle, axis = found
+    return middle, axis
+
+
+def _chord_axis(
+    occupied: BoolArray,
+    grid: OccupancyGrid,
+    wall: tuple[float, float],
+    heading: float,
+    *,
+    insets: tuple[float, float],
+    reach: float,
+) -> tuple[tuple[float, float], float] | None:
+    """``door_axis``'s one step: the chords square to ``heading``."""
+    ux, uy = math.cos(heading), math.sin(heading)
+    across = (-uy, ux)
+    middles = []
+    for inset in insets:
+        at = (wall[0] - inset * ux, wall[1] - inset * uy)
+        gaps = _side_gaps(occupied, grid, at, across, reach)
+        if gaps is None:
+            return None
+        shift = 0.5 * (gaps[0] - gaps[1])
+        middles.append((at[0] + shift * across[0], at[1] + shift * across[1]))
+    (near_x, near_y), (far_x, far_y) = middles  # insets: the nearer chord first
+    axis = math.atan2(near_y - far_y, near_x - far_x)
+    # The wall's middle: the nearer chord's middle carried on along the axis to the end wall's line.
+    d = (wall[0] - near_x) * math.cos(axis) + (wall[1] - near_y) * math.sin(axis)
+    return (near_x + d * math.cos(axis), near_y + d * math.sin(axis)), axis

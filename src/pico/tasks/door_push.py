@@ -15,6 +15,18 @@ from pico.tasks.door_ring import PassRing
 from pico.types import FloatArray, Odometry
 
 _OUT_PAST = 1.0  # m driven past the opening the outside is seen through: the run-out takes over outside
+# m short of the end wall where the push joins the dead end's axis: inside the shortest door's dead
+# end (side walls of 0.3 m, the rules) and past the end node, so PICO is square to the door in it.
+AXIS_LEAD = 0.2
+# m short of the end wall of the two chords across the dead end whose middles give its axis: the
+# nearer far enough from the wall that a chord 17 degrees off square meets a side wall before it
+# (a 1.2 m dead end), the farther inside a dead end a maze cell deep (1.0-1.35 m in the generated
+# mazes; a shallower one's chord may meet no side wall, and the push keeps the node's facing),
+# 0.4 m apart so a cell's error in a middle turns the axis by under 4 degrees.
+DOOR_CHORDS = (0.35, 0.75)
+# m each way across the dead end a chord looks for a side wall: half the rules' widest door (1.5 m)
+# and a cell and a half of slack for a chord at a slant.
+DOOR_HALF_REACH = 0.9
 
 
 def push_time(start: float, length: float, max_speed: float) -> float:
@@ -29,13 +41,27 @@ def straight_on(odom: Odometry, heading: float, distance: float) -> FloatArray:
     return np.array([[odom.x, odom.y], end])
 
 
-def back_and_through(way: FloatArray | None, odom: Odometry, r: PassRing, distance: float) -> FloatArray:
+def back_and_through(
+    way: FloatArray | None,
+    odom: Odometry,
+    r: PassRing,
+    distance: float,
+    axis: tuple[tuple[float, float], float] | None = None,
+) -> FloatArray:
     """Back to the door rung on the pass ``r`` (the planned ``way`` there, else straight) and
-    ``distance`` on past its end wall."""
-    beyond = (r.wall[0] + distance * math.cos(r.facing), r.wall[1] + distance * math.sin(r.facing))
+    ``distance`` on past its end wall: along the dead end's ``axis`` (its end wall's middle and
+    heading, ``strategy.beyond.door_axis``) from ``AXIS_LEAD`` short of the wall, else from the
+    candidate's own wall point and facing (the end node may sit off the axis)."""
+    if axis is None:
+        beyond = (r.wall[0] + distance * math.cos(r.facing), r.wall[1] + distance * math.sin(r.facing))
+        through = np.array([beyond])
+    else:
+        (mx, my), a = axis
+        c, s = math.cos(a), math.sin(a)
+        through = np.array([(mx - AXIS_LEAD * c, my - AXIS_LEAD * s), (mx + distance * c, my + distance * s)])
     if way is not None:
-        return np.vstack((way, [beyond]))
-    return np.array([[odom.x, odom.y], r.node, beyond])
+        return np.vstack((way, through))
+    return np.vstack(([odom.x, odom.y], [r.node], through))
 
 
 def path_length(path: FloatArray) -> float:

@@ -56,14 +56,22 @@ from typing import Any
 from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell
 from pico.mapping.grid import OccupancyGrid
 from pico.skills.follow import follow, guarded
-from pico.strategy.beyond import outward, ring_wall
+from pico.strategy.beyond import door_axis, outward, ring_wall
 from pico.strategy.graph import JunctionGraph, NodeKind
 from pico.strategy.passes import PassMarks
 from pico.strategy.tremaux import Goal
 from pico.strategy.way_out import Sighting
 from pico.tasks.door_beside import BesideRings
 from pico.tasks.door_notes import note_doors
-from pico.tasks.door_push import back_and_through, path_length, push_time, straight_on, towards_outside
+from pico.tasks.door_push import (
+    DOOR_CHORDS,
+    DOOR_HALF_REACH,
+    back_and_through,
+    path_length,
+    push_time,
+    straight_on,
+    towards_outside,
+)
 from pico.tasks.door_ring import (
     PassRing,
     Ring,
@@ -572,7 +580,8 @@ class Explorer:
             self.watch.opened()
             self._linger_until = start = now + self.watch.cfg.linger
         way = self.choice.way_to(self._grid(), odom, r.node)
-        path = back_and_through(way, odom, r, self.p.explore.door_push)
+        axis = door_axis(self._grid(), r.wall, r.facing, insets=DOOR_CHORDS, reach=DOOR_HALF_REACH)
+        path = back_and_through(way, odom, r, self.p.explore.door_push, axis)
         self._after_door = True
         self._start_push(path, start, path_length(path))
 
