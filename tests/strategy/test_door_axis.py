@@ -11,7 +11,7 @@ import pytest
 from pico.config import default_config
 from pico.mapping.grid import OccupancyGrid
 from pico.strategy.beyond import door_axis
-from pico.tasks.door_push import DOOR_CHORDS, DOOR_HALF_REACH, back_and_through
+from pico.tasks.door_push import DOOR_CHORDS, back_and_through
 from pico.tasks.door_ring import PassRing
 from pico.types import Odometry
 
@@ -57,7 +57,7 @@ def off_axis_ring() -> PassRing:
 
 def test_the_axis_and_the_middle_of_the_end_wall_come_from_the_side_walls() -> None:
     r = off_axis_ring()
-    found = door_axis(dead_end(), r.wall, r.facing, insets=DOOR_CHORDS, reach=DOOR_HALF_REACH)
+    found = door_axis(dead_end(), r.wall, r.facing, DOOR_CHORDS)
     assert found is not None
     (mx, my), axis = found
     assert math.hypot(mx - END[0], my - END[1]) < 0.04
@@ -76,7 +76,7 @@ def test_the_push_through_the_door_keeps_to_the_axis_where_the_nodes_facing_runs
     # Past the door the exit cell's side walls go on from the dead end's: 2 m on along the node's
     # facing ends 0.85 m off the axis, through the wall; along the axis it stays in the middle.
     r = off_axis_ring()
-    axis = door_axis(dead_end(), r.wall, r.facing, insets=DOOR_CHORDS, reach=DOOR_HALF_REACH)
+    axis = door_axis(dead_end(), r.wall, r.facing, DOOR_CHORDS)
     odom = Odometry(1.0, 1.0, 0.0, 0.0)
     path = back_and_through(None, odom, r, 2.0, axis if with_axis else None)
     beyond = (float(path[-1, 0]), float(path[-1, 1]))
@@ -88,7 +88,4 @@ def test_the_push_through_the_door_keeps_to_the_axis_where_the_nodes_facing_runs
 
 def test_no_side_walls_in_reach_no_axis() -> None:
     r = off_axis_ring()
-    assert (
-        door_axis(dead_end(side_walls=False), r.wall, r.facing, insets=DOOR_CHORDS, reach=DOOR_HALF_REACH)
-        is None
-    )
+    assert door_axis(dead_end(side_walls=False), r.wall, r.facing, DOOR_CHORDS) is None

@@ -21,11 +21,15 @@ import numpy as np
 
 from pico.mapping.grid import BoolArray, OccupancyGrid
 from pico.strategy.graph import JunctionGraph
+from pico.types import FloatArray
 
 _STEP = 0.025  # m between samples along the ray: half a 5 cm cell, so no cell is skipped
 # rad: an axis from the side walls this far off the heading from the end node to its wall is no
 # dead end's axis (a chord ran out of the dead end); the off-axis node's heading was 20 degrees off.
 _AXIS_OFF = math.radians(35.0)
+# m each way across a dead end a chord looks for a side wall: half the rules' widest door (1.5 m)
+# and a cell and a half of slack for a chord at a slant.
+_SIDE_REACH = 0.9
 
 
 def outward(graph: JunctionGraph, node: int) -> tuple[float, float]:
@@ -45,6 +49,27 @@ def outward(graph: JunctionGraph, node: int) -> tuple[float, float]:
     return (dx / norm, dy / norm)
 
 
+def _along(
+    grid: OccupancyGrid,
+    masks: tuple[BoolArray, ...],
+    start: tuple[float, float],
+    u: tuple[float, float],
+    length: float,
+) -> tuple[FloatArray, list[BoolArray]]:
+    """Samples every ``_STEP`` from ``start`` along the unit direction ``u`` up to ``length`` (m): their
+    distances, and each mask's cells at them (False off the grid)."""
+    s = np.arange(0.0, length + _STEP, _STEP)
+    ix, iy = grid.cells(start[0] + s * u[0], start[1] + s * u[1])
+    ny, nx = grid.shape
+    inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+    values = []
+    for mask in masks:
+        v = np.zeros(s.size, dtype=bool)
+        v[inside] = mask[iy[inside], ix[inside]]
+        values.append(v)
+    return s, values
+
+
 def end_wall(
     grid: OccupancyGrid, graph: JunctionGraph, node: int, occupied: BoolArray
 ) -> tuple[float, float] | None:
@@ -52,12 +77,7 @@ def end_wall(
     wall's face, to a cell), or None when no wall lies within the node's clearance and half a metre."""
     n = graph.nodes[node]
     ux, uy = outward(graph, node)
-    s = np.arange(0.0, n.clearance + 0.5 + _STEP, _STEP)
-    ix, iy = grid.cells(n.x + s * ux, n.y + s * uy)
-    ny, nx = grid.shape
-    inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
-    occ = np.zeros(s.size, dtype=bool)
-    occ[inside] = occupied[iy[inside], ix[inside]]
+    s, (occ,) = _along(grid, (occupied,), (n.x, n.y), (ux, uy), n.clearance + 0.5)
     hits = np.flatnonzero(occ)
     if hits.size == 0:
         return None
@@ -89,14 +109,7 @@ def seen_beyond(
     n = graph.nodes[node]
     ux, uy = outward(graph, node)
     reach = n.clearance + 0.5  # the wall lies about the node's clearance ahead; slack for a rough end
-    s = np.arange(0.0, reach + depth + _STEP, _STEP)
-    ix, iy = grid.cells(n.x + s * ux, n.y + s * uy)
-    ny, nx = grid.shape
-    inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
-    occ = np.zeros(s.size, dtype=bool)
-    fre = np.zeros(s.size, dtype=bool)
-    occ[inside] = occupied[iy[inside], ix[inside]]
-    fre[inside] = free[iy[inside], ix[inside]]
+    s, (occ, fre) = _along(grid, (occupied, free), (n.x, n.y), (ux, uy), reach + depth)
     walls = np.flatnonzero(occ & (s <= reach))
     if walls.size == 0:
         return False
@@ -118,79 +131,44 @@ def plausible_doors(graph: JunctionGraph, grid: OccupancyGrid, depth: float) -> 
     return JunctionGraph(nodes, graph.edges)
 
 
-def _side_gaps(
-    occupied: BoolArray,
-    grid: OccupancyGrid,
-    at: tuple[float, float],
-    across: tuple[float, float],
-    reach: float,
-) -> tuple[float, float] | None:
-    """Metres from ``at`` to the first occupied cell along ``across`` and against it, within ``reach``;
-    None when either side shows no wall."""
-    s = np.arange(0.0, reach + _STEP, _STEP)
-    gaps = []
-    for sign in (1.0, -1.0):
-        ix, iy = grid.cells(at[0] + sign * s * across[0], at[1] + sign * s * across[1])
-        ny, nx = grid.shape
-        inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
-        occ = np.zeros(s.size, dtype=bool)
-        occ[inside] = occupied[iy[inside], ix[inside]]
-        hits = np.flatnonzero(occ)
-        if hits.size == 0:
-            return None
-        gaps.append(float(s[hits[0]]))
-    return gaps[0], gaps[1]
+def _first_hit(
+    grid: OccupancyGrid, occupied: BoolArray, start: tuple[float, float], u: tuple[float, float]
+) -> float | None:
+    """Metres from ``start`` along ``u`` to the first occupied cell within ``_SIDE_REACH``, or None."""
+    s, (occ,) = _along(grid, (occupied,), start, u, _SIDE_REACH)
+    hits = np.flatnonzero(occ)
+    return float(s[hits[0]]) if hits.size else None
 
 
 def door_axis(
-    grid: OccupancyGrid,
-    wall: tuple[float, float],
-    facing: float,
-    *,
-    insets: tuple[float, float],
-    reach: float,
+    grid: OccupancyGrid, wall: tuple[float, float], facing: float, insets: tuple[float, float]
 ) -> tuple[tuple[float, float], float] | None:
     """The middle of a dead end's end wall and the heading out along the corridor's axis, from its
     side walls on the map: the middles of two chords across the dead end, ``insets`` (m) short of
-    the end wall point ``wall``, lie on the axis. The end node a ring measures from may sit off the
-    axis (a skeleton's end turns into a corner), and the heading from it to its end wall was 17
-    degrees off (degraded gen:34: a push through the door along it slid past the exit cell's wall).
-    The chords are drawn square to ``facing`` first, then square to the axis they gave (a chord at
-    a slant still halves the corridor, but nearer the end wall it may meet the wall itself). None
-    when a chord finds no side wall within ``reach`` either way, or the axis is far off ``facing``
-    (then the caller keeps ``wall`` and ``facing``)."""
+    the end wall point ``wall`` (the nearer first), lie on the axis. The end node a ring measures
+    from may sit off the axis (a skeleton's end turns into a corner), and the heading from it to
+    its end wall was 17 degrees off (degraded gen:34: a push through the door along it slid past
+    the exit cell's wall). The chords are drawn square to ``facing`` first, then square to the
+    axis they gave (a chord at a slant still halves the corridor, but nearer the end wall it may
+    meet the wall itself). None when a chord finds no side wall within ``_SIDE_REACH`` either
+    way, or the axis is far off ``facing`` (then the caller keeps ``wall`` and ``facing``)."""
     occupied = grid.occupied()
-    axis = facing
+    axis, middle = facing, wall
     for _ in range(2):
-        found = _chord_axis(occupied, grid, wall, axis, insets=insets, reach=reach)
-        if found is None or abs(math.remainder(found[1] - facing, math.tau)) > _AXIS_OFF:
-            return None
-        middle, axis = found
+        ux, uy = math.cos(axis), math.sin(axis)
+        middles = []
+        for inset in insets:
+            at = (wall[0] - inset * ux, wall[1] - inset * uy)
+            left, right = _first_hit(grid, occupied, at, (-uy, ux)), _first_hit(grid, occupied, at, (uy, -ux))
+            if left is None or right is None:
+                return None
+            shift = 0.5 * (left - right)
+            middles.append((at[0] - shift * uy, at[1] + shift * ux))
+        (near_x, near_y), (far_x, far_y) = middles
+        axis = math.atan2(near_y - far_y, near_x - far_x)
+        if abs(math.remainder(axis - facing, math.tau)) > _AXIS_OFF:
+            return None  # a chord met something else than the dead end's side walls
+        # The wall's middle: the nearer chord's middle carried on along the axis to the end wall's line.
+        d = (wall[0] - near_x) * math.cos(axis) + (wall[1] - near_y) * math.sin(axis)
+        middle = (near_x + d * math.cos(axis), near_y + d * math.sin(axis))
     return middle, axis
-
-
-def _chord_axis(
-    occupied: BoolArray,
-    grid: OccupancyGrid,
-    wall: tuple[float, float],
-    heading: float,
-    *,
-    insets: tuple[float, float],
-    reach: float,
-) -> tuple[tuple[float, float], float] | None:
-    """``door_axis``'s one step: the chords square to ``heading``."""
-    ux, uy = math.cos(heading), math.sin(heading)
-    across = (-uy, ux)
-    middles = []
-    for inset in insets:
-        at = (wall[0] - inset * ux, wall[1] - inset * uy)
-        gaps = _side_gaps(occupied, grid, at, across, reach)
-        if gaps is None:
-            return None
-        shift = 0.5 * (gaps[0] - gaps[1])
-        middles.append((at[0] + shift * across[0], at[1] + shift * across[1]))
-    (near_x, near_y), (far_x, far_y) = middles  # insets: the nearer chord first
-    axis = math.atan2(near_y - far_y, near_x - far_x)
-    # The wall's middle: the nearer chord's middle carried on along the axis to the end wall's line.
-    d = (wall[0] - near_x) * math.cos(axis) + (wall[1] - near_y) * math.sin(axis)
-    return (near_x + d * math.cos(axis), near_y + d * math.sin(axis)), axis

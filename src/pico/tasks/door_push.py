@@ -24,9 +24,6 @@ AXIS_LEAD = 0.2
 # mazes; a shallower one's chord may meet no side wall, and the push keeps the node's facing),
 # 0.4 m apart so a cell's error in a middle turns the axis by under 4 degrees.
 DOOR_CHORDS = (0.35, 0.75)
-# m each way across the dead end a chord looks for a side wall: half the rules' widest door (1.5 m)
-# and a cell and a half of slack for a chord at a slant.
-DOOR_HALF_REACH = 0.9
 
 
 def push_time(start: float, length: float, max_speed: float) -> float:

@@ -65,7 +65,6 @@ from pico.tasks.door_beside import BesideRings
 from pico.tasks.door_notes import note_doors
 from pico.tasks.door_push import (
     DOOR_CHORDS,
-    DOOR_HALF_REACH,
     back_and_through,
     path_length,
     push_time,
@@ -580,7 +579,7 @@ class Explorer:
             self.watch.opened()
             self._linger_until = start = now + self.watch.cfg.linger
         way = self.choice.way_to(self._grid(), odom, r.node)
-        axis = door_axis(self._grid(), r.wall, r.facing, insets=DOOR_CHORDS, reach=DOOR_HALF_REACH)
+        axis = door_axis(self._grid(), r.wall, r.facing, DOOR_CHORDS)
         path = back_and_through(way, odom, r, self.p.explore.door_push, axis)
         self._after_door = True
         self._start_push(path, start, path_length(path))
