@@ -1,7 +1,7 @@
 """Where a whole simulated run spends its CPU: per stage and per part, per simulated second.
 
 Two measurements per world, both the real controller and simulator in
-virtual time (Pledge, seed 0, one attempt):
+virtual time (Pledge unless ``--strategy`` says otherwise, seed 0, one attempt):
 
 - the real-time factor, README's method: simulated time over the CPU time of
   the loop's thread, best of ``--repeats`` plain runs (nothing patched);
@@ -17,7 +17,7 @@ Rows give CPU ms per simulated second (1000 would be real time), the share
 of the loop's CPU, calls per simulated second and us per call.
 
 Run: .venv/bin/python benchmarks/loop_cost.py [--depth 1|2|3] [--repeats 2] [--seconds S]
-     [--set key=value]... [WORLD...]
+     [--strategy pledge|random|tremaux] [--set key=value]... [WORLD...]
 (worlds default to the default world and the EMC legacy maze when ../shared is present).
 Figures are for one core; on a shared machine CPU times grow with the load, so
 compare A/B runs back to back.
@@ -165,12 +165,12 @@ def instrumented(timers: Timers, depth: int) -> Iterator[None]:
             restore()
 
 
-def one_run(spec: str, cfg: SimRunConfig, seconds: float | None) -> Attempt:
+def one_run(spec: str, cfg: SimRunConfig, seconds: float | None, strategy: str = "pledge") -> Attempt:
     (run, *_) = simulate(
         prepare_world(spec, cfg.sim),
         cfg,
-        controller_factory(cfg, "pledge"),
-        strategy="pledge",
+        controller_factory(cfg, strategy),
+        strategy=strategy,
         seed=0,
         attempts=1,
         time_budget=seconds,
@@ -186,6 +186,7 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=None, help="time budget (default: the referee's)")
     ap.add_argument("--config", type=Path, action="append", default=[])
     ap.add_argument("--set", dest="overrides", action="append", default=[])
+    ap.add_argument("--strategy", default="pledge", help="pledge, random or tremaux (needs matching on)")
     args = ap.parse_args()
     worlds = args.worlds or [
         str(ROOT / "sim/worlds/default.toml"),
@@ -193,7 +194,7 @@ def main() -> None:
     ]
     cfg = load_sim_run_config(args.config, args.overrides)
     for spec in worlds:
-        plain = [one_run(spec, cfg, args.seconds) for _ in range(max(1, args.repeats))]
+        plain = [one_run(spec, cfg, args.seconds, args.strategy) for _ in range(max(1, args.repeats))]
         best = min(plain, key=lambda a: a.loop_cpu_s)
         sim_s = best.report.sim_time_s
         print(f"\n{spec}: {sim_s:.1f} s simulated, {best.report.result.value}")
@@ -201,7 +202,7 @@ def main() -> None:
         print(f"real-time factor {sim_s / best.loop_cpu_s:.1f}x (loop thread CPU {cpus} s; best used)")
         timers = Timers()
         with instrumented(timers, args.depth):
-            timed = one_run(spec, cfg, args.seconds)
+            timed = one_run(spec, cfg, args.seconds, args.strategy)
         if timed.trajectory != best.trajectory:
             print("WARNING: the timed run drove differently from the plain one")
         total_ns = timed.loop_cpu_s * 1e9

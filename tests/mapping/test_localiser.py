@@ -9,6 +9,7 @@ from typing import Literal
 import numpy as np
 import pytest
 
+from pico.config import default_config
 from pico.mapping.anchor import AxisSighting
 from pico.mapping.frame import MapFromOdom
 from pico.mapping.grid import OccupancyGrid
@@ -382,6 +383,7 @@ def test_an_accepted_scan_is_mapped_at_the_match_not_at_the_fused_estimate_when_
 def test_a_door_found_open_is_cleared_at_once_when_asked_so_the_next_match_fits(at_once: bool) -> None:
     # One miss a poor match takes eight matches from the clamp under the wall threshold, odometry
     # alone carrying PICO meanwhile; at once, the next match fits and the grid maps through the door.
+    assert default_config().mapping.door_cleared_at_once  # since stop 31 (docs/mapping.md, dcl31)
     cfg = _matching_every_scan(f"mapping.door_cleared_at_once={str(at_once).lower()}")
     d = _facing_an_opened_door(cfg)
     door, odom, scan = d.door, d.odom, d.scan
