@@ -19,9 +19,9 @@ _OUT_PAST = 1.0  # m driven past the opening the outside is seen through: the ru
 # end (side walls of 0.3 m, the rules) and past the end node, so PICO is square to the door in it.
 AXIS_LEAD = 0.2
 # m short of the end wall of the two chords across the dead end whose middles give its axis: the
-# nearer far enough from the wall that a chord 17 degrees off square meets a side wall before it
-# (a 1.2 m dead end), the farther inside a dead end a maze cell deep (1.0-1.35 m in the generated
-# mazes; a shallower one's chord may meet no side wall, and the push keeps the node's facing),
+# nearer far enough from the wall that a chord 17 degrees off square meets a side wall before the
+# end wall (a 1.2 m dead end), the farther inside a dead end a maze cell deep (1.0-1.35 m in the
+# generated mazes; a shallower one's chord may meet no side wall, and the push keeps the node's facing),
 # 0.4 m apart so a cell's error in a middle turns the axis by under 4 degrees.
 DOOR_CHORDS = (0.35, 0.75)
 
