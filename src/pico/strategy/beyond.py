@@ -7,7 +7,8 @@ candidates perception found when they were goals beside the frontiers,
 gen:8 eight dead ends once none was left). The test looks along the end's
 outward direction: the first occupied cell within reach is the end wall,
 and the cells ``depth`` beyond it must hold no free one. An end with no
-wall found in reach is not judged (kept).
+wall found in reach is not judged (kept). ``door_axis`` finds where a dead
+end runs, from its side walls, for the push through its door once opened.
 
 Pure numpy on the occupancy grid; no IO.
 """
@@ -25,7 +26,7 @@ from pico.types import FloatArray
 
 _STEP = 0.025  # m between samples along the ray: half a 5 cm cell, so no cell is skipped
 # rad: an axis from the side walls this far off the heading from the end node to its wall is no
-# dead end's axis (a chord ran out of the dead end); the off-axis node's heading was 20 degrees off.
+# dead end's axis (a chord ran out of the dead end); the off-axis node's heading was 17 degrees off.
 _AXIS_OFF = math.radians(35.0)
 # m each way across a dead end a chord looks for a side wall: half the rules' widest door (1.5 m)
 # and a cell and a half of slack for a chord at a slant.
