@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -114,3 +115,27 @@ def test_the_turning_room_keeps_clear_of_its_own_points_when_given_them() -> Non
     assert held.va == 0.0
     assert math.hypot(held.vx, held.vy) > 0.3
     assert default_config().strategy.explore.memory_ends == "turning"  # since stop 30 (docs/bench.md, def30b)
+
+
+def test_along_a_mapped_plan_behind_it_it_translates_at_the_blind_speed_while_it_turns() -> None:
+    """A plan over mapped free ground that leads straight back: PICO turns at the limit and backs
+    along it at ``blind_speed`` at once; a way it cannot vouch for (``mapped`` false) it turns first."""
+    blind = dataclasses.replace(P, blind_speed=0.3)
+    path = np.array([[0.0, 0.0], [-5.0, 0.0]])
+    first = follow(path, (0.0, 0.0, 0.0), NONE, NONE, push=CALM, p=blind)
+    backing = follow(path, (0.0, 0.0, 0.0), NONE, NONE, push=CALM, p=blind, mapped=True)
+    assert first is not None and backing is not None
+    assert math.hypot(first.vx, first.vy) == 0.0
+    assert abs(backing.va) == P.max_turn_rate
+    assert backing.vx == -0.3 and abs(backing.vy) < 1e-9
+
+
+def test_backing_along_a_mapped_plan_stops_for_a_wall_the_map_holds_behind_it() -> None:
+    # The map's wall at the grown outline's back edge (walls_behind hands it over as a return): the
+    # swept-outline cap holds the blind translation as it would a seen one, and PICO moves no nearer.
+    blind = dataclasses.replace(P, blind_speed=0.3)
+    path = np.array([[0.0, 0.0], [-5.0, 0.0]])
+    wall_x, wall_y = np.full(9, -P.half_length - P.safety_margin), np.linspace(-0.4, 0.4, 9)
+    t = follow(path, (0.0, 0.0, 0.0), wall_x, wall_y, push=CALM, p=blind, mapped=True)
+    assert t is not None
+    assert t.vx >= 0.0

@@ -39,6 +39,7 @@ class FollowParams:
     goal_tolerance: float  # m: the goal counts as reached this close
     turn_gain: float  # 1/s: rotation rate per rad of heading still to turn
     see_angle: float  # rad: PICO translates only this near its heading, where the laser sees
+    blind_speed: float  # m/s it may translate farther off its heading, on a plan over mapped ground
     repulsion_scale: float  # m/s per unit of the seed's force
     half_length: float  # m, PICO's outline
     half_width: float
@@ -137,6 +138,7 @@ def follow(
     p: FollowParams,
     face: float | None = None,
     turn_points: tuple[FloatArray, FloatArray] | None = None,
+    mapped: bool = False,
 ) -> Twist | None:
     """The robot-frame command that carries PICO along ``path`` (map frame) from ``pose`` (x, y, heading
     in the map frame), safe against the returns (``scan_x``, ``scan_y``, robot frame) and pushed off
@@ -148,7 +150,11 @@ def follow(
 
     ``turn_points`` (robot frame): the returns the turning room keeps clear of, when they differ
     from those the translation's caps keep clear of (a wall's end behind PICO counted nearer for
-    the turn alone); None: the same returns."""
+    the turn alone); None: the same returns.
+
+    ``mapped``: ``path`` is a plan over cells the map holds free, and the returns include the map's
+    walls behind the laser's view, so out of sight PICO may still translate at ``blind_speed`` while
+    it turns to face the way (``_seen``): turning first cost a tenth of the explorer's speed."""
     x, y, heading = pose
     where = progress(path, x, y)
     gx, gy = float(path[-1, 0]), float(path[-1, 1])
@@ -166,7 +172,7 @@ def follow(
     mx, my = speed * dx / dist, speed * dy / dist
     vx = c * mx + s * my + p.repulsion_scale * push.fx
     vy = -s * mx + c * my + p.repulsion_scale * push.fy
-    vx, vy = _seen(vx, vy, p.see_angle)
+    vx, vy = _seen(vx, vy, p.see_angle, p.blind_speed if mapped else 0.0)
     vx, vy = guarded(scan_x, scan_y, vx, vy, p)
     # Face the way to the carrot: the laser must see where PICO goes. Its corners sweep a circle
     # as it turns, so it turns only as far as that circle is clear of the returns.
@@ -208,11 +214,15 @@ def turn_room(x: FloatArray, y: FloatArray, p: FollowParams) -> tuple[float, flo
 _FADE = 0.3  # rad before ``see_angle`` over which translation fades out
 
 
-def _seen(vx: float, vy: float, see_angle: float) -> tuple[float, float]:
-    """(vx, vy) faded out over the last 0.3 rad before ``see_angle`` from the heading: behind PICO
-    the laser sees nothing, so the swept outline could not stop it there; it turns first."""
+def _seen(vx: float, vy: float, see_angle: float, blind: float) -> tuple[float, float]:
+    """(vx, vy) faded out over the last 0.3 rad before ``see_angle`` from the heading, down to the
+    ``blind`` speed: behind PICO the laser sees nothing, so only the map's walls could stop the swept
+    outline there; with none to trust (blind 0) it turns first."""
     off = abs(math.atan2(vy, vx))
     k = min(max((see_angle - off) / _FADE, 0.0), 1.0)
+    speed = math.hypot(vx, vy)
+    if speed > 1e-9:
+        k = max(k, min(speed, blind) / speed)
     return vx * k, vy * k
 
 

@@ -52,6 +52,7 @@ class FollowConfig:
     goal_tolerance: float = bounded(0.01, 1.0)
     turn_gain: float = bounded(0.1, 19.0)
     see_angle: float = bounded(0.3, 2.0)
+    blind_speed: float = bounded(0.0, 0.5)
     safety_margin: float = bounded(0.0, 0.5)
 
 

@@ -408,6 +408,7 @@ class Explorer:
             p=self.p.follow,
             face=self._face(now, odom),
             turn_points=turning,
+            mapped=self.mode is Mode.FOLLOW,
         )
         if self.mode is Mode.PUSH and twist is not None and _blocked(twist):
             twist = None  # the unseen was a wall after all: seen as far as it goes

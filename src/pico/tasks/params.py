@@ -135,6 +135,7 @@ def follow_params(cfg: Config) -> FollowParams:
         goal_tolerance=f.goal_tolerance,
         turn_gain=f.turn_gain,
         see_angle=f.see_angle,
+        blind_speed=f.blind_speed,
         repulsion_scale=t.repulsion_scale,
         half_length=cfg.robot.half_length,
         half_width=cfg.robot.half_width,
