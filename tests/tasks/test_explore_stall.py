@@ -319,3 +319,33 @@ def test_unseen_bounds_cut_a_square_at_the_mean_return_on_the_side_its_beams_cam
     a, b = _unseen_bounds(scans, mean, lo, hi)
     assert a[0].tolist() == [0.02, 0.0] and b[0].tolist() == [0.05, 0.03]
     assert a[1].tolist() == [0.0, 0.0] and b[1].tolist() == [0.05, 0.05]
+
+
+def ring_corridor() -> OccupancyGrid:
+    """A corridor 1.3 m wide round a 1.5 m block, every cell seen: its skeleton is one loop, with no
+    end and no junction, so the graph has no node (micromouse ``empty``'s arena round its centre)."""
+    lo = CFG.occupancy
+    logodds = np.full((90, 90), lo.logodds_min, dtype=np.float32)
+    logodds[:2, :] = logodds[-2:, :] = logodds[:, :2] = logodds[:, -2:] = lo.logodds_max
+    logodds[30:60, 30:60] = lo.logodds_max
+    grid = OccupancyGrid(lo)
+    grid.replace((0, 0), logodds)
+    return grid
+
+
+def test_a_mapped_graph_with_no_node_hands_pledge_a_spell_not_a_wait_for_the_map() -> None:
+    """Micromouse ``empty``: the map's skeleton became one loop, the graph had no node, and the
+    explorer took that for "no scan in the map yet", choosing again every tick for 1185 s with PICO
+    halted. A graph without a node past the first scans is no goal left: Pledge drives."""
+    grid = ring_corridor()
+    e = Explorer(
+        explore_params(CFG), lambda: grid, lambda: False, lambda: TaskManager(Pledge(), manager_params(CFG))
+    )
+    at = Odometry(0.7, 0.7, 0.0, 0.0)
+    modes = []
+    for now in (0.0, 1.9, 2.0):  # the first scans, the map perhaps still coming; then two seconds on
+        e._rebuild(now, at, NO_VOIDS)
+        assert e.graph is not None and not e.graph.nodes
+        modes.append(e.mode)
+    assert modes == [Mode.FOLLOW, Mode.FOLLOW, Mode.PLEDGE]
+    assert e.path is None

@@ -15,8 +15,9 @@ from pico.mapping.grid import OccupancyGrid
 from pico.strategy.pledge import Pledge
 from pico.tasks.explore import Explorer
 from pico.tasks.explore_mode import Mode
+from pico.tasks.finish import RunOut
 from pico.tasks.manager import Sight, TaskManager
-from pico.tasks.outside_seen import OutsideWatch
+from pico.tasks.outside_seen import OutsideWatch, in_mapped_room
 from pico.tasks.params import explore_params, manager_params
 from pico.types import FloatArray, Odometry
 
@@ -88,3 +89,32 @@ def test_the_explorer_told_so_counts_the_door_found_and_drives_out_towards_the_o
     assert e._outside_seen(ticks[-1], outside, NEAR)
     assert e.door_found and e.mode is Mode.PUSH and not e.rung_on_pass.unconfirmed
     assert e._push is not None and e._push[-1][0] > 3.55  # straight out, past the walls' box
+
+
+def test_the_map_holds_pico_in_a_room_when_no_void_run_leaves_its_walls_clear() -> None:
+    """``in_mapped_room``: inside the walls' box with every beam without a return running into a
+    mapped wall, PICO is in a room; a run through the open end shows the outside; past the box it
+    is out whatever the runs show."""
+    assert in_mapped_room(corridor(False), RUN_NEAR, NEAR, WAY)
+    assert not in_mapped_room(corridor(True), RUN_NEAR, NEAR, WAY)
+    assert in_mapped_room(corridor(True), NONE, NEAR, WAY)  # nothing void: nothing says out
+    assert not in_mapped_room(corridor(False), RUN_NEAR, Odometry(4.5, 1.0, 0.0, 0.0), WAY)
+
+
+def test_the_run_out_ends_the_run_only_outside_the_walls_it_mapped() -> None:
+    """Micromouse ``empty``: run out into a 16 m arena, the scan near its corners was empty enough
+    to read out and the run ended inside the maze. Out, PICO stands past the mapped walls' box."""
+    grid = corridor(False)
+    empty = cast(Sight, SimpleNamespace(view=SimpleNamespace(void_fraction=1.0)))  # nothing in reach
+    for at, done in ((NEAR, False), (Odometry(4.5, 1.0, 0.0, 0.0), True)):
+        e = Explorer(
+            explore_params(CFG),
+            lambda: grid,
+            lambda: False,
+            lambda: TaskManager(Pledge(), manager_params(CFG)),
+        )
+        e.mode, e._run_out = Mode.FINISH, RunOut(0.0, CFG.tasks.finish_run_out, (at.x, at.y))  # run out
+        e._finish(30.0, empty, at)
+        assert e.outcome_done is done
+        assert (e.mode is Mode.FINISH) is done  # inside: explores on, the watch strict
+        assert e._exit.strict is not done

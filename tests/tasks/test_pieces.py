@@ -155,3 +155,20 @@ def test_a_turn_on_the_move_keeps_its_move_off_a_wall_its_grown_outline_overlaps
     )
     assert twist is not None
     assert twist.vy == pytest.approx(0.1, abs=0.01)
+
+
+def test_a_strict_exit_watch_is_not_out_while_the_map_holds_pico_in_a_room() -> None:
+    """A room wider than the laser reaches reads out to the scan alone (micromouse ``empty``: the run
+    ended in its middle); once strict, the map's word that PICO stands inside its walls holds it."""
+    outside = corridor_view(cleaned(scan_from([(-0.5, -5.0, -0.5, 5.0)], Pose2D())), 0.0, VIEW)
+    watch = ExitWatch(MP.finish)
+    assert watch.update(0.0, outside, lambda: True) is False
+    assert watch.update(MP.finish.hold, outside, lambda: True)  # not strict: the map is not asked
+    watch = ExitWatch(MP.finish)
+    watch.strict = True
+    assert not watch.update(0.0, outside, lambda: True) and not watch.update(
+        MP.finish.hold, outside, lambda: True
+    )
+    assert not watch.update(0.0, outside, lambda: False) and watch.update(
+        MP.finish.hold, outside, lambda: False
+    )

@@ -51,6 +51,7 @@ from __future__ import annotations
 import logging
 import math
 from collections.abc import Callable
+from functools import partial
 from typing import Any
 
 from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell
@@ -86,7 +87,7 @@ from pico.tasks.goal_choice import GoalChoice
 from pico.tasks.headway import HeadwayWatch
 from pico.tasks.manager import Sight, TaskManager
 from pico.tasks.nudge import Nudge
-from pico.tasks.outside_seen import OutsideWatch, nearest_outside
+from pico.tasks.outside_seen import OutsideWatch, in_mapped_room, inside_walls, nearest_outside
 from pico.tasks.pass_watch import PassWatch
 from pico.tasks.pledge_spell import PledgeSpells
 from pico.tasks.walls_behind import scan_and_walls_behind, scan_and_walls_behind_each
@@ -95,6 +96,11 @@ from pico.types import FloatArray, Odometry, Twist
 from pico.way_notes import WayNotes
 
 log = logging.getLogger("pico.tasks.explore")
+
+# s from the first rebuild that a graph without a node means the map of the first scans is still
+# coming: every world seen gives a node within 0.5 s. After it, or once a graph had a node, an empty
+# graph is no goal (a skeleton of one loop: micromouse ``empty`` halted 1185 s waiting for the map).
+_FIRST_MAP = 2.0
 
 
 class Explorer:
@@ -151,6 +157,8 @@ class Explorer:
         self._run_out: RunOut | None = None
         self._trust_after = -math.inf
         self._no_goal_at = -math.inf  # when a rebuild last found no goal and Pledge took over
+        self._first_build = math.inf  # when the first rebuild was made
+        self._had_nodes = False  # some rebuild's graph had a node: an empty one since is no goal
         self._look_on_until = -math.inf  # standing at a reached frontier, choosing again after this
         self._looked_on = False  # the last rebuild without a goal already stood for a second look
         self._was_lost = False
@@ -188,7 +196,8 @@ class Explorer:
         if self._spells.driving:  # its spell ran out between two of its ticks
             self._spells.end()
             self.mode, self.path, self._next_build = Mode.FOLLOW, None, -math.inf
-        if self._exit.update(now, sight.view):
+        in_room = partial(in_mapped_room, self._grid(), sight.voids, odom, self.p.way_out)
+        if self._exit.update(now, sight.view, in_room):
             log.info("%.2f s: out of the maze: running out", now)
             self.mode = Mode.FINISH
             self._run_out = RunOut.begin(sight.view, odom, self.p.finish, self.p.drive)
@@ -283,9 +292,12 @@ class Explorer:
             outside=self._outside_near(voids, odom),
         )
         self.graph, self.rebuilds = c.graph, self.rebuilds + 1
-        if not c.graph.nodes:
-            # No scan in the map yet (the first ticks): try again at the next tick, not after a spell
-            # of Pledge (the start of every run went to Pledge for blocked_time).
+        self._first_build = min(self._first_build, now)
+        if c.graph.nodes:
+            self._had_nodes = True
+        elif not self._had_nodes and now - self._first_build < _FIRST_MAP:
+            # The first scans not yet in the map: try again at the next tick, not after a spell of
+            # Pledge (the start of every run went to Pledge for blocked_time).
             self._next_build = now
             self.path = None
             return
@@ -694,10 +706,17 @@ class Explorer:
             x, y = self._returns(sight, odom)
             vx, vy = guarded(x, y, twist.vx, twist.vy, self.p.follow)
             return Drive(Twist(vx, vy, twist.va))
-        if is_out(sight.view, self.p.finish):
+        if is_out(sight.view, self.p.finish) and not inside_walls(self._grid(), odom):
             self.outcome_done = True
             return HALT
-        log.info("%.2f s: walls all around after the run-out: a big room, not the outside", now)
+        # Out, PICO stands outside the maze's box and so outside the box of the walls it mapped: a room
+        # wider than the laser reaches (micromouse ``empty``, 16 m) reads empty enough near its corners.
+        if is_out(sight.view, self.p.finish):
+            log.info(
+                "%.2f s: nothing in reach after the run-out, but inside the walls mapped: a big room", now
+            )
+        else:
+            log.info("%.2f s: walls all around after the run-out: a big room, not the outside", now)
         self._exit.strict = True
         self.mode, self.path, self._next_build = Mode.FOLLOW, None, -math.inf
         return HALT

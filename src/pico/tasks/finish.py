@@ -12,6 +12,7 @@ way again when it is not.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -41,7 +42,8 @@ class ExitWatch:
     hall beyond a real maze may still be in the laser's range. A room inside
     the maze bigger than that looks the same, which the run-out's end shows
     (``is_out``); from then on the watch is ``strict`` and wants the view
-    empty as far as the laser reaches, too.
+    empty as far as the laser reaches, too, and (given a map) no mapped wall
+    round PICO beyond its reach.
     """
 
     def __init__(self, p: FinishParams) -> None:
@@ -49,8 +51,13 @@ class ExitWatch:
         self._since: float | None = None
         self.strict = False
 
-    def update(self, now: float, view: CorridorView) -> bool:
-        if view.open_fraction < self._p.open_fraction or (self.strict and not is_out(view, self._p)):
+    def update(self, now: float, view: CorridorView, in_room: Callable[[], bool] | None = None) -> bool:
+        """Whether PICO is out, on this view. ``in_room``, asked only once strict and the view passes:
+        the map holds PICO in a room all the same (its void beams run into walls mapped beyond the
+        laser's reach: micromouse ``empty``, a 16 m arena, read out in its middle and the run ended)."""
+        if view.open_fraction < self._p.open_fraction or (
+            self.strict and (not is_out(view, self._p) or (in_room is not None and in_room()))
+        ):
             self._since = None
             return False
         if self._since is None:

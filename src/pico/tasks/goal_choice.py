@@ -40,7 +40,7 @@ log = logging.getLogger("pico.tasks.goal_choice")
 class Choice:
     """A rebuild's outcome: the graph it chose on and the goal with the way to it, or why none."""
 
-    graph: JunctionGraph  # no nodes: no scan in the map yet
+    graph: JunctionGraph  # no nodes: the first scans not yet mapped, or a skeleton of one loop
     goal: Goal | None
     at: tuple[float, float] | None  # the goal node's place (map frame)
     path: FloatArray | None
@@ -94,7 +94,7 @@ class GoalChoice:
         door_ends = np.array(doors, dtype=np.float64).reshape(-1, 2)
         graph = plausible_doors(mark_doors(graph, door_ends, self.p.graph.door_radius), grid, e.beyond_depth)
         if not graph.nodes:
-            return Choice(graph, None, None, None, "no scan in the map yet")
+            return Choice(graph, None, None, None, "no end, junction or frontier in the map's graph")
         marks = marks_for(graph, passes, rung_at, self.p.door.revisit_radius, door_found)
         at = located(graph, odom.x, odom.y)
         found = goals(graph, marks, at, self.p.tremaux)

@@ -22,7 +22,7 @@ import math
 
 from pico.mapping.grid import OccupancyGrid
 from pico.strategy.config import WayOutConfig
-from pico.strategy.way_out import Sighting, sightings
+from pico.strategy.way_out import Sighting, sightings, wall_box
 from pico.types import FloatArray, Odometry
 
 
@@ -72,3 +72,19 @@ def nearest_outside(
         if d <= reach and d < best_d:
             best, best_d = s, d
     return best
+
+
+def in_mapped_room(grid: OccupancyGrid, voids: FloatArray, odom: Odometry, cfg: WayOutConfig) -> bool:
+    """Whether the map holds PICO in a room though the laser sees nothing round it: PICO inside the
+    walls' box and no run of beams without a return (``voids``) leaving it clear of mapped walls. A
+    room wider than the laser's reach looks like the outside to the live scan alone."""
+    if not inside_walls(grid, odom):
+        return False
+    return next(sightings(grid, voids, (odom.x, odom.y), odom.a, doors=[], cfg=cfg), None) is None
+
+
+def inside_walls(grid: OccupancyGrid, odom: Odometry) -> bool:
+    """Whether PICO stands inside the mapped walls' bounding box: the maze's own box holds it, so
+    outside that one PICO is outside this one too."""
+    box = wall_box(grid)
+    return box is not None and box[0] <= odom.x <= box[2] and box[1] <= odom.y <= box[3]
