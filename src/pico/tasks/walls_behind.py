@@ -67,15 +67,19 @@ def behind_each(
     # The window only, and a cell more each way for the ends' neighbours (nothing past the grid's
     # edge): the whole grid's mask each tick cost more than the follower.
     q0, q1, p0, p1 = max(0, r0 - 1), min(ny, r1 + 1), max(0, c0 - 1), min(nx, c1 + 1)
-    occ = np.pad(
-        grid.logodds[q0:q1, p0:p1] > logodds_of(grid.cfg.occupied_probability),
-        ((1 - (r0 - q0), 1 - (q1 - r1)), (1 - (c0 - p0), 1 - (p1 - c1))),
+    occ: BoolArray = np.zeros((r1 - r0 + 2, c1 - c0 + 2), dtype=np.bool_)
+    occ[q0 - r0 + 1 : q1 - r0 + 1, p0 - c0 + 1 : p1 - c0 + 1] = grid.logodds[q0:q1, p0:p1] > logodds_of(
+        grid.cfg.occupied_probability
     )
     rows, cols = np.nonzero(occ[1:-1, 1:-1])
+    sight = float(np.max(np.abs(np.arctan2(scan_y, scan_x))))
+    # Only cells whose square may hold a point outside the view within reach go on: the points (mean
+    # returns, or a square's point nearest PICO) lie in their squares. Most of the window lies in
+    # view, and its cells' points and ends were most of the cost.
+    rows, cols = _maybe_behind(grid, rows, cols, (r0, c0), odom=odom, sight=sight, reach=reach)
     if rows.size == 0:
         return [empty for _ in each]
     pts = grid.wall_points((rows + r0) * nx + cols + c0)
-    sight = float(np.max(np.abs(np.arctan2(scan_y, scan_x))))
     out = []
     for ends in each:
         at = pts
@@ -83,6 +87,32 @@ def behind_each(
             at = _nearest_at_ends(grid, occ, (rows, cols), (r0, c0), pts, odom=odom, unseen=ends == "unseen")
         out.append(_outside_view(at, odom, sight, reach))
     return out
+
+
+def _maybe_behind(
+    grid: OccupancyGrid,
+    rows: IntArray,
+    cols: IntArray,
+    corner: tuple[int, int],
+    *,
+    odom: Odometry,
+    sight: float,
+    reach: float,
+) -> tuple[IntArray, IntArray]:
+    """The cells (rows, cols of the window whose first cell is the grid's ``corner``) whose square
+    may hold a point within ``reach`` of PICO and more than ``sight`` off its heading: the centre
+    within reach plus half the square's diagonal, and off the heading by more than sight less the
+    angle that half diagonal spans (every cell PICO's centre is that near)."""
+    r, (ox, oy) = grid.resolution, grid.origin
+    dx = ox + r * (cols + corner[1] + 0.5) - odom.x
+    dy = oy + r * (rows + corner[0] + 0.5) - odom.y
+    half = r * math.sqrt(0.5)
+    d = np.hypot(dx, dy)
+    c, s = math.cos(odom.a), math.sin(odom.a)
+    off = np.abs(np.arctan2(-s * dx + c * dy, c * dx + s * dy))  # the robot frame's bearing
+    spread = np.arcsin(half / np.maximum(d, half))
+    keep = (d <= reach + half) & ((d <= half) | (off > sight - spread))
+    return rows[keep], cols[keep]
 
 
 def _outside_view(
