@@ -28,7 +28,8 @@ def test_a_cell_is_dropped_only_if_no_point_of_its_square_lies_behind_pico_withi
     lattice_x, lattice_y = (a.ravel() for a in np.meshgrid(u, u))
     dropped_in_view = 0
     for _ in range(20):
-        odom = Odometry(*rng.uniform(-0.3, 0.3, 2), rng.uniform(-math.pi, math.pi), 0.0)
+        x, y = rng.uniform(-0.3, 0.3, 2)
+        odom = Odometry(float(x), float(y), float(rng.uniform(-math.pi, math.pi)), 0.0)
         sight, reach = rng.uniform(1.2, 2.2), rng.uniform(0.3, 0.9)
         kept_rows, kept_cols = _maybe_behind(grid, rows, cols, (0, 0), odom=odom, sight=sight, reach=reach)
         kept = set(zip(kept_rows.tolist(), kept_cols.tolist(), strict=True))
