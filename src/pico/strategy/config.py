@@ -109,7 +109,6 @@ class WayOutConfig:
     stall_time: float = bounded(0.1, 30.0)
     ring_distance: float = bounded(0.1, 1.2)
     corner_speed: float = bounded(0.05, 0.5)
-    blind_speed: float = bounded(0.0, 0.5)
     soft_clearance: float = bounded(0.05, 2.0)
     clearance_weight: float = bounded(0.0, 100.0)
 

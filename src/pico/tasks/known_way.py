@@ -55,14 +55,12 @@ import numpy as np
 from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell
 from pico.mapping.grid import OccupancyGrid
 from pico.skills.follow import FollowParams, follow, point_at, points_at, progress
-from pico.skills.view import CorridorView
 from pico.strategy.config import PlannerConfig, WayOutConfig
 from pico.strategy.way_out import DoorNote, door_crossing, plan_costs, way_out
 from pico.tasks.door_ring import in_ring_reach
 from pico.tasks.explore import Explorer
 from pico.tasks.manager import DoorParams, Sight
-from pico.tasks.walls_behind import scan_and_walls_behind_each
-from pico.types import FloatArray, Odometry, Twist
+from pico.types import FloatArray, Odometry
 from pico.way_notes import WayNotes
 
 log = logging.getLogger("pico.tasks.known_way")
@@ -81,7 +79,6 @@ class KnownWayParams:
     door: DoorParams
     max_turn_rate: float  # rad/s
     ring_reach: float  # m: every corner of the outline this near the door's centre rings
-    memory_reach: float  # m: with a blind speed, the map's walls this near behind the view count as returns
 
 
 class Phase(enum.Enum):
@@ -214,7 +211,7 @@ class KnownWay:
                      self._door_at + progress(leg, odom.x, odom.y).to_go)  # fmt: skip
             self._ring_from(leg, odom)
             return self._ring_now(now)
-        twist = self._follow(leg, view, odom)
+        twist = follow(leg, (odom.x, odom.y, odom.a), view.x, view.y, push=view.repulsion, p=self.p.follow)
         if twist is not None:
             if through or twist.speed > _STILL or abs(twist.va) > _STILL:
                 self._moving = now
@@ -241,19 +238,6 @@ class KnownWay:
         """Whether every corner of PICO's outline is within ``ring_reach`` of the noted door ahead."""
         c, f = self._door_centre, self.p.follow
         return c is not None and in_ring_reach(odom, c, self.p.ring_reach, f.half_length, f.half_width)
-
-    def _follow(self, leg: FloatArray, view: CorridorView, odom: Odometry) -> Twist | None:
-        """The follower along ``leg``. With a blind speed the leg is a plan over the map's free cells, so
-        PICO may translate out of sight while it turns (a way that starts behind it), the map's walls
-        behind the view counted as the explorer counts them (``memory_ends`` "turning")."""
-        f = self.p.follow
-        pose = (odom.x, odom.y, odom.a)
-        if f.blind_speed <= 0.0:
-            return follow(leg, pose, view.x, view.y, push=view.repulsion, p=f)
-        moves, turns = scan_and_walls_behind_each(
-            self._grid(), view.x, view.y, odom, self.p.memory_reach, each=("off", "unseen")
-        )
-        return follow(leg, pose, *moves, push=view.repulsion, p=f, turn_points=turns, mapped=True)
 
     def _ring_from(self, leg: FloatArray, odom: Odometry) -> None:
         assert self._rest is not None

@@ -170,9 +170,8 @@ def known_way_params(cfg: Config) -> KnownWayParams:
         planner=replace(
             cfg.strategy.planner, soft_clearance=w.soft_clearance, clearance_weight=w.clearance_weight
         ),
-        follow=replace(follow_params(cfg), corner_speed=w.corner_speed, blind_speed=w.blind_speed),
+        follow=replace(follow_params(cfg), corner_speed=w.corner_speed),
         door=door_params(cfg),
         max_turn_rate=drive_params(cfg).max_turn_rate,
         ring_reach=cfg.strategy.explore.ring_reach,
-        memory_reach=cfg.strategy.explore.memory_reach,
     )
