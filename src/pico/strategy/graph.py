@@ -148,10 +148,11 @@ def _cluster(mask: BoolArray) -> dict[Cell, int]:
     """Node cells grouped into nodes: 8-connected node cells are one node."""
     cells = {(int(r), int(c)) for r, c in zip(*np.nonzero(mask), strict=True)}
     node_of: dict[Cell, int] = {}
+    label = -1
     for start in sorted(cells):
         if start in node_of:
             continue
-        label = len(set(node_of.values()))
+        label += 1
         queue = deque([start])
         node_of[start] = label
         while queue:
@@ -176,17 +177,15 @@ def _trace(
     loop and lost the corridor beyond, walked from its far end only up to the corner (degraded gen:51
     with walls_stop_beams: the door's corridor end a piece of junctions and loops, no dead end)."""
     closes = 3 if enclosing else 2  # a line back at its own node closes when it holds more cells than this
-    ny, nx = skeleton.shape
     # Steps along an axis first, so a staircase line visits its corner cells.
     order = sorted(RING, key=lambda d: abs(d[0]) + abs(d[1]))
+    # The skeleton's cells as a set: a lookup per neighbour, not an index into the array (8 ms a
+    # rebuild on gen:7 went to those).
+    cells = {(int(r), int(c)) for r, c in zip(*np.nonzero(skeleton), strict=True)}
 
     def steps(cell: Cell) -> list[Cell]:
         r, c = cell
-        return [
-            (r + dr, c + dc)
-            for dr, dc in order
-            if 0 <= r + dr < ny and 0 <= c + dc < nx and skeleton[r + dr, c + dc]
-        ]
+        return [(r + dr, c + dc) for dr, dc in order if (r + dr, c + dc) in cells]
 
     walked: set[Cell] = set()
     lines: list[tuple[int, int, list[Cell]]] = []

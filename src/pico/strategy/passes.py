@@ -39,10 +39,14 @@ class PassMarks:
         inside = (dx * dx + dy * dy) * resolution * resolution <= radius * radius
         self._disc = (dx[inside], dy[inside])
         self._near: set[tuple[int, int]] = set()
+        self._centre: tuple[int, int] | None = None  # the lattice cell of the last visit
 
     def visit(self, x: float, y: float) -> None:
         """PICO's centre is at (x, y) (map frame): the cells newly within the radius count a pass."""
         cx, cy = math.floor(x / self.resolution), math.floor(y / self.resolution)
+        if (cx, cy) == self._centre:
+            return  # the same disc: no cell came newly within it (PICO moves a cell in 2-3 ticks)
+        self._centre = (cx, cy)
         lx, ly = self._disc[0] + cx, self._disc[1] + cy
         self._cover(int(lx.min()), int(ly.min()), int(lx.max()), int(ly.max()))
         keys = set(zip(lx.tolist(), ly.tolist(), strict=True))
