@@ -83,15 +83,30 @@ class PassMarks:
 
 def edge_walks(graph: JunctionGraph, passes: PassMarks) -> tuple[int, ...]:
     """How often each edge was walked: the median passes of its cells beyond its end nodes' clearance."""
-    out = []
-    for e in graph.edges:
-        pts = e.points
-        keep = np.ones(len(pts), dtype=bool)
-        for n in (graph.nodes[e.a], graph.nodes[e.b]):
-            keep &= np.hypot(pts[:, 0] - n.x, pts[:, 1] - n.y) > n.clearance
-        inner = pts[keep] if keep.any() else pts
-        out.append(int(np.median(passes.at(inner))))
-    return tuple(out)
+    edges = graph.edges
+    if not edges:
+        return ()
+    # All edges' cells at once (a loop per edge cost 6 ms a rebuild on japan11's 16 m maze).
+    sizes = np.array([len(e.points) for e in edges])
+    edge = np.repeat(np.arange(len(edges)), sizes)
+    pts = np.concatenate([e.points for e in edges])
+    keep = np.ones(len(pts), dtype=bool)
+    for end in ("a", "b"):
+        nodes = [graph.nodes[getattr(e, end)] for e in edges]
+        nx_ = np.repeat(np.array([n.x for n in nodes]), sizes)
+        ny_ = np.repeat(np.array([n.y for n in nodes]), sizes)
+        reach = np.repeat(np.array([n.clearance for n in nodes]), sizes)
+        keep &= np.hypot(pts[:, 0] - nx_, pts[:, 1] - ny_) > reach
+    # An edge with no cell beyond its ends' clearance counts all of its cells.
+    some = np.bincount(edge, weights=keep, minlength=len(edges)) > 0
+    use = keep | ~some[edge]
+    walks, edge = passes.at(pts[use]), edge[use]
+    ordered = walks[np.lexsort((walks, edge))]
+    count = np.bincount(edge, minlength=len(edges))
+    start = np.cumsum(count) - count
+    # The median of integers, as int(np.median(...)) gives it: the two middle values' mean, floored.
+    low, high = ordered[start + (count - 1) // 2], ordered[start + count // 2]
+    return tuple(int(v) for v in (low + high) // 2)
 
 
 def marks_for(
