@@ -285,6 +285,7 @@ def test_each_ring_made_without_the_door_makes_the_next_candidate_dearer_than_a_
     found = goals(g, after, at, passing)
     assert [names[x.node] for x in found] == ["f", "door"]
     assert found[1].cost == pytest.approx(1.0 + passing.boundary_weight * 1.0 + 1.0 + 5 * 1.0)
+    assert CFG.ring_growth == 2.0  # since stop 32 (docs/strategy.md, ring32)
 
 
 def test_goals_keep_off_passages_walked_twice_while_another_way_leads_to_a_frontier() -> None:
