@@ -89,7 +89,7 @@ from pico.tasks.manager import Sight, TaskManager
 from pico.tasks.nudge import Nudge
 from pico.tasks.outside_seen import OutsideWatch, in_mapped_room, inside_walls, nearest_outside
 from pico.tasks.pass_watch import PassWatch
-from pico.tasks.pledge_spell import PledgeSpells
+from pico.tasks.pledge_spell import Around, PledgeSpells
 from pico.tasks.walls_behind import scan_and_walls_behind, scan_and_walls_behind_each
 from pico.tasks.way_watch import DOOR_AHEAD, WayWatch
 from pico.types import FloatArray, Odometry, Twist
@@ -120,7 +120,7 @@ class Explorer:
         self._linger_until = -math.inf  # when_known: PICO stands in the door just opened until then
         self._grid = grid
         self._lost = lost
-        self._spells = PledgeSpells(fallback)
+        self._spells = PledgeSpells(fallback, p.follow)
         self.mode = Mode.FOLLOW
         self.outcome_done = False
         self.passes = PassMarks(p.resolution, p.explore.mark_radius)
@@ -722,7 +722,8 @@ class Explorer:
         return HALT
 
     def _pledge(self, now: float, sight: Sight, odom: Odometry, feedback: ActuationFeedback) -> Intent:
-        intent = self._spells.tick(now, sight, odom, feedback)
+        moves, turns = self._follower_returns(sight, odom)
+        intent = self._spells.tick(now, sight, odom, feedback, Around(moves, turns or moves))
         f = self._spells.manager
         assert f is not None
         self.outcome_done = self.outcome_done or f.outcome_done

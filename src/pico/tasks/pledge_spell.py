@@ -4,34 +4,78 @@ trusted (the localiser lost, or no goal in reach).
 One task manager for the attempt, made on the first spell, so that it remembers where it rang;
 each spell starts it afresh from its START (aligning to the walls), as its old leg means nothing
 by then. When a spell ends is the explorer's call; this says only when Pledge may hand back.
+
+A spell starts wherever the explorer was, often mid-turn beside a wall's end, and Pledge's first
+act may be a turn on the move at full rate: the task manager minds only what the laser sees, and
+its turns' back corners swept into walls behind the laser's view (micromouse apec2011 0.063 m,
+kilkai 0.094 m, alljapan-018 0.081 m: docs/strategy.md, "spell33"). So in a spell it sees the
+map's walls behind the view too, as returns of its view: its caps, its room to turn on the spot
+and its moves off the walls mind them. And every turn it drives, on the move or aligning, is
+slowed as the explorer's follower slows its own (``turn_room``) by the circle PICO's corners sweep.
 State, no IO, no clock: ``now`` comes with each tick.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass, replace
 from typing import Any
 
-from pico.intent import ActuationFeedback, Intent
+from pico.intent import ActuationFeedback, Drive, Intent
+from pico.skills.follow import FollowParams, turn_room
 from pico.tasks.manager import Sight, TaskManager
 from pico.tasks.states import State
-from pico.types import Odometry
+from pico.types import FloatArray, Odometry, Twist
+
+Points = tuple[FloatArray, FloatArray]
+
+
+@dataclass(frozen=True, slots=True)
+class Around:
+    """What lies around PICO in the robot frame: the live scan's returns and the map's walls behind
+    the laser's view (``walls_behind``)."""
+
+    moves: Points  # what the translation keeps clear of
+    turns: Points  # what the circle PICO's corners sweep keeps clear of (a wall's end where it may lie)
+
+
+def seeing(sight: Sight, moves: Points) -> Sight:
+    """``sight`` whose view's returns are ``moves``: its perception (lanes, gaps, door checks) was made
+    from the scan alone and stays so."""
+    scene = sight.scene
+    x, y = moves
+    view = replace(scene.view, x=x, y=y)
+    return Sight(sight.axes, sight.points, lambda: replace(scene, view=view))
+
+
+def guarded_turn(twist: Twist, turns: Points, p: FollowParams) -> Twist:
+    """``twist`` with its rotation slowed as the swept circle nears a return, and the move off it added."""
+    factor, ex, ey = turn_room(*turns, p)
+    if factor >= 1.0 and ex == 0.0 and ey == 0.0:
+        return twist
+    return Twist(twist.vx + ex, twist.vy + ey, twist.va * factor)
 
 
 class PledgeSpells:
-    def __init__(self, make: Callable[[], TaskManager[Any]]) -> None:
+    def __init__(self, make: Callable[[], TaskManager[Any]], guard: FollowParams) -> None:
         self._make = make
+        self._guard = guard
         self.manager: TaskManager[Any] | None = None
         self.driving = False  # a spell is on
 
-    def tick(self, now: float, sight: Sight, odom: Odometry, feedback: ActuationFeedback) -> Intent:
+    def tick(
+        self, now: float, sight: Sight, odom: Odometry, feedback: ActuationFeedback, around: Around
+    ) -> Intent:
         """Pledge's intent for this tick; a spell begins when none is on."""
         if self.manager is None:
             self.manager = self._make()
         f = self.manager
         if not self.driving:
             f.state, self.driving = State.START, True
-        return f.tick(now, sight, odom, feedback)
+        intent = f.tick(now, seeing(sight, around.moves), odom, feedback)
+        if isinstance(intent, Drive):
+            return Drive(guarded_turn(intent.twist, around.turns, self._guard))
+        return intent
 
     def may_stop(self) -> bool:
         """Pledge hands back only between its actions: along a leg, not in a turn or at a door."""
