@@ -22,15 +22,19 @@ from pico.tasks.manager import Sight, TaskManager
 from pico.tasks.params import explore_params, manager_params
 from pico.tasks.walls_behind import Ends, behind
 from pico.types import Odometry, Pose2D
+from tests.synthetic import scan_from
+from tests.tasks.harness import Kinematic
 from tests.tasks.test_door_ring import SIDES
-from tests.tasks.test_pass_watch import sight
 
 CFG = default_config()
 NO_VOIDS = np.zeros((0, 4))  # a scan with a return on every beam: no outside seen
 
 
 def still_sight() -> Sight:
-    return sight(SIDES, Pose2D(), 30.0)
+    """A perceived sight between two walls: a spell reads its view's returns (and the map's walls behind)."""
+    seen = Kinematic(SIDES, Pose2D()).brain.perceive(scan_from(SIDES, Pose2D(), stamp=30.0))
+    assert seen is not None
+    return seen
 
 
 def explorer(cfg: Config = CFG) -> Explorer:
