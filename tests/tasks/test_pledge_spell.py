@@ -16,7 +16,7 @@ import pytest
 
 from pico.intent import ActuationFeedback, Drive, Intent
 from pico.runtime.guard import limit_twist
-from pico.skills.follow import FollowParams
+from pico.skills.turn_sweep import SweepParams
 from pico.tasks.manager import Sight, TaskManager
 from pico.tasks.params import explore_params
 from pico.tasks.pledge_spell import Around, PledgeSpells, guarded_turn, seeing
@@ -62,7 +62,7 @@ class SpellRun(Kinematic):
 
     def step(self) -> None:
         if not hasattr(self, "spells"):
-            self.spells = PledgeSpells(lambda: self.brain.tasks, explore_params(self.cfg).follow)
+            self.spells = PledgeSpells(lambda: self.brain.tasks, explore_params(self.cfg).sweep)
         scan = scan_from(self.walls, self.pose, noise=0.005, stamp=self.t)
         sight = self.brain.perceive(scan)
         assert sight is not None
@@ -101,15 +101,35 @@ def test_without_the_walls_behind_the_same_turn_passes_under_the_rules_clearance
     assert run.min_clearance() < 0.1
 
 
-def params() -> FollowParams:
-    return explore_params(default_sim_run_config()).follow
+def params() -> SweepParams:
+    return explore_params(default_sim_run_config()).sweep
 
 
-def test_a_return_near_the_swept_circle_stops_the_rotation_and_moves_off_it() -> None:
-    # 0.28 m behind PICO: the swept circle (0.224 m) less than the rules' 0.1 m from it.
-    t = guarded_turn(Twist(0.1, 0.0, 1.2), (np.array([-0.28]), np.array([0.0])), params())
+# 0.30 m from PICO's centre, 15 degrees on from its back-left corner (-0.1, 0.2): 0.10 m from the
+# outline now, 0.076 m once a counter-clockwise turn has swung the corner to it.
+BY_THE_CORNER = (
+    np.array([0.30 * math.cos(math.radians(131.6))]),
+    np.array([0.30 * math.sin(math.radians(131.6))]),
+)
+
+
+def test_a_turn_that_swings_a_corner_onto_a_return_is_held_and_moves_off_it() -> None:
+    t = guarded_turn(Twist(0.1, 0.0, 1.2), BY_THE_CORNER, params())
     assert t.va == 0.0
-    assert t.vx > 0.1 and t.vy == 0.0
+    assert t.vx > 0.1 and t.vy < 0.0  # away from the return, along the outline's normal
+
+
+def test_a_turn_that_swings_the_corner_away_is_pledge_s_own() -> None:
+    twist = Twist(0.0, 0.0, -1.2)
+    assert guarded_turn(twist, BY_THE_CORNER, params()) == twist
+
+
+def test_the_end_of_a_turn_facing_a_wall_is_not_held() -> None:
+    """A wall 0.25 m straight ahead lies inside the circle the corners sweep, yet the last of a turn
+    (here 0.1 rad/s) keeps the outline 0.15 m off it: a spell stood 250 s so (degraded gen:48)."""
+    wall = (np.full(41, 0.25), np.linspace(-1.0, 1.0, 41))
+    assert guarded_turn(Twist(0.0, 0.0, 0.1), wall, params()).va == 0.1
+    assert guarded_turn(Twist(0.0, 0.0, 1.2), wall, params()).va == 0.6  # a fast one slows to half
 
 
 def test_with_room_to_turn_the_twist_is_pledge_s_own() -> None:
@@ -154,7 +174,8 @@ def test_a_spell_hands_pledge_the_walls_behind_and_guards_its_turn() -> None:
     assert spells.tick(0.0, sight, odom, ActuationFeedback(), Around(clear, clear)) == Drive(
         Twist(0.0, 0.0, 1.2)
     )
-    behind = (np.append(sight.view.x, -0.27), np.append(sight.view.y, 0.0))
+    bx, by = BY_THE_CORNER
+    behind = (np.append(sight.view.x, bx), np.append(sight.view.y, by))
     intent = spells.tick(0.05, sight, odom, ActuationFeedback(), Around(behind, behind))
     assert isinstance(intent, Drive) and intent.twist.va == 0.0 and intent.twist.vx > 0.0
-    assert pledge.seen[-1][-1] == -0.27  # the wall behind is in the view Pledge was handed
+    assert pledge.seen[-1][-1] == bx[0]  # the wall behind is in the view Pledge was handed

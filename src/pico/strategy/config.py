@@ -73,6 +73,8 @@ class ExploreConfig:
     stall_distance: float = bounded(0.01, 1.0)
     memory_reach: float = bounded(0.0, 2.0)
     memory_ends: Literal["off", "cell", "unseen", "turning"]
+    spell_turn_horizon: float = bounded(0.05, 2.0)
+    spell_turn_slack: float = bounded(0.001, 0.05)
     beyond_depth: float = bounded(0.0, 3.0)
     stranded_tries: int = bounded(0, 100)
     stranded_by_cost: bool

@@ -120,7 +120,7 @@ class Explorer:
         self._linger_until = -math.inf  # when_known: PICO stands in the door just opened until then
         self._grid = grid
         self._lost = lost
-        self._spells = PledgeSpells(fallback, p.follow)
+        self._spells = PledgeSpells(fallback, p.sweep)
         self.mode = Mode.FOLLOW
         self.outcome_done = False
         self.passes = PassMarks(p.resolution, p.explore.mark_radius)

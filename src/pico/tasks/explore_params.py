@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from pico.skills.follow import FollowParams
+from pico.skills.turn_sweep import SweepParams
 from pico.strategy.config import ExploreConfig, GraphConfig, PlannerConfig, TremauxConfig, WayOutConfig
 from pico.tasks.clearing import ClearParams
 from pico.tasks.finish import FinishParams
@@ -21,6 +22,7 @@ class ExploreParams:
     planner: PlannerConfig
     way_out: WayOutConfig  # the outside seen (tasks.outside_seen), as the way watch takes it
     follow: FollowParams
+    sweep: SweepParams  # how a spell's rotation is slowed among returns (``pledge_spell``)
     drive: DriveParams
     door: DoorParams
     clear: ClearParams

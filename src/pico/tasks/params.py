@@ -13,6 +13,7 @@ from dataclasses import replace
 from pico.config import Config
 from pico.skills.follow import FollowParams
 from pico.skills.params import lane_width, stall_params
+from pico.skills.turn_sweep import SweepParams
 from pico.tasks.clearing import ClearParams
 from pico.tasks.explore_params import ExploreParams
 from pico.tasks.finish import FinishParams
@@ -144,6 +145,18 @@ def follow_params(cfg: Config) -> FollowParams:
     )
 
 
+def sweep_params(cfg: Config) -> SweepParams:
+    """A spell's rotation among returns: slowed to keep the follower's margin, moving off the walls at back-off speed."""
+    return SweepParams(
+        half_length=cfg.robot.half_length,
+        half_width=cfg.robot.half_width,
+        margin=cfg.strategy.follow.safety_margin,
+        horizon=cfg.strategy.explore.spell_turn_horizon,
+        slack=cfg.strategy.explore.spell_turn_slack,
+        escape_speed=cfg.tasks.back_off_speed,
+    )
+
+
 def explore_params(cfg: Config) -> ExploreParams:
     s = cfg.strategy
     return ExploreParams(
@@ -153,6 +166,7 @@ def explore_params(cfg: Config) -> ExploreParams:
         planner=s.planner,
         way_out=s.way_out,
         follow=follow_params(cfg),
+        sweep=sweep_params(cfg),
         drive=drive_params(cfg),
         door=door_params(cfg),
         clear=clear_params(cfg),

@@ -11,7 +11,7 @@ its turns' back corners swept into walls behind the laser's view (micromouse ape
 kilkai 0.094 m, alljapan-018 0.081 m: docs/strategy.md, "spell33"). So in a spell it sees the
 map's walls behind the view too, as returns of its view: its caps, its room to turn on the spot
 and its moves off the walls mind them. And every turn it drives, on the move or aligning, is
-slowed as the explorer's follower slows its own (``turn_room``) by the circle PICO's corners sweep.
+slowed as PICO's outline, turned on by the next moments of it, nears a return (``turn_sweep``).
 State, no IO, no clock: ``now`` comes with each tick.
 """
 
@@ -22,7 +22,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from pico.intent import ActuationFeedback, Drive, Intent
-from pico.skills.follow import FollowParams, turn_room
+from pico.skills.turn_sweep import SweepParams, rotation_room
 from pico.tasks.manager import Sight, TaskManager
 from pico.tasks.states import State
 from pico.types import FloatArray, Odometry, Twist
@@ -48,16 +48,17 @@ def seeing(sight: Sight, moves: Points) -> Sight:
     return Sight(sight.axes, sight.points, lambda: replace(scene, view=view))
 
 
-def guarded_turn(twist: Twist, turns: Points, p: FollowParams) -> Twist:
-    """``twist`` with its rotation slowed as the swept circle nears a return, and the move off it added."""
-    factor, ex, ey = turn_room(*turns, p)
-    if factor >= 1.0 and ex == 0.0 and ey == 0.0:
+def guarded_turn(twist: Twist, turns: Points, p: SweepParams) -> Twist:
+    """``twist`` with its rotation slowed as PICO's outline, turned on by it, nears a return, and the
+    move off the nearest return added while it is."""
+    factor, ex, ey = rotation_room(*turns, twist.va, p)
+    if factor >= 1.0:
         return twist
     return Twist(twist.vx + ex, twist.vy + ey, twist.va * factor)
 
 
 class PledgeSpells:
-    def __init__(self, make: Callable[[], TaskManager[Any]], guard: FollowParams) -> None:
+    def __init__(self, make: Callable[[], TaskManager[Any]], guard: SweepParams) -> None:
         self._make = make
         self._guard = guard
         self.manager: TaskManager[Any] | None = None
