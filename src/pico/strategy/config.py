@@ -92,6 +92,7 @@ class ExploreConfig:
     outside_reach: float = bounded(0.0, 5.0)
     outside_hold: float = bounded(0.0, 10.0)
     exit_frontier_reach: float = bounded(0.0, 5.0)
+    outside_goal: bool
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

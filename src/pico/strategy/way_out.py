@@ -141,6 +141,22 @@ def sighting(
     return Sighting(x, y, x + d * ux, y + d * uy, run[1])
 
 
+def still_out(grid: OccupancyGrid, s: Sighting, box: tuple[float, float, float, float] | None) -> bool:
+    """Whether the map still allows ``s``: its outside point past the walls' box (the maze may go on
+    there: walls mapped since grew the box), and no wall cell mapped since across its middle ray."""
+    if box is not None:
+        x0, y0, x1, y1 = box
+        if x0 <= s.out_x <= x1 and y0 <= s.out_y <= y1:
+            return False
+    length = math.hypot(s.out_x - s.x, s.out_y - s.y)
+    steps = np.arange(0.0, length, 0.5 * grid.resolution)
+    ux, uy = (s.out_x - s.x) / max(length, 1e-12), (s.out_y - s.y) / max(length, 1e-12)
+    ix, iy = grid.cells(s.x + steps * ux, s.y + steps * uy)
+    ny, nx = grid.shape
+    inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+    return not bool(grid.occupied()[iy[inside], ix[inside]].any())
+
+
 def sightings(
     grid: OccupancyGrid,
     voids: FloatArray,

@@ -87,6 +87,7 @@ from pico.tasks.goal_choice import GoalChoice
 from pico.tasks.headway import HeadwayWatch
 from pico.tasks.manager import Sight, TaskManager
 from pico.tasks.nudge import Nudge
+from pico.tasks.outside_goal import OutsideGoal
 from pico.tasks.outside_seen import OutsideWatch, in_mapped_room, inside_walls, nearest_outside
 from pico.tasks.pass_watch import PassWatch
 from pico.tasks.pledge_spell import Around, PledgeSpells
@@ -121,6 +122,7 @@ class Explorer:
         self._grid = grid
         self._lost = lost
         self._spells = PledgeSpells(fallback, p.sweep)
+        self.outside_goal = OutsideGoal(p.way_out, p.planner)  # the outside seen, driven out to
         self.mode = Mode.FOLLOW
         self.outcome_done = False
         self.passes = PassMarks(p.resolution, p.explore.mark_radius)
@@ -196,6 +198,8 @@ class Explorer:
         if self._spells.driving:  # its spell ran out between two of its ticks
             self._spells.end()
             self.mode, self.path, self._next_build = Mode.FOLLOW, None, -math.inf
+        if self.p.explore.outside_goal:
+            self.outside_goal.see(self._grid(), sight.voids, odom)
         in_room = partial(in_mapped_room, self._grid(), sight.voids, odom, self.p.way_out)
         if self._exit.update(now, sight.view, in_room):
             log.info("%.2f s: out of the maze: running out", now)
@@ -280,6 +284,8 @@ class Explorer:
         overdue = self.rung_on_pass.overdue(now) if self.p.explore.look_overdue else []
         if overdue and self._look_back(now, odom, overdue):
             return  # before any other goal: exploring on, the door opened behind PICO for 60-75 s
+        if self.p.explore.outside_goal and self._out_by_known_way(now, odom):
+            return
         c = self.choice.choose(
             now,
             self._grid(),
@@ -332,6 +338,18 @@ class Explorer:
         self.door_found, self._seen_door = False, None
         for r in s[1]:
             self.rung_on_pass.rung(r, beside=r.beside)
+
+    def _out_by_known_way(self, now: float, odom: Odometry) -> bool:
+        """Out through the outside seen (``outside_goal``), along the way planned to it, if the map
+        holds one: then on as through a door (``_beyond_door``); the exit watch ends the run."""
+        way = self.outside_goal.way(self._grid(), odom)
+        if way is None:
+            return False
+        log.info("%.2f s: the outside seen, %.1f m off by a known way: out", now, way.length)
+        self._after_door = True
+        # Corners and turning first slow PICO below full speed: half as long again as the way at it.
+        self._start_push(way.waypoints, now, 1.5 * way.length)
+        return True
 
     def _outside_near(self, voids: FloatArray, odom: Odometry) -> Sighting | None:
         """The live scan's (``voids``: ``way_out.void_runs``) nearest sighting of the outside within ``exit_frontier_reach`` (0: off)."""

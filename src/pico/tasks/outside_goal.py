@@ -1,0 +1,71 @@
+"""The outside seen, as a goal of its own: once the laser has looked out through an opening, PICO
+drives out through it rather than on to the frontiers.
+
+Tremaux went to frontiers only, and a frontier is where free cells meet unseen ones. Past an exit a
+beam maps nothing (``way_out``), so the exit is a frontier only while unseen cells border it inside
+the grid: on micromouse AAMC23Maze the exit lay on the grid's own edge (a 16 m maze round a start
+at its centre, the grid in 2 m blocks: its west edge at -8.0 m, the outer wall's face 2.5 cm inside
+it), the corridor to it free up to the edge, no frontier there, and after 1020 s "0 frontiers"; out
+of time at 1200 s with 477 m driven (docs/strategy.md, "exit33"). The outside had been in the
+laser's view down that corridor.
+
+So the explorer keeps what it has seen of the outside (``way_out.sightings``: a run of beams
+without a return whose middle ray leaves the mapped walls' box clear of walls, through an opening
+PICO fits), at most ``MAX_SEEN``, and at each rebuild plans from where PICO is to the nearest
+outside point through free cells and the wedges the laser saw through (``way_out.way_out``, as
+attempt 2's known way). A sighting the map no longer allows (``still_out``: a wall mapped across
+it, or the box grown past its outside point) is dropped, and one driven towards ``TRIES`` times
+without PICO getting out is too. State, no IO, no clock.
+"""
+
+from __future__ import annotations
+
+import math
+
+from pico.mapping.grid import OccupancyGrid
+from pico.strategy.config import PlannerConfig, WayOutConfig
+from pico.strategy.way_out import Sighting, WayOut, plan_costs, sightings, still_out, wall_box, way_out
+from pico.types import FloatArray, Odometry
+
+MAX_SEEN = 12  # sightings kept: the outside is seen through one or two exits, from a few places
+SEEN_APART = 0.5  # m between the outside points of two sightings kept
+TRIES = 3  # drives towards one sighting before it is given up: a long way may outlast its push
+
+
+class OutsideGoal:
+    def __init__(self, cfg: WayOutConfig, planner: PlannerConfig) -> None:
+        self.cfg = cfg
+        self.planner = planner
+        self.seen: list[Sighting] = []
+        self._tries: list[int] = []
+
+    def see(self, grid: OccupancyGrid, voids: FloatArray, odom: Odometry) -> None:
+        """Take one tick's runs of no-return beams (``way_out.void_runs``) seen from ``odom``."""
+        if not len(voids) or len(self.seen) >= MAX_SEEN:
+            return
+        for s in sightings(grid, voids, (odom.x, odom.y), odom.a, doors=[], cfg=self.cfg):
+            if all(math.dist((s.out_x, s.out_y), (o.out_x, o.out_y)) > SEEN_APART for o in self.seen):
+                self.seen.append(s)
+                self._tries.append(0)
+
+    def way(self, grid: OccupancyGrid, odom: Odometry) -> WayOut | None:
+        """The way from PICO out to the nearest outside seen that the map still allows; None if none.
+        Counts as a try of the sighting it leads to."""
+        self._drop(grid)
+        if not self.seen:
+            return None
+        best = way_out(
+            plan_costs(grid, [], self.seen, self.planner, self.cfg), (odom.x, odom.y), self.seen, [], self.cfg
+        )
+        if best is None:
+            return None
+        end = best.waypoints[-1]
+        k = min(range(len(self.seen)), key=lambda i: math.dist((self.seen[i].out_x, self.seen[i].out_y), end))
+        self._tries[k] += 1
+        return best
+
+    def _drop(self, grid: OccupancyGrid) -> None:
+        box = wall_box(grid)
+        keep = [i for i, s in enumerate(self.seen) if self._tries[i] < TRIES and still_out(grid, s, box)]
+        self.seen = [self.seen[i] for i in keep]
+        self._tries = [self._tries[i] for i in keep]
