@@ -6,13 +6,16 @@ import dataclasses
 import math
 
 import numpy as np
+import pytest
 
 from pico.config import default_config
 from pico.mapping.grid import OccupancyGrid
+from pico.strategy.graph import JunctionGraph
 from pico.strategy.pledge import Pledge
 from pico.strategy.way_out import Sighting, still_out, wall_box
 from pico.tasks.explore import Explorer
 from pico.tasks.explore_mode import Mode
+from pico.tasks.goal_choice import Choice
 from pico.tasks.manager import TaskManager
 from pico.tasks.outside_goal import TRIES, OutsideGoal
 from pico.tasks.params import explore_params, manager_params
@@ -81,13 +84,25 @@ def explorer_on(grid: OccupancyGrid, on: bool) -> Explorer:
     )
 
 
-def test_the_explorer_drives_out_to_the_outside_seen_before_any_frontier() -> None:
+def test_with_no_goal_left_the_explorer_drives_out_to_the_outside_seen_before_pledge(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The map holds no goal (AAMC23Maze: "0 frontiers" from 1020 s, the exit on the grid's edge), but
+    the laser saw the outside: out along the way to it, not a spell of Pledge. With a goal the
+    goal comes first (before every frontier, the micromouse sample went 2.37 -> 2.76 x the oracle)."""
     grid = corridor("open")
+    nothing = Choice(JunctionGraph((), ()), None, None, None, "0 frontiers")
+    for on in (True, False):
+        e = explorer_on(grid, on)
+        monkeypatch.setattr(e.choice, "choose", lambda *_, **__: nothing)
+        e._had_nodes = True  # an empty graph after a graph with nodes: no goal, not the map still coming
+        e.outside_goal.see(grid, VOIDS, AT)
+        e._rebuild(10.0, AT, VOIDS)
+        if on:
+            assert e.mode is Mode.PUSH and e._push is not None and e._push[-1][0] > 3.5
+        else:
+            assert e.mode is Mode.PLEDGE
     e = explorer_on(grid, True)
     e.outside_goal.see(grid, VOIDS, AT)
     e._rebuild(10.0, AT, VOIDS)
-    assert e.mode is Mode.PUSH and e._push is not None and e._push[-1][0] > 3.5
-    off = explorer_on(grid, False)
-    off.outside_goal.see(grid, VOIDS, AT)
-    off._rebuild(10.0, AT, VOIDS)
-    assert off.mode is not Mode.PUSH
+    assert e.mode is Mode.FOLLOW and e.goal is not None  # the open end's frontier, as before

@@ -14,9 +14,11 @@ from typing import Any, cast
 import numpy as np
 import pytest
 
-from pico.intent import ActuationFeedback, Drive, Intent
+from pico.brain import spell_params
+from pico.intent import ActuationFeedback, Drive, Intent, RotateBy
 from pico.runtime.guard import limit_twist
 from pico.skills.turn_sweep import SweepParams
+from pico.strategy.pledge import Pledge
 from pico.tasks.manager import Sight, TaskManager
 from pico.tasks.params import explore_params
 from pico.tasks.pledge_spell import Around, PledgeSpells, guarded_turn, seeing
@@ -179,3 +181,19 @@ def test_a_spell_hands_pledge_the_walls_behind_and_guards_its_turn() -> None:
     intent = spells.tick(0.05, sight, odom, ActuationFeedback(), Around(behind, behind))
     assert isinstance(intent, Drive) and intent.twist.va == 0.0 and intent.twist.vx > 0.0
     assert pledge.seen[-1][-1] == bx[0]  # the wall behind is in the view Pledge was handed
+
+
+def test_a_spell_aligns_to_the_walls_on_the_move_never_on_the_spot() -> None:
+    """A spell's START rotation on the spot is the one motion the guard cannot slow: after a push
+    ended beside a wall it swept a corner to 0.057 m of it (micromouse chubu2017)."""
+    walls: list[Wall] = [(-3.0, -0.6, 3.0, -0.6), (-3.0, 0.6, 3.0, 0.6)]
+    cfg = default_sim_run_config()
+    alone = Kinematic(walls, Pose2D(0.0, 0.0, 0.3), cfg=cfg)
+    alone.run(1.0)
+    assert any(isinstance(i, RotateBy) for _, i in alone.intents)  # Pledge on its own: as ever
+    spell = Kinematic(walls, Pose2D(0.0, 0.0, 0.3), cfg=cfg)
+    spell.brain.tasks = TaskManager(Pledge(), spell_params(cfg))
+    spell.run(1.0)
+    assert not any(isinstance(i, RotateBy) for _, i in spell.intents)
+    assert spell.state is not State.START
+    assert abs(spell.pose.a) < 0.15  # the leg's drive turned PICO onto the walls' axis

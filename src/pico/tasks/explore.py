@@ -284,8 +284,6 @@ class Explorer:
         overdue = self.rung_on_pass.overdue(now) if self.p.explore.look_overdue else []
         if overdue and self._look_back(now, odom, overdue):
             return  # before any other goal: exploring on, the door opened behind PICO for 60-75 s
-        if self.p.explore.outside_goal and self._out_by_known_way(now, odom):
-            return
         c = self.choice.choose(
             now,
             self._grid(),
@@ -319,6 +317,8 @@ class Explorer:
         self._doubt_door(now, c.graph)
         if self._look_on(now, c.reached_frontier) or self._look_back(now, odom) or self._ring_again(now):
             return
+        if self.p.explore.outside_goal and self._out_by_known_way(now, odom):
+            return  # the map holds no goal, but the laser saw the outside: before Pledge's spells
         self._no_goal(now, c.why)
 
     def _doubt_door(self, now: float, graph: JunctionGraph) -> None:
