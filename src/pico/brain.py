@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import replace
 from typing import Any, Generic, Protocol, TypeVar
 
 import numpy as np
@@ -32,7 +31,7 @@ from pico.strategy import MAP_STRATEGY, Pledge, make_strategy
 from pico.strategy.way_out import void_runs
 from pico.tasks.explore import Explorer
 from pico.tasks.known_way import KnownWay
-from pico.tasks.manager import ManagerParams, Scene, Sight, TaskManager
+from pico.tasks.manager import Scene, Sight, TaskManager
 from pico.tasks.params import explore_params, known_way_params, manager_params
 from pico.tasks.way_watch import WayWatch
 from pico.types import FloatArray, LaserScan, Odometry, Pose2D
@@ -231,18 +230,9 @@ def explorer(cfg: Config, localiser: Localiser, may_restart: bool = False) -> Ex
         explore_params(cfg),
         lambda: localiser.grid,
         lambda: localiser.lost,
-        lambda: TaskManager(Pledge(), spell_params(cfg)),
+        lambda: TaskManager(Pledge(), manager_params(cfg)),
         WayWatch(s.way_out, s.planner) if may_restart else None,
     )
-
-
-def spell_params(cfg: Config) -> ManagerParams:
-    """Pledge's task manager for the explorer's spells: it aligns to the walls on the move, never on
-    the spot at its START. A spell starts wherever the explorer left PICO, and that rotation is the
-    one motion of a spell the guard on its turns (``tasks.pledge_spell``) cannot slow: after a push
-    ended beside a wall it swept a corner to 0.057 m of it (micromouse chubu2017; docs/strategy.md,
-    "spell33"). A leg along the walls' axis begins at once, and its drive turns PICO onto it."""
-    return replace(manager_params(cfg), align_tolerance=0.5 * math.pi)
 
 
 def require_map(cfg: Config, what: str) -> None:

@@ -14,11 +14,9 @@ from typing import Any, cast
 import numpy as np
 import pytest
 
-from pico.brain import spell_params
 from pico.intent import ActuationFeedback, Drive, Intent, RotateBy
 from pico.runtime.guard import limit_twist
 from pico.skills.turn_sweep import SweepParams
-from pico.strategy.pledge import Pledge
 from pico.tasks.manager import Sight, TaskManager
 from pico.tasks.params import explore_params
 from pico.tasks.pledge_spell import Around, PledgeSpells, guarded_turn, seeing
@@ -155,6 +153,7 @@ class Turning:
     """A task manager that only turns on the spot at full rate, and keeps the view it was handed."""
 
     state = State.START
+    acting = True  # its START's alignment is under way: nothing to decide about it
 
     def __init__(self) -> None:
         self.seen: list[FloatArray] = []
@@ -183,17 +182,28 @@ def test_a_spell_hands_pledge_the_walls_behind_and_guards_its_turn() -> None:
     assert pledge.seen[-1][-1] == bx[0]  # the wall behind is in the view Pledge was handed
 
 
-def test_a_spell_aligns_to_the_walls_on_the_move_never_on_the_spot() -> None:
-    """A spell's START rotation on the spot is the one motion the guard cannot slow: after a push
-    ended beside a wall it swept a corner to 0.057 m of it (micromouse chubu2017)."""
-    walls: list[Wall] = [(-3.0, -0.6, 3.0, -0.6), (-3.0, 0.6, 3.0, 0.6)]
+# A corridor 1.2 m wide and, behind PICO's back-right corner and out of the laser's sight, the end
+# of a wall: turned 0.3 rad off the corridor, PICO's alignment on the spot swings the corner onto it.
+STUB_BEHIND: list[Wall] = [(-3.0, -0.6, 3.0, -0.6), (-3.0, 0.6, 3.0, 0.6), (-0.14, -0.265, -0.14, -0.6)]
+
+
+def test_a_spell_aligns_on_the_move_where_its_alignment_on_the_spot_would_near_a_wall() -> None:
+    """A spell's START rotation on the spot is closed on odometry, the one turn its guard cannot
+    slow: after a push ended beside a wall it swept a corner to 0.057 m of it (micromouse
+    chubu2017). Where that turn would near a return, the leg begins along the walls' axis at once."""
     cfg = default_sim_run_config()
-    alone = Kinematic(walls, Pose2D(0.0, 0.0, 0.3), cfg=cfg)
-    alone.run(1.0)
-    assert any(isinstance(i, RotateBy) for _, i in alone.intents)  # Pledge on its own: as ever
-    spell = Kinematic(walls, Pose2D(0.0, 0.0, 0.3), cfg=cfg)
-    spell.brain.tasks = TaskManager(Pledge(), spell_params(cfg))
-    spell.run(1.0)
+    alone = Kinematic(STUB_BEHIND, Pose2D(0.0, 0.0, 0.3), cfg=cfg)
+    alone.run(2.0)
+    assert any(isinstance(i, RotateBy) for _, i in alone.intents)
+    assert alone.min_clearance() < 0.1  # Pledge on its own, as ever
+    spell = SpellRun(STUB_BEHIND, Pose2D(0.0, 0.0, 0.3), cfg=cfg)
+    spell.run(2.0)
     assert not any(isinstance(i, RotateBy) for _, i in spell.intents)
-    assert spell.state is not State.START
-    assert abs(spell.pose.a) < 0.15  # the leg's drive turned PICO onto the walls' axis
+    assert spell.state is State.STRAIGHT_PREF and abs(spell.pose.a) < 0.05  # turned onto the axis driving
+    assert spell.min_clearance() >= 0.11
+
+
+def test_a_spell_aligns_on_the_spot_where_that_is_clear() -> None:
+    spell = SpellRun([(-3.0, -0.6, 3.0, -0.6), (-3.0, 0.6, 3.0, 0.6)], Pose2D(0.0, 0.0, 0.3))
+    spell.run(1.0)
+    assert any(isinstance(i, RotateBy) for _, i in spell.intents)

@@ -79,3 +79,14 @@ def rotation_room(x: FloatArray, y: FloatArray, rate: float, p: SweepParams) -> 
         return 0.0, 0.0, 0.0
     speed = min(p.escape_speed, max(p.margin - held_gap, 0.0) / p.horizon)
     return 0.0, -speed * ex / norm, -speed * ey / norm
+
+
+def turn_clear(x: FloatArray, y: FloatArray, angle: float, p: SweepParams) -> bool:
+    """Whether turning on the spot by ``angle`` (rad) keeps PICO's outline ``margin`` less ``slack``
+    from every return (or no nearer to any than it is now) all the way: outlines every 0.05 rad."""
+    if x.size == 0:
+        return True
+    nearest = float(np.min(outline_gap(x, y, p.half_length, p.half_width)))
+    steps = max(1, math.ceil(abs(angle) / 0.05))
+    worst = min(float(np.min(_turned_gaps(x, y, angle * k / steps, p))) for k in range(1, steps + 1))
+    return worst >= p.margin - p.slack or worst >= nearest

@@ -217,6 +217,7 @@ class TaskManager(Generic[S]):
         self._nudge_wanted = False
         self._nudge_sign = 1.0
         self._spot_turns_until = -math.inf
+        self._align_on_move = False  # align_on_the_move: START begins its leg without rotating
         self._handlers: dict[State, Callable[[Tick], Step]] = {
             State.START: self._start,
             State.STRAIGHT_PREF: self._straight,
@@ -271,6 +272,16 @@ class TaskManager(Generic[S]):
         """The watchdog saw PICO stand still too long: turn a little on the spot soon."""
         self._nudge_wanted = True
 
+    @property
+    def acting(self) -> bool:
+        """Whether an action of the state (a rotation, a clearing, a ring) is under way."""
+        return self._action is not None
+
+    def align_on_the_move(self) -> None:
+        """At START, begin the leg along the walls' axis at once rather than rotate onto it on the
+        spot: the leg's drive turns PICO, in twists a caller may slow (a spell's guard)."""
+        self._align_on_move = True
+
     def request_replan(self, until: float) -> None:
         """The watchdog saw PICO move without progress: decide afresh, and turn on the spot until ``until``.
 
@@ -317,7 +328,8 @@ class TaskManager(Generic[S]):
     def _start(self, t: Tick) -> Step:
         e = t.view.heading_error
         if self._action is None:
-            if abs(e) <= self.p.align_tolerance:
+            if abs(e) <= self.p.align_tolerance or self._align_on_move:
+                self._align_on_move = False
                 self._begin_leg(t.odom.x, t.odom.y, t.odom.a - e, t.now)
                 return HALT, self._go()
             self._action = Action(Phase.ACTING, t.now, self._next_token(), -e)

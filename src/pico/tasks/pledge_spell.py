@@ -22,7 +22,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from pico.intent import ActuationFeedback, Drive, Intent
-from pico.skills.turn_sweep import SweepParams, rotation_room
+from pico.skills.turn_sweep import SweepParams, rotation_room, turn_clear
 from pico.tasks.manager import Sight, TaskManager
 from pico.tasks.states import State
 from pico.types import FloatArray, Odometry, Twist
@@ -73,7 +73,13 @@ class PledgeSpells:
         f = self.manager
         if not self.driving:
             f.state, self.driving = State.START, True
-        intent = f.tick(now, seeing(sight, around.moves), odom, feedback)
+        seen = seeing(sight, around.moves)
+        if f.state is State.START and not f.acting:
+            # Its alignment on the spot, closed on odometry, is the one turn the guard cannot slow.
+            e = seen.view.heading_error
+            if abs(e) > f.p.align_tolerance and not turn_clear(*around.turns, -e, self._guard):
+                f.align_on_the_move()
+        intent = f.tick(now, seen, odom, feedback)
         if isinstance(intent, Drive):
             return Drive(guarded_turn(intent.twist, around.turns, self._guard))
         return intent
