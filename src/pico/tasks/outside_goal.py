@@ -1,5 +1,5 @@
-"""The outside seen, as a goal of its own: once the laser has looked out through an opening, PICO
-drives out through it rather than on to the frontiers.
+"""The outside seen, as the last goal: once the laser has looked out through an opening and the map
+holds no goal, PICO drives out through it rather than hand Pledge a spell.
 
 Tremaux went to frontiers only, and a frontier is where free cells meet unseen ones. Past an exit a
 beam maps nothing (``way_out``), so the exit is a frontier only while unseen cells border it inside
@@ -11,11 +11,13 @@ laser's view down that corridor.
 
 So the explorer keeps what it has seen of the outside (``way_out.sightings``: a run of beams
 without a return whose middle ray leaves the mapped walls' box clear of walls, through an opening
-PICO fits), at most ``MAX_SEEN``, and at each rebuild plans from where PICO is to the nearest
-outside point through free cells and the wedges the laser saw through (``way_out.way_out``, as
-attempt 2's known way). A sighting the map no longer allows (``still_out``: a wall mapped across
-it, or the box grown past its outside point) is dropped, and one driven towards ``TRIES`` times
-without PICO getting out is too. State, no IO, no clock.
+PICO fits), at most ``MAX_SEEN``, and when a rebuild finds no goal at all, before a spell of
+Pledge, plans from where PICO is to the nearest outside point through free cells and the wedges
+the laser saw through (``way_out.way_out``, as attempt 2's known way). Only then: before every
+frontier, a long view past the small box of walls a big maze shows at first read as the outside,
+and the micromouse sample went 2.37 -> 2.76 x the oracle. A sighting the map no longer allows
+(``still_out``: a wall mapped across it, or the box grown past its outside point) is dropped, and
+one driven towards ``TRIES`` times without PICO getting out is too. State, no IO, no clock.
 """
 
 from __future__ import annotations

@@ -12,6 +12,8 @@ kilkai 0.094 m, alljapan-018 0.081 m: docs/strategy.md, "spell33"). So in a spel
 map's walls behind the view too, as returns of its view: its caps, its room to turn on the spot
 and its moves off the walls mind them. And every turn it drives, on the move or aligning, is
 slowed as PICO's outline, turned on by the next moments of it, nears a return (``turn_sweep``).
+Its START's rotation on the spot, closed on odometry, cannot be slowed so: it is checked whole
+first, and where it would near a return the leg begins along the walls' axis at once.
 State, no IO, no clock: ``now`` comes with each tick.
 """
 
@@ -36,7 +38,7 @@ class Around:
     the laser's view (``walls_behind``)."""
 
     moves: Points  # what the translation keeps clear of
-    turns: Points  # what the circle PICO's corners sweep keeps clear of (a wall's end where it may lie)
+    turns: Points  # what PICO's turning outline keeps clear of (a wall's end where it may lie)
 
 
 def seeing(sight: Sight, moves: Points) -> Sight:
