@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from pico.skills.turn_sweep import SweepParams, outline_gap, rotation_room
+from pico.skills.turn_sweep import SweepParams, outline_gap, rotation_room, turn_clear
 
 P = SweepParams(half_length=0.1, half_width=0.2, margin=0.12, horizon=0.3, slack=0.01, escape_speed=0.1)
 
@@ -47,3 +47,12 @@ def test_a_turn_that_takes_the_outline_off_a_near_return_is_never_slowed() -> No
     x, y = point(0.30, -70.0)
     assert rotation_room(x, y, 1.2, P) == (1.0, 0.0, 0.0)
     assert rotation_room(x, y, -1.2, P)[0] == 0.0
+
+
+def test_a_whole_turn_is_clear_only_if_every_outline_along_it_keeps_the_margin() -> None:
+    x, y = point(0.30, 131.6)  # 15 degrees on from the back-left corner
+    assert not turn_clear(x, y, 0.3, P)  # counter-clockwise: the corner passes over it
+    assert turn_clear(x, y, -0.3, P)
+    assert turn_clear(np.zeros(0), np.zeros(0), 0.3, P)
+    far = point(1.0, 131.6)
+    assert turn_clear(*far, 0.3, P)
