@@ -11,7 +11,7 @@ laser's view down that corridor.
 
 So the explorer keeps what it has seen of the outside (``way_out.sightings``: a run of beams
 without a return whose middle ray leaves the mapped walls' box clear of walls, through an opening
-PICO fits), at most ``MAX_SEEN``, and when a rebuild finds no goal at all, before a spell of
+PICO fits), at most ``way_watch.MAX_SEEN`` as attempt 1's watch for a restart does, and when a rebuild finds no goal at all, before a spell of
 Pledge, plans from where PICO is to the nearest outside point through free cells and the wedges
 the laser saw through (``way_out.way_out``, as attempt 2's known way). Only then: before every
 frontier, a long view past the small box of walls a big maze shows at first read as the outside,
@@ -27,10 +27,9 @@ import math
 from pico.mapping.grid import OccupancyGrid
 from pico.strategy.config import PlannerConfig, WayOutConfig
 from pico.strategy.way_out import Sighting, WayOut, plan_costs, sightings, still_out, wall_box, way_out
+from pico.tasks.way_watch import MAX_SEEN, keep_new
 from pico.types import FloatArray, Odometry
 
-MAX_SEEN = 12  # sightings kept: the outside is seen through one or two exits, from a few places
-SEEN_APART = 0.5  # m between the outside points of two sightings kept
 TRIES = 3  # drives towards one sighting before it is given up: a long way may outlast its push
 
 
@@ -45,10 +44,8 @@ class OutsideGoal:
         """Take one tick's runs of no-return beams (``way_out.void_runs``) seen from ``odom``."""
         if not len(voids) or len(self.seen) >= MAX_SEEN:
             return
-        for s in sightings(grid, voids, (odom.x, odom.y), odom.a, doors=[], cfg=self.cfg):
-            if all(math.dist((s.out_x, s.out_y), (o.out_x, o.out_y)) > SEEN_APART for o in self.seen):
-                self.seen.append(s)
-                self._tries.append(0)
+        added = keep_new(self.seen, sightings(grid, voids, (odom.x, odom.y), odom.a, doors=[], cfg=self.cfg))
+        self._tries.extend([0] * added)
 
     def way(self, grid: OccupancyGrid, odom: Odometry) -> WayOut | None:
         """The way from PICO out to the nearest outside seen that the map still allows; None if none.

@@ -11,6 +11,7 @@ attempt, not per tick. State, no IO, no clock.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 
 import numpy as np
 
@@ -43,10 +44,8 @@ class WayWatch:
         if len(self.seen) >= MAX_SEEN:
             return
         doors = self.doors if self._rung is None else [*self.doors, self._rung]
-        for s in sightings(grid, voids, (odom.x, odom.y), odom.a, doors=doors, cfg=self.cfg):
-            if all(math.dist((s.out_x, s.out_y), (o.out_x, o.out_y)) > SEEN_APART for o in self.seen):
-                self.seen.append(s)
-                self._changed = True
+        if keep_new(self.seen, sightings(grid, voids, (odom.x, odom.y), odom.a, doors=doors, cfg=self.cfg)):
+            self._changed = True
 
     def rang(self, grid: OccupancyGrid, stand: tuple[float, float], facing: float, front: float) -> None:
         """PICO rings from ``stand`` facing ``facing`` with ``front`` (m) free ahead: the door, if it
@@ -71,6 +70,17 @@ class WayWatch:
 
     def notes(self) -> WayNotes:
         return WayNotes(tuple(self.doors), tuple(self.seen))
+
+
+def keep_new(seen: list[Sighting], found: Iterable[Sighting]) -> int:
+    """Add to ``seen`` each of ``found`` whose outside point lies ``SEEN_APART`` from every one kept;
+    how many were added (the callers stop looking once ``MAX_SEEN`` are kept)."""
+    added = 0
+    for s in found:
+        if all(math.dist((s.out_x, s.out_y), (o.out_x, o.out_y)) > SEEN_APART for o in seen):
+            seen.append(s)
+            added += 1
+    return added
 
 
 def door_centre(
