@@ -45,6 +45,22 @@ def _turned_gaps(x: FloatArray, y: FloatArray, angle: float, p: SweepParams) -> 
     return outline_gap(c * x + s * y, -s * x + c * y, p.half_length, p.half_width)
 
 
+def _worst(x: FloatArray, y: FloatArray, angles: list[float], p: SweepParams) -> tuple[float, int]:
+    """The least gap of the outline turned by each of ``angles``, and the return it lies to."""
+    worst, k = math.inf, -1
+    for a in angles:
+        gaps = _turned_gaps(x, y, a, p)
+        j = int(np.argmin(gaps))
+        if gaps[j] < worst:
+            worst, k = float(gaps[j]), j
+    return worst, k
+
+
+def _keeps(worst: float, nearest: float, p: SweepParams) -> bool:
+    """Whether a turn whose outline comes ``worst`` near, from ``nearest`` now, may go on."""
+    return worst >= p.margin - p.slack or worst >= nearest
+
+
 def rotation_room(x: FloatArray, y: FloatArray, rate: float, p: SweepParams) -> tuple[float, float, float]:
     """The share of ``rate`` (rad/s) PICO may turn at, and a move (vx, vy, robot frame) off the
     return that holds it while it may not turn at all.
@@ -60,13 +76,10 @@ def rotation_room(x: FloatArray, y: FloatArray, rate: float, p: SweepParams) -> 
     nearest = float(np.min(outline_gap(x, y, p.half_length, p.half_width)))
     held_by, held_gap = -1, math.inf  # the return the turn at the full rate would near most
     for share in _SHARES:
-        worst, k = math.inf, -1
-        for step in range(1, _STEPS + 1):
-            gaps = _turned_gaps(x, y, share * rate * p.horizon * step / _STEPS, p)
-            j = int(np.argmin(gaps))
-            if gaps[j] < worst:
-                worst, k = float(gaps[j]), j
-        if worst >= p.margin - p.slack or worst >= nearest:
+        worst, k = _worst(
+            x, y, [share * rate * p.horizon * step / _STEPS for step in range(1, _STEPS + 1)], p
+        )
+        if _keeps(worst, nearest, p):
             return share, 0.0, 0.0
         if held_by < 0:
             held_by, held_gap = k, worst
@@ -88,5 +101,4 @@ def turn_clear(x: FloatArray, y: FloatArray, angle: float, p: SweepParams) -> bo
         return True
     nearest = float(np.min(outline_gap(x, y, p.half_length, p.half_width)))
     steps = max(1, math.ceil(abs(angle) / 0.05))
-    worst = min(float(np.min(_turned_gaps(x, y, angle * k / steps, p))) for k in range(1, steps + 1))
-    return worst >= p.margin - p.slack or worst >= nearest
+    return _keeps(_worst(x, y, [angle * k / steps for k in range(1, steps + 1)], p)[0], nearest, p)

@@ -127,18 +127,27 @@ def sighting(
     opening = run[2] if math.isfinite(run[2]) else 2.0 * t * math.sin(run[1])
     if opening < cfg.min_width:
         return None
-    steps = np.arange(0.0, t, 0.5 * grid.resolution)
-    px, py = x + steps * ux, y + steps * uy
-    ix, iy = grid.cells(px, py)
-    ny, nx = grid.shape
-    wall = np.zeros(steps.shape, dtype=bool)
-    inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
-    wall[inside] = grid.occupied()[iy[inside], ix[inside]]
+    px, py, wall = walls_along(grid, (x, y), (ux, uy), t)
     if (wall & ~in_doors(px, py, doors, cfg)).any():
         return None  # through a wall: a dropout, not the outside
     # Out past the box, and past the opening: the box may end at a door, the opening beyond it.
     d = max(t, run[3] if math.isfinite(run[3]) else 0.0) + cfg.out_distance
     return Sighting(x, y, x + d * ux, y + d * uy, run[1])
+
+
+def walls_along(
+    grid: OccupancyGrid, at: tuple[float, float], unit: tuple[float, float], length: float
+) -> tuple[FloatArray, FloatArray, BoolArray]:
+    """Points every half cell along the ray from ``at`` along ``unit`` for ``length`` m, and which of
+    them lie in a wall cell of the grid (none outside it)."""
+    steps = np.arange(0.0, length, 0.5 * grid.resolution)
+    px, py = at[0] + steps * unit[0], at[1] + steps * unit[1]
+    ix, iy = grid.cells(px, py)
+    ny, nx = grid.shape
+    wall = np.zeros(steps.shape, dtype=bool)
+    inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+    wall[inside] = grid.occupied()[iy[inside], ix[inside]]
+    return px, py, wall
 
 
 def still_out(grid: OccupancyGrid, s: Sighting, box: tuple[float, float, float, float] | None) -> bool:
@@ -149,12 +158,8 @@ def still_out(grid: OccupancyGrid, s: Sighting, box: tuple[float, float, float, 
         if x0 <= s.out_x <= x1 and y0 <= s.out_y <= y1:
             return False
     length = math.hypot(s.out_x - s.x, s.out_y - s.y)
-    steps = np.arange(0.0, length, 0.5 * grid.resolution)
     ux, uy = (s.out_x - s.x) / max(length, 1e-12), (s.out_y - s.y) / max(length, 1e-12)
-    ix, iy = grid.cells(s.x + steps * ux, s.y + steps * uy)
-    ny, nx = grid.shape
-    inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
-    return not bool(grid.occupied()[iy[inside], ix[inside]].any())
+    return not bool(walls_along(grid, (s.x, s.y), (ux, uy), length)[2].any())
 
 
 def sightings(
