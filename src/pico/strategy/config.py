@@ -19,6 +19,7 @@ class GraphConfig:
     door_radius: float = bounded(0.0, 5.0)
     enclosing_loops: bool
     side_frontier: float = bounded(0.0, 5.0)
+    pinhole: float = bounded(0.0, 0.5)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

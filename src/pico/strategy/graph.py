@@ -104,6 +104,11 @@ def build_graph(grid: OccupancyGrid, cfg: GraphConfig) -> JunctionGraph:
     if grid.shape[0] < 3 or grid.shape[1] < 3:
         return JunctionGraph((), ())
     free, known, wall = grid.free(), grid.known(), grid.occupied()
+    if cfg.pinhole > 0.0:
+        # A sliver the beams passed either side of is no way on: left unseen it holes the band,
+        # and the skeleton rings round each hole instead of running on to the corridor's end.
+        holes = pinholes(free, wall, round(cfg.pinhole / grid.resolution))
+        free, known = free | holes, known | holes
     # Clearance from the walls alone: at an opening into the unseen the free cells
     # end, and the corridor's line runs on to their edge, where it is a frontier.
     reach = max(cfg.clearance, cfg.open_space_clearance) + grid.resolution
@@ -326,6 +331,35 @@ def _side_frontiers(
 
 
 # --- masks --------------------------------------------------------------------------------------------
+
+
+def pinholes(free: BoolArray, wall: BoolArray, cells: int) -> BoolArray:
+    """Unseen cells whose nearest seen cell is free, and within ``cells``, along each of the four
+    axis directions: holes at most ``cells`` across both ways, inside free space.
+
+    The grid clears one sample per cell along each beam, so between two diagonal beams, or beams
+    fanned far apart, single cells and diagonal chains of them stay unseen inside a corridor the
+    laser looked down (micromouse killer and japan2014-maze-finals: rings of the skeleton round
+    them, the corridor's end no node, "0 frontiers" for the last 200 s; docs/strategy.md, pin34)."""
+    unseen = ~free & ~wall
+    ok = unseen.copy()
+    ny, nx = unseen.shape
+    for dr, dc in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+        pending = unseen.copy()  # no seen cell met yet this way
+        good = np.zeros_like(unseen)
+        for k in range(1, cells + 1):
+            src_r = slice(max(0, k * dr), ny + min(0, k * dr))
+            dst_r = slice(max(0, -k * dr), ny + min(0, -k * dr))
+            src_c = slice(max(0, k * dc), nx + min(0, k * dc))
+            dst_c = slice(max(0, -k * dc), nx + min(0, -k * dc))
+            there_free = np.zeros_like(unseen)
+            there_seen = np.zeros_like(unseen)
+            there_free[dst_r, dst_c] = free[src_r, src_c]
+            there_seen[dst_r, dst_c] = ~unseen[src_r, src_c]
+            good |= pending & there_free
+            pending &= ~there_seen
+        ok &= good
+    return ok
 
 
 def _borders(mask: BoolArray) -> BoolArray:
