@@ -334,8 +334,8 @@ def _side_frontiers(
 
 
 def pinholes(free: BoolArray, wall: BoolArray, cells: int) -> BoolArray:
-    """Unseen cells whose nearest seen cell is free, and within ``cells``, along each of the four
-    axis directions: holes at most ``cells`` across both ways, inside free space.
+    """Cells neither free nor a wall whose nearest free-or-wall cell is free, and within ``cells``,
+    along each of the four axis directions: holes at most ``cells`` across both ways, inside free space.
 
     The grid clears one sample per cell along each beam, so between two diagonal beams, or beams
     fanned far apart, single cells and diagonal chains of them stay unseen inside a corridor the
