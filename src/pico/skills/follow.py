@@ -194,7 +194,8 @@ def turn_room(x: FloatArray, y: FloatArray, p: FollowParams) -> tuple[float, flo
     """How freely PICO may turn, and which way to get room: (factor, vx, vy) in the robot frame.
 
     The factor is 1 while the circle PICO's corners sweep keeps ``safety_margin`` from every return,
-    0 when it comes within the rules' 0.1 m less a centimetre (between: in proportion). Inside the
+    0 when it comes within half that margin, at most the rules' 0.1 m less a centimetre (0.06 m at
+    the explorer's 0.12; between: in proportion). Inside the
     margin (vx, vy) moves PICO straight away from the nearest return, at most 0.1 m/s.
     """
     if x.size == 0:
