@@ -342,22 +342,18 @@ def pinholes(free: BoolArray, wall: BoolArray, cells: int) -> BoolArray:
     laser looked down (micromouse killer and japan2014-maze-finals: rings of the skeleton round
     them, the corridor's end no node, "0 frontiers" for the last 200 s; docs/strategy.md, pin34)."""
     unseen = ~free & ~wall
-    ok = unseen.copy()
     ny, nx = unseen.shape
+    # Padded so every shift is a view: past the grid's edge nothing is free nor seen.
+    padded_free = np.pad(free, cells, constant_values=False)
+    padded_seen = np.pad(~unseen, cells, constant_values=False)
+    ok = unseen.copy()
     for dr, dc in ((1, 0), (-1, 0), (0, 1), (0, -1)):
         pending = unseen.copy()  # no seen cell met yet this way
         good = np.zeros_like(unseen)
         for k in range(1, cells + 1):
-            src_r = slice(max(0, k * dr), ny + min(0, k * dr))
-            dst_r = slice(max(0, -k * dr), ny + min(0, -k * dr))
-            src_c = slice(max(0, k * dc), nx + min(0, k * dc))
-            dst_c = slice(max(0, -k * dc), nx + min(0, -k * dc))
-            there_free = np.zeros_like(unseen)
-            there_seen = np.zeros_like(unseen)
-            there_free[dst_r, dst_c] = free[src_r, src_c]
-            there_seen[dst_r, dst_c] = ~unseen[src_r, src_c]
-            good |= pending & there_free
-            pending &= ~there_seen
+            there = (slice(cells + k * dr, cells + k * dr + ny), slice(cells + k * dc, cells + k * dc + nx))
+            good |= pending & padded_free[there]
+            pending &= ~padded_seen[there]
         ok &= good
     return ok
 
