@@ -127,6 +127,35 @@ def test_a_dead_end_that_stays_shut_is_a_wall_after_the_wait() -> None:
     assert abs(wrap(run.pose.a - math.pi)) < 0.03
 
 
+def quarter_turned(
+    walls: list[tuple[float, float, float, float]], x: float, y: float
+) -> list[tuple[float, float, float, float]]:
+    """``walls`` turned a quarter counter-clockwise about (x, y)."""
+    return [(x + y - y0, y + x0 - x, x + y - y1, y + x1 - x) for x0, y0, x1, y1 in walls]
+
+
+def test_driving_along_the_other_axis_than_the_leg_s_begins_a_new_leg() -> None:
+    """A leg begun at a slant (a spell's START aligns on the move) can have the drive align PICO to
+    the axis square to it: its distance along the leg then stands still, the gaps it tracks along the
+    leg go wrong and the turn point with them, and it drove at the wall ahead (micromouse uk1990f,
+    0.061 m). Here the world
+    and PICO are turned a quarter just after the leg began: the same scans, the heading a quarter
+    off the leg's axis."""
+    run = Kinematic(LEFT_CORNER, in_cell(0, 2, 0.0))
+    run.run(1.0, until=lambda r: r.state is State.STRAIGHT_PREF)
+    run.walls = quarter_turned(run.walls, run.pose.x, run.pose.y)
+    x, y = run.pose.x, run.pose.y
+    middle = in_cell(3, 2, 0.0)  # of the corner cell, turned with the walls
+    corner = quarter_turned([(middle.x, middle.y, middle.x, middle.y)], x, y)[0][:2]
+    run.pose = Pose2D(x, y, run.pose.a + 0.5 * math.pi)
+    start = len(run.poses)
+    run.run(10.0, until=lambda r: r.state is State.TURN_LEFT)
+    assert run.state is State.TURN_LEFT
+    assert (run.pose.x, run.pose.y) == pytest.approx(corner, abs=0.05)  # the corner cell's middle
+    run.poses = run.poses[start:]
+    assert run.min_clearance() >= 0.2
+
+
 def test_the_bell_is_not_rung_twice_at_the_same_dead_end() -> None:
     run = Kinematic(list(DOOR_DEAD_END), Pose2D())
     run.run(60.0, until=lambda r: r.brain.tasks.turns >= 3)

@@ -51,13 +51,16 @@ from pico.tasks.motion import DriveParams, drive
 from pico.tasks.odometry import OdometryTrack
 from pico.tasks.states import TURN_EVENTS, TURN_MOVES, Event, State, next_state
 from pico.tasks.turning import TurnParams, on_the_move
-from pico.types import FloatArray, Odometry
+from pico.types import FloatArray, Odometry, wrap_angle
 
 log = logging.getLogger("pico.tasks")
 
 S = TypeVar("S")
 
 QUARTER = 0.5 * math.pi
+# rad: the walls' axis PICO aligns to is the leg's or a quarter turn off it (odometry's drift along a
+# leg is degrees), so half of a quarter turn tells the two apart; not a tunable.
+LEG_AXIS_TOLERANCE = 0.5 * QUARTER
 
 
 @dataclass(frozen=True, slots=True)
@@ -341,6 +344,7 @@ class TaskManager(Generic[S]):
     # -- STRAIGHT_PREF / STRAIGHT: drive along the leg -------------------
 
     def _straight(self, t: Tick) -> Step:
+        self._keep_leg_on_axis(t)
         leg, s_now, s_scan, look = self._progress(t)
         view = t.view
         if view.stamp < leg.started:
@@ -368,6 +372,31 @@ class TaskManager(Generic[S]):
             if abs(to_go) <= self.p.drive.stop_tolerance or to_go < -self.p.max_reverse:
                 return HALT, self._arrive(t, self._plan)
         return Drive(drive(view, self.state is State.STRAIGHT, to_go, self.p.drive)), None
+
+    def _keep_leg_on_axis(self, t: Tick) -> None:
+        """Begin the leg afresh here when PICO has come to drive along the other axis of the walls.
+
+        The drive keeps PICO parallel to the nearest axis of the scan's walls, but the leg's axis was
+        fixed when it began. Begun at a slant (a spell's START, which aligns on the move), a heading
+        error near 45 degrees can flip sign on the next scan, and the drive then turns PICO onto the
+        axis square to the leg's: its distance along the leg stands still while it drives, so no stop
+        point ever nears and it drove at a wall ahead at 0.5 m/s (micromouse uk1990f, 0.061 m:
+        docs/strategy.md, "axis35"). The gaps and the plan were measured along the old axis, so they
+        go with it.
+        """
+        leg = self._leg
+        assert leg is not None
+        axis = t.odom.a - t.view.heading_error
+        if abs(wrap_angle(axis - leg.axis)) <= LEG_AXIS_TOLERANCE:
+            return
+        log.info(
+            "%.2f s: driving along the other axis (%.2f rad, the leg's %.2f): a new leg here",
+            t.now,
+            axis,
+            leg.axis,
+        )
+        # From the scan's stamp, so that this scan counts for the new leg.
+        self._begin_leg(t.odom.x, t.odom.y, axis, min(t.now, t.view.stamp))
 
     def _stalled(self, s_now: float, s_front: float, look: SideLook) -> Plan:
         """A potential-field trap (or wheels going nowhere): here is a junction, the way ahead closed."""
