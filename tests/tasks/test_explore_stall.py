@@ -280,6 +280,9 @@ def test_a_wall_end_behind_pico_counts_at_its_cells_nearest_corner_with_memory_e
     k = int(np.argmax(moved))
     assert x1[k] == pytest.approx(-0.2) and y1[k] == pytest.approx(-0.25)  # its corner nearest PICO
     assert math.hypot(x1[k], y1[k]) < math.hypot(x0[k], y0[k]) - 0.02
+    x2, y2 = behind(grid, np.cos(beams), np.sin(beams), odom, 0.7, ends="cell", end_reach=0.05)
+    assert ((x0 != x2) | (y0 != y2)).tolist() == moved.tolist()  # grown, still the end cell alone
+    assert x2[k] == pytest.approx(-0.15) and y2[k] == pytest.approx(-0.2)  # into the cells beside
 
 
 def test_with_memory_ends_unseen_a_wall_end_keeps_the_face_the_laser_saw_and_reaches_to_its_unseen_side() -> (
@@ -291,7 +294,7 @@ def test_with_memory_ends_unseen_a_wall_end_keeps_the_face_the_laser_saw_and_rea
     side, the end moves only along the wall; seen from the far side (PICO came round, 86), it
     reaches the square's edge as with "cell"."""
 
-    def end_point(quadrants: tuple[int, ...], ends: Ends) -> tuple[float, float]:
+    def end_point(quadrants: tuple[int, ...], ends: Ends, end_reach: float = 0.0) -> tuple[float, float]:
         grid = OccupancyGrid(CFG.occupancy)
         r = grid.resolution
         logodds = np.zeros((40, 40), dtype=np.float32)
@@ -300,7 +303,8 @@ def test_with_memory_ends_unseen_a_wall_end_keeps_the_face_the_laser_saw_and_rea
         grid.replace((-20, -20), logodds)
         grid.hit_scans[row, : last + 1, list(quadrants)] = 1  # mean returns at the cells' centres
         beams = np.linspace(-1.5, 1.5, 61)
-        x, y = behind(grid, np.cos(beams), np.sin(beams), Odometry(0.0, 0.0, 0.0, 0.0), 0.7, ends=ends)
+        odom = Odometry(0.0, 0.0, 0.0, 0.0)
+        x, y = behind(grid, np.cos(beams), np.sin(beams), odom, 0.7, ends=ends, end_reach=end_reach)
         k = int(np.argmax(x))  # the end cell: the wall's point nearest x = 0
         return float(x[k]), float(y[k])
 
@@ -310,6 +314,11 @@ def test_with_memory_ends_unseen_a_wall_end_keeps_the_face_the_laser_saw_and_rea
     assert end_point(from_above, "unseen") == pytest.approx((-0.2, -0.275), abs=1e-4)  # the seen face stays
     # PICO on the far side of the face seen: the unseen face may lie anywhere up to the square's edge.
     assert end_point(from_below, "unseen") == pytest.approx((-0.2, -0.25), abs=1e-4)
+    # sd2p01, minos19: the wall ran on 2.5 cm into the next cell, not marked occupied. Grown by
+    # end_reach on its open sides the end reaches into it, along the wall; the seen face still stays.
+    assert end_point(from_above, "unseen", 0.05) == pytest.approx((-0.15, -0.275), abs=1e-4)
+    assert end_point(from_below, "unseen", 0.05) == pytest.approx((-0.15, -0.2), abs=1e-4)
+    assert end_point(from_above, "cell", 0.05) == pytest.approx((-0.15, -0.2), abs=1e-4)
 
 
 def test_unseen_bounds_cut_a_square_at_the_mean_return_on_the_side_its_beams_came_from() -> None:

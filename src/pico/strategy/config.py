@@ -74,6 +74,7 @@ class ExploreConfig:
     stall_distance: float = bounded(0.01, 1.0)
     memory_reach: float = bounded(0.0, 2.0)
     memory_ends: Literal["off", "cell", "unseen", "turning"]
+    memory_end_reach: float = bounded(0.0, 0.2)
     spell_turn_horizon: float = bounded(0.05, 2.0)
     spell_turn_slack: float = bounded(0.001, 0.05)
     beyond_depth: float = bounded(0.0, 3.0)

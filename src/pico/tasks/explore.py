@@ -701,7 +701,13 @@ class Explorer:
             return self._returns(sight, odom), None
         view = sight.view
         moves, turns = scan_and_walls_behind_each(
-            self._grid(), view.x, view.y, odom, e.memory_reach, each=("off", "unseen")
+            self._grid(),
+            view.x,
+            view.y,
+            odom,
+            e.memory_reach,
+            each=("off", "unseen"),
+            end_reach=e.memory_end_reach,
         )
         return moves, turns
 
@@ -711,7 +717,9 @@ class Explorer:
         view = sight.view
         e = self.p.explore
         ends = "off" if e.memory_ends == "turning" else e.memory_ends
-        return scan_and_walls_behind(self._grid(), view.x, view.y, odom, e.memory_reach, ends=ends)
+        return scan_and_walls_behind(
+            self._grid(), view.x, view.y, odom, e.memory_reach, ends=ends, end_reach=e.memory_end_reach
+        )
 
     def _finish(self, now: float, sight: Sight, odom: Odometry) -> Intent:
         assert self._run_out is not None

@@ -27,6 +27,7 @@ def behind(
     reach: float,
     *,
     ends: Ends,
+    end_reach: float = 0.0,
 ) -> tuple[FloatArray, FloatArray]:
     """The map's walls within ``reach`` of PICO outside the laser's field of view, in the robot frame:
     the follower's outline cap and turning room know what PICO passed. Turning round a wall's end,
@@ -39,7 +40,7 @@ def behind(
     off it). "unseen": the same, but along an axis on which all the cell's returns came from one side,
     the point stays on the material's side of their mean: a face the laser saw is where it was seen
     (``_unseen_bounds``)."""
-    return behind_each(grid, scan_x, scan_y, odom, reach, each=(ends,))[0]
+    return behind_each(grid, scan_x, scan_y, odom, reach, each=(ends,), end_reach=end_reach)[0]
 
 
 def behind_each(
@@ -50,6 +51,7 @@ def behind_each(
     reach: float,
     *,
     each: tuple[Ends, ...],
+    end_reach: float = 0.0,
 ) -> list[tuple[FloatArray, FloatArray]]:
     """``behind`` for each of the ``ends`` in ``each``, the window's walls found once: the follower's
     turning room and its translation's caps may each want their own (``memory_ends`` "turning")."""
@@ -76,7 +78,7 @@ def behind_each(
     # Only cells whose square may hold a point outside the view within reach go on: the points (mean
     # returns, or a square's point nearest PICO) lie in their squares. Most of the window lies in
     # view, and its cells' points and ends were most of the cost.
-    rows, cols = _maybe_behind(grid, rows, cols, (r0, c0), odom=odom, sight=sight, reach=reach)
+    rows, cols = _maybe_behind(grid, rows, cols, (r0, c0), odom=odom, sight=sight, reach=reach, pad=end_reach)
     if rows.size == 0:
         return [empty for _ in each]
     pts = grid.wall_points((rows + r0) * nx + cols + c0)
@@ -84,7 +86,16 @@ def behind_each(
     for ends in each:
         at = pts
         if ends != "off":
-            at = _nearest_at_ends(grid, occ, (rows, cols), (r0, c0), pts, odom=odom, unseen=ends == "unseen")
+            at = _nearest_at_ends(
+                grid,
+                occ,
+                (rows, cols),
+                (r0, c0),
+                pts,
+                odom=odom,
+                unseen=ends == "unseen",
+                end_reach=end_reach,
+            )
         out.append(_outside_view(at, odom, sight, reach))
     return out
 
@@ -98,15 +109,16 @@ def _maybe_behind(
     odom: Odometry,
     sight: float,
     reach: float,
+    pad: float,
 ) -> tuple[IntArray, IntArray]:
-    """The cells (rows, cols of the window whose first cell is the grid's ``corner``) whose square
-    may hold a point within ``reach`` of PICO and more than ``sight`` off its heading: the centre
-    within reach plus half the square's diagonal, and off the heading by more than sight less the
-    angle that half diagonal spans (every cell PICO's centre is that near)."""
+    """The cells (rows, cols of the window whose first cell is the grid's ``corner``) whose square,
+    grown by ``pad``, may hold a point within ``reach`` of PICO and more than ``sight`` off its
+    heading: the centre within reach plus half the grown square's diagonal, and off the heading by
+    more than sight less the angle that half diagonal spans (every cell PICO's centre is that near)."""
     r, (ox, oy) = grid.resolution, grid.origin
     dx = ox + r * (cols + corner[1] + 0.5) - odom.x
     dy = oy + r * (rows + corner[0] + 0.5) - odom.y
-    half = r * math.sqrt(0.5)
+    half = (0.5 * r + pad) * math.sqrt(2.0)
     d = np.hypot(dx, dy)
     c, s = math.cos(odom.a), math.sin(odom.a)
     off = np.abs(np.arctan2(-s * dx + c * dy, c * dx + s * dy))  # the robot frame's bearing
@@ -127,11 +139,9 @@ def _outside_view(
     return x[keep], y[keep]
 
 
-def _ends(occ: BoolArray, rows: IntArray, cols: IntArray) -> BoolArray:
-    """Which of the occupied cells (rows, cols of ``occ`` less its one-cell border) are no wall's
-    middle: no occupied neighbour (of the eight) on both of two opposite sides, along x or along y.
-    A straight wall's end, a convex corner or a lone cell: where the wall's true outline may reach
-    past the returns the map kept."""
+def _open_sides(occ: BoolArray, rows: IntArray, cols: IntArray) -> BoolArray:
+    """Per occupied cell (rows, cols of ``occ`` less its one-cell border), (N, 4): whether it has no
+    occupied neighbour (of the three on that side) to its west, east, south and north."""
     r, c = rows + 1, cols + 1
 
     def side(dr: tuple[int, ...], dc: tuple[int, ...]) -> BoolArray:
@@ -140,9 +150,22 @@ def _ends(occ: BoolArray, rows: IntArray, cols: IntArray) -> BoolArray:
             hit |= occ[r + a, c + b]
         return hit
 
-    west, east = side((-1, 0, 1), (-1, -1, -1)), side((-1, 0, 1), (1, 1, 1))
-    south, north = side((-1, -1, -1), (-1, 0, 1)), side((1, 1, 1), (-1, 0, 1))
-    ends: BoolArray = ~((west & east) | (south & north))
+    sides = (
+        side((-1, 0, 1), (-1, -1, -1)),
+        side((-1, 0, 1), (1, 1, 1)),
+        side((-1, -1, -1), (-1, 0, 1)),
+        side((1, 1, 1), (-1, 0, 1)),
+    )
+    opened: BoolArray = ~np.column_stack(sides)
+    return opened
+
+
+def _ends(opened: BoolArray) -> BoolArray:
+    """Which cells, by their open sides (``_open_sides``), are no wall's middle: no occupied
+    neighbour on both of two opposite sides, along x or along y. A straight wall's end, a convex
+    corner or a lone cell: where the wall's true outline may reach past the returns the map kept."""
+    ends: BoolArray = opened[:, 0] | opened[:, 1]
+    ends &= opened[:, 2] | opened[:, 3]
     return ends
 
 
@@ -155,19 +178,25 @@ def _nearest_at_ends(
     *,
     odom: Odometry,
     unseen: bool,
+    end_reach: float,
 ) -> FloatArray:
     """``pts`` (map frame, one per cell (rows, cols) of the window whose first cell is the grid's row
-    and column ``corner``) with each end cell's (``_ends``) replaced by its square's point nearest PICO;
-    with ``unseen``, by that of the part of its square ``_unseen_bounds`` leaves."""
+    and column ``corner``) with each end cell's (``_ends``) replaced by its square's point nearest PICO,
+    the square grown by ``end_reach`` on each side with no occupied neighbour (the wall may run on
+    into a cell the map has not marked); with ``unseen``, by that of the part of the grown square
+    ``_unseen_bounds`` leaves."""
     rows, cols = cells
     r0, c0 = corner
-    ends = _ends(occ, rows, cols)
+    opened = _open_sides(occ, rows, cols)
+    ends = _ends(opened)
     if not ends.any():
         return pts
     r = grid.resolution
     ox, oy = grid.origin
     x0, y0 = ox + r * (cols[ends] + c0), oy + r * (rows[ends] + r0)
-    lo, hi = np.column_stack((x0, y0)), np.column_stack((x0 + r, y0 + r))
+    grow = end_reach * opened[ends]
+    lo = np.column_stack((x0 - grow[:, 0], y0 - grow[:, 2]))
+    hi = np.column_stack((x0 + r + grow[:, 1], y0 + r + grow[:, 3]))
     if unseen:
         flat = (rows[ends] + r0) * grid.shape[1] + cols[ends] + c0
         lo, hi = _unseen_bounds(grid.hit_scans.reshape(-1, QUADRANTS)[flat], pts[ends], lo, hi)
@@ -206,10 +235,11 @@ def scan_and_walls_behind(
     reach: float,
     *,
     ends: Ends,
+    end_reach: float = 0.0,
 ) -> tuple[FloatArray, FloatArray]:
     """The live scan's points and, after them, the map's walls behind PICO (robot frame): what the
     follower and the run-out's guard keep their margin from."""
-    return scan_and_walls_behind_each(grid, view_x, view_y, odom, reach, each=(ends,))[0]
+    return scan_and_walls_behind_each(grid, view_x, view_y, odom, reach, each=(ends,), end_reach=end_reach)[0]
 
 
 def scan_and_walls_behind_each(
@@ -220,9 +250,10 @@ def scan_and_walls_behind_each(
     reach: float,
     *,
     each: tuple[Ends, ...],
+    end_reach: float = 0.0,
 ) -> list[tuple[FloatArray, FloatArray]]:
     """``scan_and_walls_behind`` for each of the ``ends`` in ``each`` (``behind_each``)."""
     return [
         (np.concatenate((view_x, bx)), np.concatenate((view_y, by)))
-        for bx, by in behind_each(grid, view_x, view_y, odom, reach, each=each)
+        for bx, by in behind_each(grid, view_x, view_y, odom, reach, each=each, end_reach=end_reach)
     ]
