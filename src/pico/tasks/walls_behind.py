@@ -78,7 +78,9 @@ def behind_each(
     # Only cells whose square may hold a point outside the view within reach go on: the points (mean
     # returns, or a square's point nearest PICO) lie in their squares. Most of the window lies in
     # view, and its cells' points and ends were most of the cost.
-    rows, cols = _maybe_behind(grid, rows, cols, (r0, c0), odom=odom, sight=sight, reach=reach, pad=end_reach)
+    # Only an end's point may lie past its square; with every set "off" the squares are exact.
+    pad = end_reach if any(ends != "off" for ends in each) else 0.0
+    rows, cols = _maybe_behind(grid, rows, cols, (r0, c0), odom=odom, sight=sight, reach=reach, pad=pad)
     if rows.size == 0:
         return [empty for _ in each]
     pts = grid.wall_points((rows + r0) * nx + cols + c0)
