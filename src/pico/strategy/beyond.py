@@ -21,7 +21,7 @@ from dataclasses import replace
 import numpy as np
 
 from pico.mapping.grid import BoolArray, OccupancyGrid
-from pico.strategy.graph import JunctionGraph
+from pico.strategy.graph import GraphNode, JunctionGraph, NodeKind
 from pico.types import FloatArray
 
 _STEP = 0.025  # m between samples along the ray: half a 5 cm cell, so no cell is skipped
@@ -173,3 +173,40 @@ def door_axis(
         d = (wall[0] - near_x) * math.cos(axis) + (wall[1] - near_y) * math.sin(axis)
         middle = (near_x + d * math.cos(axis), near_y + d * math.sin(axis))
     return middle, axis
+
+
+def sealed_ends(
+    grid: OccupancyGrid, graph: JunctionGraph, exit_margin: float, before: tuple[tuple[float, float], ...]
+) -> JunctionGraph:
+    """The graph with two kinds of sealed dead end made frontiers again, as they were without sealing:
+
+    - one whose end wall is mapped within its clearance and half a metre: a dead end's shadowed
+      corners, into which PICO drives to look as before, since its end wall may be the door and every
+      door check reads it from there;
+    - one with no sealed end of the last rebuild (``before``) within its clearance: a seal must
+      last a rebuild. The laser's view cone and a wall seen from afar can ring a shadow round for one
+      scan that the next opens (clean gen:13 at 3.5 s: the goal, a corridor going on, sealed once,
+      and the goal choice went 4 m the other way and kept to it).
+
+    A deeper pocket sealed twice (a branch walled all round) holds no door of its own: its door
+    would lead on to the exit, so the pocket would not be sealed. It stays a dead end, and a door
+    seen in it is perception's (``mark_doors``, ``door_spots``)."""
+    if not any(n.sealed for n in graph.nodes):
+        return graph
+    occupied = grid.occupied()
+
+    def lasting(n: GraphNode) -> bool:
+        return any(math.hypot(n.x - x, n.y - y) <= n.clearance for x, y in before)
+
+    nodes = tuple(
+        replace(n, kind=NodeKind.FRONTIER, sealed=False, exit_candidate=n.boundary_distance <= exit_margin)
+        if n.sealed and (not lasting(n) or end_wall(grid, graph, i, occupied) is not None)
+        else n
+        for i, n in enumerate(graph.nodes)
+    )
+    return JunctionGraph(nodes, graph.edges)
+
+
+def sealed_at(graph: JunctionGraph) -> tuple[tuple[float, float], ...]:
+    """Where the graph's sealed ends are, before ``sealed_ends``: what the next rebuild's seals must match."""
+    return tuple((n.x, n.y) for n in graph.nodes if n.sealed)

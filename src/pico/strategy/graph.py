@@ -37,6 +37,7 @@ import numpy as np
 from pico.mapping.clearance import face_clearance
 from pico.mapping.grid import BoolArray, OccupancyGrid
 from pico.strategy.config import GraphConfig
+from pico.strategy.pockets import Box, open_unseen
 from pico.strategy.skeleton import RING, neighbourhood, thin
 from pico.types import FloatArray
 
@@ -59,6 +60,7 @@ class GraphNode:
     exit_candidate: bool
     boundary_distance: float  # m inside the walls' bounding box (negative outside it)
     door_candidate: bool = False
+    sealed: bool = False  # a dead end into unseen cells that seen ones ring round (``pockets``)
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -109,6 +111,12 @@ def build_graph(grid: OccupancyGrid, cfg: GraphConfig) -> JunctionGraph:
         # and the skeleton rings round each hole instead of running on to the corridor's end.
         holes = pinholes(free, wall, round(cfg.pinhole / grid.resolution))
         free, known = free | holes, known | holes
+    still_open = None
+    if cfg.sealed_pockets:
+        # Unseen cells ringed round by seen ones hold no exit: an end that borders only such a
+        # pocket (a dead end's shadowed corners, a branch walled all round) is a dead end
+        # (``beyond.sealed_ends`` tells which stay one).
+        still_open = open_unseen(~free & ~wall, _wall_cells_box(wall))
     # Clearance from the walls alone: at an opening into the unseen the free cells
     # end, and the corridor's line runs on to their edge, where it is a frontier.
     reach = max(cfg.clearance, cfg.open_space_clearance) + grid.resolution
@@ -122,14 +130,27 @@ def build_graph(grid: OccupancyGrid, cfg: GraphConfig) -> JunctionGraph:
     # Thinning ends a line about its corridor's half-width short of the free space's
     # end, so an end's reach into the unknown grows with its clearance. The reach runs
     # through free cells: unseen space behind a dead end's wall is no way on.
-    frontier = _through_free(free & _borders(~known), free, reach + cfg.frontier_reach, grid.resolution)
+    reach_on = reach + cfg.frontier_reach
+    unseen, unseen_or_crossed = ~known, ~free & ~wall
+    frontier = _through_free(free & _borders(unseen), free, reach_on, grid.resolution)
+    open_border = None
+    if still_open is not None:
+        unseen, unseen_or_crossed = unseen & still_open, unseen_or_crossed & still_open
+        open_border = free & _borders(unseen)
     box = _bbox(wall, grid)
     graph = _assemble(
-        _placed(node_of, clearance), raw_edges, grid, clearance=clearance, frontier=frontier, box=box, cfg=cfg
+        _placed(node_of, clearance),
+        raw_edges,
+        grid,
+        clearance=clearance,
+        frontier=frontier,
+        open_border=None if open_border is None else (open_border, free),
+        box=box,
+        cfg=cfg,
     )
     if cfg.side_frontier > 0.0:
         # Beside cells not yet free nor a wall: the ones a ray or two crossed count as unseen here.
-        border = free & _borders(~free & ~wall) & (clearance >= cfg.clearance)
+        border = free & _borders(unseen_or_crossed) & (clearance >= cfg.clearance)
         graph = _side_frontiers(graph, grid, border=border, clearance=clearance, box=box, cfg=cfg)
     return graph
 
@@ -239,23 +260,49 @@ def _assemble(
     *,
     clearance: FloatArray,
     frontier: FloatArray,
+    open_border: tuple[BoolArray, BoolArray] | None,
     box: tuple[float, float, float, float],
     cfg: GraphConfig,
 ) -> JunctionGraph:
+    """The nodes and edges. With sealed pockets, ``open_border`` is the free cells beside unseen ones
+    that are not sealed, and the free cells: an end within ``frontier``'s reach but of no open border
+    cell is a sealed dead end. Checked from the ends, in a stack of windows round them
+    (``_reach_any``, about 1 ms): a second walk over the whole grid cost 15 ms a rebuild on a
+    micromouse maze."""
     r = grid.resolution
     ox, oy = grid.origin
     used = sorted({a for a, _, _ in lines} | {b for _, b, _ in lines})
     index = {node: k for k, node in enumerate(used)}
+    reaches_open: dict[int, bool] = {}  # the frontier ends, with sealed pockets: is an open border near
+    if open_border is not None:
+        degree_of = {node: sum((a == node) + (b == node) for a, b, _ in lines) for node in used}
+        ends = [
+            n
+            for n in used
+            if degree_of[n] == 1 and frontier[where[n]] <= clearance[where[n]] + cfg.frontier_reach
+        ]
+        near = _reach_any(
+            *open_border,
+            [where[n] for n in ends],
+            [float(clearance[where[n]]) + cfg.frontier_reach for n in ends],
+            r,
+        )
+        reaches_open = dict(zip(ends, (bool(v) for v in near), strict=True))
     nodes: list[GraphNode] = []
     for node in used:
         row, col = where[node]
         x, y = ox + (col + 0.5) * r, oy + (row + 0.5) * r
         degree = sum((a == node) + (b == node) for a, b, _ in lines)
         inside = min(x - box[0], box[2] - x, y - box[1], box[3] - y)
+        within = clearance[row, col] + cfg.frontier_reach
+        into_pocket = False
         if degree != 1:
             kind = NodeKind.JUNCTION
-        elif frontier[row, col] <= clearance[row, col] + cfg.frontier_reach:
+        elif frontier[row, col] <= within:
             kind = NodeKind.FRONTIER
+            into_pocket = not reaches_open.get(node, True)
+            if into_pocket:
+                kind = NodeKind.DEAD_END
         else:
             kind = NodeKind.DEAD_END
         nodes.append(
@@ -267,6 +314,7 @@ def _assemble(
                 open_space=bool(clearance[row, col] >= cfg.open_space_clearance),
                 exit_candidate=kind is NodeKind.FRONTIER and inside <= cfg.exit_margin,
                 boundary_distance=inside,
+                sealed=into_pocket,
             )
         )
     edges = []
@@ -379,6 +427,39 @@ def _through_free(seed: BoolArray, free: BoolArray, reach: float, resolution: fl
     return dist
 
 
+def _reach_any(
+    seed: BoolArray, free: BoolArray, cells: list[Cell], reach: list[float], resolution: float
+) -> BoolArray:
+    """For each of ``cells``, whether a ``seed`` cell lies within its ``reach`` by ``_through_free``'s
+    steps (the same distance, walked the other way): all at once, in windows round the cells."""
+    if not cells:
+        return np.zeros(0, dtype=np.bool_)
+    k = math.ceil(max(reach) / resolution)
+    side = 2 * k + 1
+    rows, cols = np.array(cells).T
+    windows = np.lib.stride_tricks.sliding_window_view
+    free_w = windows(np.pad(free, k, constant_values=False), (side, side))[rows, cols]
+    seed_w = windows(np.pad(seed, k, constant_values=False), (side, side))[rows, cols]
+    reached = np.zeros(free_w.shape, dtype=np.bool_)
+    reached[:, k, k] = True
+    dist = np.where(reached, 0.0, np.inf)
+    for step in range(1, k + 1):  # the dilation of ``_walk``, on a stack of windows
+        grown = reached.copy()
+        grown[:, 1:] |= reached[:, :-1]
+        grown[:, :-1] |= reached[:, 1:]
+        wide = grown.copy()
+        wide[:, :, 1:] |= grown[:, :, :-1]
+        wide[:, :, :-1] |= grown[:, :, 1:]
+        new = wide & free_w & ~reached
+        if not new.any():
+            break
+        dist[new] = step * resolution
+        reached |= new
+    near = dist <= np.array(reach)[:, None, None]
+    out: BoolArray = (seed_w & near).any(axis=(1, 2))
+    return out
+
+
 def _walk(seed: BoolArray, free: BoolArray, dist: FloatArray, steps: int, resolution: float) -> None:
     """``_through_free`` on a box of cells, writing into ``dist`` (a view)."""
     reached = seed.copy()
@@ -405,6 +486,14 @@ def _bbox(wall: BoolArray, grid: OccupancyGrid) -> tuple[float, float, float, fl
         ny, nx = grid.shape
         return (ox, oy, ox + nx * r, oy + ny * r)
     return (ox + cols.min() * r, oy + rows.min() * r, ox + (cols.max() + 1) * r, oy + (rows.max() + 1) * r)
+
+
+def _wall_cells_box(wall: BoolArray) -> Box:
+    """The wall cells' bounding box in cells (rows, then columns, ends exclusive); empty when none."""
+    rows, cols = np.nonzero(wall)
+    if rows.size == 0:
+        return (0, 0, 0, 0)
+    return (int(rows.min()), int(rows.max()) + 1, int(cols.min()), int(cols.max()) + 1)
 
 
 def _parts(count: int, edges: tuple[GraphEdge, ...]) -> int:

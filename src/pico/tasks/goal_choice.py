@@ -20,7 +20,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from pico.mapping.grid import BoolArray, OccupancyGrid
-from pico.strategy.beyond import plausible_doors
+from pico.strategy.beyond import plausible_doors, sealed_at, sealed_ends
 from pico.strategy.door_spots import door_spots
 from pico.strategy.graph import GraphNode, JunctionGraph, NodeKind, build_graph, mark_doors
 from pico.strategy.hand import hand_order
@@ -58,6 +58,7 @@ class GoalChoice:
         self.exits: list[tuple[float, float, Sighting]] = []
         self._last: tuple[float, float] | None = None  # PICO's place at the last choice: its way of travel
         self._heading = 0.0
+        self._sealed: tuple[tuple[float, float], ...] = ()  # the sealed ends of the last rebuild
 
     def leave_aside(self, at: tuple[float, float], until: float) -> None:
         self.blocked.append((at[0], at[1], until))
@@ -90,7 +91,9 @@ class GoalChoice:
         e = self.p.explore
         self.blocked = [b for b in self.blocked if b[2] > now]
         # A frontier PICO drove on from is seen as far as it goes: closed, as a dead end is.
-        graph = self._seen_through(build_graph(grid, self.p.graph))
+        graph = build_graph(grid, self.p.graph)
+        seals, self._sealed = self._sealed, sealed_at(graph)
+        graph = self._seen_through(sealed_ends(grid, graph, self.p.graph.exit_margin, seals))
         door_ends = np.array(doors, dtype=np.float64).reshape(-1, 2)
         graph = plausible_doors(mark_doors(graph, door_ends, self.p.graph.door_radius), grid, e.beyond_depth)
         if not graph.nodes:
