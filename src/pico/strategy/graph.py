@@ -273,9 +273,9 @@ def _assemble(
     ox, oy = grid.origin
     used = sorted({a for a, _, _ in lines} | {b for _, b, _ in lines})
     index = {node: k for k, node in enumerate(used)}
+    degree_of = {node: sum((a == node) + (b == node) for a, b, _ in lines) for node in used}
     reaches_open: dict[int, bool] = {}  # the frontier ends, with sealed pockets: is an open border near
     if open_border is not None:
-        degree_of = {node: sum((a == node) + (b == node) for a, b, _ in lines) for node in used}
         ends = [
             n
             for n in used
@@ -292,11 +292,10 @@ def _assemble(
     for node in used:
         row, col = where[node]
         x, y = ox + (col + 0.5) * r, oy + (row + 0.5) * r
-        degree = sum((a == node) + (b == node) for a, b, _ in lines)
         inside = min(x - box[0], box[2] - x, y - box[1], box[3] - y)
         within = clearance[row, col] + cfg.frontier_reach
         into_pocket = False
-        if degree != 1:
+        if degree_of[node] != 1:
             kind = NodeKind.JUNCTION
         elif frontier[row, col] <= within:
             kind = NodeKind.FRONTIER
