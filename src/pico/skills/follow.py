@@ -45,6 +45,7 @@ class FollowParams:
     half_width: float
     safety_margin: float  # m the outline is grown by for the swept-outline cap
     safety_deceleration: float  # m/s^2 the cap assumes
+    turn_check: str = "circle"  # "circle" (``turn_room``'s factor) or "outline" (``outline_turn_factor``)
 
 
 @dataclass(frozen=True, slots=True)
@@ -181,7 +182,10 @@ def follow(
         slack = max(p.see_angle - _FADE - 0.05, 0.0)
         want += max(-slack, min(slack, wrap_angle(face - want)))
     rate = max(-p.max_turn_rate, min(p.max_turn_rate, p.turn_gain * wrap_angle(want - heading)))
-    factor, ex, ey = turn_room(*((scan_x, scan_y) if turn_points is None else turn_points), p)
+    room_points = (scan_x, scan_y) if turn_points is None else turn_points
+    factor, ex, ey = turn_room(*room_points, p)
+    if p.turn_check == "outline":
+        factor = outline_turn_factor(*room_points, p, rate)
     rate *= factor
     vx, vy = vx + ex, vy + ey
     norm = math.hypot(vx, vy)
@@ -210,6 +214,37 @@ def turn_room(x: FloatArray, y: FloatArray, p: FollowParams) -> tuple[float, flo
         return factor, 0.0, 0.0
     speed = min(0.1, p.safety_margin - room)
     return factor, -speed * float(x[k] / d[k]), -speed * float(y[k] / d[k])
+
+
+_TURN_LOOK = 0.1  # rad the outline is turned ahead: more than a tick's turn at 1.2 rad/s (0.06 rad at 20 Hz)
+_TURN_FLOOR = 0.11  # m: the turned outline is stopped this near a return, the rules' 0.1 m and a centimetre
+_TURN_EASE = 0.05  # m over which the turn slows to that stop: at 1.2 rad/s a corner swings 1.3 cm a tick
+
+
+def outline_turn_factor(x: FloatArray, y: FloatArray, p: FollowParams, rate: float) -> float:
+    """How fast PICO may turn at ``rate`` among the returns (robot frame): 1 unless its outline, turned
+    ``_TURN_LOOK`` that way, comes nearer the nearest return than it is now; then 0 at ``_TURN_FLOOR``
+    from it, in proportion up to ``_TURN_EASE`` more.
+
+    ``turn_room``'s circle is the corners' whole sweep, whichever way PICO turns: it slows a turn
+    away from a wall as much as one into it, so it stops a turn only at 0.06 m, and a corner
+    turning into a wall's end beside it can pass under the rules' 0.1 m (uk2025-minos: 0.098 m,
+    the circle's room 0.074-0.089 m). The outline turned the way PICO turns tells the two apart."""
+    if x.size == 0 or rate == 0.0:
+        return 1.0
+    now = _outline_gap(x, y, p.half_length, p.half_width)
+    c, s = math.cos(math.copysign(_TURN_LOOK, rate)), math.sin(math.copysign(_TURN_LOOK, rate))
+    after = _outline_gap(c * x + s * y, -s * x + c * y, p.half_length, p.half_width)  # in the turned frame
+    if after >= now:
+        return 1.0
+    return min(max((after - _TURN_FLOOR) / _TURN_EASE, 0.0), 1.0)
+
+
+def _outline_gap(x: FloatArray, y: FloatArray, half_length: float, half_width: float) -> float:
+    """The least distance from the returns to PICO's outline (0 for one inside it)."""
+    dx = np.maximum(np.abs(x) - half_length, 0.0)
+    dy = np.maximum(np.abs(y) - half_width, 0.0)
+    return float(np.hypot(dx, dy).min())
 
 
 _FADE = 0.3  # rad before ``see_angle`` over which translation fades out

@@ -142,6 +142,7 @@ def follow_params(cfg: Config) -> FollowParams:
         half_width=cfg.robot.half_width,
         safety_margin=f.safety_margin,
         safety_deceleration=t.safety_deceleration,
+        turn_check=f.turn_check,
     )
 
 
