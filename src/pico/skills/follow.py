@@ -21,11 +21,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
 from pico.skills.clearance import free_travel, free_travels, stopping_speed
 from pico.skills.repulsion import Force
+from pico.skills.turn_sweep import outline_gap
 from pico.types import FloatArray, Twist, wrap_angle
 
 
@@ -45,7 +47,7 @@ class FollowParams:
     half_width: float
     safety_margin: float  # m the outline is grown by for the swept-outline cap
     safety_deceleration: float  # m/s^2 the cap assumes
-    turn_check: str = "circle"  # "circle" (``turn_room``'s factor) or "outline" (``outline_turn_factor``)
+    turn_check: Literal["circle", "outline"] = "circle"  # ``turn_room``'s factor or ``outline_turn_factor``
 
 
 @dataclass(frozen=True, slots=True)
@@ -232,19 +234,14 @@ def outline_turn_factor(x: FloatArray, y: FloatArray, p: FollowParams, rate: flo
     the circle's room 0.074-0.089 m). The outline turned the way PICO turns tells the two apart."""
     if x.size == 0 or rate == 0.0:
         return 1.0
-    now = _outline_gap(x, y, p.half_length, p.half_width)
+    now = float(outline_gap(x, y, p.half_length, p.half_width).min())
     c, s = math.cos(math.copysign(_TURN_LOOK, rate)), math.sin(math.copysign(_TURN_LOOK, rate))
-    after = _outline_gap(c * x + s * y, -s * x + c * y, p.half_length, p.half_width)  # in the turned frame
+    after = float(
+        outline_gap(c * x + s * y, -s * x + c * y, p.half_length, p.half_width).min()
+    )  # turned frame
     if after >= now:
         return 1.0
     return min(max((after - _TURN_FLOOR) / _TURN_EASE, 0.0), 1.0)
-
-
-def _outline_gap(x: FloatArray, y: FloatArray, half_length: float, half_width: float) -> float:
-    """The least distance from the returns to PICO's outline (0 for one inside it)."""
-    dx = np.maximum(np.abs(x) - half_length, 0.0)
-    dy = np.maximum(np.abs(y) - half_width, 0.0)
-    return float(np.hypot(dx, dy).min())
 
 
 _FADE = 0.3  # rad before ``see_angle`` over which translation fades out
