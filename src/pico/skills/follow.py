@@ -47,7 +47,7 @@ class FollowParams:
     half_width: float
     safety_margin: float  # m the outline is grown by for the swept-outline cap
     safety_deceleration: float  # m/s^2 the cap assumes
-    turn_check: Literal["circle", "outline"] = "circle"  # ``turn_room``'s factor or ``outline_turn_factor``
+    turn_check: Literal["circle", "outline", "both"] = "circle"  # ``turn_room``'s, ``outline_turn_factor``, or the lesser
 
 
 @dataclass(frozen=True, slots=True)
@@ -188,6 +188,8 @@ def follow(
     factor, ex, ey = turn_room(*room_points, p)
     if p.turn_check == "outline":
         factor = outline_turn_factor(*room_points, p, rate)
+    elif p.turn_check == "both":  # the circle's caution, and the outline's stop at the rules' bar
+        factor = min(factor, outline_turn_factor(*room_points, p, rate))
     rate *= factor
     vx, vy = vx + ex, vy + ey
     norm = math.hypot(vx, vy)

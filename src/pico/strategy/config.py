@@ -56,7 +56,7 @@ class FollowConfig:
     see_angle: float = bounded(0.3, 2.0)
     blind_speed: float = bounded(0.0, 0.5)
     safety_margin: float = bounded(0.0, 0.5)
-    turn_check: Literal["circle", "outline"]
+    turn_check: Literal["circle", "outline", "both"]
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
