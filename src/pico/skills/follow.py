@@ -185,17 +185,24 @@ def follow(
         want += max(-slack, min(slack, wrap_angle(face - want)))
     rate = max(-p.max_turn_rate, min(p.max_turn_rate, p.turn_gain * wrap_angle(want - heading)))
     room_points = (scan_x, scan_y) if turn_points is None else turn_points
-    factor, ex, ey = turn_room(*room_points, p)
-    if p.turn_check == "outline":
-        factor = outline_turn_factor(*room_points, p, rate)
-    elif p.turn_check == "both":  # the circle's caution, and the outline's stop at the rules' bar
-        factor = min(factor, outline_turn_factor(*room_points, p, rate))
+    factor, ex, ey = turn_checked(*room_points, p, rate)
     rate *= factor
     vx, vy = vx + ex, vy + ey
     norm = math.hypot(vx, vy)
     if norm > p.max_speed:
         vx, vy = vx * p.max_speed / norm, vy * p.max_speed / norm
     return Twist(vx, vy, rate)
+
+
+def turn_checked(x: FloatArray, y: FloatArray, p: FollowParams, rate: float) -> tuple[float, float, float]:
+    """The share of ``rate`` PICO may turn at among the returns (robot frame), by ``p.turn_check``,
+    and ``turn_room``'s move (vx, vy) off the nearest return inside the margin."""
+    factor, ex, ey = turn_room(x, y, p)
+    if p.turn_check == "outline":
+        factor = outline_turn_factor(x, y, p, rate)
+    elif p.turn_check == "both":  # the circle's caution, and the outline's stop at the rules' bar
+        factor = min(factor, outline_turn_factor(x, y, p, rate))
+    return factor, ex, ey
 
 
 def turn_room(x: FloatArray, y: FloatArray, p: FollowParams) -> tuple[float, float, float]:
