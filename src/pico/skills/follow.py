@@ -202,7 +202,7 @@ def turn_checked(x: FloatArray, y: FloatArray, p: FollowParams, rate: float) -> 
     if p.turn_check == "outline":
         factor = outline_turn_factor(x, y, p, rate)
     elif p.turn_check == "both":  # the circle's caution, and the outline's stop at the rules' bar
-        factor = min(factor, outline_turn_factor(x, y, p, rate))
+        factor = min(factor, outline_turn_factor(x, y, p, rate, _STOP_EASE))
     return factor, ex, ey
 
 
@@ -231,12 +231,17 @@ def turn_room(x: FloatArray, y: FloatArray, p: FollowParams) -> tuple[float, flo
 _TURN_LOOK = 0.1  # rad the outline is turned ahead: more than a tick's turn at 1.2 rad/s (0.06 rad at 20 Hz)
 _TURN_FLOOR = 0.11  # m: the turned outline is stopped this near a return, the rules' 0.1 m and a centimetre
 _TURN_EASE = 0.05  # m over which the turn slows to that stop: at 1.2 rad/s a corner swings 1.3 cm a tick
+# m of that slowing with "both", where the circle slows the turn and the outline only stops it: with
+# the outline's 0.05 m a fifth of uk2025-minos's ticks had a turn slowed, PICO passing walls 0.11-0.16 m off
+_STOP_EASE = 0.01
 
 
-def outline_turn_factor(x: FloatArray, y: FloatArray, p: FollowParams, rate: float) -> float:
+def outline_turn_factor(
+    x: FloatArray, y: FloatArray, p: FollowParams, rate: float, ease: float = _TURN_EASE
+) -> float:
     """How fast PICO may turn at ``rate`` among the returns (robot frame): 1 unless its outline, turned
     ``_TURN_LOOK`` that way, comes nearer the nearest return than it is now; then 0 at ``_TURN_FLOOR``
-    from it, in proportion up to ``_TURN_EASE`` more.
+    from it, in proportion up to ``ease`` more.
 
     ``turn_room``'s circle is the corners' whole sweep, whichever way PICO turns: it slows a turn
     away from a wall as much as one into it, so it stops a turn only at 0.06 m, and a corner
@@ -251,7 +256,7 @@ def outline_turn_factor(x: FloatArray, y: FloatArray, p: FollowParams, rate: flo
     )  # turned frame
     if after >= now:
         return 1.0
-    return min(max((after - _TURN_FLOOR) / _TURN_EASE, 0.0), 1.0)
+    return min(max((after - _TURN_FLOOR) / ease, 0.0), 1.0)
 
 
 _FADE = 0.3  # rad before ``see_angle`` over which translation fades out
