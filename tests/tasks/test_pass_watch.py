@@ -84,3 +84,20 @@ def test_with_no_goal_left_a_dead_end_beside_a_ring_is_never_driven_back_to() ->
     assert w.soonest(100.0, at, among=[guess]) is guess  # asked for (beside_look), it is looked into
     w.unconfirmed.remove(w.unconfirmed[0])
     assert w.soonest(100.0, at) is None  # only the guess left: nothing to drive back to
+
+
+def test_an_end_wall_seen_far_off_its_axis_is_not_told_shut() -> None:
+    """Degraded gen:34: the door opened 5 s after a ring on the pass, and PICO, driving on round the
+    dead end's corner, read its end wall's mapped middle 77 degrees off the axis: the beams ended on
+    the side wall beside it, as near as a shut door, and the door was dropped for good."""
+    w = rung((2.0, 0.0), 0.0)  # the end wall at x = 2, the dead end's way out +x; the door open
+    t = P.door.wait + 0.1
+    # A wall across the view 0.1 m short of the end wall: returns as near as the door's would be.
+    graze = [(1.9, -3.0, 1.9, 3.0)]
+    a = math.atan2(-2.0, 0.45)
+    off_axis = Odometry(1.55, 2.0, a, t)  # 77 degrees off the axis, on the dead end's side
+    assert w.seen_open(t, sight(graze, Pose2D(1.55, 2.0, a), t), off_axis) is None
+    assert w.unconfirmed  # still watched: no verdict
+    # Seen so from in front, it is shut.
+    assert w.seen_open(t, sight(graze, Pose2D(), t), Odometry(0.0, 0.0, 0.0, t)) is None
+    assert not w.unconfirmed

@@ -23,6 +23,11 @@ log = logging.getLogger("pico.tasks.explore")
 
 _LOOK_TIME = 2.0  # s PICO looks at a candidate rung on the pass at the least: turning to it takes 1-2 s
 _IN_FRONT = 0.0  # cos of the widest angle off the candidate's axis it may be seen open from: its line
+# cos of the widest angle off that axis it may be seen shut from: farther off, the beams towards the end
+# wall's middle graze the dead end's side wall beside it and end as near as a shut door would (degraded
+# gen:34, turn_check "both": the door opened 5 s after a ring, read shut from 77 degrees off the axis,
+# 0.3 m past the door's edge, and the run ran out of time)
+_SHUT_FRONT = 0.5
 
 
 class PassWatch:
@@ -77,7 +82,7 @@ class PassWatch:
             seen = door_seen_open(sight.points.local, odom, r.wall) if stamp > r.since else None
             if seen is True and in_front(r, odom):
                 return r
-            if seen is False and stamp >= r.since + wait:
+            if seen is False and stamp >= r.since + wait and in_front(r, odom, _SHUT_FRONT):
                 log.info("%.2f s: the candidate rung at %.1f s is shut: no door", now, r.since)
                 continue
             still.append(r)
@@ -128,7 +133,7 @@ class PassWatch:
         return Twist(0.0, 0.0, rate)
 
 
-def in_front(r: PassRing, odom: Odometry) -> bool:
+def in_front(r: PassRing, odom: Odometry, cos_off: float = _IN_FRONT) -> bool:
     """Whether PICO sees the candidate's end wall from the dead end's side of the wall's line.
     From beside or beyond the wall's line the beams towards its middle pass the wall's edge and run on:
     gen:26 took a wall 4.4 m off, seen from past its line, for the door open, drove through the wall
@@ -137,4 +142,4 @@ def in_front(r: PassRing, odom: Odometry) -> bool:
     d = math.hypot(dx, dy)
     if d < 1e-6:
         return True
-    return -(dx * math.cos(r.facing) + dy * math.sin(r.facing)) / d >= _IN_FRONT
+    return -(dx * math.cos(r.facing) + dy * math.sin(r.facing)) / d >= cos_off
