@@ -45,6 +45,9 @@ class DistanceField:
     normals: FloatArray  # (W, 2) unit normal of the wall through each wall cell; 0 where it is no line
     lined: BoolArray  # (W,) whether the cell has a normal
     any_seen: BoolArray  # (W,) whether the cell has returns in any quadrant (not a loaded map's)
+    # (W,) 8 x the cell's pairing code (``pairing_codes``), the row of ``matcher._pairing_table``
+    # that says which face a beam ending by it pairs with.
+    pairing: IntArray
     score: FloatArray  # (ny + 2 pad, nx + 2 pad): exp(-d^2 / 2 sigma^2), zero border
     pad: int
     known: BoolArray  # (ny, nx) cells the grid has seen
@@ -142,6 +145,7 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig, memo: FieldMemo | N
         points=grid.wall_points(cells, faces, scans),
         window=cfg.normal_window,
     )
+    lined = (normals[:, 0] != 0.0) | (normals[:, 1] != 0.0)  # as np.any over the rows, in fewer calls
     return DistanceField(
         r,
         grid.origin,
@@ -152,8 +156,9 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig, memo: FieldMemo | N
         faces,
         seen,
         normals,
-        (normals[:, 0] != 0.0) | (normals[:, 1] != 0.0),  # as np.any over the rows, in fewer calls
+        lined,
         seen[:, 0] | seen[:, 1] | seen[:, 2] | seen[:, 3],
+        pairing_codes(seen, normals, lined),
         score,
         pad,
         grid.known(),
@@ -162,6 +167,20 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig, memo: FieldMemo | N
         cfg.face_by_normal,
         cfg.face_fallback,
     )
+
+
+_SEEN_BITS = np.array([1, 2, 4, 8], dtype=np.intp)
+
+
+def pairing_codes(seen: BoolArray, normals: FloatArray, lined: BoolArray) -> IntArray:
+    """Per wall cell, 8 x all a beam's pairing depends on (``matcher._pairing_table``): its seen
+    quadrants (bits 0-3), whether it is a line (bit 4), whether its normal is nonzero (bit 5)
+    and whether the normal's x component is the larger (bit 6). The normal's tests are the
+    pairing's own, |nx| + |ny| > 0 and |nx| >= |ny|."""
+    ax, ay = np.abs(normals[:, 0]), np.abs(normals[:, 1])
+    code = seen @ _SEEN_BITS + 16 * lined + 32 * (ax + ay > 0.0) + 64 * (ax >= ay)
+    out: IntArray = 8 * code
+    return out
 
 
 def _held(cells: IntArray, shape: tuple[int, int]) -> BoolArray | None:

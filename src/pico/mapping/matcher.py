@@ -200,6 +200,19 @@ def _sides(dx: FloatArray, dy: FloatArray) -> tuple[IntArray, IntArray]:
     return q, side
 
 
+def _kinds(dx: FloatArray, dy: FloatArray) -> IntArray:
+    """``_sides`` in one number per beam, 0..7: twice its quadrant, plus 1 where its side is
+    ``q ^ 1`` (x dominant), the column of ``_pairing_table`` it reads."""
+    kind: IntArray = (dx > 0) * 4 + (dy > 0) * 2 + (np.abs(dx) >= np.abs(dy))
+    return kind
+
+
+def _kinds_of(q: IntArray, side: IntArray) -> IntArray:
+    """``_kinds`` from ``_sides``' pair."""
+    kind: IntArray = 2 * q + (side == (q ^ 1))
+    return kind
+
+
 def _lines(
     field: DistanceField, x: FloatArray, y: FloatArray, q: IntArray, side: IntArray
 ) -> tuple[FloatArray, FloatArray, BoolArray]:
@@ -211,16 +224,55 @@ def _lines(
     the opposite quadrant, which is the wall's other face. A cell with no returns at all (a
     loaded map file) gives its centre.
     """
-    face, w, found = _pairs(field, x, y, q, side)
+    face, w, found = _pairs(field, x, y, _kinds_of(q, side))
     return field.faces.reshape(-1, 2).take(face, axis=0), field.normals.take(w, axis=0), found
 
 
+@functools.lru_cache(maxsize=4)
+def _pairing_table(face_by_normal: bool, face_fallback: bool) -> tuple[IntArray, BoolArray]:
+    """Which face of its wall cell a beam pairs with, and whether it pairs, by the wall's
+    ``DistanceField.pairing`` code plus the beam's kind (``_kinds``): (128 * 8,) each, read-only.
+
+    The choice depends on nothing but the wall's seen quadrants, whether it is a line, its
+    normal's dominant axis and the beam's quadrant and side, 1024 cases in all: ``_pairs``
+    reads it in one gather per beam instead of some twenty array steps over the beams.
+    """
+    pick = np.zeros(128 * 8, dtype=np.intp)
+    ok = np.zeros(128 * 8, dtype=np.bool_)
+    for code in range(128):
+        seen = [bool(code >> i & 1) for i in range(QUADRANTS)]
+        lined, normal, x_major = bool(code & 16), bool(code & 32), bool(code & 64)
+        for kind in range(8):
+            q = kind >> 1
+            side = q ^ 1 if kind & 1 else q ^ 2
+            if face_by_normal:
+                # The neighbour that sees the same face shares the sign of the beam's component along
+                # the wall's normal, not along its own dominant direction: the two differ for a beam
+                # grazing the wall (more than 45 degrees off the normal), whose dominant neighbour is
+                # the other face, a wall's thickness behind (loc28: gen:70's map turned 0.15 degrees
+                # by 37 such beams at 2.3 m). A cell with no normal (a post) keeps the beam's own choice.
+                normal_side = (q ^ 1 if x_major else q ^ 2) if normal else side
+                if face_fallback and not (seen[normal_side] or not seen[side]):
+                    # Where that quadrant is unseen too (a thin wall first seen from its far side), the
+                    # dominant neighbour after all, the other face a wall's thickness behind, rather
+                    # than no pair: unseen gen:61 (degraded, tremaux) lost half its beams' pairs so at
+                    # 14 s, its estimate still right, and was lost for 7 s.
+                    normal_side = side
+                side = normal_side
+            own, near = seen[q], seen[side]
+            pick[code * 8 + kind] = q if own or not near else side
+            ok[code * 8 + kind] = lined and (own or near or not any(seen))
+    pick.setflags(write=False)
+    ok.setflags(write=False)
+    return pick, ok
+
+
 def _pairs(
-    field: DistanceField, x: FloatArray, y: FloatArray, q: IntArray, side: IntArray
+    field: DistanceField, x: FloatArray, y: FloatArray, kind: IntArray
 ) -> tuple[IntArray, IntArray, BoolArray]:
-    """``_lines`` as indices: each beam's face (its row in ``faces.reshape(-1, 2)``), its wall
-    (the row in ``normals``, 0 where there is none) and whether it pairs; the refinement
-    gathers the faces and normals of the beams that pair alone."""
+    """``_lines`` as indices, for beams of ``_kinds``: each beam's face (its row in
+    ``faces.reshape(-1, 2)``), its wall (the row in ``normals``, 0 where there is none) and
+    whether it pairs; the refinement gathers the faces and normals of the beams that pair alone."""
     r = field.resolution
     ny, nx = field.distance.shape
     ix = np.floor((x - field.origin[0]) / r).astype(np.intp)
@@ -241,28 +293,13 @@ def _pairs(
             w[inside] = np.where(field.held.reshape(-1)[flat], -1, w[inside])  # new ground: no pair
     found = w >= 0
     w = np.maximum(w, 0)
-    seen = field.face_seen.reshape(-1)
-    face = w * QUADRANTS
-    if field.face_by_normal:
-        # The neighbour that sees the same face shares the sign of the beam's component along the
-        # wall's normal, not along its own dominant direction: the two differ for a beam grazing the
-        # wall (more than 45 degrees off the normal), whose dominant neighbour is the other face, a
-        # wall's thickness behind (loc28: gen:70's map turned 0.15 degrees by 37 such beams at 2.3 m).
-        # A cell with no normal (a post) keeps the beam's own choice.
-        n = field.normals.take(w, axis=0)
-        nx_, ny_ = np.abs(n[:, 0]), np.abs(n[:, 1])
-        normal_side = np.where(nx_ + ny_ > 0.0, np.where(nx_ >= ny_, q ^ 1, q ^ 2), side)
-        if field.face_fallback:
-            # Where that quadrant is unseen too (a thin wall first seen from its far side), the
-            # dominant neighbour after all, the other face a wall's thickness behind, rather than
-            # no pair: unseen gen:61 (degraded, tremaux) lost half its beams' pairs so at 14 s, its
-            # estimate still right, and was lost for 7 s.
-            normal_side = np.where(seen.take(face + normal_side) | ~seen.take(face + side), normal_side, side)
-        side = normal_side
-    own, near = seen.take(face + q), seen.take(face + side)  # takes: the gathers of an index, cheaper
-    pick = np.where(own | ~near, q, side)
-    found &= field.lined.take(w) & (own | near | ~field.any_seen.take(w))
-    face += pick
+    # The own quadrant, else the neighbour on the beam's side (``_pairing_table``), never the
+    # opposite quadrant, the wall's other face; paired only with a line whose chosen or own
+    # quadrant is seen (or a cell with no returns at all, a loaded map's).
+    pick, ok = _pairing_table(field.face_by_normal, field.face_fallback)
+    at = field.pairing.take(w) + kind
+    found &= ok.take(at)
+    face: IntArray = w * QUADRANTS + pick.take(at)
     return face, w, found
 
 
@@ -289,15 +326,15 @@ def _refine(
     prior_weight = 0.0 if heading_prior is None else 1.0 / heading_prior[1] ** 2
     lx, ly = np.ascontiguousarray(local[:, 0]), np.ascontiguousarray(local[:, 1])
     c, s = math.cos(a), math.sin(a)
-    # A beam's quadrant, taken once: the refinement turns it by a degree or two at most.
-    q, side = _sides(c * lx - s * ly, s * lx + c * ly)
+    # A beam's quadrant and side, taken once: the refinement turns it by a degree or two at most.
+    kind = _kinds(c * lx - s * ly, s * lx + c * ly)
     faces = field.faces.reshape(-1, 2)
     for it in range(cfg.refine_iterations + 1):
         c, s = math.cos(a), math.sin(a)
         rx = c * lx - s * ly
         ry = s * lx + c * ly
         ex, ey = x + rx, y + ry  # the beam ends: paired, then their offsets from the faces
-        face, wall, found = _pairs(field, ex, ey, q, side)
+        face, wall, found = _pairs(field, ex, ey, kind)
         # The beams that pair by index (one nonzero for the six gathers, not one a mask), and
         # only their faces and normals gathered: the same values as all gathered, then masked.
         keep = np.flatnonzero(found)
@@ -358,7 +395,7 @@ def _verdict(
     n_mapped = int(mapped.sum())
     judged = _evenly(np.flatnonzero(mapped), cfg.refine_beams)
     xj, yj = x[judged], y[judged]
-    face, wall, found = _pairs(field, xj, yj, *_sides(xj - pose.x, yj - pose.y))
+    face, wall, found = _pairs(field, xj, yj, _kinds(xj - pose.x, yj - pose.y))
     m = field.faces.reshape(-1, 2).take(face, axis=0)
     fits = found & (np.hypot(xj - m[:, 0], yj - m[:, 1]) < cfg.inlier_distance)
     counted = judged.size
