@@ -171,12 +171,16 @@ class OccupancyGrid:
         r = self.resolution
         ox, oy = self.origin
         nx = self.shape[1]
-        seen = (self.hit_scans.reshape(-1, QUADRANTS)[cells] if scans is None else scans) > 0
-        pts = np.where(
-            seen[..., None], self.hit_offset.reshape(-1, QUADRANTS, 2)[cells].astype(np.float64), 0.5 * r
-        )
-        pts[..., 0] += (ox + r * (cells % nx))[:, None]
-        pts[..., 1] += (oy + r * (cells // nx))[:, None]
+        # Rows gathered by ``take``, a tenth of the time of an index on these (W, 4[, 2]) rows.
+        seen = (self.hit_scans.reshape(-1, QUADRANTS).take(cells, axis=0) if scans is None else scans) > 0
+        offset = self.hit_offset.reshape(-1, QUADRANTS, 2).take(cells, axis=0).astype(np.float64)
+        # The mask stacked for both components: a select broadcast over the last axis costs twice as much.
+        pts = np.where(np.stack((seen, seen), axis=-1), offset, 0.5 * r)
+        row = cells // nx
+        # The column as the remainder of the row's: the same integers for these non-negative
+        # indices, where numpy's floored modulo costs six times a division.
+        pts[..., 0] += (ox + r * (cells - row * nx))[:, None]
+        pts[..., 1] += (oy + r * row)[:, None]
         return pts
 
     def wall_points(
@@ -185,15 +189,19 @@ class OccupancyGrid:
         """Map-frame mean return over all quadrants of the given cells, (W, 2); the centre where none.
         ``faces``, ``scans``: their ``face_points`` and ``hit_scans`` rows if the caller has them already."""
         if scans is None:
-            scans = self.hit_scans.reshape(-1, QUADRANTS)[cells]
-        w = scans.astype(np.float64)
+            scans = self.hit_scans.reshape(-1, QUADRANTS).take(cells, axis=0)
+        w = np.ascontiguousarray(scans.T, dtype=np.float64)  # (4, W): quadrant, cell
         pts = self.face_points(cells, scans) if faces is None else faces
-        total = w.sum(axis=1)
+        # Scan counts (at most hit_memory): their float sum is exact in any order, so added row
+        # by row, the same as a sum over the rows' short axis in a third of its time.
+        total = w[0] + w[1] + w[2] + w[3]
         # Component, quadrant, cell (2, 4, W): the weighted sum over the quadrants one after
         # the other (as over the middle axis of (W, 4, 2)), on whole rows of cells at a time.
-        weighted = np.ascontiguousarray(pts.transpose(2, 1, 0)) * np.ascontiguousarray(w.T)[None, :, :]
+        weighted = np.ascontiguousarray(pts.transpose(2, 1, 0)) * w[None, :, :]
         mean = weighted.sum(axis=1) / np.maximum(total, 1.0)[None, :]
-        out: FloatArray = np.where(total[:, None] > 0, mean.T, pts[:, 0, :])
+        # Selected as (2, W), component by component, then laid out (W, 2): a select
+        # broadcasting the mask over the rows' two components costs four times as much.
+        out: FloatArray = np.ascontiguousarray(np.where(total > 0, mean, pts[:, 0, :].T).T)
         return out
 
     def integrate(self, scan: LaserScan, pose: Pose2D) -> None:
