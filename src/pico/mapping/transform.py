@@ -80,6 +80,28 @@ def _transform(wall: BoolArray, flat: IntArray32, k: int) -> tuple[IntArray32, I
     return best, best_at
 
 
+def _core_transform(wall: BoolArray, flat: IntArray32, k: int) -> tuple[IntArray32, IntArray32]:
+    """``_transform`` of a stack of (4k + 1)-square windows, on their central (2k + 1) squares
+    alone: each core cell takes the same candidates in the same order as in ``_transform``
+    (all within the window), while the row pass runs on the core's columns only and the
+    column pass on the core only, a third of the cells of both passes over whole windows."""
+    core = slice(k, 3 * k + 1)
+    base = np.where(wall, np.int32(0), far_value(k)).astype(np.int32)
+    along, along_at = base[..., :, core].copy(), flat[..., :, core].copy()  # all rows, the core's columns
+    for d in range(1, k + 1):
+        dd = np.int32(d * d)
+        left, right = slice(k - d, 3 * k + 1 - d), slice(k + d, 3 * k + 1 + d)
+        _relax(along, along_at, base[..., :, left] + dd, flat[..., :, left])
+        _relax(along, along_at, base[..., :, right] + dd, flat[..., :, right])
+    best, best_at = along[..., core, :].copy(), along_at[..., core, :].copy()
+    for d in range(1, k + 1):
+        dd = np.int32(d * d)
+        below, above = slice(k - d, 3 * k + 1 - d), slice(k + d, 3 * k + 1 + d)
+        _relax(best, best_at, along[..., below, :] + dd, along_at[..., below, :])
+        _relax(best, best_at, along[..., above, :] + dd, along_at[..., above, :])
+    return best, best_at
+
+
 def _relax(dist: IntArray32, at: IntArray32, cand: IntArray32, cand_at: IntArray32) -> None:
     """Where ``cand`` is nearer, take it and the cell it points at (in place, on views)."""
     better = cand < dist
@@ -109,12 +131,14 @@ def _update(
         np.minimum(np.maximum(wy, 0), ny - 1),
         np.minimum(np.maximum(wx, 0), nx - 1),
     )  # np.clip's, cheaper
-    best, best_at = _transform(wall[cy, cx] & inside, (cy * nx + cx).astype(np.int32), k)
-    core = slice(k, 3 * k + 1)  # the cells within k of the changed one
-    keep = np.broadcast_to(inside, best.shape)[:, core, core]
-    oy = np.broadcast_to(wy, best.shape)[:, core, core][keep]
-    ox = np.broadcast_to(wx, best.shape)[:, core, core][keep]
-    squared[oy, ox] = best[:, core, core][keep]
-    at[oy, ox] = best_at[:, core, core][keep]
+    # The cells within k of the changed one, each from the walls within k of it, all in the window.
+    best, best_at = _core_transform(wall[cy, cx] & inside, (cy * nx + cx).astype(np.int32), k)
+    core = slice(k, 3 * k + 1)
+    shape = (ys.size, side, side)
+    keep = np.broadcast_to(inside, shape)[:, core, core]
+    oy = np.broadcast_to(wy, shape)[:, core, core][keep]
+    ox = np.broadcast_to(wx, shape)[:, core, core][keep]
+    squared[oy, ox] = best[keep]
+    at[oy, ox] = best_at[keep]
     written: IntArray = oy * nx + ox
     return written
