@@ -212,7 +212,8 @@ class OccupancyGrid:
     def integrate_points(self, local: FloatArray, ranges: FloatArray, pose: Pose2D) -> None:
         """``integrate`` on a scan's return points, (N, 2) in the robot frame, and their ranges (N,)."""
         near = ranges <= self.cfg.map_range
-        local, ranges = local[near], ranges[near]
+        if not near.all():  # nearly always all are: no copy of the rows
+            local, ranges = local[near], ranges[near]
         if ranges.size == 0:
             return
         c, s = math.cos(pose.a), math.sin(pose.a)
@@ -237,7 +238,12 @@ class OccupancyGrid:
         along_x: FloatArray = np.repeat(dx, counts)
         along_y: FloatArray = np.repeat(dy, counts)
         hit, inside = self._flat(ex, ey)
-        sx, sy = pose.x + t * along_x, pose.y + t * along_y
+        # pose + t (dx, dy), made in the directions' own buffers (a sum and a product, the same
+        # whichever way round): two arrays of some 20 000 samples fewer to allocate.
+        sx = np.multiply(t, along_x, out=along_x)
+        sx += pose.x
+        sy = np.multiply(t, along_y, out=along_y)
+        sy += pose.y
         kept: BoolArray | None = None
         if hit.size == ex.size:
             free = self._flat_between(sx, sy, pose)
@@ -351,9 +357,12 @@ class OccupancyGrid:
         ny, nx = self.shape
         if not (0 <= math.floor((pose.x - ox) / r) < nx and 0 <= math.floor((pose.y - oy) / r) < ny):
             return self._flat(x, y)[0]
-        ix = ((x - ox) / r).astype(np.intp)
-        iy = ((y - oy) / r).astype(np.intp)
-        flat: IntArray = iy * nx + ix
+        # The quotient made in the difference's buffer: one temporary of the samples fewer.
+        fx = np.subtract(x, ox)
+        fx /= r
+        fy = np.subtract(y, oy)
+        fy /= r
+        flat: IntArray = fy.astype(np.intp) * nx + fx.astype(np.intp)
         return flat
 
     def _add_hit_positions(self, hit: IntArray, x: FloatArray, y: FloatArray, quad: IntArray) -> None:
@@ -371,7 +380,7 @@ class OccupancyGrid:
         scans = self.hit_scans.reshape(-1)
         seen = scans[keys].astype(np.float64)
         gain = 1.0 / (seen + 1.0)
-        old = offset[keys].astype(np.float64)
+        old = offset.take(keys, axis=0).astype(np.float64)  # rows by take: a tenth of an index's time
         offset[keys, 0] = old[:, 0] + gain * (mx - old[:, 0])
         offset[keys, 1] = old[:, 1] + gain * (my - old[:, 1])
         scans[keys] = np.minimum(seen + 1.0, self.cfg.hit_memory).astype(np.uint16)
