@@ -369,6 +369,7 @@ class OccupancyGrid:
         """Blend this scan's mean return per cell and quadrant into the running mean (capped memory)."""
         if hit.size == 0:
             return
+        keys: IntArray
         keys, which = np.unique(hit * QUADRANTS + quad, return_inverse=True)
         n = np.bincount(which).astype(np.float64)
         nx = self.shape[1]

@@ -64,49 +64,88 @@ def nearest_walls(
 
 
 def _transform(wall: BoolArray, flat: IntArray32, k: int) -> tuple[IntArray32, IntArray32]:
-    """The transform of ``wall`` over its last two axes (a grid, or a stack of windows)."""
+    """The transform of the grid ``wall`` (``flat``: its cells' flat indices)."""
     ny, nx = wall.shape[-2:]
-    base = np.where(wall, np.int32(0), far_value(k)).astype(np.int32)
-    along, along_at = base.copy(), flat.copy()
+    base = _keys(wall, k)
+    along = base.copy()
     for d in range(1, min(k, nx - 1) + 1):
-        dd = np.int32(d * d)
-        _relax(along[..., d:], along_at[..., d:], base[..., :-d] + dd, flat[..., :-d])
-        _relax(along[..., :-d], along_at[..., :-d], base[..., d:] + dd, flat[..., d:])
-    best, best_at = along.copy(), along_at.copy()
+        west, east = _candidates(d, k, 0)
+        np.minimum(along[..., d:], base[..., :-d] + west, out=along[..., d:])
+        np.minimum(along[..., :-d], base[..., d:] + east, out=along[..., :-d])
+    best = along.copy()
     for d in range(1, min(k, ny - 1) + 1):
-        dd = np.int32(d * d)
-        _relax(best[..., d:, :], best_at[..., d:, :], along[..., :-d, :] + dd, along_at[..., :-d, :])
-        _relax(best[..., :-d, :], best_at[..., :-d, :], along[..., d:, :] + dd, along_at[..., d:, :])
-    return best, best_at
+        south, north = _candidates(d, k, 1)
+        np.minimum(best[..., d:, :], along[..., :-d, :] + south, out=best[..., d:, :])
+        np.minimum(best[..., :-d, :], along[..., d:, :] + north, out=best[..., :-d, :])
+    return _decoded(best, flat, k, nx)
 
 
-def _core_transform(wall: BoolArray, flat: IntArray32, k: int) -> tuple[IntArray32, IntArray32]:
+def _core_transform(wall: BoolArray, flat: IntArray32, k: int, width: int) -> tuple[IntArray32, IntArray32]:
     """``_transform`` of a stack of (4k + 1)-square windows, on their central (2k + 1) squares
-    alone: each core cell takes the same candidates in the same order as in ``_transform``
-    (all within the window), while the row pass runs on the core's columns only and the
-    column pass on the core only, a third of the cells of both passes over whole windows."""
+    alone (``flat``: those squares' cells' flat indices in a grid ``width`` wide): each core cell takes the same
+    candidates in the same order as in ``_transform`` (all within the window), while the row
+    pass runs on the core's columns only and the column pass on the core only, a third of
+    the cells of both passes over whole windows."""
     core = slice(k, 3 * k + 1)
-    base = np.where(wall, np.int32(0), far_value(k)).astype(np.int32)
-    along, along_at = base[..., :, core].copy(), flat[..., :, core].copy()  # all rows, the core's columns
+    base = _keys(wall, k)
+    along = base[..., :, core].copy()  # all rows, the core's columns
     for d in range(1, k + 1):
-        dd = np.int32(d * d)
-        left, right = slice(k - d, 3 * k + 1 - d), slice(k + d, 3 * k + 1 + d)
-        _relax(along, along_at, base[..., :, left] + dd, flat[..., :, left])
-        _relax(along, along_at, base[..., :, right] + dd, flat[..., :, right])
-    best, best_at = along[..., core, :].copy(), along_at[..., core, :].copy()
+        west, east = _candidates(d, k, 0)
+        np.minimum(along, base[..., :, k - d : 3 * k + 1 - d] + west, out=along)
+        np.minimum(along, base[..., :, k + d : 3 * k + 1 + d] + east, out=along)
+    best = along[..., core, :].copy()
     for d in range(1, k + 1):
-        dd = np.int32(d * d)
-        below, above = slice(k - d, 3 * k + 1 - d), slice(k + d, 3 * k + 1 + d)
-        _relax(best, best_at, along[..., below, :] + dd, along_at[..., below, :])
-        _relax(best, best_at, along[..., above, :] + dd, along_at[..., above, :])
-    return best, best_at
+        south, north = _candidates(d, k, 1)
+        np.minimum(best, along[..., k - d : 3 * k + 1 - d, :] + south, out=best)
+        np.minimum(best, along[..., k + d : 3 * k + 1 + d, :] + north, out=best)
+    return _decoded(best, flat, k, width)
 
 
-def _relax(dist: IntArray32, at: IntArray32, cand: IntArray32, cand_at: IntArray32) -> None:
-    """Where ``cand`` is nearer, take it and the cell it points at (in place, on views)."""
-    better = cand < dist
-    np.copyto(dist, cand, where=better)
-    np.copyto(at, cand_at, where=better)
+# How the passes pick, as one integer minimum per candidate. Each pass takes a candidate only
+# when strictly nearer, trying the offsets in the order 0, -1, +1, -2, +2, ..., k: of the
+# nearest, the first. A candidate's key is its squared distance, then the rank of its row
+# offset in that order (set by the column pass), then of its column offset (the row pass),
+# as bit fields: the least key is the pass's pick, ties going to the lower rank as to the
+# first tried. The row's pick carries its column rank into the column pass, where it never
+# decides (one candidate per row offset). The key names the cell: no index rides along.
+
+
+def _rank_bits(k: int) -> int:
+    """The bits of a rank's field: ranks run 0..2k."""
+    return (2 * k).bit_length()
+
+
+def _keys(wall: BoolArray, k: int) -> IntArray32:
+    """Each cell as its own candidate: a wall at distance 0, else "no wall" (``far_value``), rank 0."""
+    far = np.int32(int(far_value(k)) << 2 * _rank_bits(k))
+    keys: IntArray32 = np.where(wall, np.int32(0), far).astype(np.int32)
+    return keys
+
+
+def _candidates(d: int, k: int, field: int) -> tuple[np.int32, np.int32]:
+    """What the offsets -d and +d add to a key: d^2 to the distance and their ranks (2d - 1,
+    2d) to the rank field of the pass (0: the column offset's, 1: the row offset's)."""
+    bits = _rank_bits(k)
+    dist = d * d << 2 * bits
+    return np.int32(dist + ((2 * d - 1) << field * bits)), np.int32(dist + (2 * d << field * bits))
+
+
+def _decoded(keys: IntArray32, flat: IntArray32, k: int, width: int) -> tuple[IntArray32, IntArray32]:
+    """The squared distance and the nearest cell's flat index (``flat``: the cells', in a grid
+    ``width`` wide) of each cell's least key."""
+    bits = _rank_bits(k)
+    mask = np.int32((1 << bits) - 1)
+    offset = _rank_offsets(k)
+    at = flat + offset.take(keys & mask)
+    at += offset.take((keys >> bits) & mask) * np.int32(width)
+    squared: IntArray32 = keys >> 2 * bits
+    return squared, at
+
+
+def _rank_offsets(k: int) -> IntArray32:
+    """The offset of each rank in the order 0, -1, +1, -2, +2, ..."""
+    rank = np.arange(2 * k + 1)
+    return np.asarray(np.where(rank % 2 == 1, -(rank + 1) // 2, rank // 2), dtype=np.int32)
 
 
 def _update(
@@ -123,22 +162,20 @@ def _update(
     if ys.size * side * side * REDO_SHARE > wall.size:
         squared[...], at[...] = _transform(wall, np.arange(wall.size, dtype=np.int32).reshape(wall.shape), k)
         return None
-    off = np.arange(-2 * k, 2 * k + 1)
-    wy = ys[:, None, None] + off[None, :, None]
-    wx = xs[:, None, None] + off[None, None, :]
-    inside = (wy >= 0) & (wy < ny) & (wx >= 0) & (wx < nx)
-    cy, cx = (
-        np.minimum(np.maximum(wy, 0), ny - 1),
-        np.minimum(np.maximum(wx, 0), nx - 1),
-    )  # np.clip's, cheaper
+    # Each window read off the grid bordered by 2k cells of no wall (cells past the grid's edge
+    # are none in a full pass either): a view's windows gathered at once, no clipping nor mask.
+    border = 2 * k
+    bordered = np.zeros((ny + 2 * border, nx + 2 * border), dtype=np.bool_)
+    bordered[border : border + ny, border : border + nx] = wall
+    windows = np.lib.stride_tricks.sliding_window_view(bordered, (side, side))[ys, xs]
     # The cells within k of the changed one, each from the walls within k of it, all in the window.
-    best, best_at = _core_transform(wall[cy, cx] & inside, (cy * nx + cx).astype(np.int32), k)
-    core = slice(k, 3 * k + 1)
-    shape = (ys.size, side, side)
-    keep = np.broadcast_to(inside, shape)[:, core, core]
-    oy = np.broadcast_to(wy, shape)[:, core, core][keep]
-    ox = np.broadcast_to(wx, shape)[:, core, core][keep]
-    squared[oy, ox] = best[keep]
-    at[oy, ox] = best_at[keep]
-    written: IntArray = oy * nx + ox
+    off = np.arange(-k, k + 1)
+    cy = ys[:, None, None] + off[None, :, None]
+    cx = xs[:, None, None] + off[None, None, :]
+    inside = (cy >= 0) & (cy < ny) & (cx >= 0) & (cx < nx)
+    cells = cy * nx + cx  # (changed, 2k + 1, 2k + 1); past the edge, dropped below
+    best, best_at = _core_transform(windows, cells.astype(np.int32), k, nx)
+    written: IntArray = cells[inside]
+    squared.reshape(-1)[written] = best[inside]
+    at.reshape(-1)[written] = best_at[inside]
     return written
