@@ -274,9 +274,16 @@ def _pairs(
     ``faces.reshape(-1, 2)``), its wall (the row in ``normals``, 0 where there is none) and
     whether it pairs; the refinement gathers the faces and normals of the beams that pair alone."""
     r = field.resolution
-    ny, nx = field.distance.shape
     ix = np.floor((x - field.origin[0]) / r).astype(np.intp)
     iy = np.floor((y - field.origin[1]) / r).astype(np.intp)
+    return _paired(field, ix, iy, kind)
+
+
+def _paired(
+    field: DistanceField, ix: IntArray, iy: IntArray, kind: IntArray
+) -> tuple[IntArray, IntArray, BoolArray]:
+    """``_pairs`` of the beam ends in cells (ix, iy) of the field (off it too)."""
+    ny, nx = field.distance.shape
     if within(ix, iy, nx, ny):
         # Nearly always so (the refinement's and the verdict's beams end on the map): two
         # reductions instead of four comparisons, two selections and a masked write.
@@ -286,7 +293,7 @@ def _pairs(
             w[field.held.reshape(-1).take(flat)] = -1  # new ground: no pair
     else:
         inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
-        w = np.full(x.shape, -1, dtype=np.intp)
+        w = np.full(ix.shape, -1, dtype=np.intp)
         flat = iy[inside] * nx + ix[inside]
         w[inside] = field.nearest_wall(flat)
         if field.held is not None:
@@ -324,29 +331,36 @@ def _refine(
     # 1 / scale2 a prior of 2 degrees weighed as much as 500 beams, and the matched heading
     # followed odometry's drift instead of the walls (docs/mapping.md).
     prior_weight = 0.0 if heading_prior is None else 1.0 / heading_prior[1] ** 2
-    lx, ly = np.ascontiguousarray(local[:, 0]), np.ascontiguousarray(local[:, 1])
-    c, s = math.cos(a), math.sin(a)
-    # A beam's quadrant and side, taken once: the refinement turns it by a degree or two at most.
-    kind = _kinds(c * lx - s * ly, s * lx + c * ly)
+    # The beams as two rows (x, y), turned and moved as one array: a step per row pair of
+    # arrays instead of one per coordinate, the same arithmetic element by element.
+    lx, ly = np.ascontiguousarray(local.T)
+    corner = np.array([[field.origin[0]], [field.origin[1]]])
     faces = field.faces.reshape(-1, 2)
+    kind = np.zeros(0, dtype=np.intp)
     for it in range(cfg.refine_iterations + 1):
         c, s = math.cos(a), math.sin(a)
-        rx = c * lx - s * ly
-        ry = s * lx + c * ly
-        ex, ey = x + rx, y + ry  # the beam ends: paired, then their offsets from the faces
-        face, wall, found = _pairs(field, ex, ey, kind)
-        # The beams that pair by index (one nonzero for the six gathers, not one a mask), and
-        # only their faces and normals gathered: the same values as all gathered, then masked.
-        keep = np.flatnonzero(found)
+        # Rows c lx - s ly and s lx - (-c) ly: the latter is s lx + c ly to the bit.
+        turned = np.array([[c], [s]]) * lx - np.array([[s], [-c]]) * ly
+        ends = turned + np.array([[x], [y]])  # the beam ends: paired, then their offsets from the faces
+        if it == 0:
+            # A beam's quadrant and side, taken once: the refinement turns it by a degree or two at most.
+            kind = _kinds(turned[0], turned[1])
+        cells = np.floor((ends - corner) / field.resolution).astype(np.intp)
+        face, wall, found = _paired(field, cells[0], cells[1], kind)
+        # The beams that pair by index (one nonzero for the gathers, not one a mask), and only
+        # their faces and normals gathered: the same values as all gathered, then masked.
+        keep = found.nonzero()[0]
         face, wall = face.take(keep), wall.take(keep)
-        rx, ry, ex, ey = rx.take(keep), ry.take(keep), ex.take(keep), ey.take(keep)
+        (rx, ry), ends = turned.take(keep, axis=1), ends.take(keep, axis=1)
         m = faces.take(face, axis=0)
         n = field.normals.take(wall, axis=0)
         nx_, ny_ = n[:, 0], n[:, 1]
-        d = nx_ * (ex - m[:, 0]) + ny_ * (ey - m[:, 1])
+        along = n.T * (ends - m.T)  # nx (ex - mx), ny (ey - my)
+        d = along[0] + along[1]
         w = 1.0 / (1.0 + d * d / scale2)
         jac = np.empty((d.size, 3))  # d(residual) / d(x, y, a), a row a beam
-        jac[:, 0], jac[:, 1], jac[:, 2] = nx_, ny_, -ry * nx_ + rx * ny_
+        # -ry nx + rx ny, written rx ny - ry nx: a negated product added is one subtracted, to the bit.
+        jac[:, 0], jac[:, 1], jac[:, 2] = nx_, ny_, rx * ny_ - ry * nx_
         info = (jac * (w / scale2)[:, None]).T @ jac
         if it == cfg.refine_iterations or d.size < 3:
             break
@@ -357,10 +371,11 @@ def _refine(
             g[2] += prior_weight * wrap_angle(a - heading_prior[0])
         # Levenberg damping at 0.1% of the information: a direction the scan does not pin
         # (a corridor's length, 1e-5 of it) stays where it is; the others slow by under 5%.
-        h += _EYE3 * (1e-3 * np.trace(h) + 1e-12)
-        step = np.linalg.solve(h, -g)
-        x, y, a = x + float(step[0]), y + float(step[1]), wrap_angle(a + float(step[2]))
-        if abs(step[0]) + abs(step[1]) < 1e-4 and abs(step[2]) < 1e-5:
+        # The trace added up as np.trace does, first to last, without its call.
+        h += _EYE3 * (1e-3 * (float(h[0, 0]) + float(h[1, 1]) + float(h[2, 2])) + 1e-12)
+        dx, dy, da = np.linalg.solve(h, -g).tolist()
+        x, y, a = x + dx, y + dy, wrap_angle(a + da)
+        if abs(dx) + abs(dy) < 1e-4 and abs(da) < 1e-5:
             break
     return Pose2D(x, y, a), info
 
