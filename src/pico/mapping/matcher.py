@@ -395,22 +395,33 @@ def _verdict(
     beam), the fit judged on the refinement's evenly picked beams (the wall lookup is the
     matcher's dearest step: 500 beams judge a share to +-2%, as 1000 do to +-1.5%)."""
     c, s = math.cos(pose.a), math.sin(pose.a)
-    x = pose.x + c * local[:, 0] - s * local[:, 1]
-    y = pose.y + s * local[:, 0] + c * local[:, 1]
+    # The beam ends as two rows (x, y), one array step per row pair: (x + c lx) - s ly and
+    # (y + s lx) - (-c) ly, the latter (y + s lx) + c ly to the bit.
+    lx, ly = local[:, 0], local[:, 1]
+    beam_ends = np.array([[pose.x], [pose.y]]) + np.array([[c], [s]]) * lx - np.array([[s], [-c]]) * ly
     r = field.resolution
     ny, nx = field.distance.shape
-    ix = np.floor((x - field.origin[0]) / r).astype(np.intp)
-    iy = np.floor((y - field.origin[1]) / r).astype(np.intp)
-    inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
-    mapped = np.zeros(len(local), dtype=np.bool_)
-    cell = iy[inside] * nx + ix[inside]
-    mapped[inside] = field.known.reshape(-1)[cell] | (field.distance.reshape(-1)[cell] < field.reach)
-    if field.held is not None:
-        mapped[inside] &= ~field.held.reshape(-1)[cell]  # walls seen from one place: new ground
+    cells = np.floor((beam_ends - np.array([[field.origin[0]], [field.origin[1]]])) / r).astype(np.intp)
+    ix, iy = cells
+    if within(ix, iy, nx, ny):
+        # Nearly always so: the lookups by index, without the masks.
+        cell = iy * nx + ix
+        mapped = field.known.reshape(-1).take(cell) | (field.distance.reshape(-1).take(cell) < field.reach)
+        if field.held is not None:
+            mapped &= ~field.held.reshape(-1).take(cell)  # walls seen from one place: new ground
+    else:
+        inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+        mapped = np.zeros(len(local), dtype=np.bool_)
+        cell = iy[inside] * nx + ix[inside]
+        mapped[inside] = field.known.reshape(-1)[cell] | (field.distance.reshape(-1)[cell] < field.reach)
+        if field.held is not None:
+            mapped[inside] &= ~field.held.reshape(-1)[cell]  # walls seen from one place: new ground
     n_mapped = int(mapped.sum())
-    judged = _evenly(np.flatnonzero(mapped), cfg.refine_beams)
-    xj, yj = x[judged], y[judged]
-    face, wall, found = _pairs(field, xj, yj, _kinds(xj - pose.x, yj - pose.y))
+    judged = _evenly(mapped.nonzero()[0], cfg.refine_beams)
+    xj, yj = beam_ends.take(judged, axis=1)
+    # Their cells are the ones just found: paired without binning them again.
+    ij, jj = cells.take(judged, axis=1)
+    face, wall, found = _paired(field, ij, jj, _kinds(xj - pose.x, yj - pose.y))
     m = field.faces.reshape(-1, 2).take(face, axis=0)
     fits = found & (np.hypot(xj - m[:, 0], yj - m[:, 1]) < cfg.inlier_distance)
     counted = judged.size
