@@ -251,9 +251,7 @@ class OccupancyGrid:
             free, kept = self._flat(sx, sy)
         if self.cfg.walls_stop_beams:
             beam = np.repeat(np.arange(ranges.size), counts)
-            free = self._short_of_walls(
-                free, beam if kept is None else beam[kept], k if kept is None else k[kept]
-            )
+            free = self._short_of_walls(free, beam if kept is None else beam[kept])
         self._add_hit_positions(hit, ex[inside], ey[inside], quadrant(dx[inside], dy[inside]))
         if self.cfg.wall_baseline > 0.0:
             self._confirm(hit, pose)
@@ -269,8 +267,8 @@ class OccupancyGrid:
         flat[touched] = np.clip(flat[touched], self.cfg.logodds_min, self.cfg.logodds_max)
         self.version += 1
 
-    def _short_of_walls(self, free: IntArray, beam: IntArray, k: IntArray) -> IntArray:
-        """The free samples ``free`` (flat cells; ``beam`` and ``k``: each one's beam and step, in order)
+    def _short_of_walls(self, free: IntArray, beam: IntArray) -> IntArray:
+        """The free samples ``free`` (flat cells; ``beam``: each one's beam, in order, its steps rising)
         up to each beam's first cell the map already holds a wall, that cell included.
 
         A laser does not see through a wall: a return past one the map holds is a wild reading
@@ -280,14 +278,22 @@ class OccupancyGrid:
         a wall that has really gone (an opened door) fades in a few scans and then clears."""
         if free.size == 0:
             return free
-        wall = self.logodds.reshape(-1)[free] > np.float32(logodds_of(self.cfg.occupied_probability))
-        if not wall.any():
+        wall = self.logodds.reshape(-1).take(free) > np.float32(logodds_of(self.cfg.occupied_probability))
+        at = wall.nonzero()[0]
+        if at.size == 0:
             return free
-        first = np.full(int(beam[-1]) + 1, np.iinfo(np.intp).max, dtype=np.intp)
-        # Samples come beam by beam, steps rising: a beam's first wall sample is its first entry.
-        walled, at = np.unique(beam[wall], return_index=True)
-        first[walled] = k[wall][at]
-        short: IntArray = free[k <= first[beam]]
+        # Samples come beam by beam, steps rising: a beam's first wall sample is its first entry,
+        # and what it drops runs from there to its last sample. A few beams of a scan meet a
+        # wall so: the samples kept are the runs between, not a mask over all of them.
+        walled = beam.take(at)
+        first = np.concatenate(([True], walled[1:] != walled[:-1]))
+        cut, resume = at[first], np.searchsorted(beam, walled[first], side="right")
+        runs, start = [], 0
+        for last, nxt in zip(cut.tolist(), resume.tolist(), strict=True):
+            runs.append(free[start : last + 1])
+            start = nxt
+        runs.append(free[start:])
+        short: IntArray = np.concatenate(runs)
         return short
 
     def pass_through(self, x: FloatArray, y: FloatArray) -> None:
