@@ -106,7 +106,10 @@ def _evenly(points: npt.NDArray[_T], count: int) -> npt.NDArray[_T]:
     """At most ``count`` of the points, evenly spread over the scan."""
     if len(points) <= count:
         return points
-    picked: npt.NDArray[_T] = points[_picks(len(points), count)]
+    picks = _picks(len(points), count)
+    # Rows of a scan's points by take, a seventh of an index's time on (N, 2); a flat array
+    # (the verdict's beam numbers) by index, which is the quicker there.
+    picked: npt.NDArray[_T] = points.take(picks, axis=0) if points.ndim > 1 else points[picks]
     return picked
 
 
