@@ -85,7 +85,11 @@ class NormalsMemo:
 @dataclass(slots=True)
 class FieldMemo:
     """What the caller keeps from one field to the next so the next is made only near the
-    changes: the wall normals and the transform (each the same bits as made afresh)."""
+    changes: the wall normals and the transform (each the same bits as made afresh).
+
+    A field made with a memo shares its ``distance``, ``nearest_cell`` and ``score`` with it, and
+    the next field made with the memo writes its changes into them: keep only the newest field
+    made with one memo (the localiser holds one field, replaced as it is rebuilt)."""
 
     normals: NormalsMemo = dataclasses.field(default_factory=NormalsMemo)
     transform: TransformMemo = dataclasses.field(default_factory=TransformMemo)
@@ -100,7 +104,8 @@ class FieldMemo:
 
 def distance_field(grid: OccupancyGrid, cfg: MatchingConfig, memo: FieldMemo | None = None) -> DistanceField:
     """The field of ``grid``'s walls; with ``memo`` (kept by the caller from one field to the next),
-    the transform and the wall normals are made again only near cells that changed since."""
+    the transform and the wall normals are made again only near cells that changed since, and
+    the field made last with it is no longer to be read (``FieldMemo``)."""
     r = grid.resolution
     k = max(1, math.ceil(cfg.field_reach / r))
     wall = grid.matchable()
@@ -117,9 +122,10 @@ def distance_field(grid: OccupancyGrid, cfg: MatchingConfig, memo: FieldMemo | N
             distance, nearest_cell, score = memo.distance, memo.nearest_cell, memo.score
         else:
             # Only where the transform was computed again (near the cells that changed, a few
-            # thousand of tens of thousands): the same elementwise arithmetic on those alone.
-            distance, score = memo.distance.copy(), memo.score.copy()  # the last field keeps its own
-            nearest_cell = memo.nearest_cell.copy()
+            # thousand of tens of thousands): the same elementwise arithmetic on those alone, in
+            # the last field's own arrays (that field is done with: see ``FieldMemo``). Copies of
+            # them (1.3 MB) cost some 200 us a build in a run, a fifth of it.
+            distance, score, nearest_cell = memo.distance, memo.score, memo.nearest_cell
             squared = best.reshape(-1)[redone]
             d = _distance(squared, r, cfg.field_reach)
             distance.reshape(-1)[redone] = d
