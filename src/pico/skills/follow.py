@@ -232,7 +232,8 @@ _TURN_LOOK = 0.1  # rad the outline is turned ahead: more than a tick's turn at 
 _TURN_FLOOR = 0.11  # m: the turned outline is stopped this near a return, the rules' 0.1 m and a centimetre
 _TURN_EASE = 0.05  # m over which the turn slows to that stop: at 1.2 rad/s a corner swings 1.3 cm a tick
 # m of that slowing with "both", where the circle slows the turn and the outline only stops it: with
-# the outline's 0.05 m a fifth of uk2025-minos's ticks had a turn slowed, PICO passing walls 0.11-0.16 m off
+# the outline's 0.05 m a fifth of uk1990q's ticks had their turn slowed, PICO passing walls 0.11-0.16 m
+# off, and the micromouse sample's sum rose 22% (docs/strategy.md, turn37)
 _STOP_EASE = 0.01
 
 
