@@ -48,7 +48,7 @@ class FollowParams:
     safety_margin: float  # m the outline is grown by for the swept-outline cap
     safety_deceleration: float  # m/s^2 the cap assumes
     # ``turn_room``'s factor, ``outline_turn_factor``, or the lesser of the two (``turn_checked``)
-    turn_check: Literal["circle", "outline", "both"] = "circle"
+    turn_check: Literal["circle", "outline", "both"] = "both"
 
 
 @dataclass(frozen=True, slots=True)

@@ -25,8 +25,8 @@ _LOOK_TIME = 2.0  # s PICO looks at a candidate rung on the pass at the least: t
 _IN_FRONT = 0.0  # cos of the widest angle off the candidate's axis it may be seen open from: its line
 # cos of the widest angle off that axis it may be seen shut from: farther off, the beams towards the end
 # wall's middle graze the dead end's side wall beside it and end as near as a shut door would (degraded
-# gen:34, turn_check "both": the door opened 5 s after a ring, read shut from 77 degrees off the axis,
-# 0.3 m past the door's edge, and the run ran out of time)
+# gen:34, turn_check "both": the door opened 5 s after a ring, and its end wall's mapped middle, 0.28 m
+# off the door's centre, read shut from 77 degrees off the axis; the run ran out of time)
 _SHUT_FRONT = 0.5
 
 
@@ -134,7 +134,8 @@ class PassWatch:
 
 
 def in_front(r: PassRing, odom: Odometry, cos_off: float = _IN_FRONT) -> bool:
-    """Whether PICO sees the candidate's end wall from the dead end's side of the wall's line.
+    """Whether PICO sees the candidate's end wall from the dead end's side of the wall's line, within
+    the angle off the dead end's axis whose cosine is ``cos_off`` (0: anywhere on that side).
     From beside or beyond the wall's line the beams towards its middle pass the wall's edge and run on:
     gen:26 took a wall 4.4 m off, seen from past its line, for the door open, drove through the wall
     that was there and handed 60 s to Pledge."""
