@@ -60,3 +60,15 @@ def test_random_edits_updated_near_the_changes_give_the_fresh_transform_to_the_b
         # The memo names every cell that moved (the distance field redoes only those).
         moved = np.flatnonzero((kept[0] != before[0]) | (kept[1] != before[1]))
         assert memo.redone is None or np.isin(moved, memo.redone).all(), step
+
+
+def test_a_long_reach_gives_the_nearest_wall_too() -> None:
+    """The config allows 2 m of reach at 1 cm cells (k = 200): at k = 104 the passes' 32-bit keys
+    wrapped negative (a wall everywhere) and from k = 127 the "no wall" key overflowed."""
+    for k in (104, 130):
+        wall = np.zeros((3, k + 30), dtype=bool)
+        wall[1, 0] = wall[0, k + 20] = True
+        squared, at = nearest_walls(wall, k)
+        assert squared.dtype == np.int32 and np.array_equal(squared, brute(wall, k)), k
+        found = squared < far_value(k)
+        assert wall.reshape(-1)[at[found]].all(), k

@@ -206,7 +206,7 @@ def _sides(dx: FloatArray, dy: FloatArray) -> tuple[IntArray, IntArray]:
 def _kinds(dx: FloatArray, dy: FloatArray) -> IntArray:
     """``_sides`` in one number per beam, 0..7: twice its quadrant, plus 1 where its side is
     ``q ^ 1`` (x dominant), the column of ``_pairing_table`` it reads."""
-    kind: IntArray = (dx > 0) * 4 + (dy > 0) * 2 + (np.abs(dx) >= np.abs(dy))
+    kind: IntArray = 2 * quadrant(dx, dy) + (np.abs(dx) >= np.abs(dy))
     return kind
 
 

@@ -115,30 +115,42 @@ def _rank_bits(k: int) -> int:
     return (2 * k).bit_length()
 
 
+def _key_type(k: int) -> type[np.signedinteger]:
+    """The keys' integer type: 32 bits while the largest key a pass makes (no wall, plus the
+    farthest offset, plus both rank fields) fits, as at any reach of a few dozen cells; else 64.
+    At k = 104 (1.04 m at 1 cm cells, within the config's bounds) a 32-bit key wrapped negative
+    and the field read walls everywhere; from k = 127 the "no wall" key did not fit at all."""
+    bits = _rank_bits(k)
+    largest = (int(far_value(k)) + k * k + 1) << 2 * bits
+    return np.int32 if largest <= np.iinfo(np.int32).max else np.int64
+
+
 def _keys(wall: BoolArray, k: int) -> IntArray32:
     """Each cell as its own candidate: a wall at distance 0, else "no wall" (``far_value``), rank 0."""
-    far = np.int32(int(far_value(k)) << 2 * _rank_bits(k))
-    keys: IntArray32 = np.where(wall, np.int32(0), far).astype(np.int32)
+    kind = _key_type(k)
+    far = kind(int(far_value(k)) << 2 * _rank_bits(k))
+    keys: IntArray32 = np.where(wall, kind(0), far).astype(kind)
     return keys
 
 
-def _candidates(d: int, k: int, field: int) -> tuple[np.int32, np.int32]:
+def _candidates(d: int, k: int, field: int) -> tuple[np.signedinteger, np.signedinteger]:
     """What the offsets -d and +d add to a key: d^2 to the distance and their ranks (2d - 1,
     2d) to the rank field of the pass (0: the column offset's, 1: the row offset's)."""
-    bits = _rank_bits(k)
+    bits, kind = _rank_bits(k), _key_type(k)
     dist = d * d << 2 * bits
-    return np.int32(dist + ((2 * d - 1) << field * bits)), np.int32(dist + (2 * d << field * bits))
+    return kind(dist + ((2 * d - 1) << field * bits)), kind(dist + (2 * d << field * bits))
 
 
 def _decoded(keys: IntArray32, flat: IntArray32, k: int, width: int) -> tuple[IntArray32, IntArray32]:
     """The squared distance and the nearest cell's flat index (``flat``: the cells', in a grid
     ``width`` wide) of each cell's least key."""
     bits = _rank_bits(k)
-    mask = np.int32((1 << bits) - 1)
+    mask = keys.dtype.type((1 << bits) - 1)
     offset = _rank_offsets(k)
     at = flat + offset.take(keys & mask)
     at += offset.take((keys >> bits) & mask) * np.int32(width)
-    squared: IntArray32 = keys >> 2 * bits
+    # Squared distances fit 32 bits at any reach (at most far_value); 64-bit keys are cast back.
+    squared: IntArray32 = (keys >> 2 * bits).astype(np.int32, copy=False)
     return squared, at
 
 
