@@ -91,6 +91,7 @@ class ExploreConfig:
     doubt_seen_door: bool
     ring_again: bool
     look_overdue: bool
+    watch_standing: bool
     beside_reach: float = bounded(0.0, 3.0)
     beside_look: float = bounded(0.0, 20.0)
     outside_reach: float = bounded(0.0, 5.0)

@@ -54,9 +54,11 @@ from collections.abc import Callable
 from functools import partial
 from typing import Any
 
+import numpy as np
+
 from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell
 from pico.mapping.grid import OccupancyGrid
-from pico.skills.follow import follow, guarded
+from pico.skills.follow import follow, guarded, turn_checked
 from pico.strategy.beyond import door_axis, outward, ring_wall
 from pico.strategy.graph import JunctionGraph, NodeKind
 from pico.strategy.passes import PassMarks
@@ -93,7 +95,7 @@ from pico.tasks.pass_watch import PassWatch
 from pico.tasks.pledge_spell import Around, PledgeSpells
 from pico.tasks.walls_behind import scan_and_walls_behind, scan_and_walls_behind_each
 from pico.tasks.way_watch import DOOR_AHEAD, WayWatch
-from pico.types import FloatArray, Odometry, Twist
+from pico.types import FloatArray, Odometry, Twist, wrap_angle
 from pico.way_notes import WayNotes
 
 log = logging.getLogger("pico.tasks.explore")
@@ -145,6 +147,9 @@ class Explorer:
         # Rung on the pass, not yet seen open or shut: the live scan watches each; with no other goal
         # left PICO goes back to look (``tasks.pass_watch``).
         self.rung_on_pass = PassWatch(p)
+        self._just_rung: PassRing | None = (
+            None  # rung on the pass this tick: stand to watch it? (watch_standing)
+        )
         # The door seen open on the pass and gone through: when, and the other rings forgotten then.
         self._seen_door: tuple[float, list[PassRing]] | None = None
         self._beside = BesideRings(
@@ -220,7 +225,7 @@ class Explorer:
         if self._door_open_from is not None and self._outside_seen(now, sight, odom):
             return HALT
         if self.mode is Mode.LOOK and self.rung_on_pass.look is not None:
-            return self._looking(now, odom)
+            return self._looking(now, sight, odom)
         if self.wants_rebuild(now):
             self._rebuild(now, odom, sight.voids)
         if self.mode is Mode.PLEDGE:
@@ -278,6 +283,7 @@ class Explorer:
     def _rebuild(self, now: float, odom: Odometry, voids: FloatArray) -> None:
         self._next_build = now + self.p.explore.rebuild_period
         self._opened_maybe(now)
+        fresh, self._just_rung = self._just_rung, None
         beside = self.rung_on_pass.beside_due() if self.p.explore.beside_look > 0.0 else []
         if beside and self._look_back(now, odom, beside, longest=self.p.explore.beside_look):
             return  # the door a ring may have opened beside its candidate, out of view: 75-170 s on
@@ -313,6 +319,8 @@ class Explorer:
             self.goal, self.goal_at, self.path = c.goal, c.at, c.path
             self.mode, self._push, self.rung_on_pass.look = Mode.FOLLOW, None, None
             self._goal_wall = self._wall_of(c.graph, c.goal.node) if c.goal.ring and self._passing else None
+            if fresh is not None and c.path is not None:
+                self._stand_to_watch(now, odom, fresh, c.path)
             return
         self._doubt_door(now, c.graph)
         if self._look_on(now, c.reached_frontier) or self._look_back(now, odom) or self._ring_again(now):
@@ -538,6 +546,7 @@ class Explorer:
         self.rung_at.append(r.node)
         self._rang(r.since)
         self.rung_on_pass.rung(r)
+        self._just_rung = r if self.p.explore.watch_standing else None
         self._beside.rang(r.since, odom, self.p.drive.half_length, self.p.drive.half_width)
         self._opened_maybe(now)
         self._pass, self.mode, self.path, self.goal, self.goal_at = None, Mode.FOLLOW, None, None, None
@@ -666,13 +675,32 @@ class Explorer:
         self.mode, self.path = Mode.LOOK, None
         self.rung_on_pass.begin_look(now)
 
-    def _looking(self, now: float, odom: Odometry) -> Intent:
-        """Turn to the end wall and stand until the door would have opened, then choose the goal again."""
+    def _stand_to_watch(self, now: float, odom: Odometry, r: PassRing, path: FloatArray) -> None:
+        """With ``watch_standing``, just after the ring on the pass at ``r``: when the way on (``path``)
+        turns PICO's back on the end wall, stand facing it until the door would be open (a look, as
+        the look back makes one) rather than drive on. The follower translates only within
+        ``see_angle`` of its heading, so driving that way the laser loses the wall: in a dead end the
+        way on is always back out, the watch gave no verdict, and the look back drove the leg again
+        (micromouse uk2017f: 14.6 s from the ring to the verdict, then the leg once more)."""
+        if self.door_found or r not in self.rung_on_pass.unconfirmed:
+            return
+        if not turns_from(path, odom, r.wall, self.p.follow.see_angle):
+            return
+        log.info("%.2f s: the way on turns from the candidate just rung: standing to watch it", now)
+        self.rung_on_pass.look = r
+        self._begin_look(now)
+
+    def _looking(self, now: float, sight: Sight, odom: Odometry) -> Intent:
+        """Turn to the end wall and stand until the door would have opened, then choose the goal again.
+        The turn is checked among the returns as the follower's is (a look stands within a metre of
+        the dead end's walls)."""
         twist = self.rung_on_pass.looking(now, odom)
         if twist is None:
             self.mode, self.path, self._next_build = Mode.FOLLOW, None, -math.inf
             return HALT
-        return Drive(twist)
+        (x, y), turning = self._follower_returns(sight, odom)
+        factor, ex, ey = turn_checked(*((x, y) if turning is None else turning), self.p.follow, twist.va)
+        return Drive(Twist(ex, ey, twist.va * factor))
 
     def _through(self, now: float, odom: Odometry, heading: float) -> None:
         """On through the door just opened, ``door_push`` straight on. The map still holds the door's
@@ -793,3 +821,21 @@ class Explorer:
 def _blocked(twist: Twist) -> bool:
     """The follower neither moves nor turns: the live scan closes the way."""
     return math.hypot(twist.vx, twist.vy) < 0.02 and abs(twist.va) < 0.05
+
+
+# m along the way on whose direction tells where it leads: two lookaheads, past the first corner's cut
+_WAY_ON = 1.0
+
+
+def turns_from(path: FloatArray, odom: Odometry, wall: tuple[float, float], see_angle: float) -> bool:
+    """Whether the way on (``path``, from PICO's place) leads more than ``see_angle`` off the bearing
+    of ``wall``: PICO cannot translate that way and keep the laser on the wall."""
+    x, y = odom.x, odom.y
+    d = np.hypot(path[:, 0] - x, path[:, 1] - y)
+    far = np.flatnonzero(d >= _WAY_ON)
+    px, py = path[far[0]] if far.size else path[-1]
+    if math.hypot(px - x, py - y) < 1e-6:
+        return False
+    way = math.atan2(py - y, px - x)
+    bearing = math.atan2(wall[1] - y, wall[0] - x)
+    return abs(wrap_angle(way - bearing)) > see_angle
