@@ -135,3 +135,25 @@ def test_the_door_rung_on_the_pass_is_seen_open_shut_or_not_at_all() -> None:
     assert (
         door_seen_open(local_returns([*SIDES, (1.0, -0.5, 1.0, 0.5), end], Pose2D()), AT, (2.0, 0.0)) is None
     )
+
+
+def beams_of(walls: list[tuple[float, float, float, float]], pose: Pose2D) -> tuple[np.ndarray, np.ndarray]:
+    """Every beam's angle and whether it saw nothing, as ``ScanPoints`` keeps them."""
+    c = cleaned(scan_from(walls, pose))
+    return c.angles, ~c.valid & (c.ranges >= c.range_max)
+
+
+def test_an_open_door_seen_past_its_jamb_is_open_when_most_of_the_window_sees_through() -> None:
+    """Degraded gen:34: the mapped end wall lay 0.28 m off the door's centre, the window's edge looked
+    past the door's jamb at the wall behind it (25 of 137 beams short), and the open door was read
+    shut. With every beam counted, the share that runs on or sees nothing tells it open."""
+    wall = (2.0, 0.35)  # 0.15 m short of the corridor's side wall beyond the open door's line
+    opened = local_returns(SIDES, Pose2D())
+    assert door_seen_open(opened, AT, wall) is False  # the returns alone: the jamb's beams say shut
+    assert door_seen_open(opened, AT, wall, beams_of(SIDES, Pose2D())) is True
+    end = (2.0, -0.5, 2.0, 0.5)
+    shut = local_returns([*SIDES, end], Pose2D())
+    assert door_seen_open(shut, AT, wall, beams_of([*SIDES, end], Pose2D())) is False
+    # A nearer wall hides it: the beams that end short of it do not count through
+    hiding = [*SIDES, (1.0, -0.5, 1.0, 0.5)]
+    assert door_seen_open(local_returns(hiding, Pose2D()), AT, wall, beams_of(hiding, Pose2D())) is None

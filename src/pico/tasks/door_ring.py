@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell
+from pico.mapping.grid import BoolArray
 from pico.skills.view import CorridorView
 from pico.tasks.clearing import Outline, clearing_move
 from pico.tasks.explore_params import ExploreParams
@@ -93,6 +94,9 @@ _NOISE = 2  # returns short of the door a window may hold and still see through 
 _WINDOW = 0.15  # m either side of the door's centre the check looks through: inside the rules' 0.5 m door
 _ASK_TIME = 2.0  # s the base may take to stand still for the request: a stop takes a few ticks
 _PAST = 0.3  # m past the end wall's mapped face a return must lie to count as seen through
+# share of the window's beams that, running on past the wall or seeing nothing, tell it open: a shut
+# door ends all but the wild readings and dropouts (3% on the degraded profile) at its face
+_OPEN_SHARE = 0.5
 
 
 @dataclass(slots=True)
@@ -131,11 +135,23 @@ def corners(odom: Odometry, half_length: float, half_width: float) -> list[tuple
     ]
 
 
-def door_seen_open(local: FloatArray, odom: Odometry, wall: tuple[float, float]) -> bool | None:
+def door_seen_open(
+    local: FloatArray,
+    odom: Odometry,
+    wall: tuple[float, float],
+    beams: tuple[FloatArray, BoolArray] | None = None,
+) -> bool | None:
     """Whether this scan's returns (robot frame, (N, 2)) see through the end wall at ``wall`` (map
     frame): the beams towards its middle ``_WINDOW`` either side run ``_PAST`` beyond it; shut when they
     end within ``_PAST`` of it. None when too little of that window is in the laser's view (behind
-    PICO, or at the edge of its field), or when a nearer wall hides it."""
+    PICO, or at the edge of its field), or when a nearer wall hides it.
+
+    ``beams`` (every beam's angle and whether it saw nothing, ``ScanPoints``): then the door is also
+    open when ``_OPEN_SHARE`` of the window's beams run on past the wall or see nothing. The mapped
+    end wall may lie off the door's centre (0.28 m on degraded gen:34), and then the window's edge
+    looks past the door's jamb onto the exit cell's side wall, 0.1-0.2 m behind the door's line:
+    those returns are short of ``_PAST`` though most of the window saw through (25 of 137 beams),
+    and the open door was read shut as PICO stood looking at it."""
     dx, dy = wall[0] - odom.x, wall[1] - odom.y
     d = math.hypot(dx, dy)
     if d < 0.05:
@@ -148,8 +164,14 @@ def door_seen_open(local: FloatArray, odom: Odometry, wall: tuple[float, float])
     angles = np.arctan2(local[:, 1], local[:, 0])
     ranges = np.hypot(local[:, 0], local[:, 1])
     window = (angles >= lo) & (angles <= hi)
-    if int(np.count_nonzero(window & (ranges < d + _PAST))) <= _NOISE:
+    short = int(np.count_nonzero(window & (ranges < d + _PAST)))
+    if short <= _NOISE:
         return True
+    if beams is not None and beams[0].size:
+        seen = (beams[0] >= lo) & (beams[0] <= hi)
+        through = int(np.count_nonzero(seen & beams[1])) + int(np.count_nonzero(window)) - short
+        if through >= _OPEN_SHARE * max(int(np.count_nonzero(seen)), 1):
+            return True
     # Shut only if the end wall itself is seen: returns well short of it are a nearer wall between
     # (PICO drove on round a corner); on gen:1 such a view, 0.5 s after the door had opened,
     # dropped the door for shut and cost 120 s.

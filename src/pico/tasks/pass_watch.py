@@ -79,7 +79,12 @@ class PassWatch:
         stamp, wait = sight.points.stamp, self.p.door.wait
         still: list[PassRing] = []
         for r in self.unconfirmed:
-            seen = door_seen_open(sight.points.local, odom, r.wall) if stamp > r.since else None
+            pts = sight.points
+            seen = (
+                door_seen_open(pts.local, odom, r.wall, (pts.angles, pts.no_return))
+                if stamp > r.since
+                else None
+            )
             if seen is True and in_front(r, odom):
                 return r
             if seen is False and stamp >= r.since + wait and in_front(r, odom, _SHUT_FRONT):
