@@ -21,10 +21,12 @@ decision per control tick, in the map frame:
   for the door as the task manager does; once the door opens no other
   candidate is rung. With ``strategy.tremaux.ring = "passing"`` it rings on
   the way in, as soon as all of it is in reach of the end wall, and drives
-  on at once; the live scan watches the end wall (``tasks.pass_watch``)
+  on at once, unless the way on turns its back on the end wall: then, with
+  ``watch_standing``, it stands facing the wall until the door would be
+  open (in a dead end the way on is back out); the live scan watches the end wall (``tasks.pass_watch``)
   and a door seen open is driven back to and through; PICO goes back to
   look at a candidate its watch saw neither open nor shut before any other
-  goal with ``look_overdue`` (off: measured no gain), and with no goal left
+  goal with ``look_overdue``, and with no goal left
   at those not yet seen open or shut; the other dead ends whose end wall
   lay within ``beside_reach`` of PICO as it rang (``tasks.door_beside``;
   off by default: a door-less maze's looks back at them cost an exit) are
@@ -147,9 +149,9 @@ class Explorer:
         # Rung on the pass, not yet seen open or shut: the live scan watches each; with no other goal
         # left PICO goes back to look (``tasks.pass_watch``).
         self.rung_on_pass = PassWatch(p)
-        self._just_rung: PassRing | None = (
-            None  # rung on the pass this tick: stand to watch it? (watch_standing)
-        )
+        # Rung on the pass this tick: the rebuild that chooses the way on decides whether PICO stands
+        # to watch it (``watch_standing``).
+        self._just_rung: PassRing | None = None
         # The door seen open on the pass and gone through: when, and the other rings forgotten then.
         self._seen_door: tuple[float, list[PassRing]] | None = None
         self._beside = BesideRings(
