@@ -56,8 +56,6 @@ from collections.abc import Callable
 from functools import partial
 from typing import Any
 
-import numpy as np
-
 from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell
 from pico.mapping.grid import OccupancyGrid
 from pico.skills.follow import follow, guarded, turn_checked
@@ -93,11 +91,11 @@ from pico.tasks.manager import Sight, TaskManager
 from pico.tasks.nudge import Nudge
 from pico.tasks.outside_goal import OutsideGoal
 from pico.tasks.outside_seen import OutsideWatch, in_mapped_room, inside_walls, nearest_outside
-from pico.tasks.pass_watch import PassWatch
+from pico.tasks.pass_watch import PassWatch, watch_holds
 from pico.tasks.pledge_spell import Around, PledgeSpells
 from pico.tasks.walls_behind import scan_and_walls_behind, scan_and_walls_behind_each
 from pico.tasks.way_watch import DOOR_AHEAD, WayWatch
-from pico.types import FloatArray, Odometry, Twist, wrap_angle
+from pico.types import FloatArray, Odometry, Twist
 from pico.way_notes import WayNotes
 
 log = logging.getLogger("pico.tasks.explore")
@@ -106,6 +104,10 @@ log = logging.getLogger("pico.tasks.explore")
 # coming: every world seen gives a node within 0.5 s. After it, or once a graph had a node, an empty
 # graph is no goal (a skeleton of one loop: micromouse ``empty`` halted 1185 s waiting for the map).
 _FIRST_MAP = 2.0
+# share of full speed PICO averages over the door's wait after a ring, turning about out of a dead end
+# first: clean gen:17 drove 2.05 m in the 4.75 s after one (0.86 of 0.5 m/s), lost the end wall round
+# the corner there, and the door opened out of view at 5 s
+_WATCH_SPEED = 0.8
 
 
 class Explorer:
@@ -678,17 +680,19 @@ class Explorer:
         self.rung_on_pass.begin_look(now)
 
     def _stand_to_watch(self, now: float, odom: Odometry, r: PassRing, path: FloatArray) -> None:
-        """With ``watch_standing``, just after the ring on the pass at ``r``: when the way on (``path``)
-        turns PICO's back on the end wall, stand facing it until the door would be open (a look, as
-        the look back makes one) rather than drive on. The follower translates only within
-        ``see_angle`` of its heading, so driving that way the laser loses the wall: in a dead end the
-        way on is always back out, the watch gave no verdict, and the look back drove the leg again
-        (micromouse uk2017f: 14.6 s from the ring to the verdict, then the leg once more)."""
+        """With ``watch_standing``, just after the ring on the pass at ``r``: when PICO, driving the way
+        on (``path``) for the door's wait, would no longer see the end wall (``pass_watch.watch_holds``:
+        out of the laser's field, round a corner, or off its front), stand facing it until the door
+        would be open (a look, as the look back makes one). In a dead end the way on is back out: the
+        watch gave no verdict, and the look back drove the leg again (micromouse uk2017f: 14.6 s from
+        the ring to the verdict, then the leg once more). Where the watch holds, PICO drives on."""
         if self.door_found or r not in self.rung_on_pass.unconfirmed:
             return
-        if not turns_from(path, odom, r.wall, self.p.follow.see_angle):
+        reach = _WATCH_SPEED * self.p.follow.max_speed * self.p.door.wait
+        grid = self._grid()
+        if all(watch_holds(path, grid, r, k * reach) for k in (0.75, 1.0)):
             return
-        log.info("%.2f s: the way on turns from the candidate just rung: standing to watch it", now)
+        log.info("%.2f s: the way on takes the candidate just rung out of view: standing to watch it", now)
         self.rung_on_pass.look = r
         self._begin_look(now)
 
@@ -823,21 +827,3 @@ class Explorer:
 def _blocked(twist: Twist) -> bool:
     """The follower neither moves nor turns: the live scan closes the way."""
     return math.hypot(twist.vx, twist.vy) < 0.02 and abs(twist.va) < 0.05
-
-
-# m along the way on whose direction tells where it leads: two lookaheads, past the first corner's cut
-_WAY_ON = 1.0
-
-
-def turns_from(path: FloatArray, odom: Odometry, wall: tuple[float, float], see_angle: float) -> bool:
-    """Whether the way on (``path``, from PICO's place) leads more than ``see_angle`` off the bearing
-    of ``wall``: PICO cannot translate that way and keep the laser on the wall."""
-    x, y = odom.x, odom.y
-    d = np.hypot(path[:, 0] - x, path[:, 1] - y)
-    far = np.flatnonzero(d >= _WAY_ON)
-    px, py = path[far[0]] if far.size else path[-1]
-    if math.hypot(px - x, py - y) < 1e-6:
-        return False
-    way = math.atan2(py - y, px - x)
-    bearing = math.atan2(wall[1] - y, wall[0] - x)
-    return abs(wrap_angle(way - bearing)) > see_angle

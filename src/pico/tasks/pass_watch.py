@@ -14,10 +14,14 @@ from __future__ import annotations
 import logging
 import math
 
+import numpy as np
+
+from pico.mapping.grid import OccupancyGrid
+from pico.skills.follow import point_at
 from pico.tasks.door_ring import PassRing, door_seen_open
 from pico.tasks.explore_params import ExploreParams
 from pico.tasks.manager import Sight
-from pico.types import Odometry, Twist, wrap_angle
+from pico.types import FloatArray, Odometry, Twist, wrap_angle
 
 log = logging.getLogger("pico.tasks.explore")
 
@@ -149,3 +153,34 @@ def in_front(r: PassRing, odom: Odometry, cos_off: float = _IN_FRONT) -> bool:
     if d < 1e-6:
         return True
     return -(dx * math.cos(r.facing) + dy * math.sin(r.facing)) / d >= cos_off
+
+
+def watch_holds(path: FloatArray, grid: OccupancyGrid, r: PassRing, reach: float) -> bool:
+    """Whether PICO, ``reach`` metres along the way on (``path``, from its place), still sees the
+    end wall of the candidate ``r`` it just rang, as the watch needs it to for a verdict: from in
+    front (``_SHUT_FRONT``) and with no mapped wall between. Round the corner out of a dead end it
+    does not. The laser's field is no limit: the follower holds its heading up to 1.25 rad off the
+    way towards the wall (``face``), so driving straight away the wall lies 1.89 rad off it, inside
+    the laser's 2 rad, and the watch told a candidate shut so (micromouse sd1p01 at 44.4 s)."""
+    qx, qy = point_at(path, reach)
+    if not in_front(r, Odometry(qx, qy, 0.0, 0.0), _SHUT_FRONT):
+        return False
+    return in_sight(grid, (qx, qy), r.wall)
+
+
+def in_sight(grid: OccupancyGrid, a: tuple[float, float], wall: tuple[float, float]) -> bool:
+    """No mapped wall on the segment from ``a`` to a cell and a half short of ``wall`` (the wall's
+    own cells are walls), sampled at half a cell."""
+    res = grid.resolution
+    d = math.dist(a, wall)
+    if d <= 1.5 * res:
+        return True
+    end = 1.0 - 1.5 * res / d
+    n = max(2, math.ceil(d * end / (0.5 * res)) + 1)
+    t = np.linspace(0.0, end, n)
+    ox, oy = grid.origin
+    col = np.floor((a[0] + t * (wall[0] - a[0]) - ox) / res).astype(np.intp)
+    row = np.floor((a[1] + t * (wall[1] - a[1]) - oy) / res).astype(np.intp)
+    ny, nx = grid.shape
+    ok = (row >= 0) & (row < ny) & (col >= 0) & (col < nx)
+    return not bool(grid.occupied()[row[ok], col[ok]].any())
