@@ -132,3 +132,7 @@ def test_a_look_turns_slower_with_a_corner_near_a_return() -> None:
         rates.append(abs(intent.twist.va))
     assert rates[0] == e.p.drive.max_turn_rate
     assert rates[1] < 0.5 * rates[0]
+
+
+def test_the_stand_is_on_by_default() -> None:
+    assert CFG.strategy.explore.watch_standing  # since stop 38 (docs/strategy.md, "stand38")
