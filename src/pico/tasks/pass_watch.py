@@ -159,9 +159,12 @@ def watch_holds(path: FloatArray, grid: OccupancyGrid, r: PassRing, reach: float
     """Whether PICO, ``reach`` metres along the way on (``path``, from its place), still sees the
     end wall of the candidate ``r`` it just rang, as the watch needs it to for a verdict: from in
     front (``_SHUT_FRONT``) and with no mapped wall between. Round the corner out of a dead end it
-    does not. The laser's field is no limit: the follower holds its heading up to 1.25 rad off the
-    way towards the wall (``face``), so driving straight away the wall lies 1.89 rad off it, inside
-    the laser's 2 rad, and the watch told a candidate shut so (micromouse sd1p01 at 44.4 s)."""
+    does not. The laser's field is left out: the follower holds its heading up to 1.25 rad off the
+    way towards the wall (``face``), which driving straight away leaves the wall 1.89 rad off it,
+    inside the laser's 2 rad (micromouse sd1p01 told a candidate shut so at 44.4 s). But straight
+    away the side ``face`` turns to is a tie that the heading's noise breaks anew each tick, and the
+    wall can fall out of the field (degraded gen:28 at 26 s: 122-178 degrees off): then the watch
+    gives no verdict and the candidate is looked back at, as without the stand."""
     qx, qy = point_at(path, reach)
     if not in_front(r, Odometry(qx, qy, 0.0, 0.0), _SHUT_FRONT):
         return False
