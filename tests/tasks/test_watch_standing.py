@@ -75,12 +75,13 @@ OUT_OF_THE_SIDE = way((-1.0, 0.0), (-1.0, 2.0))  # back out of the dead end and 
 
 def test_the_watch_holds_while_the_end_wall_stays_in_view_from_in_front_and_not_round_a_corner() -> None:
     grid, ring = mapped(DEAD_END), PassRing(node=(AT.x, AT.y), wall=WALL, facing=0.0, token=1, since=10.0)
-    assert watch_holds(AWAY, grid, ring, 1.0)  # out along the dead end, half turned to the wall
-    assert watch_holds(OUT_OF_THE_SIDE, grid, ring, 1.0)  # not yet round the corner
-    assert not watch_holds(OUT_OF_THE_SIDE, grid, ring, 2.2)  # round it: the dead end's side wall between
-    assert watch_holds(way((-3.0, 0.0)), grid, ring, 2.2)  # straight away: at the field's edge, in view
-    assert not watch_holds(way((0.9, 0.0), (0.9, 0.8)), mapped([]), ring, 1.0)  # past the wall's line
-    assert in_sight(grid, (0.0, 0.0), WALL) and not in_sight(grid, (-1.0, 0.8), WALL)
+    assert watch_holds(AWAY, grid, ring, (1.0,))  # out along the dead end, half turned to the wall
+    assert watch_holds(OUT_OF_THE_SIDE, grid, ring, (1.0,))  # not yet round the corner
+    assert not watch_holds(OUT_OF_THE_SIDE, grid, ring, (2.2,))  # round it: the dead end's side wall between
+    assert watch_holds(way((-3.0, 0.0)), grid, ring, (2.2,))  # straight away: at the field's edge, in view
+    assert not watch_holds(way((0.9, 0.0), (0.9, 0.8)), mapped([]), ring, (1.0,))  # past the wall's line
+    walls = grid.occupied()
+    assert in_sight(walls, grid, (0.0, 0.0), WALL) and not in_sight(walls, grid, (-1.0, 0.8), WALL)
 
 
 def test_a_ring_whose_way_on_takes_the_wall_out_of_view_stands_to_watch_until_the_door_would_be_open() -> (

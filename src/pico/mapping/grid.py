@@ -63,6 +63,24 @@ def within(ix: IntArray, iy: IntArray, nx: int, ny: int) -> bool:
     return bool(ix.size) and int(ix.view(np.uintp).max()) < nx and int(iy.view(np.uintp).max()) < ny
 
 
+def segment_clear(
+    walls: BoolArray,
+    resolution: float,
+    origin: tuple[float, float],
+    a: tuple[float, float],
+    b: tuple[float, float],
+) -> bool:
+    """No wall cell of ``walls`` (rows along y from ``origin``, cells of ``resolution``) on the segment
+    from ``a`` to ``b``, sampled at half a cell; the part off the grid counts clear."""
+    n = max(2, math.ceil(math.dist(a, b) / (0.5 * resolution)) + 1)
+    t = np.linspace(0.0, 1.0, n)
+    col = np.floor((a[0] + t * (b[0] - a[0]) - origin[0]) / resolution).astype(np.intp)
+    row = np.floor((a[1] + t * (b[1] - a[1]) - origin[1]) / resolution).astype(np.intp)
+    ny, nx = walls.shape
+    ok = (row >= 0) & (row < ny) & (col >= 0) & (col < nx)
+    return not bool(walls[row[ok], col[ok]].any())
+
+
 def logodds_of(probability: float) -> float:
     return math.log(probability / (1.0 - probability))
 

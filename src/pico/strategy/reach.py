@@ -9,11 +9,9 @@ the nearest reachable cell that has it in sight, the laser sees on, as from the 
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
-from pico.mapping.grid import BoolArray, IntArray
+from pico.mapping.grid import BoolArray, IntArray, segment_clear
 from pico.strategy.planner import CostMap, enterable, start_floor
 
 
@@ -86,11 +84,4 @@ def nearest_seeing(
 
 def _in_sight(costs: CostMap, walls: BoolArray, a: tuple[float, float], b: tuple[float, float]) -> bool:
     """No wall cell on the segment from ``a`` to ``b``, sampled at half a cell."""
-    r, (ox, oy) = costs.resolution, costs.origin
-    n = max(2, math.ceil(math.dist(a, b) / (0.5 * r)) + 1)
-    t = np.linspace(0.0, 1.0, n)
-    col = np.floor((a[0] + t * (b[0] - a[0]) - ox) / r).astype(np.intp)
-    row = np.floor((a[1] + t * (b[1] - a[1]) - oy) / r).astype(np.intp)
-    ny, nx = walls.shape
-    ok = (row >= 0) & (row < ny) & (col >= 0) & (col < nx)
-    return not bool(walls[row[ok], col[ok]].any())
+    return segment_clear(walls, costs.resolution, costs.origin, a, b)

@@ -21,9 +21,9 @@ decision per control tick, in the map frame:
   for the door as the task manager does; once the door opens no other
   candidate is rung. With ``strategy.tremaux.ring = "passing"`` it rings on
   the way in, as soon as all of it is in reach of the end wall, and drives
-  on at once, unless the way on turns its back on the end wall: then, with
-  ``watch_standing``, it stands facing the wall until the door would be
-  open (in a dead end the way on is back out); the live scan watches the end wall (``tasks.pass_watch``)
+  on at once, unless the way on would take the end wall out of view before
+  the door could open: then, with ``watch_standing``, it stands facing the
+  wall until the door would be open; the live scan watches the end wall (``tasks.pass_watch``)
   and a door seen open is driven back to and through; PICO goes back to
   look at a candidate its watch saw neither open nor shut before any other
   goal with ``look_overdue``, and with no goal left
@@ -682,15 +682,14 @@ class Explorer:
     def _stand_to_watch(self, now: float, odom: Odometry, r: PassRing, path: FloatArray) -> None:
         """With ``watch_standing``, just after the ring on the pass at ``r``: when PICO, driving the way
         on (``path``) for the door's wait, would no longer see the end wall (``pass_watch.watch_holds``:
-        out of the laser's field, round a corner, or off its front), stand facing it until the door
+        round a corner, or off its front), stand facing it until the door
         would be open (a look, as the look back makes one). In a dead end the way on is back out: the
         watch gave no verdict, and the look back drove the leg again (micromouse uk2017f: 14.6 s from
         the ring to the verdict, then the leg once more). Where the watch holds, PICO drives on."""
         if self.door_found or r not in self.rung_on_pass.unconfirmed:
             return
         reach = _WATCH_SPEED * self.p.follow.max_speed * self.p.door.wait
-        grid = self._grid()
-        if all(watch_holds(path, grid, r, k * reach) for k in (0.75, 1.0)):
+        if watch_holds(path, self._grid(), r, (0.75 * reach, reach)):
             return
         log.info("%.2f s: the way on takes the candidate just rung out of view: standing to watch it", now)
         self.rung_on_pass.look = r

@@ -14,9 +14,7 @@ from __future__ import annotations
 import logging
 import math
 
-import numpy as np
-
-from pico.mapping.grid import OccupancyGrid
+from pico.mapping.grid import BoolArray, OccupancyGrid, segment_clear
 from pico.skills.follow import point_at
 from pico.tasks.door_ring import PassRing, door_seen_open
 from pico.tasks.explore_params import ExploreParams
@@ -155,35 +153,35 @@ def in_front(r: PassRing, odom: Odometry, cos_off: float = _IN_FRONT) -> bool:
     return -(dx * math.cos(r.facing) + dy * math.sin(r.facing)) / d >= cos_off
 
 
-def watch_holds(path: FloatArray, grid: OccupancyGrid, r: PassRing, reach: float) -> bool:
-    """Whether PICO, ``reach`` metres along the way on (``path``, from its place), still sees the
-    end wall of the candidate ``r`` it just rang, as the watch needs it to for a verdict: from in
-    front (``_SHUT_FRONT``) and with no mapped wall between. Round the corner out of a dead end it
-    does not. The laser's field is left out: the follower holds its heading up to 1.25 rad off the
-    way towards the wall (``face``), which driving straight away leaves the wall 1.89 rad off it,
-    inside the laser's 2 rad (micromouse sd1p01 told a candidate shut so at 44.4 s). But straight
-    away the side ``face`` turns to is a tie that the heading's noise breaks anew each tick, and the
-    wall can fall out of the field (degraded gen:28 at 26 s: 122-178 degrees off): then the watch
-    gives no verdict and the candidate is looked back at, as without the stand."""
-    qx, qy = point_at(path, reach)
-    if not in_front(r, Odometry(qx, qy, 0.0, 0.0), _SHUT_FRONT):
-        return False
-    return in_sight(grid, (qx, qy), r.wall)
+def watch_holds(path: FloatArray, grid: OccupancyGrid, r: PassRing, reaches: tuple[float, ...]) -> bool:
+    """Whether PICO, at each of ``reaches`` metres along the way on (``path``, from its place), still
+    sees the end wall of the candidate ``r`` it just rang, as the watch needs it to for a verdict:
+    from in front (``_SHUT_FRONT``) and with no mapped wall between. Round the corner out of a dead
+    end it does not. The laser's field is left out: the follower holds its heading up to 1.25 rad
+    off the way towards the wall (``face``), which driving straight away leaves the wall 1.89 rad
+    off it, inside the laser's 2 rad (micromouse sd1p01 told a candidate shut so at 44.4 s). But
+    straight away the side ``face`` turns to is a tie that the heading's noise breaks anew each
+    tick, and the wall can fall out of the field (degraded gen:28 at 26 s: 122-178 degrees off):
+    then the watch gives no verdict and the candidate is looked back at, as without the stand."""
+    walls = grid.occupied()
+    for reach in reaches:
+        at = point_at(path, reach)
+        if not in_front(r, Odometry(at[0], at[1], 0.0, 0.0), _SHUT_FRONT) or not in_sight(
+            walls, grid, at, r.wall
+        ):
+            return False
+    return True
 
 
-def in_sight(grid: OccupancyGrid, a: tuple[float, float], wall: tuple[float, float]) -> bool:
-    """No mapped wall on the segment from ``a`` to a cell and a half short of ``wall`` (the wall's
-    own cells are walls), sampled at half a cell."""
-    res = grid.resolution
+def in_sight(
+    walls: BoolArray, grid: OccupancyGrid, a: tuple[float, float], wall: tuple[float, float]
+) -> bool:
+    """No cell of ``walls`` (``grid``'s lattice) between ``a`` and a cell and a half short of ``wall``
+    (the wall's own cells are walls)."""
     d = math.dist(a, wall)
-    if d <= 1.5 * res:
+    short = 1.5 * grid.resolution
+    if d <= short:
         return True
-    end = 1.0 - 1.5 * res / d
-    n = max(2, math.ceil(d * end / (0.5 * res)) + 1)
-    t = np.linspace(0.0, end, n)
-    ox, oy = grid.origin
-    col = np.floor((a[0] + t * (wall[0] - a[0]) - ox) / res).astype(np.intp)
-    row = np.floor((a[1] + t * (wall[1] - a[1]) - oy) / res).astype(np.intp)
-    ny, nx = grid.shape
-    ok = (row >= 0) & (row < ny) & (col >= 0) & (col < nx)
-    return not bool(grid.occupied()[row[ok], col[ok]].any())
+    k = 1.0 - short / d
+    end = (a[0] + k * (wall[0] - a[0]), a[1] + k * (wall[1] - a[1]))
+    return segment_clear(walls, grid.resolution, grid.origin, a, end)
