@@ -23,8 +23,8 @@ decision per control tick, in the map frame:
   the way in, as soon as all of it is in reach of the end wall, and drives
   on at once, unless the way on would take the end wall out of view before
   the door could open: then, with ``watch_standing``, it stands facing the
-  wall until the door would be open; the live scan watches the end wall (``tasks.pass_watch``)
-  and a door seen open is driven back to and through; PICO goes back to
+  wall until the door would be open; the live scan watches the end wall
+  (``tasks.pass_watch``) and a door seen open is driven back to and through; PICO goes back to
   look at a candidate its watch saw neither open nor shut before any other
   goal with ``look_overdue``, and with no goal left
   at those not yet seen open or shut; the other dead ends whose end wall
@@ -682,8 +682,8 @@ class Explorer:
     def _stand_to_watch(self, now: float, odom: Odometry, r: PassRing, path: FloatArray) -> None:
         """With ``watch_standing``, just after the ring on the pass at ``r``: when PICO, driving the way
         on (``path``) for the door's wait, would no longer see the end wall (``pass_watch.watch_holds``:
-        round a corner, or off its front), stand facing it until the door
-        would be open (a look, as the look back makes one). In a dead end the way on is back out: the
+        round a corner, or off its front), stand facing it until the door would be open (a look, as
+        the look back makes one). In a dead end the way on is back out: the
         watch gave no verdict, and the look back drove the leg again (micromouse uk2017f: 14.6 s from
         the ring to the verdict, then the leg once more). Where the watch holds, PICO drives on."""
         if self.door_found or r not in self.rung_on_pass.unconfirmed:

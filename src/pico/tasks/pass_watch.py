@@ -5,8 +5,10 @@ later. Until a candidate is seen open or shut the live scan watches its end wall
 turns the laser back to it while PICO drives on); with no goal left PICO drives back to the one it
 can tell soonest and looks, and (``look_overdue``) so it does at once for one whose watch ran out
 without a verdict. The dead ends a ring may have opened besides its candidate (``tasks.door_beside``)
-are kept the same way (with ``beside_look`` also looked into at once when the way there is short). What a door seen open means for the way on (back to it and through) is
-the explorer's. State, no IO, no clock: ``now`` comes with each call.
+are kept the same way (with ``beside_look`` also looked into at once when the way there is short).
+Where the way on would take the end wall out of view before the door could open (``watch_holds``),
+the explorer has PICO stand and look at once (``watch_standing``). What a door seen open means for
+the way on (back to it and through) is the explorer's. State, no IO, no clock: ``now`` comes with each call.
 """
 
 from __future__ import annotations
@@ -78,15 +80,11 @@ class PassWatch:
     def seen_open(self, now: float, sight: Sight, odom: Odometry) -> PassRing | None:
         """The candidate the live scan sees through from in front (``in_front``), if any. One seen shut
         ``tasks.door_wait`` after its request was no door, and is watched no more."""
-        stamp, wait = sight.points.stamp, self.p.door.wait
+        pts, wait = sight.points, self.p.door.wait
+        stamp, beams = pts.stamp, (pts.angles, pts.no_return)
         still: list[PassRing] = []
         for r in self.unconfirmed:
-            pts = sight.points
-            seen = (
-                door_seen_open(pts.local, odom, r.wall, (pts.angles, pts.no_return))
-                if stamp > r.since
-                else None
-            )
+            seen = door_seen_open(pts.local, odom, r.wall, beams) if stamp > r.since else None
             if seen is True and in_front(r, odom):
                 return r
             if seen is False and stamp >= r.since + wait and in_front(r, odom, _SHUT_FRONT):
