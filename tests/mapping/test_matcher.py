@@ -417,7 +417,7 @@ def test_with_unseen_face_out_beams_at_a_wall_seen_only_from_its_far_side_are_ne
     assert verdicts["off"].mapped_beams >= CFG.matching.min_known_beams
     assert verdicts["off"].inlier_fraction < CFG.matching.min_inlier_fraction  # poor
     assert verdicts["ground"].mapped_beams < CFG.matching.min_known_beams  # new ground: no verdict
-    assert CFG.matching.unseen_face_out == "off"  # off until benched (docs/mapping.md, "unseen30")
+    assert CFG.matching.unseen_face_out == "tracking"  # since stop 39 (docs/mapping.md, "unseen39")
 
 
 def _half_seen_corridor() -> tuple[OccupancyGrid, FloatArray]:
