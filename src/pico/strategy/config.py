@@ -20,6 +20,7 @@ class GraphConfig:
     enclosing_loops: bool
     side_frontier: float = bounded(0.0, 5.0)
     pinhole: float = bounded(0.0, 0.5)
+    sliver: float = bounded(0.0, 0.5)
     sealed_pockets: bool
 
 
