@@ -11,7 +11,7 @@ import numpy as np
 from pico.config import default_config
 from pico.mapping.grid import OccupancyGrid
 from pico.strategy.graph import build_graph
-from pico.strategy.slivers import thick
+from pico.strategy.slivers import thick, wall_strips
 
 CFG = default_config()
 
@@ -26,6 +26,17 @@ def test_thick_keeps_only_cells_inside_a_whole_square() -> None:
     assert kept[4:8, 0:4].all() and kept.sum() == 16
     assert (thick(mask, 2)[4:6, 6:9]).all()  # two wide holds a square of two
     assert (thick(mask, 1) == mask).all()
+
+
+def test_only_thin_unseen_cells_beside_a_wall_are_strips() -> None:
+    unseen = np.zeros((12, 12), dtype=np.bool_)
+    wall = np.zeros_like(unseen)
+    wall[1, 1:11] = True
+    unseen[2, 1:11] = True  # a strip along the wall
+    unseen[8, 1:11] = True  # a strip as thin, 6 cells from it: between two rays down a corridor
+    strips = wall_strips(unseen, wall, 3)
+    assert strips[2, 1:11].all() and not strips[8].any()
+    assert not wall_strips(unseen, wall, 1).any()
 
 
 def bay(strip: int, open_end: bool) -> OccupancyGrid:

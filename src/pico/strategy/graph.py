@@ -39,7 +39,7 @@ from pico.mapping.grid import BoolArray, OccupancyGrid
 from pico.strategy.config import GraphConfig
 from pico.strategy.pockets import Box, open_unseen
 from pico.strategy.skeleton import RING, neighbourhood, thin
-from pico.strategy.slivers import thick
+from pico.strategy.slivers import wall_strips
 from pico.types import FloatArray
 
 Cell = tuple[int, int]  # (row, column)
@@ -134,7 +134,7 @@ def build_graph(grid: OccupancyGrid, cfg: GraphConfig) -> JunctionGraph:
     reach_on = reach + cfg.frontier_reach
     unseen, unseen_or_crossed = ~known, ~free & ~wall
     if cfg.sliver > 0.0:
-        unseen = thick(unseen, round(cfg.sliver / grid.resolution))  # a strip along a wall leads nowhere
+        unseen = unseen & ~wall_strips(unseen, wall, round(cfg.sliver / grid.resolution))  # lead nowhere
     frontier = _through_free(free & _borders(unseen), free, reach_on, grid.resolution)
     open_border = None
     if still_open is not None:

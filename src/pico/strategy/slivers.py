@@ -5,7 +5,8 @@ a free one and a wall that the beams only grazed stays unseen: a strip one or tw
 along the teeth and the end wall of a bay seen at a slant. Counted as unseen, it made the bay an
 end into the unknown, and PICO drove into every bay of a row of them (micromouse
 Portugal-2024-Final). A way into the unknown that PICO could take is wider than PICO, so an
-unseen cell counts only inside an unseen square of ``side`` cells: a morphological opening.
+unseen cell beside a wall counts only inside an unseen square of ``side`` cells (a morphological
+opening of the unseen cells, taken beside walls only).
 """
 
 from __future__ import annotations
@@ -14,6 +15,21 @@ import numpy as np
 import numpy.typing as npt
 
 BoolArray = npt.NDArray[np.bool_]
+
+
+def wall_strips(unseen: BoolArray, wall: BoolArray, side: int) -> BoolArray:
+    """The cells of ``unseen`` within ``side - 1`` cells of a wall cell (either way, diagonals too)
+    that lie in no unseen ``side`` x ``side`` square: the strips the beams grazed along walls.
+
+    Only beside walls: between the rays fanned out far down a corridor the unseen cells are thin
+    too, and taken out there they moved its frontier past its end's reach (the micromouse sample
+    2.66 -> 4.43 x the oracle with every thin cell out)."""
+    if side <= 1:
+        return np.zeros_like(unseen)
+    near = side - 1
+    beside_wall = _window_sums(np.pad(wall, near, constant_values=False), 2 * near + 1) > 0
+    out: BoolArray = unseen & beside_wall & ~thick(unseen, side)
+    return out
 
 
 def thick(mask: BoolArray, side: int) -> BoolArray:
