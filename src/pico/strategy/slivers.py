@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-BoolArray = npt.NDArray[np.bool_]
+from pico.mapping.grid import BoolArray
 
 
 def wall_strips(unseen: BoolArray, wall: BoolArray, side: int) -> BoolArray:
@@ -44,7 +44,7 @@ def thick(mask: BoolArray, side: int) -> BoolArray:
     return out
 
 
-def _window_sums(a: npt.NDArray[np.bool_], side: int) -> npt.NDArray[np.int32]:
+def _window_sums(a: BoolArray, side: int) -> npt.NDArray[np.int32]:
     """The count of true cells in every ``side`` x ``side`` window of ``a``, by its first cell."""
     c = np.zeros((a.shape[0] + 1, a.shape[1] + 1), np.int32)
     c[1:, 1:] = a.cumsum(0, dtype=np.int32).cumsum(1, dtype=np.int32)
