@@ -75,3 +75,8 @@ def test_the_unknown_past_a_corridor_s_open_end_stays_a_frontier() -> None:
 def test_three_cells_unseen_are_a_way_on_at_a_sliver_of_three_cells() -> None:
     # A strip as wide as the square is not thin: the key takes only what is narrower.
     assert kinds(bay(3, open_end=False), 0.15) == ["dead end", "frontier"]
+
+
+def test_the_key_is_off_by_default() -> None:
+    # Benched and left off: the micromouse sample 2.66 -> 4.63 x the oracle (docs/strategy.md, "sliver39").
+    assert CFG.strategy.graph.sliver == 0.0
