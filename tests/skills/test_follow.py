@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from pico.config import default_config
-from pico.skills.follow import follow, path_speed, point_at, points_at, progress
+from pico.skills.follow import facing_away, follow, path_speed, point_at, points_at, progress, turn_checked
 from pico.skills.repulsion import Force
 from pico.tasks.params import follow_params
 
@@ -139,3 +139,28 @@ def test_backing_along_a_mapped_plan_stops_for_a_wall_the_map_holds_behind_it() 
     t = follow(path, (0.0, 0.0, 0.0), wall_x, wall_y, push=CALM, p=blind, mapped=True)
     assert t is not None
     assert t.vx >= 0.0
+
+
+def test_facing_away_is_a_carrot_past_the_see_angle() -> None:
+    p = P
+    path = np.array([[0.0, 0.0], [3.0, 0.0]])
+    assert not facing_away(path, (0.0, 0.0, 0.0), p)
+    assert not facing_away(path, (0.0, 0.0, p.see_angle - 0.1), p)
+    assert facing_away(path, (0.0, 0.0, p.see_angle + 0.1), p)
+    assert facing_away(path, (0.0, 0.0, math.pi), p)
+
+
+def test_the_move_off_a_return_too_near_to_turn_stops_short_of_another() -> None:
+    """The turning room moves PICO straight away from the nearest return inside its margin; with a
+    wall the grown outline touches that way, the move is held (clean gen:13: PICO, standing on the
+    map's cells of a door it had opened, slid away from them into the jamb: 0.004 m)."""
+    behind_it = (np.array([-0.3]), np.array([0.0]))  # 0.076 m of room for the corners' circle
+    _, ex, ey = turn_checked(*behind_it, P, 1.0)
+    assert ex > 0.03 and abs(ey) < 1e-9  # away from it, forwards
+    # A wall's end ahead-left, just inside the grown outline's front corner, farther than the one behind.
+    ahead_y = np.linspace(0.24, 0.30, 7)
+    x = np.concatenate((behind_it[0], np.full(7, P.half_length + P.safety_margin - 0.002)))
+    y = np.concatenate((behind_it[1], ahead_y))
+    assert np.hypot(x[1:], y[1:]).min() > 0.3
+    _, ex, ey = turn_checked(x, y, P, 1.0)
+    assert math.hypot(ex, ey) < 0.01

@@ -21,7 +21,7 @@ from pico.tasks.explore_mode import Mode
 from pico.tasks.manager import Sight, TaskManager
 from pico.tasks.params import explore_params, manager_params
 from pico.tasks.walls_behind import Ends, behind
-from pico.types import Odometry, Pose2D
+from pico.types import Odometry, Pose2D, Twist
 from tests.synthetic import scan_from
 from tests.tasks.harness import Kinematic
 from tests.tasks.test_door_ring import SIDES
@@ -362,3 +362,21 @@ def test_a_mapped_graph_with_no_node_hands_pledge_a_spell_not_a_wait_for_the_map
         modes.append(e.mode)
     assert modes == [Mode.FOLLOW, Mode.FOLLOW, Mode.PLEDGE]
     assert e.path is None
+
+
+def test_a_push_held_mid_turn_goes_on_and_one_held_facing_its_way_ends(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A push is over when the follower neither moves nor turns facing it: the live scan closes the
+    way. Held while PICO must still turn to face it (a wall near its outline holds the turn), it is
+    not: degraded gen:30 took a push back to a door 3.7 m off, held mid-turn, for the door passed."""
+    monkeypatch.setattr("pico.tasks.explore.follow", lambda *a, **k: Twist(0.0, 0.0, 0.0))
+    sight, odom = still_sight(), Odometry(0.0, 0.0, 0.0, 10.0)
+    behind_it = explorer()
+    behind_it._start_push(np.array([[0.0, 0.0], [-3.0, 0.0]]), 10.0, 3.0)
+    behind_it._drive(10.05, sight, odom)
+    assert behind_it.mode is Mode.PUSH and behind_it._push is not None
+    ahead = explorer()
+    ahead._start_push(np.array([[0.0, 0.0], [3.0, 0.0]]), 10.0, 3.0)
+    assert ahead._drive(10.05, sight, odom) is HALT
+    assert ahead._push is None

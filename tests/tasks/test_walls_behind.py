@@ -10,7 +10,7 @@ import pytest
 
 from pico.config import default_config
 from pico.mapping.grid import OccupancyGrid
-from pico.tasks.walls_behind import _maybe_behind
+from pico.tasks.walls_behind import _maybe_behind, behind
 from pico.types import Odometry
 
 CFG = default_config()
@@ -49,3 +49,22 @@ def test_a_cell_is_dropped_only_if_no_point_of_its_square_lies_behind_pico_withi
             elif (np.hypot(x, y) <= reach).all():
                 dropped_in_view += (row, col) not in kept
     assert dropped_in_view > 300
+
+
+def test_the_map_s_walls_inside_pico_s_outline_are_left_out_with_the_body() -> None:
+    """PICO stands where the map holds the cells of a door it opened: a wall there is stale, and the
+    turning room moved PICO straight away from it into the door's jamb (clean gen:13, boundary
+    "reach": 0.004 m). With ``body`` those points go; the wall beyond the outline stays."""
+    lo = CFG.occupancy
+    logodds = np.full((40, 40), lo.logodds_min, dtype=np.float32)
+    logodds[:, 19] = lo.logodds_max  # a wall along y through x = -0.025 m, under PICO's back half
+    logodds[:, 14] = lo.logodds_max  # and one 0.275 m behind PICO's centre
+    grid = OccupancyGrid(lo)
+    grid.replace((-20, -20), logodds)
+    odom = Odometry(0.02, 0.0, 0.0, 0.0)  # facing +x: both walls behind the view
+    scan_x, scan_y = np.array([1.0, 0.0]), np.array([0.0, 1.0])  # a view of +-90 degrees
+    x, _ = behind(grid, scan_x, scan_y, odom, 0.7, ends="off")
+    assert np.isclose(x, -0.045, atol=0.02).any() and np.isclose(x, -0.29, atol=0.02).any()
+    x, y = behind(grid, scan_x, scan_y, odom, 0.7, ends="off", body=(0.09, 0.19))
+    assert not (np.isclose(x, -0.045, atol=0.02) & (np.abs(y) < 0.19)).any()
+    assert np.isclose(x, -0.29, atol=0.02).any()

@@ -195,10 +195,25 @@ def follow(
     return Twist(vx, vy, rate)
 
 
+def facing_away(path: FloatArray, pose: tuple[float, float, float], p: FollowParams) -> bool:
+    """Whether the carrot ``follow`` heads for lies farther off PICO's heading than it translates
+    (``see_angle``): PICO must turn before it moves along ``path``, so standing still says nothing
+    of the way itself."""
+    x, y, heading = pose
+    cx, cy = point_at(path, progress(path, x, y).along + p.lookahead)
+    if math.hypot(cx - x, cy - y) < 1e-9:
+        return False
+    return abs(wrap_angle(math.atan2(cy - y, cx - x) - heading)) > p.see_angle
+
+
 def turn_checked(x: FloatArray, y: FloatArray, p: FollowParams, rate: float) -> tuple[float, float, float]:
     """The share of ``rate`` PICO may turn at among the returns (robot frame), by ``p.turn_check``,
-    and ``turn_room``'s move (vx, vy) off the nearest return inside the margin."""
+    and ``turn_room``'s move (vx, vy) off the nearest return inside the margin, slowed as the
+    translation's cap slows a move (``_capped``): straight away from the nearest return may be
+    straight into another, and the map's cells of a door PICO stood in, behind it, moved it into the
+    door's jamb (clean gen:13 with boundary "reach": 0.004 m)."""
     factor, ex, ey = turn_room(x, y, p)
+    ex, ey = _capped(x, y, ex, ey, p)
     if p.turn_check == "outline":
         factor = outline_turn_factor(x, y, p, rate)
     elif p.turn_check == "both":  # the circle's caution, and the outline's stop at the rules' bar

@@ -58,7 +58,7 @@ from typing import Any
 
 from pico.intent import HALT, ActuationFeedback, Drive, Intent, RingBell
 from pico.mapping.grid import OccupancyGrid
-from pico.skills.follow import follow, guarded, turn_checked
+from pico.skills.follow import facing_away, follow, guarded, turn_checked
 from pico.strategy.beyond import door_axis, outward, ring_wall
 from pico.strategy.graph import JunctionGraph, NodeKind
 from pico.strategy.passes import PassMarks
@@ -452,8 +452,17 @@ class Explorer:
             turn_points=turning,
             mapped=self.mode is Mode.FOLLOW,
         )
-        if self.mode is Mode.PUSH and twist is not None and _blocked(twist):
-            twist = None  # the unseen was a wall after all: seen as far as it goes
+        if (
+            self.mode is Mode.PUSH
+            and twist is not None
+            and _blocked(twist)
+            and not facing_away(path, (odom.x, odom.y, odom.a), self.p.follow)
+        ):
+            # The unseen was a wall after all: seen as far as it goes. Not while PICO must still turn
+            # to face the push, its turn held by a wall near its outline: degraded gen:30 (boundary
+            # "open") took a push back to a door 3.7 m off, held mid-turn, for the door passed, and
+            # drove on into the maze from the near side of it.
+            twist = None
         if twist is not None and (self.mode is not Mode.PUSH or now < self._push_until):
             return Drive(twist)
         if self.mode is Mode.PUSH:
@@ -741,6 +750,7 @@ class Explorer:
             e.memory_reach,
             each=("off", "unseen"),
             end_reach=e.memory_end_reach,
+            body=self._body,
         )
         return moves, turns
 
@@ -751,8 +761,22 @@ class Explorer:
         e = self.p.explore
         ends = "off" if e.memory_ends == "turning" else e.memory_ends
         return scan_and_walls_behind(
-            self._grid(), view.x, view.y, odom, e.memory_reach, ends=ends, end_reach=e.memory_end_reach
+            self._grid(),
+            view.x,
+            view.y,
+            odom,
+            e.memory_reach,
+            ends=ends,
+            end_reach=e.memory_end_reach,
+            body=self._body,
         )
+
+    @property
+    def _body(self) -> tuple[float, float]:
+        """PICO's outline (half length, half width, m) less a grid cell: the map's walls inside it
+        are stale (``walls_behind.behind``); the cell is the map's own rounding at a wall PICO passes."""
+        f, cell = self.p.follow, self._grid().resolution
+        return (max(f.half_length - cell, 0.0), max(f.half_width - cell, 0.0))
 
     def _finish(self, now: float, sight: Sight, odom: Odometry) -> Intent:
         assert self._run_out is not None

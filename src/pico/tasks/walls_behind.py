@@ -28,6 +28,7 @@ def behind(
     *,
     ends: Ends,
     end_reach: float = 0.0,
+    body: tuple[float, float] = (0.0, 0.0),
 ) -> tuple[FloatArray, FloatArray]:
     """The map's walls within ``reach`` of PICO outside the laser's field of view, in the robot frame:
     the follower's outline cap and turning room know what PICO passed. Turning round a wall's end,
@@ -39,8 +40,13 @@ def behind(
     on the unseen face lies up to a wall's thickness across (86: 0.088 m, the follower's point 3.6 cm
     off it). "unseen": the same, but along an axis on which all the cell's returns came from one side,
     the point stays on the material's side of their mean: a face the laser saw is where it was seen
-    (``_unseen_bounds``)."""
-    return behind_each(grid, scan_x, scan_y, odom, reach, each=(ends,), end_reach=end_reach)[0]
+    (``_unseen_bounds``).
+
+    ``body`` (half length, half width, m): the points inside PICO's own outline are left out. PICO
+    stands there, so the map's wall is stale: the cells of a door it opened and stands in, which the
+    turning room moved it straight away from, into the door's jamb (clean gen:13 with boundary
+    "reach": 0.004 m)."""
+    return behind_each(grid, scan_x, scan_y, odom, reach, each=(ends,), end_reach=end_reach, body=body)[0]
 
 
 def behind_each(
@@ -52,6 +58,7 @@ def behind_each(
     *,
     each: tuple[Ends, ...],
     end_reach: float = 0.0,
+    body: tuple[float, float] = (0.0, 0.0),
 ) -> list[tuple[FloatArray, FloatArray]]:
     """``behind`` for each of the ``ends`` in ``each``, the window's walls found once: the follower's
     turning room and its translation's caps may each want their own (``memory_ends`` "turning")."""
@@ -98,7 +105,7 @@ def behind_each(
                 unseen=ends == "unseen",
                 end_reach=end_reach,
             )
-        out.append(_outside_view(at, odom, sight, reach))
+        out.append(_outside_view(at, odom, sight, reach, body))
     return out
 
 
@@ -130,14 +137,16 @@ def _maybe_behind(
 
 
 def _outside_view(
-    pts: FloatArray, odom: Odometry, sight: float, reach: float
+    pts: FloatArray, odom: Odometry, sight: float, reach: float, body: tuple[float, float]
 ) -> tuple[FloatArray, FloatArray]:
     """``pts`` (map frame) in the robot frame, those within ``reach`` and more than ``sight`` rad
-    off the heading (outside the laser's view) alone."""
+    off the heading (outside the laser's view) alone, and none inside the ``body`` rectangle (half
+    length, half width about the centre)."""
     dx, dy = pts[:, 0] - odom.x, pts[:, 1] - odom.y
     c, s = math.cos(odom.a), math.sin(odom.a)
     x, y = c * dx + s * dy, -s * dx + c * dy
     keep = (np.hypot(x, y) <= reach) & (np.abs(np.arctan2(y, x)) > sight)
+    keep &= (np.abs(x) >= body[0]) | (np.abs(y) >= body[1])
     return x[keep], y[keep]
 
 
@@ -238,10 +247,13 @@ def scan_and_walls_behind(
     *,
     ends: Ends,
     end_reach: float = 0.0,
+    body: tuple[float, float] = (0.0, 0.0),
 ) -> tuple[FloatArray, FloatArray]:
-    """The live scan's points and, after them, the map's walls behind PICO (robot frame): what the
-    follower and the run-out's guard keep their margin from."""
-    return scan_and_walls_behind_each(grid, view_x, view_y, odom, reach, each=(ends,), end_reach=end_reach)[0]
+    """The live scan's points and, after them, the map's walls behind PICO (robot frame), none inside
+    ``body`` (``behind``): what the follower and the run-out's guard keep their margin from."""
+    return scan_and_walls_behind_each(
+        grid, view_x, view_y, odom, reach, each=(ends,), end_reach=end_reach, body=body
+    )[0]
 
 
 def scan_and_walls_behind_each(
@@ -253,9 +265,12 @@ def scan_and_walls_behind_each(
     *,
     each: tuple[Ends, ...],
     end_reach: float = 0.0,
+    body: tuple[float, float] = (0.0, 0.0),
 ) -> list[tuple[FloatArray, FloatArray]]:
     """``scan_and_walls_behind`` for each of the ``ends`` in ``each`` (``behind_each``)."""
     return [
         (np.concatenate((view_x, bx)), np.concatenate((view_y, by)))
-        for bx, by in behind_each(grid, view_x, view_y, odom, reach, each=each, end_reach=end_reach)
+        for bx, by in behind_each(
+            grid, view_x, view_y, odom, reach, each=each, end_reach=end_reach, body=body
+        )
     ]
