@@ -22,6 +22,10 @@ class GraphConfig:
     pinhole: float = bounded(0.0, 0.5)
     sliver: float = bounded(0.0, 0.5)
     sealed_pockets: bool
+    boundary: Literal["box", "open", "reach"]
+    boundary_band: float = bounded(0.0, 2.0)
+    boundary_gap: float = bounded(0.0, 2.0)
+    boundary_cell: float = bounded(0.05, 1.0)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

@@ -66,6 +66,7 @@ def door_spots(
                 open_space=False,
                 exit_candidate=False,
                 boundary_distance=graph.nodes[join].boundary_distance,
+                exit_distance=graph.nodes[join].exit_distance,
                 door_candidate=True,
             )
         )

@@ -37,6 +37,7 @@ import numpy as np
 from pico.mapping.clearance import face_clearance
 from pico.mapping.grid import BoolArray, OccupancyGrid
 from pico.strategy.config import GraphConfig
+from pico.strategy.perimeter import exit_distance, open_edges, reach_field
 from pico.strategy.pockets import Box, open_unseen
 from pico.strategy.skeleton import RING, neighbourhood, thin
 from pico.strategy.slivers import wall_strips
@@ -60,8 +61,17 @@ class GraphNode:
     open_space: bool
     exit_candidate: bool
     boundary_distance: float  # m inside the walls' bounding box (negative outside it)
+    exit_distance: float | None = (
+        None  # m to where the exit may be, as ``cfg.boundary`` reads it (``with_exit_distances``)
+    )
     door_candidate: bool = False
     sealed: bool = False  # a dead end into unseen cells that seen ones ring round (``pockets``)
+
+    @property
+    def to_exit(self) -> float:
+        """m to where the exit may be, the frontier heuristic's boundary term: ``exit_distance``, else
+        how far inside the walls' bounding box the node lies."""
+        return max(self.boundary_distance, 0.0) if self.exit_distance is None else self.exit_distance
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -155,7 +165,44 @@ def build_graph(grid: OccupancyGrid, cfg: GraphConfig) -> JunctionGraph:
         # Beside cells not yet free nor a wall: the ones a ray or two crossed count as unseen here.
         border = free & _borders(unseen_or_crossed) & (clearance >= cfg.clearance)
         graph = _side_frontiers(graph, grid, border=border, clearance=clearance, box=box, cfg=cfg)
-    return graph
+    return with_exit_distances(graph, grid, wall, cfg)
+
+
+def with_exit_distances(
+    graph: JunctionGraph,
+    grid: OccupancyGrid,
+    wall: BoolArray,
+    cfg: GraphConfig,
+    doors: FloatArray | None = None,
+) -> JunctionGraph:
+    """The graph with each node's ``exit_distance``: with ``cfg.boundary`` "box" how far inside the
+    walls' bounding box it lies; with "open" the straight way to the nearest stretch of the box's
+    edges not seen walled (``perimeter``), with "reach" the way there through the map (unseen cells
+    passable, mapped walls not), the box's depth where no such stretch or way is; 0 outside the box.
+    The wall cells within ``cfg.door_radius`` of ``doors`` ((N, 2) map frame: the end walls of
+    candidates still to ring) count passable: each may be the door, and the exit lies behind it."""
+    inside = np.array([max(n.boundary_distance, 0.0) for n in graph.nodes])
+    far = inside
+    if cfg.boundary != "box" and len(graph.nodes):
+        r, (ox, oy) = grid.resolution, grid.origin
+        if doors is not None and len(doors):
+            wall = _without(wall, grid, doors, cfg.door_radius)
+        box = _wall_cells_box(wall)
+        edges = open_edges(wall, box, round(cfg.boundary_band / r), round(cfg.boundary_gap / r))
+        xy = np.array([(n.x, n.y) for n in graph.nodes])
+        if cfg.boundary == "open":
+            near = exit_distance(xy, np.column_stack((ox + edges[:, 1] * r, oy + edges[:, 0] * r)))
+        else:
+            k = max(1, round(cfg.boundary_cell / r))
+            steps = reach_field(wall, box, edges, k)
+            i = np.floor(((xy[:, 1] - oy) / r - box[0]) / k).astype(np.intp)
+            j = np.floor(((xy[:, 0] - ox) / r - box[2]) / k).astype(np.intp)
+            on = (i >= 0) & (i < steps.shape[0]) & (j >= 0) & (j < steps.shape[1])
+            near = np.full(len(xy), np.inf)
+            near[on] = steps[i[on], j[on]] * k * r
+        far = np.where(np.isfinite(near) & (inside > 0.0), near, inside)
+    nodes = tuple(replace(n, exit_distance=float(d)) for n, d in zip(graph.nodes, far, strict=True))
+    return JunctionGraph(nodes, graph.edges)
 
 
 def mark_doors(graph: JunctionGraph, doors: FloatArray, radius: float) -> JunctionGraph:
@@ -477,6 +524,23 @@ def _walk(seed: BoolArray, free: BoolArray, dist: FloatArray, steps: int, resolu
             break
         dist[new] = k * resolution
         reached |= new
+
+
+def _without(wall: BoolArray, grid: OccupancyGrid, points: FloatArray, radius: float) -> BoolArray:
+    """``wall`` with the cells whose centres lie within ``radius`` of any of ``points`` cleared."""
+    r, (ox, oy) = grid.resolution, grid.origin
+    out = wall.copy()
+    ny, nx = wall.shape
+    k = math.ceil(radius / r)
+    for x, y in points:
+        row, col = math.floor((y - oy) / r), math.floor((x - ox) / r)
+        rows = slice(max(0, row - k), max(0, min(ny, row + k + 1)))
+        cols = slice(max(0, col - k), max(0, min(nx, col + k + 1)))
+        cy = oy + (np.arange(ny)[rows] + 0.5) * r
+        cx = ox + (np.arange(nx)[cols] + 0.5) * r
+        near = np.hypot(cx[None, :] - x, cy[:, None] - y) <= radius
+        out[rows, cols] &= ~near
+    return out
 
 
 def _bbox(wall: BoolArray, grid: OccupancyGrid) -> tuple[float, float, float, float]:

@@ -170,7 +170,7 @@ def _nearest_frontier(
             continue
         node = graph.nodes[n]
         if node.kind is NodeKind.FRONTIER:
-            best = min(best, d + cfg.boundary_weight * max(node.boundary_distance, 0.0))
+            best = min(best, d + cfg.boundary_weight * node.to_exit)
         for e in graph.incident(n):
             m = graph.edges[e].other(n)
             if marks.walked[e] >= 2 or m == avoid or closed(graph, marks, m):
@@ -210,7 +210,7 @@ def goals(graph: JunctionGraph, marks: Marks, at: dict[int, float], cfg: Tremaux
     """
 
     def cost(n: int, d: float) -> float:
-        return d + cfg.boundary_weight * max(graph.nodes[n].boundary_distance, 0.0)
+        return d + cfg.boundary_weight * graph.nodes[n].to_exit
 
     ends: list[Goal] = []
     for limit in (2, math.inf):

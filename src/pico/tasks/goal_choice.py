@@ -22,7 +22,14 @@ import numpy as np
 from pico.mapping.grid import BoolArray, OccupancyGrid
 from pico.strategy.beyond import plausible_doors, sealed_at, sealed_ends
 from pico.strategy.door_spots import door_spots
-from pico.strategy.graph import GraphNode, JunctionGraph, NodeKind, build_graph, mark_doors
+from pico.strategy.graph import (
+    GraphNode,
+    JunctionGraph,
+    NodeKind,
+    build_graph,
+    mark_doors,
+    with_exit_distances,
+)
 from pico.strategy.hand import hand_order
 from pico.strategy.passes import PassMarks, marks_for
 from pico.strategy.planner import CostMap, Plan, cost_map, plan
@@ -99,6 +106,8 @@ class GoalChoice:
         if not graph.nodes:
             return Choice(graph, None, None, None, "no end, junction or frontier in the map's graph")
         marks = marks_for(graph, passes, rung_at, self.p.door.revisit_radius, door_found)
+        if self.p.graph.boundary == "reach" and len(door_ends):
+            graph = self._doors_passable(graph, grid, marks, door_ends)
         at = located(graph, odom.x, odom.y)
         found = goals(graph, marks, at, self.p.tremaux)
         if not found and not door_found:
@@ -178,6 +187,23 @@ class GoalChoice:
             f"{len(doors)} doors seen)"
         )
         return Choice(graph, None, None, None, why, reached_frontier=len(self.visited) > seen)
+
+    def _doors_passable(
+        self, graph: JunctionGraph, grid: OccupancyGrid, marks: Marks, doors: FloatArray
+    ) -> JunctionGraph:
+        """The graph's exit distances measured through the end walls of the candidates still to ring:
+        the door closes the only way out, and as a wall it made the exit's own corner of the maze look
+        the farthest (clean gen:13 with boundary "reach": the door's dead end left for last, 46 ->
+        150 s)."""
+        radius = self.p.graph.door_radius
+        ends = [(n.x, n.y) for i, n in enumerate(graph.nodes) if ringable(graph, marks, i)]
+        if not ends:
+            return graph
+        e = np.array(ends)
+        near = np.array([float(np.hypot(e[:, 0] - x, e[:, 1] - y).min()) <= radius for x, y in doors])
+        if not near.any():
+            return graph
+        return with_exit_distances(graph, grid, grid.occupied(), self.p.graph, doors=doors[near])
 
     def _tries(
         self,
@@ -268,9 +294,7 @@ class GoalChoice:
             if self._left_aside(n, e.arrive_radius):
                 continue
             straight = math.hypot(n.x - odom.x, n.y - odom.y)
-            out.append(
-                Goal(i, straight + self.p.tremaux.boundary_weight * max(n.boundary_distance, 0.0), False)
-            )
+            out.append(Goal(i, straight + self.p.tremaux.boundary_weight * n.to_exit, False))
         return sorted(out, key=lambda g: (g.cost, g.node))[: e.stranded_tries]
 
     def stranded_doors(
@@ -294,7 +318,7 @@ class GoalChoice:
             if i in reached or not ringable(graph, marks, i) or self._left_aside(n, e.arrive_radius):
                 continue
             straight = math.hypot(n.x - odom.x, n.y - odom.y)
-            out.append(Goal(i, straight + t.boundary_weight * max(n.boundary_distance, 0.0) + extra, True))
+            out.append(Goal(i, straight + t.boundary_weight * n.to_exit + extra, True))
         return sorted(out, key=lambda g: (g.cost, g.node))[: e.stranded_tries]
 
     def ranked(
