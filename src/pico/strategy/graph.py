@@ -175,34 +175,40 @@ def with_exit_distances(
     cfg: GraphConfig,
     doors: FloatArray | None = None,
 ) -> JunctionGraph:
-    """The graph with each node's ``exit_distance``: with ``cfg.boundary`` "box" how far inside the
-    walls' bounding box it lies; with "open" the straight way to the nearest stretch of the box's
-    edges not seen walled (``perimeter``), with "reach" the way there through the map (unseen cells
-    passable, mapped walls not), the box's depth where no such stretch or way is; 0 outside the box.
-    The wall cells within ``cfg.door_radius`` of ``doors`` ((N, 2) map frame: the end walls of
-    candidates still to ring) count passable: each may be the door, and the exit lies behind it."""
+    """The graph with each node's ``exit_distance`` as ``cfg.boundary`` reads it: "box" leaves the
+    graph as built (``GraphNode.to_exit``: how far inside the walls' bounding box a node lies); "open"
+    takes the straight way to the nearest stretch of the box's edges not seen walled
+    (``perimeter``), "reach" the way there through the map (unseen cells passable, mapped walls
+    not); the box's depth where no such stretch or way is, 0 outside the box. The wall cells within
+    ``cfg.door_radius`` of ``doors`` ((N, 2) map frame: the end walls of candidates still to ring)
+    count passable: each may be the door, and the exit lies behind it."""
+    if cfg.boundary == "box" or not graph.nodes:
+        return graph
+    if doors is not None and len(doors):
+        wall = _without(wall, grid, doors, cfg.door_radius)
     inside = np.array([max(n.boundary_distance, 0.0) for n in graph.nodes])
-    far = inside
-    if cfg.boundary != "box" and len(graph.nodes):
-        r, (ox, oy) = grid.resolution, grid.origin
-        if doors is not None and len(doors):
-            wall = _without(wall, grid, doors, cfg.door_radius)
-        box = _wall_cells_box(wall)
-        edges = open_edges(wall, box, round(cfg.boundary_band / r), round(cfg.boundary_gap / r))
-        xy = np.array([(n.x, n.y) for n in graph.nodes])
-        if cfg.boundary == "open":
-            near = exit_distance(xy, np.column_stack((ox + edges[:, 1] * r, oy + edges[:, 0] * r)))
-        else:
-            k = max(1, round(cfg.boundary_cell / r))
-            steps = reach_field(wall, box, edges, k)
-            i = np.floor(((xy[:, 1] - oy) / r - box[0]) / k).astype(np.intp)
-            j = np.floor(((xy[:, 0] - ox) / r - box[2]) / k).astype(np.intp)
-            on = (i >= 0) & (i < steps.shape[0]) & (j >= 0) & (j < steps.shape[1])
-            near = np.full(len(xy), np.inf)
-            near[on] = steps[i[on], j[on]] * k * r
-        far = np.where(np.isfinite(near) & (inside > 0.0), near, inside)
+    near = _to_open_edges(np.array([(n.x, n.y) for n in graph.nodes]), grid, wall, cfg)
+    far = np.where(np.isfinite(near) & (inside > 0.0), near, inside)
     nodes = tuple(replace(n, exit_distance=float(d)) for n, d in zip(graph.nodes, far, strict=True))
     return JunctionGraph(nodes, graph.edges)
+
+
+def _to_open_edges(xy: FloatArray, grid: OccupancyGrid, wall: BoolArray, cfg: GraphConfig) -> FloatArray:
+    """For each map-frame point of ``xy``, the way to the nearest open stretch of the wall cells'
+    box (straight with "open", through the map with "reach"); inf where there is none."""
+    r, (ox, oy) = grid.resolution, grid.origin
+    box = _wall_cells_box(wall)
+    edges = open_edges(wall, box, round(cfg.boundary_band / r), round(cfg.boundary_gap / r))
+    if cfg.boundary == "open":
+        return exit_distance(xy, np.column_stack((ox + edges[:, 1] * r, oy + edges[:, 0] * r)))
+    k = max(1, round(cfg.boundary_cell / r))
+    steps = reach_field(wall, box, edges, k)
+    i = np.floor(((xy[:, 1] - oy) / r - box[0]) / k).astype(np.intp)
+    j = np.floor(((xy[:, 0] - ox) / r - box[2]) / k).astype(np.intp)
+    on = (i >= 0) & (i < steps.shape[0]) & (j >= 0) & (j < steps.shape[1])
+    near = np.full(len(xy), np.inf)
+    near[on] = steps[i[on], j[on]] * k * r
+    return near
 
 
 def mark_doors(graph: JunctionGraph, doors: FloatArray, radius: float) -> JunctionGraph:
