@@ -32,8 +32,12 @@ def corridor(holes: Holes) -> OccupancyGrid:
     return grid
 
 
-def kinds(holes: Holes, pinhole: float) -> tuple[list[str], int]:
-    graph = build_graph(corridor(holes), dataclasses.replace(CFG.strategy.graph, pinhole=pinhole))
+def kinds(holes: Holes, pinhole: float, side: float | None = None) -> tuple[list[str], int]:
+    """The nodes' kinds along x and the loops; ``side``: the side frontiers' key, else the default."""
+    cfg = dataclasses.replace(CFG.strategy.graph, pinhole=pinhole)
+    if side is not None:
+        cfg = dataclasses.replace(cfg, side_frontier=side)
+    graph = build_graph(corridor(holes), cfg)
     return [n.kind.value for n in sorted(graph.nodes, key=lambda n: n.x)], graph.loops
 
 
@@ -47,7 +51,9 @@ MIDWAY = [[(19, 40), (20, 41), (21, 42), (22, 43), (23, 44)], [(20, 45)]]
 
 @pytest.mark.parametrize("holes", NEAR_THE_END)
 def test_a_hole_near_the_open_end_no_longer_hides_its_frontier(holes: Holes) -> None:
-    assert kinds(holes, 0.0)[0] == ["dead end", "junction"]  # the ring round the hole, no end
+    # The ring round the hole, no end (at stop 34's side frontiers of 0.5 m: with 0.2 the hole's own
+    # border is a side frontier, mouth40).
+    assert kinds(holes, 0.0, side=0.5)[0] == ["dead end", "junction"]
     assert kinds(holes, CFG.strategy.graph.pinhole) == (["dead end", "frontier"], 0)
 
 

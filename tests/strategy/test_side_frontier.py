@@ -61,3 +61,22 @@ def test_a_walled_side_or_a_stretch_shorter_than_the_key_is_none() -> None:
 def test_by_default_the_unseen_side_is_a_frontier() -> None:
     """On since stop 29 (docs/bench.md, def29): set back to 0, this fails."""
     assert len(frontiers(room(False), CFG.strategy.graph.side_frontier)) == 1
+
+
+def mouth() -> OccupancyGrid:
+    """The corridor of ``room`` with its upper wall seen all along but for a 1 m stretch (x 2-3 m)
+    crossed by a ray or two: the mouth of a side corridor seen in part."""
+    grid = room(True)
+    logodds = grid.logodds.copy()
+    logodds[32, 40:60] = -0.8
+    grid.replace((0, 0), logodds)
+    return grid
+
+
+def test_a_side_corridor_s_mouth_is_a_frontier_by_default_and_not_at_half_a_metre() -> None:
+    """Micromouse other-world85fin-1985 (mouth40): beside a 1 m mouth the free cells with the graph's
+    clearance run 0.4 m at most, short of the 0.5 m the key was; the way out lay behind it, and the
+    graph held "0 frontiers" from 725 s to the end of time."""
+    assert frontiers(mouth(), 0.5) == []
+    (at,) = frontiers(mouth(), CFG.strategy.graph.side_frontier)
+    assert 2.3 < at[0] < 2.7 and 1.4 < at[1] < 1.6
