@@ -11,7 +11,7 @@ import pytest
 from pico.config import default_config
 from pico.mapping.grid import OccupancyGrid
 from pico.strategy.graph import GraphNode, JunctionGraph, NodeKind, with_exit_distances
-from pico.strategy.perimeter import exit_distance, long_runs, open_edges, reach_field
+from pico.strategy.perimeter import long_runs, open_edges, reach_field, straight_distance
 
 CFG = default_config()
 R = 0.05  # m: the grid's cells in these tests
@@ -55,11 +55,11 @@ def test_a_wall_inside_the_band_counts_and_one_beyond_it_does_not() -> None:
     assert len(open_edges(wall, (0, 40, 0, 60), band=3, gap=8)) == 20
 
 
-def test_exit_distance_is_the_nearest_open_point() -> None:
+def test_straight_distance_is_the_nearest_open_point() -> None:
     edges = np.array([[0.0, 0.0], [4.0, 0.0]])
-    d = exit_distance(np.array([[1.0, 0.0], [4.0, 3.0]]), edges)
+    d = straight_distance(np.array([[1.0, 0.0], [4.0, 3.0]]), edges)
     assert d.tolist() == pytest.approx([1.0, 3.0])
-    assert np.isinf(exit_distance(np.array([[1.0, 1.0]]), np.zeros((0, 2)))).all()
+    assert np.isinf(straight_distance(np.array([[1.0, 1.0]]), np.zeros((0, 2)))).all()
 
 
 def node(x: float, y: float, inside: float) -> GraphNode:

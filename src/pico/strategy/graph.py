@@ -37,7 +37,7 @@ import numpy as np
 from pico.mapping.clearance import face_clearance
 from pico.mapping.grid import BoolArray, OccupancyGrid
 from pico.strategy.config import GraphConfig
-from pico.strategy.perimeter import exit_distance, open_edges, reach_field
+from pico.strategy.perimeter import open_edges, reach_field, straight_distance
 from pico.strategy.pockets import Box, open_unseen
 from pico.strategy.skeleton import RING, neighbourhood, thin
 from pico.strategy.slivers import wall_strips
@@ -61,9 +61,8 @@ class GraphNode:
     open_space: bool
     exit_candidate: bool
     boundary_distance: float  # m inside the walls' bounding box (negative outside it)
-    exit_distance: float | None = (
-        None  # m to where the exit may be, as ``cfg.boundary`` reads it (``with_exit_distances``)
-    )
+    # m to where the exit may be, as ``cfg.boundary`` reads it (``with_exit_distances``); None: unset
+    exit_distance: float | None = None
     door_candidate: bool = False
     sealed: bool = False  # a dead end into unseen cells that seen ones ring round (``pockets``)
 
@@ -165,7 +164,7 @@ def build_graph(grid: OccupancyGrid, cfg: GraphConfig) -> JunctionGraph:
         # Beside cells not yet free nor a wall: the ones a ray or two crossed count as unseen here.
         border = free & _borders(unseen_or_crossed) & (clearance >= cfg.clearance)
         graph = _side_frontiers(graph, grid, border=border, clearance=clearance, box=box, cfg=cfg)
-    return with_exit_distances(graph, grid, wall, cfg)
+    return graph
 
 
 def with_exit_distances(
@@ -200,7 +199,7 @@ def _to_open_edges(xy: FloatArray, grid: OccupancyGrid, wall: BoolArray, cfg: Gr
     box = _wall_cells_box(wall)
     edges = open_edges(wall, box, round(cfg.boundary_band / r), round(cfg.boundary_gap / r))
     if cfg.boundary == "open":
-        return exit_distance(xy, np.column_stack((ox + edges[:, 1] * r, oy + edges[:, 0] * r)))
+        return straight_distance(xy, np.column_stack((ox + edges[:, 1] * r, oy + edges[:, 0] * r)))
     k = max(1, round(cfg.boundary_cell / r))
     steps = reach_field(wall, box, edges, k)
     i = np.floor(((xy[:, 1] - oy) / r - box[0]) / k).astype(np.intp)

@@ -6,7 +6,7 @@ four edges is *walled* when a wall cell lies within ``band`` cells inward of
 it, and *open* otherwise: either the wall there was never seen, or it is not
 there. Runs of open cells shorter than ``gap`` are dropped: a cell or two
 missing along a wall seen edge-on is the grid's sparseness, not an opening
-PICO could pass. ``exit_distance`` gives, for points in the map frame, the
+PICO could pass. ``straight_distance`` gives, for points in the map frame, the
 straight-line distance to the nearest open cell: a frontier by a stretch of
 boundary already seen walled leads to the exit only the long way round.
 
@@ -68,7 +68,7 @@ def long_runs(mask: BoolArray, length: int) -> BoolArray:
     return out
 
 
-def exit_distance(points: FloatArray, edges: FloatArray) -> FloatArray:
+def straight_distance(points: FloatArray, edges: FloatArray) -> FloatArray:
     """For each (x, y) of ``points``, the distance to the nearest of ``edges`` (same frame); inf
     when there is none."""
     if len(edges) == 0:

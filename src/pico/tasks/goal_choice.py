@@ -106,8 +106,7 @@ class GoalChoice:
         if not graph.nodes:
             return Choice(graph, None, None, None, "no end, junction or frontier in the map's graph")
         marks = marks_for(graph, passes, rung_at, self.p.door.revisit_radius, door_found)
-        if self.p.graph.boundary == "reach" and len(door_ends):
-            graph = self._doors_passable(graph, grid, marks, door_ends)
+        graph = self._with_exit_distances(graph, grid, marks, door_ends)
         at = located(graph, odom.x, odom.y)
         found = goals(graph, marks, at, self.p.tremaux)
         if not found and not door_found:
@@ -188,22 +187,25 @@ class GoalChoice:
         )
         return Choice(graph, None, None, None, why, reached_frontier=len(self.visited) > seen)
 
-    def _doors_passable(
+    def _with_exit_distances(
         self, graph: JunctionGraph, grid: OccupancyGrid, marks: Marks, doors: FloatArray
     ) -> JunctionGraph:
-        """The graph's exit distances measured through the end walls of the candidates still to ring:
-        the door closes the only way out, and as a wall it made the exit's own corner of the maze look
-        the farthest (clean gen:13 with boundary "reach": the door's dead end left for last, 46 ->
-        150 s)."""
-        radius = self.p.graph.door_radius
+        """The graph's exit distances as ``strategy.graph.boundary`` reads them (``graph.with_exit_distances``);
+        with "reach" measured through the end walls of the candidates still to ring: the door closes
+        the only way out, and as a wall it made the exit's own corner of the maze look the farthest
+        (clean gen:13: the door's dead end left for last, 46 -> 150 s)."""
+        cfg = self.p.graph
+        if cfg.boundary == "box":
+            return graph
+        passable = None
         ends = [(n.x, n.y) for i, n in enumerate(graph.nodes) if ringable(graph, marks, i)]
-        if not ends:
-            return graph
-        e = np.array(ends)
-        near = np.array([float(np.hypot(e[:, 0] - x, e[:, 1] - y).min()) <= radius for x, y in doors])
-        if not near.any():
-            return graph
-        return with_exit_distances(graph, grid, grid.occupied(), self.p.graph, doors=doors[near])
+        if cfg.boundary == "reach" and len(doors) and ends:
+            e = np.array(ends)
+            near = np.array(
+                [float(np.hypot(e[:, 0] - x, e[:, 1] - y).min()) <= cfg.door_radius for x, y in doors]
+            )
+            passable = doors[near]
+        return with_exit_distances(graph, grid, grid.occupied(), cfg, doors=passable)
 
     def _tries(
         self,
