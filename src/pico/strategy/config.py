@@ -26,6 +26,7 @@ class GraphConfig:
     boundary_band: float = bounded(0.0, 2.0)
     boundary_gap: float = bounded(0.0, 2.0)
     boundary_cell: float = bounded(0.05, 1.0)
+    outer_band: float = bounded(0.0, 1.0)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -37,6 +38,7 @@ class TremauxConfig:
     ring_cost: float = bounded(0.0, 100.0)
     pass_cost: float = bounded(0.0, 100.0)
     ring_growth: float = bounded(0.0, 100.0)
+    outer_cost: float = bounded(0.0, 100.0)
     order: Literal["nearest", "hand"]
     tour_weight: float = bounded(0.0, 2.0)
 

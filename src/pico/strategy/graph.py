@@ -65,6 +65,7 @@ class GraphNode:
     exit_distance: float | None = None
     door_candidate: bool = False
     sealed: bool = False  # a dead end into unseen cells that seen ones ring round (``pockets``)
+    outer_wall: bool = False  # a dead end whose end wall is the maze's outer wall (``outer``)
 
     @property
     def to_exit(self) -> float:

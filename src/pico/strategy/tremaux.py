@@ -205,7 +205,9 @@ def goals(graph: JunctionGraph, marks: Marks, at: dict[int, float], cfg: Tremaux
       driving), with "passing" beside them, each ``pass_cost`` dearer (a ring on the pass: the stop
       and the request, no wait), through any passage. Each ring made without finding the door adds
       ``ring_growth`` to that: the maze may have no door (the micromouse escape set), and a detour
-      into a dead end that was no door is the more likely the more of them were not.
+      into a dead end that was no door is the more likely the more of them were not. A candidate
+      whose end wall is the maze's outer wall (``outer_wall``) is ``outer_cost`` dearer still: the
+      door closes a way on to the exit, and behind an outer wall lies the outside.
     - Closed dead ends are never a goal, nor a way through.
     """
 
@@ -228,7 +230,11 @@ def goals(graph: JunctionGraph, marks: Marks, at: dict[int, float], cfg: Tremaux
     anywhere = found if limit == math.inf else reachable(graph, marks, at, math.inf)
     stop = cfg.pass_cost if cfg.ring == "passing" else cfg.ring_cost
     extra = stop + cfg.ring_growth * marks.rings if ends else 0.0
-    doors = [Goal(n, cost(n, d) + extra, ring=True) for n, d in anywhere.items() if ringable(graph, marks, n)]
+    doors = [
+        Goal(n, cost(n, d) + extra + (cfg.outer_cost if graph.nodes[n].outer_wall else 0.0), ring=True)
+        for n, d in anywhere.items()
+        if ringable(graph, marks, n)
+    ]
     return sorted(ends + doors, key=lambda g: g.cost)
 
 

@@ -31,6 +31,7 @@ from pico.strategy.graph import (
     with_exit_distances,
 )
 from pico.strategy.hand import hand_order
+from pico.strategy.outer import outer_ends
 from pico.strategy.passes import PassMarks, marks_for
 from pico.strategy.planner import CostMap, Plan, cost_map, plan
 from pico.strategy.reach import nearest_seeing, reachable
@@ -103,6 +104,8 @@ class GoalChoice:
         graph = self._seen_through(sealed_ends(grid, graph, self.p.graph.exit_margin, seals))
         door_ends = np.array(doors, dtype=np.float64).reshape(-1, 2)
         graph = plausible_doors(mark_doors(graph, door_ends, self.p.graph.door_radius), grid, e.beyond_depth)
+        if self.p.tremaux.outer_cost > 0.0:  # every dead end marked: the fallback below rings any of them
+            graph = outer_ends(graph, grid, self.p.graph.outer_band)
         if not graph.nodes:
             return Choice(graph, None, None, None, "no end, junction or frontier in the map's graph")
         marks = marks_for(graph, passes, rung_at, self.p.door.revisit_radius, door_found)
