@@ -303,3 +303,24 @@ def test_goals_keep_off_passages_walked_twice_while_another_way_leads_to_a_front
     all_twice = walked(walked(walked(walked(twice, 1), 1), 2), 2)
     (any_way,) = goals(g, all_twice, at, CFG)
     assert any_way.cost == direct.cost
+
+
+def test_a_candidate_at_the_outer_wall_counts_outer_cost_dearer_and_comes_after_an_inner_one() -> None:
+    """``outer_cost``: of two candidates, the nearer one's end wall is the outer wall; at 0 it is
+    rung first, with the cost it comes after the farther inner one, each still a goal."""
+    passing = dataclasses.replace(CFG, ring="passing", pass_cost=1.0, ring_growth=0.0, outer_cost=0.0)
+    g, names = graph_of(
+        {
+            "a": node(J, 0, 0),
+            "outer": node(D, -1, 0, door_candidate=True, outer_wall=True),
+            "inner": node(D, 0, 3, door_candidate=True),
+        },
+        [("a", "outer"), ("a", "inner")],
+    )
+    at = {names.index("a"): 0.0}
+    assert [names[x.node] for x in goals(g, Marks.none(g), at, passing)] == ["outer", "inner"]
+    dear = dataclasses.replace(passing, outer_cost=15.0)
+    found = goals(g, Marks.none(g), at, dear)
+    assert [names[x.node] for x in found] == ["inner", "outer"]
+    # No frontier is left, so no stop is priced beside one: the way, the boundary term, the outer cost.
+    assert found[1].cost == pytest.approx(1.0 + dear.boundary_weight * 1.0 + 15.0)
