@@ -114,3 +114,18 @@ def test_a_dead_end_into_the_outer_wall_is_marked_one_into_an_inner_wall_not() -
 
 def test_outer_cost_is_off_by_default() -> None:
     assert default_config().strategy.tremaux.outer_cost == 0.0
+
+
+def test_an_edge_of_the_box_that_few_wall_cells_line_is_no_outer_wall() -> None:
+    """The room without its east wall, its north and south walls seen only to x = 3.5: the box's
+    east edge is the dead end's own end wall, an inner wall perhaps (the first walls seen), which
+    lines a third of that edge: not the outer wall."""
+    graph, grid = maze(3.95)
+    r = grid.resolution
+    x = -0.5 + (np.arange(100) + 0.5) * r
+    y = -0.5 + (np.arange(80) + 0.5) * r
+    logodds = grid.logodds.copy()
+    east = (x[None, :] >= 3.5) & ~((x[None, :] >= 3.95) & (y[:, None] > 1.0) & (y[:, None] < 2.0))
+    logodds[np.broadcast_to(east, logodds.shape)] = OCC.logodds_min
+    grid.replace((-10, -10), logodds)
+    assert not outer_ends(graph, grid, BAND).nodes[1].outer_wall

@@ -13,9 +13,10 @@ The outer wall is read off the map's wall cells: their bounding box in the
 frame the maze's walls run along (the least-area box over headings within
 ``_TURN`` of the map's axes: a layout turned 3 degrees leaves an axis-aligned
 box's edge by 0.4 m over 8 m), and an end wall within ``band`` of that box's
-edge. Early in a run the farthest wall seen may be an inner one; the mark
-only makes a candidate dearer (``strategy.tremaux.outer_cost``), it is rung
-once the cheaper ones are.
+edge, where wall cells line at least half that edge (``_EDGE_COVER``): early
+in a run the farthest wall seen may be an inner one. The mark only makes a
+candidate dearer (``strategy.tremaux.outer_cost``): it is rung once the
+cheaper ones are.
 
 Pure numpy on the occupancy grid; no IO.
 """
@@ -38,6 +39,11 @@ _TURN = math.radians(10.0)
 _TURN_STEP = math.radians(0.25)
 # m: a box narrower than this either way is no maze's outline yet (the first scans).
 _LEAST_SIDE = 2.0
+# An edge of the box is the outer wall only where wall cells line at least this share of it (in
+# _BIN stretches): early on an edge is the farthest wall seen, an inner one perhaps; an outer wall
+# seen along a corridor or two lines most of its side, broken only by the exit.
+_EDGE_COVER = 0.5
+_BIN = 0.25
 
 Frame = tuple[float, tuple[float, float, float, float]]  # heading, (u min, u max, v min, v max)
 
@@ -81,12 +87,18 @@ def aligned_box(points: FloatArray) -> Frame | None:
     )
 
 
-def inside_depth(frame: Frame, x: float, y: float) -> float:
-    """m from the map-frame point (x, y) to the nearest edge of the box ``frame`` (negative outside)."""
+def edge_depths(frame: Frame, x: float, y: float) -> FloatArray:
+    """m from the map-frame point (x, y) inside each edge of the box ``frame`` (u min, u max, v min,
+    v max; negative outside it)."""
     a, (u0, u1, v0, v1) = frame
     u = x * math.cos(a) + y * math.sin(a)
     v = -x * math.sin(a) + y * math.cos(a)
-    return min(u - u0, u1 - u, v - v0, v1 - v)
+    return np.array([u - u0, u1 - u, v - v0, v1 - v])
+
+
+def inside_depth(frame: Frame, x: float, y: float) -> float:
+    """m from the map-frame point (x, y) to the nearest edge of the box ``frame`` (negative outside)."""
+    return float(edge_depths(frame, x, y).min())
 
 
 def wall_frame(grid: OccupancyGrid, wall: BoolArray) -> Frame | None:
@@ -97,9 +109,28 @@ def wall_frame(grid: OccupancyGrid, wall: BoolArray) -> Frame | None:
     return aligned_box(points)
 
 
+def edge_cover(frame: Frame, points: FloatArray, band: float) -> FloatArray:
+    """For each edge of the box ``frame`` (u min, u max, v min, v max), the share of its ``_BIN``
+    stretches holding a point of ``points`` ((N, 2) map frame) within ``band`` inside it."""
+    a, (u0, u1, v0, v1) = frame
+    c, s = math.cos(a), math.sin(a)
+    u = points[:, 0] * c + points[:, 1] * s
+    v = -points[:, 0] * s + points[:, 1] * c
+    cover = np.zeros(4)
+    for k, (depth, along, lo, hi) in enumerate(
+        ((u - u0, v, v0, v1), (u1 - u, v, v0, v1), (v - v0, u, u0, u1), (v1 - v, u, u0, u1))
+    ):
+        bins = max(1, math.ceil((hi - lo) / _BIN))
+        near = along[depth <= band]
+        idx = np.clip(((near - lo) / _BIN).astype(np.intp), 0, bins - 1)
+        cover[k] = np.unique(idx).size / bins
+    return cover
+
+
 def outer_ends(graph: JunctionGraph, grid: OccupancyGrid, band: float) -> JunctionGraph:
     """The graph with ``outer_wall`` set on the dead ends whose end wall (``beyond.end_wall``) lies
-    within ``band`` of the edge of the wall cells' maze-aligned box."""
+    within ``band`` of an edge of the wall cells' maze-aligned box that wall cells line for at least
+    ``_EDGE_COVER`` of its length."""
     ends = [i for i, n in enumerate(graph.nodes) if n.kind is NodeKind.DEAD_END]
     if not ends:
         return graph
@@ -107,9 +138,16 @@ def outer_ends(graph: JunctionGraph, grid: OccupancyGrid, band: float) -> Juncti
     frame = wall_frame(grid, occupied)
     if frame is None:
         return graph
+    rows, cols = np.nonzero(occupied)
+    r, (ox, oy) = grid.resolution, grid.origin
+    cover = edge_cover(frame, np.column_stack((ox + (cols + 0.5) * r, oy + (rows + 0.5) * r)), band)
     nodes = list(graph.nodes)
     for i in ends:
         wall = end_wall(grid, graph, i, occupied)
-        if wall is not None and inside_depth(frame, *wall) <= band:
+        if wall is None:
+            continue
+        depths = edge_depths(frame, *wall)
+        k = int(np.argmin(depths))
+        if depths[k] <= band and cover[k] >= _EDGE_COVER:
             nodes[i] = replace(nodes[i], outer_wall=True)
     return JunctionGraph(tuple(nodes), graph.edges)
