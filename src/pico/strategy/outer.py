@@ -28,7 +28,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from pico.mapping.grid import BoolArray, OccupancyGrid
+from pico.mapping.grid import BoolArray, IntArray, OccupancyGrid
 from pico.strategy.beyond import end_wall
 from pico.strategy.graph import JunctionGraph, NodeKind
 from pico.types import FloatArray
@@ -48,20 +48,21 @@ _BIN = 0.25
 Frame = tuple[float, tuple[float, float, float, float]]  # heading, (u min, u max, v min, v max)
 
 
-def outline_cells(wall: BoolArray) -> tuple[np.ndarray, np.ndarray]:
-    """(rows, cols) of the wall cells first and last in their row or column: every vertex of the
-    cells' convex hull is among them, so a box fitted to them is the box of all (a few hundred
-    cells, not tens of thousands)."""
-    ny, nx = wall.shape
-    rows_any = np.flatnonzero(wall.any(axis=1))
-    cols_any = np.flatnonzero(wall.any(axis=0))
-    first_col = wall[rows_any].argmax(axis=1)
-    last_col = nx - 1 - wall[rows_any, ::-1].argmax(axis=1)
-    first_row = wall[:, cols_any].argmax(axis=0)
-    last_row = ny - 1 - wall[::-1, cols_any].argmax(axis=0)
-    rows = np.concatenate((rows_any, rows_any, first_row, last_row))
-    cols = np.concatenate((first_col, last_col, cols_any, cols_any))
-    return rows, cols
+def outline_cells(wall: BoolArray) -> tuple[IntArray, IntArray]:
+    """(rows, cols) of the wall cells first and last in their row: a cell with wall cells on both
+    sides in its row lies between them, so every vertex of the cells' convex hull is among these,
+    and a box fitted to them is the box of all (a few hundred cells, not tens of thousands)."""
+    nx = wall.shape[1]
+    rows = np.flatnonzero(wall.any(axis=1))
+    first = wall[rows].argmax(axis=1)
+    last = nx - 1 - wall[rows, ::-1].argmax(axis=1)
+    return np.concatenate((rows, rows)), np.concatenate((first, last))
+
+
+def cell_points(grid: OccupancyGrid, rows: IntArray, cols: IntArray) -> FloatArray:
+    """The map-frame centres ((N, 2)) of the grid's cells at ``rows``, ``cols``."""
+    r, (ox, oy) = grid.resolution, grid.origin
+    return np.column_stack((ox + (cols + 0.5) * r, oy + (rows + 0.5) * r))
 
 
 def aligned_box(points: FloatArray) -> Frame | None:
@@ -103,10 +104,7 @@ def inside_depth(frame: Frame, x: float, y: float) -> float:
 
 def wall_frame(grid: OccupancyGrid, wall: BoolArray) -> Frame | None:
     """The maze-aligned box of the map's wall cells ``wall``."""
-    rows, cols = outline_cells(wall)
-    r, (ox, oy) = grid.resolution, grid.origin
-    points = np.column_stack((ox + (cols + 0.5) * r, oy + (rows + 0.5) * r))
-    return aligned_box(points)
+    return aligned_box(cell_points(grid, *outline_cells(wall)))
 
 
 def edge_cover(frame: Frame, points: FloatArray, band: float) -> FloatArray:
@@ -138,9 +136,7 @@ def outer_ends(graph: JunctionGraph, grid: OccupancyGrid, band: float) -> Juncti
     frame = wall_frame(grid, occupied)
     if frame is None:
         return graph
-    rows, cols = np.nonzero(occupied)
-    r, (ox, oy) = grid.resolution, grid.origin
-    cover = edge_cover(frame, np.column_stack((ox + (cols + 0.5) * r, oy + (rows + 0.5) * r)), band)
+    cover = edge_cover(frame, cell_points(grid, *np.nonzero(occupied)), band)
     nodes = list(graph.nodes)
     for i in ends:
         wall = end_wall(grid, graph, i, occupied)
