@@ -112,8 +112,10 @@ def test_a_dead_end_into_the_outer_wall_is_marked_one_into_an_inner_wall_not() -
     assert outer.nodes[1].door_candidate  # only dearer, still a candidate
 
 
-def test_outer_cost_is_on_by_default() -> None:
-    assert default_config().strategy.tremaux.outer_cost == 15.0  # since stop 41 (docs/strategy.md, outer41)
+def test_outer_cost_is_off_by_default() -> None:
+    assert (
+        default_config().strategy.tremaux.outer_cost == 0.0
+    )  # docs/strategy.md, outer41: the micromouse set lost
 
 
 def test_an_edge_of_the_box_that_few_wall_cells_line_is_no_outer_wall() -> None:
