@@ -10,7 +10,7 @@ import pytest
 from pico.config import default_config
 from pico.mapping.grid import OccupancyGrid
 from pico.strategy.graph import GraphEdge, GraphNode, JunctionGraph, NodeKind
-from pico.strategy.outer import aligned_box, inside_depth, outer_ends, outline_cells
+from pico.strategy.outer import aligned_box, edge_depths, outer_ends, outline_cells
 
 OCC = default_config().occupancy
 BAND = default_config().strategy.graph.outer_band
@@ -35,7 +35,7 @@ def test_the_least_area_box_finds_the_heading_a_rectangle_is_turned_by(deg: floa
     assert (u1 - u0, v1 - v0) == pytest.approx((6.0, 4.0), abs=0.05)
     # A point 0.1 m inside the turned rectangle's bottom edge, at its middle.
     c, s = math.cos(math.radians(deg)), math.sin(math.radians(deg))
-    assert inside_depth(frame, 3.0 * c - 0.1 * s, 3.0 * s + 0.1 * c) == pytest.approx(0.1, abs=0.03)
+    assert edge_depths(frame, 3.0 * c - 0.1 * s, 3.0 * s + 0.1 * c).min() == pytest.approx(0.1, abs=0.03)
 
 
 def test_no_box_round_the_first_scans_few_walls() -> None:

@@ -97,11 +97,6 @@ def edge_depths(frame: Frame, x: float, y: float) -> FloatArray:
     return np.array([u - u0, u1 - u, v - v0, v1 - v])
 
 
-def inside_depth(frame: Frame, x: float, y: float) -> float:
-    """m from the map-frame point (x, y) to the nearest edge of the box ``frame`` (negative outside)."""
-    return float(edge_depths(frame, x, y).min())
-
-
 def wall_frame(grid: OccupancyGrid, wall: BoolArray) -> Frame | None:
     """The maze-aligned box of the map's wall cells ``wall``."""
     return aligned_box(cell_points(grid, *outline_cells(wall)))
